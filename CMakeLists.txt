@@ -30,6 +30,41 @@ find_package(SUNDIALS REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# Static linking of the run-time dependencies. Starting `uavmpc` is most of a small run's cost (issue 2:
+# `uavmpc run configs/paper_fig4.yaml` as a whole process); the dynamic loader's symbol relocations for
+# libstdc++, yaml-cpp, SUNDIALS and fmt are most of that. With this option (default on, off under the
+# sanitizers, which need the shared libstdc++) the executables link yaml-cpp and SUNDIALS from the
+# static archives Debian ships, fmt in its header-only form (Debian ships no libfmt.a) and libstdc++ /
+# libgcc statically; only glibc stays shared. The Fortran stack is always static (lib/estimation).
+option(UAVMPC_STATIC_DEPS "Link yaml-cpp, SUNDIALS, fmt and libstdc++ statically (faster process start)" ON)
+if(UAVMPC_SANITIZE)
+  set(UAVMPC_STATIC_DEPS OFF)
+endif()
+add_library(uavmpc_dep_fmt INTERFACE)
+add_library(uavmpc_dep_yaml INTERFACE)
+add_library(uavmpc_dep_sundials INTERFACE)
+set(UAVMPC_SUNDIALS_PARTS cvode nvecserial sunmatrixdense sunlinsoldense sunnonlinsolfixedpoint)
+if(UAVMPC_STATIC_DEPS)
+  find_library(UAVMPC_YAML_CPP_STATIC NAMES libyaml-cpp.a)
+  if(NOT UAVMPC_YAML_CPP_STATIC)
+    message(FATAL_ERROR "UAVMPC_STATIC_DEPS: libyaml-cpp.a not found (libyaml-cpp-dev); configure with -DUAVMPC_STATIC_DEPS=OFF")
+  endif()
+  target_link_libraries(uavmpc_dep_fmt INTERFACE fmt::fmt-header-only)
+  target_include_directories(uavmpc_dep_yaml INTERFACE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_libraries(uavmpc_dep_yaml INTERFACE ${UAVMPC_YAML_CPP_STATIC})
+  foreach(part ${UAVMPC_SUNDIALS_PARTS})
+    target_link_libraries(uavmpc_dep_sundials INTERFACE SUNDIALS::${part}_static)
+  endforeach()
+  # Applies to every executable (the tool, the tests, the benchmarks).
+  add_link_options(-static-libstdc++ -static-libgcc)
+else()
+  target_link_libraries(uavmpc_dep_fmt INTERFACE fmt::fmt)
+  target_link_libraries(uavmpc_dep_yaml INTERFACE yaml-cpp)
+  foreach(part ${UAVMPC_SUNDIALS_PARTS})
+    target_link_libraries(uavmpc_dep_sundials INTERFACE SUNDIALS::${part})
+  endforeach()
+endif()
+
 # The git revision for provenance (--version, summary JSON) is read at build time: apps/uavmpc.
 find_package(Git QUIET)
 

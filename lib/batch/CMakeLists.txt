@@ -3,4 +3,4 @@
 find_package(Threads REQUIRED)
 add_library(uavmpc_batch grid.cpp table.cpp sweep.cpp compare.cpp plot.cpp)
 target_link_libraries(uavmpc_batch PUBLIC uavmpc_io uavmpc_scenario nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt Threads::Threads)
+                      PRIVATE uavmpc_dep_fmt Threads::Threads)

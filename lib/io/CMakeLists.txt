@@ -10,4 +10,4 @@ add_library(uavmpc_io csv.cpp summary.cpp runner.cpp)
 add_dependencies(uavmpc_io uavmpc_version)
 target_include_directories(uavmpc_io PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(uavmpc_io PUBLIC uavmpc_core uavmpc_sim uavmpc_scenario uavmpc_analysis nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt)
+                      PRIVATE uavmpc_dep_fmt)

@@ -3,5 +3,4 @@
 add_library(uavmpc_ode cvode_integrator.cpp)
 target_link_libraries(uavmpc_ode
   PUBLIC uavmpc_core
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          SUNDIALS::sunnonlinsolfixedpoint)
+  PRIVATE uavmpc_dep_sundials)
