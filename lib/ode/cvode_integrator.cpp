@@ -356,6 +356,101 @@ struct CvodeIntegrator::Impl {
     ReinitialiseCvode(t);
   }
 
+  const Vector& Interpolate(double t, double stop) {
+    UAVMPC_DEMAND(initialised, "Reset must be called before Interpolate");
+    UAVMPC_DEMAND(std::isfinite(stop), "stop must be finite, got " + FormatDouble(stop));
+    UAVMPC_DEMAND(std::isfinite(t), "t must be finite, got " + FormatDouble(t));
+    UAVMPC_DEMAND((stop - t) * (t - time) >= 0.0,
+                  "t = " + FormatDouble(t) + " must lie between time() = " + FormatDouble(time) +
+                      " and stop = " + FormatDouble(stop));
+    if (n == 0 || t == time) {
+      time = t;
+      return state;
+    }
+    if (t == stop || TinyFirstInterval(stop)) {
+      return AdvanceTo(t);
+    }
+    Prepare(stop, t > time ? 1 : -1);
+    // CV_ONE_STEP towards stop until CVODE has passed t, then its interpolant at t (CVodeGetDky).
+    // One-step mode with tout = stop makes the steps (CVODE's initial step estimate included)
+    // exactly those AdvanceTo(stop) would take: output points do not perturb the trajectory.
+    const double t_start = time;
+    const int new_direction = t > time ? 1 : -1;
+    realtype t_reached = time;
+    if (direction != 0) {
+      (void)CVodeGetCurrentTime(cvode, &t_reached);
+    }
+    long calls = 0;
+    while ((t - t_reached) * new_direction > 0.0) {
+      if (++calls > settings.max_steps) {
+        time = t_reached;
+        Fail("CVode", CV_TOO_MUCH_WORK, false,
+             "at t = " + FormatDouble(t_reached) + " while interpolating at t = " + FormatDouble(t));
+      }
+      CallCvode(stop, stop, CV_ONE_STEP, new_direction, t_start, &t_reached);
+    }
+    Check(CVodeGetDky(cvode, t, 0, y), "CVodeGetDky");
+    const double* data = N_VGetArrayPointer_Serial(y);
+    for (Index i = 0; i < n; ++i) {
+      state[i] = data[i];
+    }
+    time = t;
+    return state;
+  }
+
+  /// CVODE rejects |t − t0| < 2 u max(|t|, |t0|) right after (re)initialisation.
+  bool TinyFirstInterval(double t) const {
+    const double eps = std::numeric_limits<double>::epsilon();
+    return raw.steps == 0 && std::abs(t - time) <= 4.0 * eps * std::max(std::abs(t), std::abs(time));
+  }
+
+  /// Before integrating from time towards tstop: CVODE cannot turn around, nor stop behind its last
+  /// step (after an Interpolate towards a later stop); then restart at the current point (y may hold
+  /// a stale value).
+  void Prepare(double tstop, int new_direction) {
+    realtype t_internal = time;  // where CVODE's own steps have reached (ahead of time after Interpolate)
+    if (direction != 0) {
+      (void)CVodeGetCurrentTime(cvode, &t_internal);
+    }
+    if (direction != 0 && (new_direction != direction || (tstop - t_internal) * direction < 0.0)) {
+      double* data = N_VGetArrayPointer_Serial(y);
+      for (Index i = 0; i < n; ++i) {
+        data[i] = state[i];
+      }
+      ReinitialiseCvode(time);
+    }
+  }
+
+  /// One CVode call (mode CV_NORMAL or CV_ONE_STEP) with the stop time tstop; copies y into state,
+  /// updates the statistics and turns failures into exceptions (time = the point reached).
+  void CallCvode(double tout, double tstop, int mode, int new_direction, double t_start, realtype* t_reached) {
+    pending_exception = nullptr;
+    last_message.clear();
+    Check(CVodeSetStopTime(cvode, tstop), "CVodeSetStopTime");
+    const int flag = CVode(cvode, tout, y, t_reached, mode);
+    ReadCounters();
+    UpdateStats();
+    const double* data = N_VGetArrayPointer_Serial(y);
+    for (Index i = 0; i < n; ++i) {
+      state[i] = data[i];
+    }
+    if (raw.steps > 0) {
+      direction = new_direction;  // CVODE has stepped this way, even if it then failed
+    }
+    if (pending_exception) {
+      time = *t_reached;
+      std::exception_ptr e = std::exchange(pending_exception, nullptr);
+      std::rethrow_exception(e);
+    }
+    if (flag < 0) {
+      time = *t_reached;
+      Fail("CVode", flag, false,
+           "at t = " + FormatDouble(*t_reached) + " while integrating from t = " + FormatDouble(t_start) +
+               " to t = " + FormatDouble(tout));
+    }
+  }
+
+  /// CVode in CV_NORMAL mode to t with the stop time t: the last step ends exactly there.
   const Vector& AdvanceTo(double t) {
     UAVMPC_DEMAND(initialised, "Reset must be called before AdvanceTo");
     UAVMPC_DEMAND(std::isfinite(t), "t must be finite, got " + FormatDouble(t));
@@ -364,44 +459,14 @@ struct CvodeIntegrator::Impl {
       return state;
     }
     const int new_direction = t > time ? 1 : -1;
-    double* data = N_VGetArrayPointer_Serial(y);
-    if (direction != 0 && new_direction != direction) {
-      // CVODE cannot turn around; restart at the current point (y may hold a stale value).
-      for (Index i = 0; i < n; ++i) {
-        data[i] = state[i];
-      }
-      ReinitialiseCvode(time);
-    }
-    const double eps = std::numeric_limits<double>::epsilon();
-    if (raw.steps == 0 && std::abs(t - time) <= 4.0 * eps * std::max(std::abs(t), std::abs(time))) {
+    Prepare(t, new_direction);
+    if (TinyFirstInterval(t)) {
       TinyStep(t);
       return state;
     }
-    pending_exception = nullptr;
-    last_message.clear();
-    Check(CVodeSetStopTime(cvode, t), "CVodeSetStopTime");
     const double t_start = time;
     realtype t_reached = time;
-    const int flag = CVode(cvode, t, y, &t_reached, CV_NORMAL);
-    ReadCounters();
-    UpdateStats();
-    for (Index i = 0; i < n; ++i) {
-      state[i] = data[i];
-    }
-    if (raw.steps > 0) {
-      direction = new_direction;  // CVODE has stepped this way, even if it then failed
-    }
-    if (pending_exception) {
-      time = t_reached;
-      std::exception_ptr e = std::exchange(pending_exception, nullptr);
-      std::rethrow_exception(e);
-    }
-    if (flag < 0) {
-      time = t_reached;
-      Fail("CVode", flag, false,
-           "at t = " + FormatDouble(t_reached) + " while integrating from t = " + FormatDouble(t_start) +
-               " to t = " + FormatDouble(t));
-    }
+    CallCvode(t, t, CV_NORMAL, new_direction, t_start, &t_reached);
     time = t;  // CVODE returns t_reached == t (stop time); keep it bit-exact regardless
     return state;
   }
@@ -445,6 +510,7 @@ CvodeIntegrator& CvodeIntegrator::operator=(CvodeIntegrator&&) noexcept = defaul
 
 void CvodeIntegrator::Reset(double t0, const Eigen::Ref<const Vector>& x0) { impl_->Reset(t0, x0); }
 const Vector& CvodeIntegrator::AdvanceTo(double t) { return impl_->AdvanceTo(t); }
+const Vector& CvodeIntegrator::Interpolate(double t, double stop) { return impl_->Interpolate(t, stop); }
 double CvodeIntegrator::time() const { return impl_->time; }
 const Vector& CvodeIntegrator::state() const { return impl_->state; }
 const IntegratorStats& CvodeIntegrator::stats() const { return impl_->stats; }

@@ -108,6 +108,15 @@ class CvodeIntegrator {
   /// time() and state() hold the point CVODE reached).
   const Vector& AdvanceTo(double t);
 
+  /// Dense output: the state at t, where t lies between time() and stop (same direction), by
+  /// CVODE's interpolant (CVode in CV_NORMAL mode with the stop time `stop`; Hindmarsh et al.,
+  /// CVODE guide §2.1 / CVodeGetDky). CVODE steps until it passes t but never beyond stop, so a
+  /// following AdvanceTo(stop) continues the same step sequence instead of restarting at t. Use it
+  /// for output points inside an interval on which the right-hand side is smooth; the error is that
+  /// of the method's own interpolating polynomial (same order as the local error control).
+  /// Afterwards time() == t and state() is the interpolated state. Errors as AdvanceTo.
+  const Vector& Interpolate(double t, double stop);
+
   double time() const;
   const Vector& state() const;
   const IntegratorStats& stats() const;

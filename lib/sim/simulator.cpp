@@ -403,10 +403,11 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
           continue;
         }
         integrator.Reset(tstart, z);
-        // Interior dense points in (tstart, tend]: stop there without re-initialising.
+        // Interior dense points in (tstart, tend]: CVODE's interpolant, its steps continuing to tend
+        // (no stop, no re-initialisation there).
         for (; sub < nsub && !Before(tend, dense_time(sub)); ++sub) {
           const double tp = dense_time(sub);
-          const Vector& zp = Before(tstart, tp) ? integrator.AdvanceTo(tp) : z;
+          const Vector& zp = Before(tstart, tp) ? integrator.Interpolate(std::min(tp, tend), tend) : z;
           effective(w, zp, weff);
           y_dense.noalias() = m.C() * zp.head(nx);
           y_dense.noalias() += m.D() * weff;

@@ -415,6 +415,55 @@ TEST_CASE("ode: the integrator stops exactly at the requested time", "[ode]") {
   }
 }
 
+TEST_CASE("ode: dense output by the interpolant leaves the step sequence to the stop unchanged", "[ode]") {
+  for (Method method : {Method::kBdf, Method::kAdams}) {
+    INFO(uavmpc::ode::ToString(method));
+    ForcedDecaySystem plain_system;
+    ForcedDecaySystem dense_system;
+    CvodeIntegrator plain(plain_system, WithMethod(method));
+    CvodeIntegrator dense(dense_system, WithMethod(method));
+    plain.Reset(0.0, Vector::Constant(1, 2.0));
+    dense.Reset(0.0, Vector::Constant(1, 2.0));
+    for (int k = 1; k <= 20; ++k) {  // samples every 0.3, ten output points inside each
+      const double t0 = 0.3 * (k - 1);
+      const double t1 = 0.3 * k;
+      for (int j = 1; j < 10; ++j) {
+        const double tp = t0 + (t1 - t0) * j / 10.0;
+        const double x = dense.Interpolate(tp, t1)[0];
+        INFO("t = " << tp);
+        REQUIRE(dense.time() == tp);
+        // The interpolant's error is of the order of the local error control (rtol 1e-11).
+        REQUIRE(std::abs(x - ForcedDecaySystem::Exact(2.0, tp)) <= 1e-8);
+      }
+      const double x_dense = dense.AdvanceTo(t1)[0];
+      const double x_plain = plain.AdvanceTo(t1)[0];
+      INFO("t = " << t1);
+      // CVODE's step sizes do not depend on the output times: the same steps, the same numbers.
+      REQUIRE(x_dense == x_plain);
+      REQUIRE(dense.stats().steps == plain.stats().steps);
+    }
+    CHECK(dense.stats().reinitialisations == 0);
+  }
+  SECTION("a stop behind the steps already taken restarts at the current point") {
+    ForcedDecaySystem system;
+    CvodeIntegrator integrator(system, IntegratorSettings{});
+    integrator.Reset(0.0, Vector::Constant(1, 1.0));
+    integrator.Interpolate(0.5, 2.0);  // CVODE has stepped past 0.5, maybe towards 2
+    integrator.AdvanceTo(0.6);         // stop at 0.6, possibly behind CVODE's last step
+    REQUIRE(integrator.time() == 0.6);
+    REQUIRE(std::abs(integrator.state()[0] - ForcedDecaySystem::Exact(1.0, 0.6)) < 1e-8);
+    integrator.AdvanceTo(3.0);
+    REQUIRE(std::abs(integrator.state()[0] - ForcedDecaySystem::Exact(1.0, 3.0)) < 1e-8);
+  }
+  SECTION("t outside [time(), stop] is rejected") {
+    ForcedDecaySystem system;
+    CvodeIntegrator integrator(system, IntegratorSettings{});
+    integrator.Reset(1.0, Vector::Constant(1, 1.0));
+    CHECK_THROWS_AS(integrator.Interpolate(2.5, 2.0), uavmpc::InvalidArgument);
+    CHECK_THROWS_AS(integrator.Interpolate(0.5, 2.0), uavmpc::InvalidArgument);
+  }
+}
+
 TEST_CASE("ode: failures throw with the CVODE flag name", "[ode]") {
   SECTION("too much work") {
     Matrix a(2, 2);
