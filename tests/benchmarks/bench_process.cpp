@@ -1,0 +1,78 @@
+// The whole `uavmpc run` process (issue 2, criterion 10 (c): `uavmpc run configs/paper_fig4.yaml`
+// ≤ 10 ms), measured as the user sees it: posix_spawn of the built tool, wait for its exit, wall
+// time (the child's CPU is not in the benchmark's own CPU clock, hence UseRealTime). Beside it the
+// same for `uavmpc --version` (process start-up alone) and /bin/true (the machine's cost of
+// starting any process), so a figure can be read against the machine it was measured on.
+//   build/tests/benchmarks/uavmpc_bench --benchmark_filter=Process --benchmark_repetitions=5
+#include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+/// Spawns argv[0] with argv (stdout to /dev/null, stderr inherited) and waits; throws unless it
+/// exits with 0.
+void SpawnAndWait(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    throw std::runtime_error("posix_spawn failed: " + args[0]);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error(args[0] + " did not exit with 0");
+  }
+}
+
+void RunProcess(benchmark::State& state, const std::vector<std::string>& args) {
+  try {
+    SpawnAndWait(args);  // warm the page cache once
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  for (auto _ : state) SpawnAndWait(args);
+}
+
+std::string Tmp(const char* name) { return "/tmp/uavmpc_bench_" + std::to_string(getpid()) + "_" + name; }
+
+void BM_Process_run_paper_fig4(benchmark::State& state) {
+  const std::string csv = Tmp("fig4.csv");
+  const std::string json = Tmp("fig4.json");
+  RunProcess(state, {UAVMPC_BINARY, "run", UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml", "-o", csv, "--summary", json});
+  std::remove(csv.c_str());
+  std::remove(json.c_str());
+  state.SetLabel("uavmpc run configs/paper_fig4.yaml -o CSV --summary JSON (target <= 10 ms)");
+}
+BENCHMARK(BM_Process_run_paper_fig4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Process_version(benchmark::State& state) {
+  RunProcess(state, {UAVMPC_BINARY, "--version"});
+  state.SetLabel("uavmpc --version (start-up alone)");
+}
+BENCHMARK(BM_Process_version)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Process_bin_true(benchmark::State& state) {
+  RunProcess(state, {"/bin/true"});
+  state.SetLabel("/bin/true (this machine's process start)");
+}
+BENCHMARK(BM_Process_bin_true)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
