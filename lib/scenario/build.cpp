@@ -8,7 +8,7 @@
 #include "core/error.hpp"
 #include "models/transfer_function.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_parts.hpp"
+#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
 namespace {

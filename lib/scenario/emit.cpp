@@ -5,8 +5,6 @@
 #include <cmath>
 
 #include "scenario/loader.hpp"
-#include "scenario/loader_parts.hpp"
-#include "scenario/loader_lq.hpp"
 #include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "scenario/loader_lq.hpp"
+#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {

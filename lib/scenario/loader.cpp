@@ -16,10 +16,8 @@
 #include "models/continuous_lti.hpp"
 #include "control/laguerre/laguerre_design.hpp"
 #include "scenario/build.hpp"
-#include "scenario/loader_lq.hpp"
 #include "scenario/loader_detail.hpp"
 #include "scenario/yaml_node.hpp"
-#include "scenario/loader_parts.hpp"
 
 namespace uavmpc::scenario {
 using detail::Context;
@@ -278,6 +276,50 @@ void ParseQp(const Node& qp, int& max_iterations, double& tolerance, control::Qp
   }
 }
 
+/// controller.constraints: {<input>: {min, max, move_max}, <output>: {min, max}} into limits, every
+/// name of `all` present afterwards (unlimited by default). per_horizon: each value may vary over
+/// the horizon (a number or a list, `dmc`); otherwise one number each (`mpc`).
+void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
+                 bool per_horizon, std::map<std::string, SignalLimits>& limits) {
+  auto value = [per_horizon](const Node& v) { return per_horizon ? ParseHorizon(v, true) : HorizonValues{v.AsDouble()}; };
+  for (const auto& n : all) limits[n] = SignalLimits{};
+  cons.RequireMap();
+  for (const auto& key : cons.keys()) {
+    const Node v = cons[key];
+    if (std::find(all.begin(), all.end(), key) == all.end())
+      v.Fail("unknown signal (constraints are keyed by input or output name)" + Suggest(key, all));
+    const bool is_input = std::find(ins.begin(), ins.end(), key) != ins.end();
+    if (is_input) v.CheckKeys({"min", "max", "move_max"});
+    else v.CheckKeys({"min", "max"});
+    auto& lim = limits[key];
+    if (v["min"].defined()) lim.min = value(v["min"]);
+    if (v["max"].defined()) lim.max = value(v["max"]);
+    if (v["move_max"].defined()) {
+      lim.move_max = value(v["move_max"]);
+      for (double x : lim.move_max)
+        if (!(x > 0)) v["move_max"].FailGot("must be > 0 (|Δu| per sample; omit it for no limit)");
+    }
+    const std::size_t rows = std::max(lim.min.size(), lim.max.size());
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double lo = lim.min[std::min(r, lim.min.size() - 1)], hi = lim.max[std::min(r, lim.max.size() - 1)];
+      if (lo > hi) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lo, hi));
+      if (lo == kInf || hi == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
+    }
+  }
+}
+
+/// soft_output_limits (default false), soft_penalty and soft_quadratic_penalty (> 0; the
+/// incoming values are the defaults).
+void ParseSoft(const Node& c, bool& soft, double& linear_penalty, double& quadratic_penalty) {
+  soft = c.Bool("soft_output_limits", false);
+  const Node sp = c["soft_penalty"];
+  if (sp.defined()) linear_penalty = sp.AsFinite();
+  if (!(linear_penalty > 0)) sp.FailGot("must be > 0");
+  const Node sq = c["soft_quadratic_penalty"];
+  if (sq.defined()) quadratic_penalty = sq.AsFinite();
+  if (!(quadratic_penalty > 0)) sq.FailGot("must be > 0");
+}
+
 void ParseDmc(const Node& c, Scenario& s) {
   auto& d = s.controller.dmc;
   c.CheckKeys({"type", "model_horizon", "prediction_horizon", "control_horizon", "output_weight", "move_weight",
@@ -325,38 +367,8 @@ void ParseDmc(const Node& c, Scenario& s) {
       if (!(w > 0)) v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
   });
 
-  for (const auto& n : all) d.constraints[n] = SignalLimits{};
-  const Node cons = c["constraints"];
-  cons.RequireMap();
-  for (const auto& key : cons.keys()) {
-    const Node v = cons[key];
-    if (std::find(all.begin(), all.end(), key) == all.end())
-      v.Fail("unknown signal (constraints are keyed by input or output name)" + Suggest(key, all));
-    const bool is_input = std::find(ins.begin(), ins.end(), key) != ins.end();
-    if (is_input) v.CheckKeys({"min", "max", "move_max"});
-    else v.CheckKeys({"min", "max"});
-    auto& lim = d.constraints[key];
-    if (v["min"].defined()) lim.min = ParseHorizon(v["min"], true);
-    if (v["max"].defined()) lim.max = ParseHorizon(v["max"], true);
-    if (v["move_max"].defined()) {
-      lim.move_max = ParseHorizon(v["move_max"], true);
-      for (double x : lim.move_max)
-        if (!(x > 0)) v["move_max"].FailGot("must be > 0 (|Δu| per sample; omit it for no limit)");
-    }
-    const std::size_t rows = std::max(lim.min.size(), lim.max.size());
-    for (std::size_t r = 0; r < rows; ++r) {
-      const double lo = lim.min[std::min(r, lim.min.size() - 1)], hi = lim.max[std::min(r, lim.max.size() - 1)];
-      if (lo > hi) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lo, hi));
-      if (lo == kInf || hi == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
-    }
-  }
-  d.soft_output_limits = c.Bool("soft_output_limits", false);
-  const Node sp = c["soft_penalty"];
-  d.soft_penalty = sp.defined() ? sp.AsFinite() : 1e5;
-  if (!(d.soft_penalty > 0)) sp.FailGot("must be > 0");
-  const Node sq = c["soft_quadratic_penalty"];
-  d.soft_quadratic_penalty = sq.defined() ? sq.AsFinite() : 1.0;
-  if (!(d.soft_quadratic_penalty > 0)) sq.FailGot("must be > 0");
+  ParseLimits(c["constraints"], ins, all, true, d.constraints);
+  ParseSoft(c, d.soft_output_limits, d.soft_penalty, d.soft_quadratic_penalty);
 
   const Node est = c["estimator"];
   est.CheckKeys({"noise_filter_time_constant", "disturbance_time_constant"});
@@ -505,13 +517,7 @@ void ParseLaguerre(const Node& c, Scenario& s, const Node& root) {
     for (int k : {0, 1, 2, 3, 5, 10})
       if (k * dt <= l.horizon) l.lead_times.push_back(k * dt);
   }
-  l.soft_output_limits = c.Bool("soft_output_limits", false);
-  const Node sp = c["soft_penalty"];
-  if (sp.defined()) l.soft_penalty = sp.AsFinite();
-  if (!(l.soft_penalty > 0)) sp.FailGot("must be > 0");
-  const Node sq = c["soft_quadratic_penalty"];
-  if (sq.defined()) l.soft_quadratic_penalty = sq.AsFinite();
-  if (!(l.soft_quadratic_penalty > 0)) sq.FailGot("must be > 0");
+  ParseSoft(c, l.soft_output_limits, l.soft_penalty, l.soft_quadratic_penalty);
   const Node solver = c["solver"];
   if (solver.defined()) {
     l.solver = solver.AsString();
@@ -910,6 +916,13 @@ namespace detail {  // the shared helpers for the schema files (loader_detail.hp
 Matrix ParseSquareMatrix(const Node& n, Index size, const char* what) { return ParseSquare(n, size, what); }
 void ParseQpBlock(const Node& qp, int& max_iterations, double& tolerance, control::QpFallback& fallback) {
   ParseQp(qp, max_iterations, tolerance, fallback);
+}
+void ParseSignalLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
+                       bool per_horizon, std::map<std::string, SignalLimits>& limits) {
+  ParseLimits(cons, ins, all, per_horizon, limits);
+}
+void ParseSoftLimits(const Node& c, bool& soft, double& linear_penalty, double& quadratic_penalty) {
+  ParseSoft(c, soft, linear_penalty, quadratic_penalty);
 }
 }  // namespace detail
 

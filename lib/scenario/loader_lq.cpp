@@ -8,28 +8,12 @@
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/loader_detail.hpp"
-#include "scenario/loader_lq.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool Contains(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
-
-/// A number for every name, or a map name → number.
-template <typename Parse>
-void PerName(const Node& n, const std::vector<std::string>& names, Parse parse) {
-  if (!n.defined()) return;
-  if (n.is_scalar()) {
-    for (const auto& name : names) parse(name, n);
-    return;
-  }
-  if (!n.is_map()) n.FailGot("must be a number or a map name -> number");
-  for (const auto& key : n.keys())
-    if (!Contains(names, key)) n[key].Fail("unknown signal" + SuggestName(key, names));
-  for (const auto& name : names)
-    if (n[name].defined()) parse(name, n[name]);
-}
 
 std::vector<std::string> Names(const std::vector<SignalInfo>& v) {
   std::vector<std::string> out;
@@ -102,17 +86,17 @@ void ParseLq(const Node& c, Scenario& s, const Node& root) {
   const Node sw = c["state_weight"];
   if (sw.defined()) l.state_weight = ParseSquareMatrix(sw, n, "state_weight (n = plant states)");
   for (const auto& o : outs) l.output_weight[o] = 1.0;
-  PerName(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
+  ForEachSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
     l.output_weight[name] = v.AsFinite();
     if (l.output_weight[name] < 0) v.FailGot("output weights must be >= 0");
   });
   for (const auto& o : l.tracked_outputs) l.integral_weight[o] = 1.0;
-  PerName(c["integral_weight"], l.tracked_outputs, [&](const std::string& name, const Node& v) {
+  ForEachSignal(c["integral_weight"], l.tracked_outputs, [&](const std::string& name, const Node& v) {
     l.integral_weight[name] = v.AsFinite();
     if (l.integral_weight[name] < 0) v.FailGot("integral weights must be >= 0");
   });
   for (const auto& i : ins) l.input_weight[i] = 1.0;
-  PerName(c["input_weight"], ins, [&](const std::string& name, const Node& v) {
+  ForEachSignal(c["input_weight"], ins, [&](const std::string& name, const Node& v) {
     l.input_weight[name] = v.AsFinite();
     if (!(l.input_weight[name] > 0)) v.FailGot("input weights must be > 0 (R > 0)");
   });
@@ -236,7 +220,7 @@ void ParseEstimator(const Node& e, Scenario& s, const Node&) {
   for (const auto& o : est.measured) est.disturbance_noise[o] = 1e-6;
   const Node dn = e["disturbance_noise"];
   if (dn.defined() && !est.output_disturbance) dn.Fail("is only used with output_disturbance: true");
-  PerName(dn, est.measured, [&](const std::string& name, const Node& x) {
+  ForEachSignal(dn, est.measured, [&](const std::string& name, const Node& x) {
     est.disturbance_noise[name] = x.AsFinite();
     if (!(est.disturbance_noise[name] > 0)) x.FailGot("must be > 0 (variance per sample)");
   });

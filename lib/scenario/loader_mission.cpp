@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "scenario/loader.hpp"
-#include "scenario/loader_parts.hpp"
+#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {

@@ -99,37 +99,12 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
       mode.FailGot("must be 'stable' (Wang's modified weights: the DLQR limit is kept) or 'plain'");
   }
 
-  for (const auto& n : all) m.constraints[n] = SignalLimits{};
-  const Node cons = c["constraints"];
-  cons.RequireMap();
-  for (const auto& key : cons.keys()) {
-    const Node v = cons[key];
-    if (std::find(all.begin(), all.end(), key) == all.end())
-      v.Fail("unknown signal (constraints are keyed by input or output name)" + SuggestName(key, all));
-    const bool is_input = std::find(ins.begin(), ins.end(), key) != ins.end();
-    if (is_input) v.CheckKeys({"min", "max", "move_max"});
-    else v.CheckKeys({"min", "max"});
-    auto& lim = m.constraints[key];
-    if (v["min"].defined()) lim.min = {v["min"].AsDouble()};
-    if (v["max"].defined()) lim.max = {v["max"].AsDouble()};
-    if (lim.min[0] > lim.max[0]) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lim.min[0], lim.max[0]));
-    if (lim.min[0] == kInf || lim.max[0] == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
-    if (v["move_max"].defined()) {
-      lim.move_max = {v["move_max"].AsDouble()};
-      if (!(lim.move_max[0] > 0)) v["move_max"].FailGot("must be > 0 (|Δu| per sample; omit it for no limit)");
-    }
-  }
+  ParseSignalLimits(c["constraints"], ins, all, false, m.constraints);
   const Node ncon = c["constraint_horizon"];
   m.constraint_horizon = PositiveInt(ncon, 0, 0, "the constraint horizon");
   if (m.constraint_horizon > m.prediction_horizon)
     ncon.Fail(fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.constraint_horizon));
-  m.soft_output_limits = c.Bool("soft_output_limits", false);
-  const Node sp = c["soft_penalty"];
-  if (sp.defined()) m.soft_penalty = sp.AsFinite();
-  if (!(m.soft_penalty > 0)) sp.FailGot("must be > 0");
-  const Node sq = c["soft_quadratic_penalty"];
-  if (sq.defined()) m.soft_quadratic_penalty = sq.AsFinite();
-  if (!(m.soft_quadratic_penalty > 0)) sq.FailGot("must be > 0");
+  ParseSoftLimits(c, m.soft_output_limits, m.soft_penalty, m.soft_quadratic_penalty);
   m.preview = c.Bool("preview", true);
   ParseQpBlock(c["qp"], m.qp_max_iterations, m.qp_tolerance, m.fallback);
 }

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "scenario/loader.hpp"
-#include "scenario/loader_parts.hpp"
+#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {

@@ -1,0 +1,12 @@
+# expect: controller.constraints.p: min must not exceed max (got min 2 > max 1)
+plant:
+  transfer_function: {numerator: [1], denominator: [1, 3]}
+  inputs: [{name: delta_a, unit: rad}]
+  outputs: [{name: p, unit: rad/s}]
+references:
+  p: 1
+simulation: {duration: 1, sample_time: 0.01}
+controller:
+  type: mpc
+  constraints:
+    p: {min: 2, max: 1}

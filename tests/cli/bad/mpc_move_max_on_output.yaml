@@ -1,0 +1,12 @@
+# expect: controller.constraints.p.move_max: unknown key
+plant:
+  transfer_function: {numerator: [1], denominator: [1, 3]}
+  inputs: [{name: delta_a, unit: rad}]
+  outputs: [{name: p, unit: rad/s}]
+references:
+  p: 1
+simulation: {duration: 1, sample_time: 0.01}
+controller:
+  type: mpc
+  constraints:
+    p: {max: 1, move_max: 0.1}
