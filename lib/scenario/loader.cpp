@@ -276,11 +276,13 @@ void ParseQp(const Node& qp, int& max_iterations, double& tolerance, control::Qp
   }
 }
 
-/// controller.constraints: {<input>: {min, max, move_max}, <output>: {min, max}} into limits, every
-/// name of `all` present afterwards (unlimited by default). per_horizon: each value may vary over
-/// the horizon (a number or a list, `dmc`); otherwise one number each (`mpc`).
+/// controller.constraints: {<input>: {min, max, <rate keys>}, <output>: {min, max}} into limits,
+/// every name of `all` present afterwards (unlimited by default). The rate keys of an input are
+/// move_max (|Δu| per sample; `dmc`, `mpc`) or, with rate_bounds, rate_min / rate_max (u̇ [unit/s],
+/// `laguerre`). per_horizon: min, max and move_max may vary over the horizon (a number or a list,
+/// `dmc`); otherwise one number each.
 void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
-                 bool per_horizon, std::map<std::string, SignalLimits>& limits) {
+                 bool per_horizon, bool rate_bounds, std::map<std::string, SignalLimits>& limits) {
   auto value = [per_horizon](const Node& v) { return per_horizon ? ParseHorizon(v, true) : HorizonValues{v.AsDouble()}; };
   for (const auto& n : all) limits[n] = SignalLimits{};
   cons.RequireMap();
@@ -289,8 +291,9 @@ void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const st
     if (std::find(all.begin(), all.end(), key) == all.end())
       v.Fail("unknown signal (constraints are keyed by input or output name)" + Suggest(key, all));
     const bool is_input = std::find(ins.begin(), ins.end(), key) != ins.end();
-    if (is_input) v.CheckKeys({"min", "max", "move_max"});
-    else v.CheckKeys({"min", "max"});
+    if (!is_input) v.CheckKeys({"min", "max"});
+    else if (rate_bounds) v.CheckKeys({"min", "max", "rate_min", "rate_max"});
+    else v.CheckKeys({"min", "max", "move_max"});
     auto& lim = limits[key];
     if (v["min"].defined()) lim.min = value(v["min"]);
     if (v["max"].defined()) lim.max = value(v["max"]);
@@ -299,6 +302,10 @@ void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const st
       for (double x : lim.move_max)
         if (!(x > 0)) v["move_max"].FailGot("must be > 0 (|Δu| per sample; omit it for no limit)");
     }
+    if (v["rate_min"].defined()) lim.rate_min = v["rate_min"].AsDouble();
+    if (v["rate_max"].defined()) lim.rate_max = v["rate_max"].AsDouble();
+    if (lim.rate_min > lim.rate_max)
+      v.Fail(fmt::format("rate_min must not exceed rate_max (got {} > {})", lim.rate_min, lim.rate_max));
     const std::size_t rows = std::max(lim.min.size(), lim.max.size());
     for (std::size_t r = 0; r < rows; ++r) {
       const double lo = lim.min[std::min(r, lim.min.size() - 1)], hi = lim.max[std::min(r, lim.max.size() - 1)];
@@ -367,7 +374,7 @@ void ParseDmc(const Node& c, Scenario& s) {
       if (!(w > 0)) v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
   });
 
-  ParseLimits(c["constraints"], ins, all, true, d.constraints);
+  ParseLimits(c["constraints"], ins, all, true, false, d.constraints);
   ParseSoft(c, d.soft_output_limits, d.soft_penalty, d.soft_quadratic_penalty);
 
   const Node est = c["estimator"];
@@ -488,25 +495,7 @@ void ParseLaguerre(const Node& c, Scenario& s, const Node& root) {
   if (beta.defined()) l.beta = beta.AsFinite();
   if (l.beta < 0) beta.FailGot("must be >= 0 [1/s]");
 
-  for (const auto& nme : all) l.constraints[nme] = SignalLimits{};
-  const Node cons = c["constraints"];
-  cons.RequireMap();
-  for (const auto& key : cons.keys()) {
-    const Node v = cons[key];
-    if (std::find(all.begin(), all.end(), key) == all.end())
-      v.Fail("unknown signal (constraints are keyed by input or output name)" + Suggest(key, all));
-    const bool is_input = std::find(ins.begin(), ins.end(), key) != ins.end();
-    if (is_input) v.CheckKeys({"min", "max", "rate_min", "rate_max"});
-    else v.CheckKeys({"min", "max"});
-    auto& lim = l.constraints[key];
-    if (v["min"].defined()) lim.min = {v["min"].AsDouble()};
-    if (v["max"].defined()) lim.max = {v["max"].AsDouble()};
-    if (v["rate_min"].defined()) lim.rate_min = v["rate_min"].AsDouble();
-    if (v["rate_max"].defined()) lim.rate_max = v["rate_max"].AsDouble();
-    if (lim.min[0] > lim.max[0]) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lim.min[0], lim.max[0]));
-    if (lim.rate_min > lim.rate_max)
-      v.Fail(fmt::format("rate_min must not exceed rate_max (got {} > {})", lim.rate_min, lim.rate_max));
-  }
+  ParseLimits(c["constraints"], ins, all, false, true, l.constraints);
   const double dt = s.simulation.sample_time;
   const Node lead = c["lead_times"];
   if (lead.defined()) {
@@ -919,7 +908,7 @@ void ParseQpBlock(const Node& qp, int& max_iterations, double& tolerance, contro
 }
 void ParseSignalLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
                        bool per_horizon, std::map<std::string, SignalLimits>& limits) {
-  ParseLimits(cons, ins, all, per_horizon, limits);
+  ParseLimits(cons, ins, all, per_horizon, false, limits);
 }
 void ParseSoftLimits(const Node& c, bool& soft, double& linear_penalty, double& quadratic_penalty) {
   ParseSoft(c, soft, linear_penalty, quadratic_penalty);
