@@ -14,6 +14,7 @@
 #include "app.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
+#include "io/summary.hpp"
 
 namespace uavmpc::app {
 namespace {
@@ -82,9 +83,7 @@ int Metrics(const Options& o) {
   opt.settling_threshold = o.settling_band;
   opt.rise_low = o.rise_limits[0];
   opt.rise_high = o.rise_limits[1];
-  const auto si = analysis::ComputeStepInfo(t, y, y_init, y_final, opt);
-  const auto ii = analysis::ComputeIntegralIndices(t, r, y);
-  json out;
+  json out = io::StepIndices(t, r, y, y_init, y_final, opt);
   out["file"] = o.path;
   out["column"] = ycol;
   out["rows"] = t.size();
@@ -95,20 +94,6 @@ int Metrics(const Options& o) {
   out["error_reference"] = rcol.empty() ? "final value" : rcol;
   out["settling_band"] = o.settling_band;
   out["rise_limits"] = o.rise_limits;
-  out["rise_time"] = Num(si.rise_time);
-  out["transient_time"] = Num(si.transient_time);
-  out["settling_time"] = Num(si.settling_time);
-  out["settling_min"] = Num(si.settling_min);
-  out["settling_max"] = Num(si.settling_max);
-  out["overshoot_percent"] = Num(si.overshoot);
-  out["undershoot_percent"] = Num(si.undershoot);
-  out["peak"] = Num(si.peak);
-  out["peak_time"] = Num(si.peak_time);
-  out["steady_state_error"] = Num(si.steady_state_error);
-  out["iae"] = Num(ii.iae);
-  out["ise"] = Num(ii.ise);
-  out["itae"] = Num(ii.itae);
-  out["itse"] = Num(ii.itse);
   json inputs = json::object();
   for (const auto& name : o.inputs) {
     const std::string ucol = FindColumn(trace, name, "u_");

@@ -33,7 +33,14 @@ const std::map<std::string, scenario::SignalLimits>& ScenarioLimits(const scenar
   return none;
 }
 
-/// Step and integral indices of one record (t, r, y) with explicit initial and final values.
+
+nlohmann::json Violation(const Vector& t, const Vector& y, double limit, bool upper, bool held) {
+  const auto v = analysis::ComputeLimitViolation(t, y, limit, upper, held);
+  return {{"limit", limit}, {"largest_violation", v.largest}, {"violation_duration", v.duration},
+          {"first_violation_time", Num(v.first_time)}};
+}
+}  // namespace
+
 nlohmann::json StepIndices(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
                            const analysis::StepInfoOptions& opt) {
   nlohmann::json out;
@@ -55,13 +62,6 @@ nlohmann::json StepIndices(const Vector& t, const Vector& r, const Vector& y, do
   out["itse"] = Num(ii.itse);
   return out;
 }
-
-nlohmann::json Violation(const Vector& t, const Vector& y, double limit, bool upper, bool held) {
-  const auto v = analysis::ComputeLimitViolation(t, y, limit, upper, held);
-  return {{"limit", limit}, {"largest_violation", v.largest}, {"violation_duration", v.duration},
-          {"first_violation_time", Num(v.first_time)}};
-}
-}  // namespace
 
 nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::SimulationResult& result) {
   using nlohmann::json;

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "analysis/step_metrics.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 
@@ -15,6 +16,13 @@ struct Provenance {
 
 /// FNV-1a 64-bit hash of text, as 16 hex digits (used for the scenario's effective configuration).
 std::string Fnv1a64(const std::string& text);
+
+/// Step indices (analysis::ComputeStepInfo: rise_time, transient_time, settling_time, settling_min,
+/// settling_max, overshoot_percent, undershoot_percent, peak, peak_time, steady_state_error) and
+/// integral indices (iae, ise, itae, itse against r) of one record t, r, y (sizes equal) with explicit
+/// initial and final values; undefined values are null. Shared by the summary and `uavmpc metrics`.
+nlohmann::json StepIndices(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
+                           const analysis::StepInfoOptions& opt);
 
 /// The time-domain part of the summary (also `uavmpc analyze`'s): `metrics_computed_on`,
 /// `dense_output`, `outputs.<y>` (step and integral indices on the dense record when the run has
