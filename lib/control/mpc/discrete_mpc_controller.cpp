@@ -41,7 +41,12 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
   Phi_inv_ = zoh_.Phi.inverse();
 
   const int Ncon = s.constraint_horizon > 0 ? s.constraint_horizon : Np;
-  const int Nmove = d.laguerre ? Ncon : std::min(Ncon, d.Nc);  // moves that can be non-zero and are limited
+  // Samples j < Nmove that carry Δu and u rows: Laguerre every j < N_con; classical/blocked only the
+  // move samples s_b < N_con (T_j = 0 elsewhere), with move_of[j] = b (−1: no move at j).
+  std::vector<int> move_of(static_cast<std::size_t>(Np), d.laguerre ? 0 : -1);
+  if (!d.laguerre)
+    for (int b = 0; b < d.Nc; ++b) move_of[static_cast<std::size_t>(d.move_samples[static_cast<std::size_t>(b)])] = b;
+  const int Nmove = d.laguerre ? Ncon : std::min(Ncon, d.move_samples.back() + 1);
   bool any_du = false, any_u = false, any_y = false;
   for (int i = 0; i < nu; ++i) {
     any_du = any_du || Finite(s.du_max(i));
@@ -52,7 +57,8 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
   use_slack_ = s.soft_output_limits && any_y;
   nv_ = nz + (use_slack_ ? 1 : 0);
 
-  // Rows: [Δu rows (Laguerre)] [u rows] [y rows], bounds fixed except for the shifts.
+  // Rows: [Δu rows (Laguerre)] [u rows] [y rows], bounds fixed except for the shifts (Δu of the
+  // classical/blocked moves are simple bounds on z).
   std::vector<RowVector> rows;
   std::vector<double> lo, hi;
   std::vector<RowVector> yfree;
@@ -68,10 +74,11 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
   double aj = 1.0;  // α^j
   for (int j = 0; j < Nmove; ++j, aj *= d.alpha)
     for (int i = 0; i < nu; ++i) {
-      if (!Finite(s.du_max(i))) continue;
-      if (!d.laguerre) {  // Δu(k+j) = α^j z_j: a simple bound
-        lb(j * nu + i) = -s.du_max(i) / aj;
-        ub(j * nu + i) = s.du_max(i) / aj;
+      const int b = move_of[static_cast<std::size_t>(j)];
+      if (!Finite(s.du_max(i)) || b < 0) continue;
+      if (!d.laguerre) {  // Δu(k+s_b) = α^{s_b} z_b: a simple bound
+        lb(b * nu + i) = -s.du_max(i) / aj;
+        ub(b * nu + i) = s.du_max(i) / aj;
       } else {
         add(aj * d.T.row(j * nu + i), -s.du_max(i), s.du_max(i));
       }
@@ -81,6 +88,7 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
     aj = 1.0;
     for (int j = 0; j < Nmove; ++j, aj *= d.alpha)
       for (int i = 0; i < nu; ++i) {
+        if (move_of[static_cast<std::size_t>(j)] < 0) continue;  // u(k+j) = u(k+s_b): the row at s_b covers it
         cum[static_cast<std::size_t>(i)] += aj * d.T.row(j * nu + i);
         if (!Finite(s.u_min(i)) && !Finite(s.u_max(i))) continue;
         add(cum[static_cast<std::size_t>(i)], s.u_min(i), s.u_max(i));

@@ -1,5 +1,6 @@
 #include "control/mpc/discrete_mpc_design.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -93,11 +94,32 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
       for (int m = 0; m < Np; ++m) d.T.block(m * nu + i, offset[static_cast<std::size_t>(i)], 1, Ni) = L.row(m);
     }
   } else {
-    d.Nc = s.control_horizon;
-    UAVMPC_DEMAND(d.Nc >= 1 && d.Nc <= Np, "the control horizon must lie in [1, Np]");
+    // Move samples s_b (Wang §1.3 for Nc; blocking as the legacy cmpc/dmc: the blocks start at
+    // s_0 = 0, s_{b+1} = s_b + b_b, and those starting at or beyond Np are dropped; the last kept
+    // block extends (or is truncated) to Np, i.e. its input is held to the end of the horizon).
+    d.move_samples.clear();
+    if (s.move_blocks.empty()) {
+      UAVMPC_DEMAND(s.control_horizon >= 1 && s.control_horizon <= Np, "the control horizon must lie in [1, Np]");
+      for (int j = 0; j < s.control_horizon; ++j) d.move_samples.push_back(j);
+    } else {
+      d.blocked = true;
+      int t = 0;
+      for (const int b : s.move_blocks) {
+        UAVMPC_DEMAND(b >= 1, "move blocks must be >= 1 sample long");
+        if (t < Np) d.move_samples.push_back(t);
+        t += b;
+        t = std::min(t, Np);  // (no overflow for long lists of long blocks)
+      }
+    }
+    d.Nc = static_cast<int>(d.move_samples.size());
+    d.move_blocks.clear();
+    for (int b = 0; b < d.Nc; ++b)
+      d.move_blocks.push_back((b + 1 < d.Nc ? d.move_samples[static_cast<std::size_t>(b) + 1] : Np) -
+                              d.move_samples[static_cast<std::size_t>(b)]);
+    // T_j = I (nu×nu) in column block b if j = s_b, else 0 (scalar Nc: T = [I_{Nc·nu}; 0]).
     d.nz = d.Nc * nu;
     d.T = Matrix::Zero(Np * nu, d.nz);
-    d.T.topRows(d.nz).setIdentity();
+    for (int b = 0; b < d.Nc; ++b) d.T.block(d.move_samples[static_cast<std::size_t>(b)] * nu, b * nu, nu, nu).setIdentity();
   }
   const int nz = d.nz;
 
@@ -119,6 +141,7 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
     for (int i = 0; i < nu; ++i)
       for (int t = 0; t < s.terms[static_cast<std::size_t>(i)]; ++t) d.Rz(k++) = d.R_tilde(i, i);
   } else {
+    // Σ_b z_bᵀ R̃ z_b = Σ_j α^{−2j} Δu(k+j)ᵀ R̃ Δu(k+j): the moves inside a block are zero.
     for (int j = 0; j < d.Nc; ++j) d.Rz.segment(j * nu, nu) = d.R_tilde.diagonal();
   }
 

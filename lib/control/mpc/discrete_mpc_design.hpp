@@ -12,6 +12,13 @@
 /// Parameterisation of the moves ΔU = [Δu(k); …; Δu(k+Np−1)] = T z  (Np·nu × nz):
 ///   classical (Wang §1.3): z = [Δu(k); …; Δu(k+Nc−1)], moves beyond Nc are zero
 ///     (nz = Nc·nu);
+///   move blocking (the legacy cmpc/dmc blocking, ../shared/design/step_response_mpc.md; Wang §1.3
+///     with the free moves placed at block starts): block lengths b_0, b_1, … ≥ 1 give the move
+///     samples s_0 = 0, s_{b+1} = s_b + b_b; blocks starting at or beyond Np are dropped and the last
+///     kept one extends (or is truncated) to Np, as in dmc. The input is held inside a block, so
+///     Δu(k+j) ≠ 0 only at j = s_b: T_j = I_nu in column block b if j = s_b, T_j = 0 otherwise,
+///     z = [Δu(k+s_0); Δu(k+s_1); …] (nz = Nc·nu with Nc the number of kept blocks). A scalar Nc is
+///     the blocking [1, …, 1] (Nc ones, s_b = b);
 ///   discrete Laguerre (Wang §3.2–3.3): Δu_i(k+m) = L_i(m)ᵀ η_i per input i, with
 ///     L_i(m) the N_i discrete Laguerre functions of pole a_i (DiscreteLaguerreBasis), z = η
 ///     (nz = Σ N_i). a = 0 gives L(m) = e_{m+1}: the classical case with Nc = N.
@@ -19,8 +26,9 @@
 /// Cost (Wang §1.3 and §1.5 with output weights; §3.3–3.4 for Laguerre; §4.4 for α):
 ///   J = Σ_{j=1}^{Np} α^{−2j} (x(k+j) − x_s(j))ᵀ Q̃ (x(k+j) − x_s(j)) + Σ_j α^{−2j} Δu(k+j)ᵀ R̃ Δu(k+j)
 /// with x_s(j) = [0; r(k+j)] (so that for Q̃ = Cᵀ diag(q) C the first sum is Σ (y − r)ᵀ diag(q) (y − r)),
-/// and the move cost written on the decision variables: classical Σ_{j<Nc} z_jᵀ R̃ z_j, Laguerre
-/// ηᵀ R_L η with R_L = blockdiag(r̃_i I_{N_i}) (Wang §3.3).
+/// and the move cost written on the decision variables: classical and blocked Σ_{b<Nc} z_bᵀ R̃ z_b
+/// (the scaled moves Δû(s_b) = α^{−s_b} Δu(k+s_b); the moves inside a block are zero, so this is the
+/// whole second sum), Laguerre ηᵀ R_L η with R_L = blockdiag(r̃_i I_{N_i}) (Wang §3.3).
 ///
 /// Exponential weighting (Wang ch. 4, §4.4): with α ≥ 1 the design works on the scaled
 /// variables x̂(j) = α^{−j} x(k+j), Δû(j) = α^{−j} Δu(k+j) and the model Â = A/α, B̂ = B/α, which
@@ -48,7 +56,9 @@
 ///   Δu(k+j) = α^j T_j z                                 j = 0 … N_con−1
 ///   u(k+j) = u(k−1) + Σ_{i≤j} α^i T_i z                  j = 0 … N_con−1
 ///   y(k+j) = C A^j x(k) + α^j C S_j z                    j = 1 … N_con
-/// (classical: only j < min(N_con, Nc) for Δu and u, since later moves are zero).
+/// (classical and blocked: only the rows at the move samples j = s_b < N_con for Δu and u, since
+/// T_j = 0 elsewhere: there Δu is zero and u equals its value at the block start; for scalar Nc
+/// these are j < min(N_con, Nc). Laguerre: every j < N_con).
 #include <vector>
 
 #include "core/types.hpp"
@@ -74,7 +84,8 @@ enum class ExponentialWeighting { kPlain, kStable };
 
 struct DesignSettings {
   int prediction_horizon = 10;     ///< Np ≥ 1
-  int control_horizon = 3;         ///< Nc, 1 ≤ Nc ≤ Np (classical only)
+  int control_horizon = 3;         ///< Nc, 1 ≤ Nc ≤ Np (classical only, when move_blocks is empty)
+  std::vector<int> move_blocks;    ///< block lengths ≥ 1 (classical move blocking); empty: control_horizon
   std::vector<double> laguerre_pole;  ///< a_i ∈ [0, 1) per input; empty: classical parameterisation
   std::vector<int> terms;          ///< N_i ≥ 1 per input (Laguerre)
   Matrix Q;                        ///< n×n state weight on the augmented state (≥ 0), e.g. Cᵀ diag(q) C
@@ -86,7 +97,10 @@ struct DesignSettings {
 struct Design {
   AugmentedModel model;
   bool laguerre = false;
-  int Np = 0, Nc = 0, nz = 0;
+  bool blocked = false;     ///< classical moves given as blocks (DesignSettings::move_blocks)
+  int Np = 0, Nc = 0, nz = 0;  ///< Nc: free moves per input (classical/blocked), Np for Laguerre
+  std::vector<int> move_samples;  ///< classical/blocked: the samples s_b of the free moves (Nc)
+  std::vector<int> move_blocks;   ///< classical/blocked: the kept block lengths, the last one to Np (sum Np)
   double alpha = 1.0;
   Matrix Q_tilde, R_tilde;  ///< n×n, nu×nu: the weights of the scaled problem
   Matrix P_inf;             ///< n×n DARE solution (kStable with α > 1 only)

@@ -442,3 +442,217 @@ TEST_CASE("Discrete MPC: a constant output disturbance is rejected without offse
   CHECK(y(1) == Approx(0.0).margin(1e-6));
   CHECK((zoh.C * x)(0) == Approx(0.25).margin(1e-6));  // the true bank angle carries the disturbance
 }
+
+// ---- Move blocking (classical moves held over blocks, the legacy cmpc/dmc semantics). ----
+namespace {
+/// Double integrator (position, velocity; force input) and a second input on the velocity only:
+/// ẋ1 = x2, ẋ2 = u1 + 0.5 u2, outputs x1 and x2 (2 inputs, 2 outputs), lightly damped.
+models::ContinuousLti TwoInput() {
+  Matrix A(2, 2), B(2, 2), C = Matrix::Identity(2, 2);
+  A << 0, 1, 0, -0.2;
+  B << 0, 0, 1, 0.5;
+  return models::ContinuousLti(A, B, C, Matrix::Zero(2, 2));
+}
+
+/// Brute force, independent of T/S/H: the blocked cost J(z) = Σ_{j=1}^{Np} (y(k+j) − r)ᵀ diag(q) (y(k+j) − r)
+/// + Σ_b Δu_bᵀ diag(ρ) Δu_b on the *plant* model x_m⁺ = Φ x_m + Γ u, with u held inside each block
+/// (u(k+j) = u(k−1) + Σ_{s_b ≤ j} Δu_b), α = 1. J is quadratic in z; H and g are read off by
+/// evaluating J at 0, ±e_i and e_i + e_l (exact for a quadratic, up to round-off), and the minimiser
+/// z* = −H⁻¹ g gives the first move Δu(k) = z*_0.
+Vector BruteForceFirstMove(const models::DiscreteLti& p, const std::vector<int>& starts, int Np, const Vector& q,
+                           const Vector& rho, const Vector& xm0, const Vector& u_prev, const Vector& r) {
+  const int nu = static_cast<int>(p.Gamma.cols());
+  const int nb = static_cast<int>(starts.size()), nz = nb * nu;
+  auto cost = [&](const Vector& z) {
+    Vector x = xm0, u = u_prev;
+    double J = 0.0;
+    for (int j = 0; j < Np; ++j) {
+      for (int b = 0; b < nb; ++b)
+        if (starts[static_cast<std::size_t>(b)] == j) u += z.segment(b * nu, nu);
+      x = (p.Phi * x + p.Gamma * u).eval();
+      const Vector e = p.C * x - r;
+      J += e.dot(q.cwiseProduct(e));
+    }
+    for (int b = 0; b < nb; ++b) J += z.segment(b * nu, nu).dot(rho.cwiseProduct(z.segment(b * nu, nu)));
+    return J;
+  };
+  const Vector zero = Vector::Zero(nz);
+  const double J0 = cost(zero);
+  Matrix H(nz, nz);
+  Vector g(nz), Jp(nz), Jm(nz);
+  for (int i = 0; i < nz; ++i) {
+    Vector e = Vector::Zero(nz);
+    e(i) = 1.0;
+    Jp(i) = cost(e);
+    Jm(i) = cost(-e);
+    g(i) = 0.5 * (Jp(i) - Jm(i));   // ∂J/∂z_i = (J(e) − J(−e)) / 2, exact for a quadratic
+    H(i, i) = Jp(i) + Jm(i) - 2 * J0;  // ∂²J/∂z_i²
+  }
+  for (int i = 0; i < nz; ++i)
+    for (int l = i + 1; l < nz; ++l) {
+      Vector e = Vector::Zero(nz);
+      e(i) = e(l) = 1.0;
+      H(i, l) = H(l, i) = cost(e) - Jp(i) - Jp(l) + J0;
+    }
+  const Vector z = -H.ldlt().solve(g);
+  return z.head(nu);
+}
+}  // namespace
+
+TEST_CASE("Discrete MPC: move blocks of all ones give exactly the scalar control horizon", "[mpc]") {
+  const auto plant = Lateral();
+  const double dt = 0.01;
+  const auto zoh = models::DiscretizeZoh(plant, dt);
+  const auto m = Augment(zoh);
+  for (double alpha : {1.0, 1.05}) {
+    DiscreteMpcSettings scalar;
+    scalar.sample_period = dt;
+    scalar.design = Weights(m, 1.0, 0.1, 0.01);
+    scalar.design.prediction_horizon = 40;
+    scalar.design.control_horizon = 5;
+    scalar.design.alpha = alpha;
+    scalar.du_max = Vector::Constant(2, 0.035);
+    scalar.u_min = Vector::Constant(2, -0.3);
+    scalar.u_max = Vector::Constant(2, 0.3);
+    scalar.y_min = (Vector(2) << -0.45, -kInf).finished();
+    scalar.y_max = (Vector(2) << 0.45, kInf).finished();
+    scalar.constraint_horizon = 20;
+    DiscreteMpcSettings blocked = scalar;
+    blocked.design.control_horizon = 99;  // ignored with blocks
+    blocked.design.move_blocks = {1, 1, 1, 1, 1};
+    DiscreteMpcController c1(plant, scalar), c2(plant, blocked);
+    const auto &d1 = c1.design(), &d2 = c2.design();
+    CHECK_FALSE(d1.blocked);
+    CHECK(d2.blocked);
+    CHECK(d1.Nc == 5);
+    CHECK(d2.Nc == 5);
+    CHECK(d2.nz == d1.nz);
+    CHECK(d2.move_samples == std::vector<int>{0, 1, 2, 3, 4});
+    CHECK(d2.move_blocks == std::vector<int>{1, 1, 1, 1, 36});
+    CHECK(d1.T == d2.T);
+    CHECK(d1.Rz == d2.Rz);
+    CHECK(d1.H == d2.H);
+    CHECK(d1.Gx == d2.Gx);
+    CHECK(d1.Gr == d2.Gr);
+    CHECK(d1.K_x == d2.K_x);
+    CHECK(d1.K_r == d2.K_r);
+    CHECK(c1.num_constraint_rows() == c2.num_constraint_rows());
+    CHECK(c1.num_variables() == c2.num_variables());
+    const Vector r = (Vector(2) << 0.5236, 0.0).finished();
+    const Matrix U1 = RunLoop(c1, zoh, Vector::Zero(4), r, 120, [](int, const DiscreteMpcController&, const Vector&) {});
+    const Matrix U2 = RunLoop(c2, zoh, Vector::Zero(4), r, 120, [](int, const DiscreteMpcController&, const Vector&) {});
+    CHECK((U1 - U2).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(U1.cwiseAbs().maxCoeff() == Approx(0.3));  // the u limit was active
+  }
+}
+
+TEST_CASE("Discrete MPC: blocked first move equals a brute-force minimisation of the held-input cost", "[mpc]") {
+  const auto plant = TwoInput();
+  const double dt = 0.1;
+  const auto zoh = models::DiscretizeZoh(plant, dt);
+  const auto m = Augment(zoh);
+  const int Np = 12;
+  const Vector q = (Vector(2) << 1.0, 0.3).finished(), rho = (Vector(2) << 0.05, 0.2).finished();
+  DesignSettings s;
+  s.prediction_horizon = Np;
+  s.Q = Matrix::Zero(m.n(), m.n());
+  s.Q.bottomRightCorner(2, 2) = q.asDiagonal();
+  s.move_weight = rho;
+  // Blocks summing to more than Np (truncated: [1, 2, 4, 8] → moves at 0, 1, 3, 7, the last block
+  // 5 long), to less than Np (the last block extends to Np), with a block starting beyond Np (dropped).
+  const std::vector<std::vector<int>> cases = {{1, 2, 4, 8}, {2, 3}, {3}, {1, 1, 3}, {5, 6, 4, 2}};
+  const std::vector<std::vector<int>> starts = {{0, 1, 3, 7}, {0, 2}, {0}, {0, 1, 2}, {0, 5, 11}};
+  const Vector xm0 = (Vector(2) << 0.3, -0.4).finished(), u_prev = (Vector(2) << 0.1, -0.2).finished();
+  const Vector r = (Vector(2) << 1.0, 0.2).finished();
+  // x_m(k−1) from x_m(k) = Φ x_m(k−1) + Γ u(k−1): the plant reached x_m(k) under u(k−1), so that
+  // the augmented state [x_m(k) − x_m(k−1); C x_m(k)] describes the same plant as x_m(k), u(k−1).
+  const Vector xm_prev = zoh.Phi.inverse() * (xm0 - zoh.Gamma * u_prev);
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    s.move_blocks = cases[c];
+    const auto d = DesignMpc(zoh, s);
+    INFO("blocks case " << c);
+    REQUIRE(d.move_samples == starts[c]);
+    CHECK(d.nz == 2 * static_cast<int>(starts[c].size()));
+    int sum = 0;
+    for (int b : d.move_blocks) sum += b;
+    CHECK(sum == Np);
+    // The design's law: Δu = K_r0 r − K_x x with x = [Δx_m; y].
+    Vector x(4);
+    x << xm0 - xm_prev, zoh.C * xm0;
+    const Vector du = d.K_r0 * r - d.K_x * x;
+    // Brute force on the plant model itself (the augmented state is only the design's bookkeeping:
+    // the prediction from x_m(k) under u(k−1) + ΔU is the same).
+    const Vector bf = BruteForceFirstMove(zoh, starts[c], Np, q, rho, xm0, u_prev, r);
+    INFO("design " << du.transpose() << ", brute force " << bf.transpose());
+    CHECK((du - bf).cwiseAbs().maxCoeff() < 1e-9);
+  }
+}
+
+TEST_CASE("Discrete MPC: with move blocks the limits hold at every predicted sample and moves only at block starts", "[mpc]") {
+  const auto plant = Lateral();
+  const double dt = 0.01;
+  const auto zoh = models::DiscretizeZoh(plant, dt);
+  const auto m = Augment(zoh);
+  const std::vector<int> blocks = {1, 2, 4, 8, 16};
+  const std::vector<bool> move_at = [] {  // block starts 0, 1, 3, 7, 15, written out
+    std::vector<bool> v(60, false);
+    for (int j : {0, 1, 3, 7, 15}) v[static_cast<std::size_t>(j)] = true;
+    return v;
+  }();
+  for (double alpha : {1.0, 1.05}) {
+    DiscreteMpcSettings st;
+    st.sample_period = dt;
+    st.design = Weights(m, 1.0, 0.1, 0.01);
+    st.design.prediction_horizon = 60;
+    st.design.move_blocks = blocks;
+    st.design.alpha = alpha;
+    st.du_max = Vector::Constant(2, 0.035);
+    st.u_min = Vector::Constant(2, -0.3);
+    st.u_max = Vector::Constant(2, 0.3);
+    st.y_min = (Vector(2) << -0.45, -0.15).finished();
+    st.y_max = (Vector(2) << 0.45, 0.15).finished();
+    st.constraint_horizon = 40;
+    DiscreteMpcController c(plant, st);
+    const auto& d = c.design();
+    REQUIRE(d.nz == 10);
+    // Rows: u rows at the 5 block starts < 40 for both inputs, y rows for 2 outputs at 40 samples
+    // (the Δu limits are simple bounds).
+    CHECK(c.num_constraint_rows() == 5 * 2 + 40 * 2);
+    const Vector r = (Vector(2) << 0.5236, 0.0).finished();  // beyond the bank limit 0.45
+    Vector u_prev = Vector::Zero(2);
+    int solved = 0;
+    double max_du = 0.0, max_u = 0.0, max_phi = 0.0;
+    RunLoop(c, zoh, Vector::Zero(4), r, 300, [&](int k, const DiscreteMpcController& ctl, const Vector& x) {
+      INFO("alpha " << alpha << ", sample " << k << ", x " << x.transpose());
+      REQUIRE(ctl.last_step().status == StepStatus::kSolved);
+      ++solved;
+      const Vector& z = ctl.last_solution();
+      const Vector dU = d.T * z;  // scaled moves Δû(j) = α^{−j} Δu(k+j)
+      const Vector u_before = u_prev;
+      Vector xs = x, up = u_prev;
+      for (int j = 0; j < 60; ++j) {
+        const Vector du = std::pow(alpha, j) * dU.segment(j * 2, 2);
+        if (!move_at[static_cast<std::size_t>(j)]) CHECK(du.isZero(0.0));  // held inside the block
+        const Vector u = up + du;
+        xs = (zoh.Phi * xs + zoh.Gamma * u).eval();
+        const Vector y = zoh.C * xs;
+        if (j < st.constraint_horizon) {
+          CHECK(du.cwiseAbs().maxCoeff() <= 0.035 + 1e-9);
+          CHECK(u.cwiseAbs().maxCoeff() <= 0.3 + 1e-9);
+          CHECK(std::abs(y(0)) <= 0.45 + 1e-8);
+          CHECK(std::abs(y(1)) <= 0.15 + 1e-8);
+          max_du = std::max(max_du, du.cwiseAbs().maxCoeff());
+          max_u = std::max(max_u, u.cwiseAbs().maxCoeff());
+          max_phi = std::max(max_phi, std::abs(y(0)));
+        }
+        up = u;
+      }
+      u_prev = u_before + dU.segment(0, 2);  // the applied u(k)
+    });
+    CHECK(solved == 300);
+    // The limits were active (else the test would prove nothing).
+    CHECK(max_du == Approx(0.035).epsilon(1e-6));
+    CHECK(max_u == Approx(0.3).epsilon(1e-6));
+    CHECK(max_phi == Approx(0.45).epsilon(1e-6));
+  }
+}
