@@ -186,13 +186,17 @@ json MpcReport(const scenario::Scenario& s, const control::DiscreteMpcController
   const auto rep = control::mpc::ReviewDesign(c);
   json j;
   j["type"] = "mpc";
-  j["moves"] = d.laguerre ? "laguerre" : "classical";
+  j["moves"] = d.laguerre ? "laguerre" : d.blocked ? "blocked" : "classical";
   std::vector<std::string> states;
   for (const auto& x : s.plant.states) states.push_back("delta_" + x.name);
   for (const auto& y : s.plant.outputs) states.push_back(y.name);
   j["state_order"] = states;
   j["prediction_horizon"] = d.Np;
-  if (!d.laguerre) j["control_horizon"] = d.Nc;
+  if (!d.laguerre) j["control_horizon"] = d.Nc;  // free moves per input
+  if (d.blocked) {
+    j["move_blocks"] = d.move_blocks;    // kept blocks, the last one extended/truncated to Np
+    j["move_samples"] = d.move_samples;  // the samples of the free moves
+  }
   j["qp_variables"] = c.num_variables();
   j["constraint_rows"] = c.num_constraint_rows();
   j["exponential_weight"] = d.alpha;
@@ -207,8 +211,11 @@ json MpcReport(const scenario::Scenario& s, const control::DiscreteMpcController
   out["warnings"] = rep.warnings;
   if (print) {
     fmt::print("{}: discrete state-space MPC (Wang ch. 1-4), {} moves, Np = {}", s.name,
-               d.laguerre ? "discrete Laguerre" : "classical", d.Np);
+               d.laguerre ? "discrete Laguerre" : d.blocked ? "blocked" : "classical", d.Np);
     if (!d.laguerre) fmt::print(", Nc = {}", d.Nc);
+    if (d.blocked)
+      fmt::print(" (blocks [{}] over the horizon, moves at samples [{}])", fmt::join(d.move_blocks, ", "),
+                 fmt::join(d.move_samples, ", "));
     fmt::print(", alpha = {}, {} QP variable(s), {} constraint row(s)\n", d.alpha, c.num_variables(),
                c.num_constraint_rows());
     fmt::print("  state order [{}]\n", fmt::join(states, ", "));

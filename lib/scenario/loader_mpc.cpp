@@ -71,6 +71,11 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
       if (!m.laguerre_pole.count(i)) pole.Fail("needs a value for input '" + i + "'");
       if (!m.terms.count(i)) terms.Fail("needs a value for input '" + i + "'");
     }
+  } else if (nc.is_sequence()) {  // move blocking: block lengths, as dmc's list form
+    m.move_blocks = nc.AsIntList();
+    if (m.move_blocks.empty()) nc.Fail("must be a number Nc or a non-empty list of block lengths");
+    for (std::size_t b = 0; b < m.move_blocks.size(); ++b)
+      if (m.move_blocks[b] < 1) nc.at(b).FailGot("block lengths must be >= 1");
   } else {
     m.control_horizon = PositiveInt(nc, 3, 1, "the control horizon Nc");
     if (m.control_horizon > m.prediction_horizon)
@@ -120,7 +125,14 @@ void EmitMpc(YAML::Emitter& e, const Scenario& s) {
   e << YAML::Key << "type" << YAML::Value << "mpc";
   e << YAML::Key << "prediction_horizon" << YAML::Value << m.prediction_horizon;
   if (m.laguerre_pole.empty()) {
-    e << YAML::Key << "control_horizon" << YAML::Value << m.control_horizon;
+    e << YAML::Key << "control_horizon" << YAML::Value;
+    if (m.move_blocks.empty()) {
+      e << m.control_horizon;
+    } else {
+      e << YAML::Flow << YAML::BeginSeq;
+      for (const int b : m.move_blocks) e << b;
+      e << YAML::EndSeq;
+    }
   } else {
     per("laguerre_pole", m.laguerre_pole);
     per("terms", m.terms);
@@ -164,6 +176,7 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
   auto& d = c.design;
   d.prediction_horizon = m.prediction_horizon;
   d.control_horizon = m.control_horizon;
+  d.move_blocks = m.move_blocks;
   for (const auto& i : ins) {
     if (m.laguerre_pole.empty()) break;
     d.laguerre_pole.push_back(m.laguerre_pole.at(i.name));

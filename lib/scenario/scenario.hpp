@@ -114,6 +114,7 @@ struct LaguerreSpec {
 struct MpcSpec {
   int prediction_horizon = 10;                 ///< Np
   int control_horizon = 3;                     ///< Nc (classical)
+  std::vector<int> move_blocks;                ///< control_horizon as a list: block lengths (empty: Nc)
   std::map<std::string, double> laguerre_pole;  ///< a ∈ [0, 1) per input (empty: classical)
   std::map<std::string, int> terms;            ///< N per input (Laguerre)
   std::map<std::string, double> output_weight;  ///< q per output

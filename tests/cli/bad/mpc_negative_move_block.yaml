@@ -1,0 +1,12 @@
+# expect: controller.control_horizon[0]: block lengths must be >= 1 (got '-2')
+plant:
+  transfer_function: {numerator: [1], denominator: [1, 3]}
+  inputs: [{name: delta_a, unit: rad}]
+  outputs: [{name: p, unit: rad/s}]
+references:
+  p: 1
+simulation: {duration: 1, sample_time: 0.01}
+controller:
+  type: mpc
+  prediction_horizon: 10
+  control_horizon: [-2, 3]
