@@ -78,6 +78,7 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
   if (d.laguerre) {
     UAVMPC_DEMAND(static_cast<int>(s.laguerre_pole.size()) == nu && static_cast<int>(s.terms.size()) == nu,
                   "Laguerre poles and terms are needed for every input");
+    UAVMPC_DEMAND(s.move_blocks.empty(), "move blocks are not used with Laguerre moves");
     std::vector<int> offset(static_cast<std::size_t>(nu), 0);
     int nz = 0;
     for (int i = 0; i < nu; ++i) {

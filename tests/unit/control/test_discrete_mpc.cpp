@@ -1,6 +1,7 @@
 // Discrete state-space MPC (Wang 2009 ch. 1–4): closed forms, the DLQR limit against an
 // independent Riccati recursion, Laguerre a = 0 ≡ classical, exponential weighting, constraints,
-// soft limits, the linearised law.
+// soft limits, the linearised law, move blocking (all ones ≡ scalar Nc, a brute-force held-input
+// cost, limits and held moves in the QP).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -8,6 +9,7 @@
 #include "control/mpc/discrete_mpc_controller.hpp"
 #include "control/mpc/discrete_mpc_design.hpp"
 #include "control/mpc/discrete_mpc_report.hpp"
+#include "core/error.hpp"
 #include "estimation/riccati.hpp"
 #include "models/discretize.hpp"
 
@@ -586,6 +588,13 @@ TEST_CASE("Discrete MPC: blocked first move equals a brute-force minimisation of
     INFO("design " << du.transpose() << ", brute force " << bf.transpose());
     CHECK((du - bf).cwiseAbs().maxCoeff() < 1e-9);
   }
+  s.laguerre_pole = {0.5, 0.5};
+  s.terms = {3, 3};
+  CHECK_THROWS_AS(DesignMpc(zoh, s), InvalidArgument);  // blocks and Laguerre moves do not mix
+  s.laguerre_pole.clear();
+  s.terms.clear();
+  s.move_blocks = {2, 0, 3};
+  CHECK_THROWS_AS(DesignMpc(zoh, s), InvalidArgument);
 }
 
 TEST_CASE("Discrete MPC: with move blocks the limits hold at every predicted sample and moves only at block starts", "[mpc]") {
