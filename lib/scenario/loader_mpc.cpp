@@ -71,13 +71,13 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
       if (!m.laguerre_pole.count(i)) pole.Fail("needs a value for input '" + i + "'");
       if (!m.terms.count(i)) terms.Fail("needs a value for input '" + i + "'");
     }
-  } else if (nc.is_sequence()) {  // move blocking: block lengths, as dmc's list form
+  } else if (nc.is_sequence() && nc.size() != 1) {  // move blocking: block lengths, as dmc's list form
     m.move_blocks = nc.AsIntList();
     if (m.move_blocks.empty()) nc.Fail("must be a number Nc or a non-empty list of block lengths");
     for (std::size_t b = 0; b < m.move_blocks.size(); ++b)
       if (m.move_blocks[b] < 1) nc.at(b).FailGot("block lengths must be >= 1");
-  } else {
-    m.control_horizon = PositiveInt(nc, 3, 1, "the control horizon Nc");
+  } else {  // a number, or a one-element list [Nc] read as Nc (as for dmc)
+    m.control_horizon = PositiveInt(nc.is_sequence() ? nc.at(0) : nc, 3, 1, "the control horizon Nc");
     if (m.control_horizon > m.prediction_horizon)
       nc.Fail(fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.control_horizon));
   }

@@ -2,6 +2,7 @@
 // values, the settings handed to the controller, and the --print-config round trip.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <vector>
 
 #include "control/mpc/discrete_mpc_controller.hpp"
 #include "scenario/build.hpp"
@@ -83,4 +84,17 @@ TEST_CASE("MPC scenario: errors are located at the key", "[scenario]") {
                     Catch::Contains("unknown signal; did you mean 'delta_a'?"));
   CHECK_THROWS_WITH(LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=11"}),
                     Catch::Contains("controller.control_horizon: must not exceed the prediction horizon 10"));
+}
+
+TEST_CASE("MPC scenario: control_horizon as blocks, and a one-element list read as Nc as for dmc", "[scenario]") {
+  const auto one = LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[4]"});
+  CHECK(one.controller.mpc.control_horizon == 4);
+  CHECK(one.controller.mpc.move_blocks.empty());
+  const auto blocks = LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[1, 2, 4]"});
+  CHECK(blocks.controller.mpc.move_blocks == std::vector<int>{1, 2, 4});
+  const auto again = LoadScenarioText(ToYaml(blocks), "again.yaml");  // --print-config round trip
+  CHECK(again.controller.mpc.move_blocks == std::vector<int>{1, 2, 4});
+  CHECK(BuildDiscreteMpcSettings(again).design.move_blocks == std::vector<int>{1, 2, 4});
+  CHECK_THROWS_WITH(LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[11]"}),
+                    Catch::Contains("controller.control_horizon") && Catch::Contains("must not exceed the prediction horizon 10"));
 }
