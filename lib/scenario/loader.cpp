@@ -8,6 +8,7 @@
 #include <limits>
 #include <regex>
 #include <set>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -821,6 +822,22 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   return s;
 }
 
+/// "a.b[0].c" (or a.b.0.c) → {a, b, 0, c}.
+std::vector<std::string> KeyParts(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char ch : key) {
+    if (ch == '.' || ch == '[' || ch == ']') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  return parts;
+}
+
 /// Applies "a.b[0].c=value" (or a.b.0.c) to the tree; records the normalised path.
 void ApplyOverride(YAML::Node& root, const std::string& arg, Context& ctx) {
   const auto eq = arg.find('=');
@@ -833,17 +850,7 @@ void ApplyOverride(YAML::Node& root, const std::string& arg, Context& ctx) {
   } catch (const YAML::Exception& e) {
     throw ScenarioError("--set " + arg, key, "the value is not valid YAML: " + e.msg);
   }
-  std::vector<std::string> parts;
-  std::string cur;
-  for (char ch : key) {
-    if (ch == '.' || ch == '[' || ch == ']') {
-      if (!cur.empty()) parts.push_back(cur);
-      cur.clear();
-    } else {
-      cur += ch;
-    }
-  }
-  if (!cur.empty()) parts.push_back(cur);
+  const std::vector<std::string> parts = KeyParts(key);
   if (parts.empty()) throw ScenarioError("--set " + arg, "", "an override must read key.path=value");
   std::string norm;
   YAML::Node node;
@@ -918,6 +925,31 @@ void ParseSoftLimits(const Node& c, bool& soft, double& linear_penalty, double& 
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
                           const std::vector<std::string>& overrides) {
   return LoadFromText(text, source_name, overrides);
+}
+
+std::optional<std::string> ScalarAtKeyPath(const std::string& yaml_text, const std::string& key_path) {
+  const std::vector<std::string> parts = KeyParts(key_path);
+  if (parts.empty()) return std::nullopt;
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml_text);
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+  for (const auto& p : parts) {
+    const bool is_index = std::all_of(p.begin(), p.end(), ::isdigit);
+    YAML::Node next;
+    if (is_index) {
+      if (!node.IsSequence() || std::stoul(p) >= node.size()) return std::nullopt;
+      next.reset(node[std::stoul(p)]);
+    } else {
+      if (!node.IsMap() || !node[p].IsDefined()) return std::nullopt;
+      next.reset(node[p]);
+    }
+    node.reset(next);
+  }
+  if (!node.IsScalar()) return std::nullopt;
+  return node.Scalar();
 }
 
 Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {

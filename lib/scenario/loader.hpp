@@ -3,6 +3,7 @@
 /// located as `file:line:col: key.path: what is wrong (got X)`. Overrides `key.path=value` are
 /// applied to the YAML tree before validation, so they are checked exactly like the file; an error
 /// in an overridden value is located as `--set key.path=value`.
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ Scenario LoadScenarioText(const std::string& text, const std::string& source_nam
 
 /// The effective scenario as YAML, every default filled in; loading it again gives the same scenario.
 std::string ToYaml(const Scenario& scenario);
+
+/// The scalar text at a key path (as for `--set`: "a.b[0].c" or a.b.0.c) of a YAML text, or nothing
+/// if the path does not exist or does not end at a scalar (a map, a list). For `uavmpc tune`, which
+/// reads a parameter's current value from the effective scenario (ToYaml).
+std::optional<std::string> ScalarAtKeyPath(const std::string& yaml_text, const std::string& key_path);
 
 /// Levenshtein distance, for did-you-mean suggestions.
 int EditDistance(const std::string& a, const std::string& b);
