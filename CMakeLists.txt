@@ -29,6 +29,9 @@ find_package(CLI11 REQUIRED)
 find_package(SUNDIALS REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# NLopt's C library only (libnlopt, Debian libnlopt-dev; not libnlopt_cxx, which would need the shared
+# libstdc++): the derivative-free optimisers of `uavmpc tune` (lib/batch/optimize.cpp).
+find_package(NLopt REQUIRED)
 
 # Static linking of the run-time dependencies. Starting `uavmpc` is most of a small run's cost (issue 2:
 # `uavmpc run configs/paper_fig4.yaml` as a whole process); the dynamic loader's symbol relocations for

@@ -1,0 +1,433 @@
+// uavmpc tune: parameter optimisation of a scenario by its run's indices (batch/tune.hpp).
+#include "batch/tune.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "batch/grid.hpp"
+#include "batch/table.hpp"
+#include "core/error.hpp"
+#include "io/analyze.hpp"
+#include "io/runner.hpp"
+#include "io/summary.hpp"
+#include "scenario/loader.hpp"
+#include "uavmpc_version.hpp"
+
+namespace uavmpc::batch {
+namespace {
+
+using nlohmann::json;
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+/// A finite number, the whole text; nothing otherwise.
+std::optional<double> Number(const std::string& text) {
+  const std::string t = Trim(text);
+  if (t.empty()) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// A JSON leaf of the analyze report as a number: "inf"/"-inf" strings, null → NaN, bool → 1/0.
+double JsonNumber(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_boolean()) return j.get<bool>() ? 1.0 : 0.0;
+  if (j.is_string()) {
+    const auto s = j.get<std::string>();
+    if (s == "inf") return HUGE_VAL;
+    if (s == "-inf") return -HUGE_VAL;
+  }
+  return std::nan("");
+}
+
+/// The per-loop margin metrics: name, JSON path in the loop object, whether larger is worse.
+struct MarginField {
+  const char* name;
+  const char* key;
+  const char* subkey;
+  bool peak;
+};
+constexpr MarginField kMarginFields[] = {
+    {"gain_margin_db", "gain_margin_db", nullptr, false},
+    {"phase_margin_deg", "phase_margin_deg", nullptr, false},
+    {"delay_margin_s", "delay_margin_s", nullptr, false},
+    {"disk_gain_margin_db", "disk_margin", "gain_high_db", false},
+    {"disk_phase_margin_deg", "disk_margin", "phase_deg", false},
+    {"sensitivity_peak_db", "sensitivity_peak_db", nullptr, true},
+    {"complementary_sensitivity_peak", "complementary_sensitivity_peak", nullptr, true},
+};
+
+Kpis MarginMetrics(const json& linear) {
+  Kpis out;
+  if (!linear.value("available", false)) return out;
+  const auto& loops = linear["loops"];
+  for (const auto& f : kMarginFields) {
+    double worst = std::nan("");
+    bool any_nan = false;
+    for (const auto& l : loops) {
+      const double v = JsonNumber(f.subkey ? l[f.key][f.subkey] : l[f.key]);
+      if (std::isnan(v)) any_nan = true;
+      else if (std::isnan(worst) || (f.peak ? v > worst : v < worst)) worst = v;
+    }
+    out.emplace_back(std::string("margins.") + f.name, any_nan ? std::nan("") : worst);
+  }
+  out.emplace_back("margins.spectral_radius", JsonNumber(linear["spectral_radius"]));
+  out.emplace_back("margins.closed_loop_stable", JsonNumber(linear["closed_loop_stable"]));
+  for (const auto& l : loops) {
+    const std::string in = l["input"].get<std::string>();
+    for (const auto& f : kMarginFields)
+      out.emplace_back("margins." + in + "." + f.name, JsonNumber(f.subkey ? l[f.key][f.subkey] : l[f.key]));
+  }
+  return out;
+}
+
+std::string ValueText(double v, bool integer) {
+  return integer ? fmt::format("{}", std::llround(v)) : CsvNumber(v);
+}
+
+json NumOrNull(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v > 0 ? json("inf") : json("-inf");
+  return v;
+}
+
+/// What one evaluation produced, beside what the optimiser sees.
+struct PointRecord {
+  std::vector<double> values;  ///< the parameter values as run (rounded for integer keys)
+  double objective = std::nan("");
+  std::vector<double> requirement_values;
+  std::string error;
+};
+
+std::string MetricList(const Kpis& metrics) {
+  std::string s;
+  for (const auto& m : metrics) s += (s.empty() ? "" : ", ") + m.first;
+  return s;
+}
+
+}  // namespace
+
+bool IsMarginMetric(const std::string& name) { return name.rfind("margins.", 0) == 0; }
+
+TuneParameter ParseTuneParameter(const std::string& spec) {
+  auto fail = [&](const std::string& what) -> TuneParameter {
+    throw UsageError("--param " + spec + ": " + what + " (expected KEY=LO:HI, KEY=LO:HI:log, optionally @X0)");
+  };
+  TuneParameter p;
+  p.spec = spec;
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0) return fail("no KEY=");
+  p.key = Trim(spec.substr(0, eq));
+  if (p.key.empty()) return fail("empty key");
+  std::string rest = spec.substr(eq + 1);
+  const auto at = rest.find('@');
+  if (at != std::string::npos) {
+    const auto x0 = Number(rest.substr(at + 1));
+    if (!x0) return fail("the start after '@' is not a number");
+    p.start = *x0;
+    rest = rest.substr(0, at);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(rest);
+  for (std::string item; std::getline(ss, item, ':');) parts.push_back(item);
+  if (!rest.empty() && rest.back() == ':') parts.push_back("");
+  if (parts.size() != 2 && parts.size() != 3) return fail("the bounds must read LO:HI or LO:HI:log");
+  const auto lo = Number(parts[0]), hi = Number(parts[1]);
+  if (!lo || !hi) return fail("LO and HI must be finite numbers");
+  p.lower = *lo;
+  p.upper = *hi;
+  if (parts.size() == 3) {
+    if (Trim(parts[2]) != "log") return fail("the scale must be 'log' (or absent: linear)");
+    p.log = true;
+  }
+  if (!(p.lower < p.upper)) return fail("LO must be below HI");
+  if (p.log && p.lower <= 0) return fail("a log scale needs LO > 0");
+  if (p.start && (*p.start < p.lower || *p.start > p.upper)) return fail("the start X0 is outside [LO, HI]");
+  return p;
+}
+
+Requirement ParseRequirement(const std::string& spec) {
+  Requirement r;
+  r.spec = spec;
+  const auto le = spec.find("<="), ge = spec.find(">=");
+  if ((le == std::string::npos) == (ge == std::string::npos))
+    throw UsageError("--require " + spec + ": must read METRIC<=VALUE or METRIC>=VALUE");
+  const auto pos = le != std::string::npos ? le : ge;
+  r.at_most = le != std::string::npos;
+  r.metric = Trim(spec.substr(0, pos));
+  const auto v = Number(spec.substr(pos + 2));
+  if (r.metric.empty()) throw UsageError("--require " + spec + ": no metric name before the comparison");
+  if (!v) throw UsageError("--require " + spec + ": the bound after the comparison is not a finite number");
+  r.bound = *v;
+  return r;
+}
+
+Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source,
+                     const std::vector<std::string>& overrides, bool with_margins) {
+  const scenario::Scenario s = scenario::LoadScenarioText(scenario_text, source, overrides);
+  const io::RunOutput run = io::RunScenario(s, "");
+  Kpis metrics = FlattenSummary(run.summary);
+  if (with_margins) {
+    std::vector<std::string> warnings;
+    const json report = io::AnalyzeScenario(s, "", false, &warnings);
+    for (auto& m : MarginMetrics(report["linear"])) metrics.push_back(std::move(m));
+  }
+  return metrics;
+}
+
+TuneResult RunTune(const TuneOptions& o) {
+  // --- validation: nothing is optimised before every input is known to be good ---
+  std::string text;
+  {
+    std::ifstream in(o.scenario_path, std::ios::binary);
+    if (!in) throw scenario::ScenarioError(o.scenario_path, "", "cannot open the scenario file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const scenario::Scenario base = scenario::LoadScenarioText(text, o.scenario_path, o.fixed_overrides);
+  const std::string base_yaml = scenario::ToYaml(base);
+  if (o.parameters.empty()) throw UsageError("tune: give at least one --param KEY=LO:HI[:log]");
+  if (o.objective.empty()) throw UsageError("tune: give the metric to minimise (--minimize NAME)");
+  if (o.max_evals < 1) throw UsageError("--max-evals must be at least 1");
+  if (!o.requirements.empty() && !TakesConstraints(o.algorithm))
+    throw UsageError("--algorithm " + AlgorithmName(o.algorithm) +
+                     " takes no constraints (bounds only); use --algorithm cobyla with --require");
+
+  const std::size_t n = o.parameters.size();
+  std::vector<bool> integer(n, false);
+  std::vector<double> lower(n), upper(n), start(n), start_value(n);
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = o.parameters[i];
+    if (!keys.insert(p.key).second) throw UsageError("--param " + p.spec + ": the key " + p.key + " is given twice");
+    // The current value: a fixed override of the key, else the file's, else the effective scenario's
+    // (which spells out defaults, and per-signal maps such as controller.move_weight.delta_a).
+    std::optional<std::string> current_text;
+    for (const auto& ov : o.fixed_overrides)
+      if (ov.rfind(p.key + "=", 0) == 0) current_text = ov.substr(p.key.size() + 1);
+    if (!current_text) current_text = scenario::ScalarAtKeyPath(text, p.key);
+    if (!current_text) current_text = scenario::ScalarAtKeyPath(base_yaml, p.key);
+    const double midpoint = p.log ? std::sqrt(p.lower * p.upper) : 0.5 * (p.lower + p.upper);
+    std::optional<double> current;
+    if (current_text) {
+      current = Number(*current_text);
+      if (!current)
+        throw UsageError("--param " + p.spec + ": " + p.key + " is not numeric (its value is '" + *current_text + "')");
+    }
+    // The key must take a number: load once with it (the midpoint when the scenario has no scalar
+    // there). A whole-number key: the loader rejects a fractional value there.
+    auto load_with = [&](double v) {
+      std::vector<std::string> ov = o.fixed_overrides;
+      ov.push_back(p.key + "=" + CsvNumber(v));
+      (void)scenario::LoadScenarioText(text, o.scenario_path, ov);
+    };
+    const double probe_value = current ? *current : midpoint;
+    try {
+      load_with(probe_value);
+    } catch (const scenario::ScenarioError& e) {
+      throw UsageError("--param " + p.spec + ": " + p.key + " does not take a number here: " + e.what() +
+                       " (see `uavmpc run " + o.scenario_path + " --print-config` for the key paths)");
+    }
+    try {
+      load_with(std::floor(probe_value) + 0.5);
+    } catch (const scenario::ScenarioError& e) {
+      integer[i] = e.message().find("whole number") != std::string::npos;
+    }
+    const double x0 = p.start ? *p.start : current ? std::clamp(*current, p.lower, p.upper) : midpoint;
+    start_value[i] = x0;
+    lower[i] = p.log ? std::log10(p.lower) : p.lower;
+    upper[i] = p.log ? std::log10(p.upper) : p.upper;
+    start[i] = std::clamp(p.log ? std::log10(x0) : x0, lower[i], upper[i]);
+  }
+
+  bool needs_margins = IsMarginMetric(o.objective);
+  for (const auto& r : o.requirements) needs_margins = needs_margins || IsMarginMetric(r.metric);
+  {
+    // The names, from a run of the base scenario (with the analysis only if a margin is asked for:
+    // it costs far more than the run).
+    const Kpis names = EvaluateMetrics(text, o.scenario_path, o.fixed_overrides, needs_margins);
+    auto check = [&](const std::string& name, const std::string& where) {
+      for (const auto& m : names)
+        if (m.first == name) return;
+      std::string list = MetricList(names);
+      if (!needs_margins) {
+        for (const auto& f : kMarginFields) list += std::string(", margins.") + f.name;
+        list += ", margins.spectral_radius, margins.closed_loop_stable, margins.<input>.<margin>";
+      }
+      throw UsageError(where + ": unknown metric '" + name + "' (available: " + list + ")");
+    };
+    check(o.objective, "--minimize");
+    for (const auto& r : o.requirements) check(r.metric, "--require " + r.spec);
+  }
+
+  // --- the optimisation ---
+  std::vector<PointRecord> records;
+  auto overrides_of = [&](const std::vector<double>& values) {
+    std::vector<std::string> ov = o.fixed_overrides;
+    for (std::size_t i = 0; i < n; ++i) ov.push_back(o.parameters[i].key + "=" + ValueText(values[i], integer[i]));
+    return ov;
+  };
+  auto values_of = [&](const std::vector<double>& x) {
+    std::vector<double> v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] = o.parameters[i].log ? std::pow(10.0, x[i]) : x[i];
+      v[i] = std::clamp(v[i], o.parameters[i].lower, o.parameters[i].upper);
+      if (integer[i]) v[i] = static_cast<double>(std::llround(v[i]));
+    }
+    return v;
+  };
+  const auto f = [&](const std::vector<double>& x) {
+    PointRecord rec;
+    rec.values = values_of(x);
+    rec.requirement_values.assign(o.requirements.size(), std::nan(""));
+    Evaluation e;
+    try {
+      const Kpis m = EvaluateMetrics(text, o.scenario_path, overrides_of(rec.values), needs_margins);
+      auto value = [&](const std::string& name) {
+        for (const auto& kv : m)
+          if (kv.first == name) return kv.second;
+        return std::nan("");  // a KPI this point's summary lacks
+      };
+      rec.objective = value(o.objective);
+      for (std::size_t k = 0; k < o.requirements.size(); ++k) rec.requirement_values[k] = value(o.requirements[k].metric);
+      if (std::isnan(rec.objective)) {
+        rec.error = "the objective " + o.objective + " is undefined at this point";
+      } else if (std::isinf(rec.objective)) {
+        rec.error = "the objective " + o.objective + " is infinite at this point";
+      } else {
+        for (std::size_t k = 0; k < o.requirements.size() && rec.error.empty(); ++k)
+          if (std::isnan(rec.requirement_values[k]))
+            rec.error = "the metric " + o.requirements[k].metric + " of requirement " + o.requirements[k].spec +
+                        " is undefined at this point";
+      }
+      e.objective = rec.objective;
+      for (std::size_t k = 0; k < o.requirements.size(); ++k) {
+        const auto& r = o.requirements[k];
+        const double v = rec.requirement_values[k];
+        e.constraints.push_back(r.at_most ? v - r.bound : r.bound - v);
+      }
+    } catch (const scenario::ScenarioError& x) {
+      rec.error = std::string("error: ") + x.what();
+    } catch (const NumericalError& x) {
+      rec.error = std::string("numerical error: ") + x.what();
+    }
+    e.ok = rec.error.empty();
+    e.error = rec.error;
+    if (!e.ok) e.constraints.assign(o.requirements.size(), std::nan(""));
+    records.push_back(rec);
+    return e;
+  };
+  OptimizeOptions oo;
+  oo.algorithm = o.algorithm;
+  oo.lower = lower;
+  oo.upper = upper;
+  oo.start = start;
+  oo.num_constraints = o.requirements.size();
+  oo.max_evals = o.max_evals;
+  oo.xtol = o.xtol;
+  const OptimizeResult res = Optimize(oo, f);
+
+  // --- the results ---
+  TuneResult out;
+  out.feasible = res.best_feasible;
+  json& j = out.report;
+  j["format"] = "uavmpc-tune-1";
+  j["scenario"] = {{"name", base.name}, {"file", o.scenario_path}, {"hash_fnv1a64", io::Fnv1a64(base_yaml)}};
+  j["provenance"] = {{"tool", "uavmpc"},
+                     {"version", UAVMPC_VERSION},
+                     {"git_revision", UAVMPC_GIT_REVISION},
+                     {"command_line", o.command_line}};
+  j["fixed_overrides"] = o.fixed_overrides;
+  j["algorithm"] = {{"name", AlgorithmName(o.algorithm)},
+                    {"nlopt", AlgorithmNloptName(o.algorithm)},
+                    {"max_evals", o.max_evals},
+                    {"xtol", o.xtol}};
+  j["nlopt_result"] = {{"code", res.nlopt_code}, {"name", res.nlopt_code_name}};
+  j["evaluations"] = res.history.size();
+  const PointRecord* best = res.best >= 0 ? &records[static_cast<std::size_t>(res.best)] : nullptr;
+  json params = json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = o.parameters[i];
+    params.push_back({{"key", p.key},
+                      {"lower", p.lower},
+                      {"upper", p.upper},
+                      {"scale", p.log ? "log10" : "linear"},
+                      {"integer", static_cast<bool>(integer[i])},
+                      {"start", integer[i] ? static_cast<double>(std::llround(start_value[i])) : start_value[i]},
+                      {"best", best ? json(best->values[i]) : json(nullptr)}});
+  }
+  j["parameters"] = params;
+  j["objective"] = {{"metric", o.objective}, {"best", best ? NumOrNull(best->objective) : json(nullptr)}};
+  json reqs = json::array();
+  for (std::size_t k = 0; k < o.requirements.size(); ++k) {
+    const auto& r = o.requirements[k];
+    const double v = best ? best->requirement_values[k] : std::nan("");
+    const bool met = !std::isnan(v) && (r.at_most ? v <= r.bound : v >= r.bound);
+    reqs.push_back({{"requirement", r.spec},
+                    {"metric", r.metric},
+                    {"comparison", r.at_most ? "<=" : ">="},
+                    {"bound", r.bound},
+                    {"value", NumOrNull(v)},
+                    {"met", met}});
+  }
+  j["requirements"] = reqs;
+  j["feasible"] = res.best_feasible;
+  j["best_evaluation"] = res.best >= 0 ? json(res.best + 1) : json(nullptr);
+  json hist = json::array();
+  std::vector<std::string> header{"evaluation"};
+  for (const auto& p : o.parameters) header.push_back(p.key);
+  header.push_back(o.objective);
+  for (const auto& r : o.requirements) header.push_back(r.spec);
+  header.insert(header.end(), {"feasible", "error"});
+  out.history_csv = CsvRow(header) + "\n";
+  for (std::size_t h = 0; h < res.history.size(); ++h) {
+    const auto& rec = records[h];
+    json e;
+    e["evaluation"] = h + 1;
+    json values = json::object();
+    for (std::size_t i = 0; i < n; ++i) values[o.parameters[i].key] = rec.values[i];
+    e["parameters"] = values;
+    e["objective"] = NumOrNull(rec.objective);
+    json rv = json::array();
+    for (double v : rec.requirement_values) rv.push_back(NumOrNull(v));
+    e["requirements"] = rv;
+    e["feasible"] = res.history[h].feasible;
+    e["error"] = rec.error.empty() ? json(nullptr) : json(rec.error);
+    hist.push_back(e);
+    std::vector<std::string> row{std::to_string(h + 1)};
+    for (double v : rec.values) row.push_back(CsvNumber(v));
+    row.push_back(CsvNumber(rec.objective));
+    for (double v : rec.requirement_values) row.push_back(CsvNumber(v));
+    row.push_back(res.history[h].feasible ? "1" : "0");
+    row.push_back(rec.error);
+    out.history_csv += CsvRow(row) + "\n";
+  }
+  j["history"] = hist;
+  if (best) {
+    out.best_overrides = overrides_of(best->values);
+    out.tuned_yaml = scenario::ToYaml(scenario::LoadScenarioText(text, o.scenario_path, out.best_overrides));
+    json bo = json::array();
+    for (std::size_t i = o.fixed_overrides.size(); i < out.best_overrides.size(); ++i) bo.push_back(out.best_overrides[i]);
+    j["best_overrides"] = bo;
+  }
+  return out;
+}
+
+}  // namespace uavmpc::batch
