@@ -1,0 +1,109 @@
+// uavmpc tune SCENARIO --param KEY=LO:HI[:log][@X0]... --minimize METRIC [--require "METRIC<=V"]...
+//             [--algorithm cobyla|bobyqa|neldermead|sbplx] [--max-evals N] [--xtol T]
+//             [-o TUNED.yaml] [--report R.json] [--history H.csv] [--set k=v]... [--quiet]
+// Controller design by time- and frequency-domain indices (lib/batch/tune.hpp has the specs and
+// the metrics, lib/batch/optimize.hpp the algorithms and their references).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+
+#include "app.hpp"
+#include "batch/grid.hpp"
+#include "batch/optimize.hpp"
+#include "batch/tune.hpp"
+#include "exit_codes.hpp"
+
+namespace uavmpc::app {
+namespace {
+
+struct TuneCliOptions {
+  std::string scenario, minimize, algorithm = "cobyla", output, report, history;
+  std::vector<std::string> params, requirement_specs, overrides;
+  int max_evals = 60;
+  double xtol = 1e-6;
+  bool quiet = false;
+};
+
+std::string Show(const nlohmann::json& v) {
+  if (v.is_null()) return "undefined";
+  if (v.is_string()) return v.get<std::string>();
+  return fmt::format("{:.6g}", v.get<double>());
+}
+
+int Tune(const TuneCliOptions& c, const Context& ctx) {
+  batch::TuneOptions o;
+  o.scenario_path = c.scenario;
+  o.fixed_overrides = c.overrides;
+  for (const auto& p : c.params) o.parameters.push_back(batch::ParseTuneParameter(p));
+  for (const auto& r : c.requirement_specs) o.requirements.push_back(batch::ParseRequirement(r));
+  o.objective = c.minimize;
+  o.algorithm = batch::ParseAlgorithm(c.algorithm);
+  if (c.max_evals < 1) throw batch::UsageError("--max-evals must be at least 1");
+  if (!(c.xtol > 0) || !std::isfinite(c.xtol)) throw batch::UsageError("--xtol must be a positive number");
+  o.max_evals = c.max_evals;
+  o.xtol = c.xtol;
+  o.command_line = ctx.command_line;
+  const batch::TuneResult r = batch::RunTune(o);
+
+  // Outputs: every file formatted in memory, each written atomically.
+  if (!c.report.empty()) Emit(c.report, r.report.dump(2) + "\n");
+  if (!c.history.empty()) Emit(c.history, r.history_csv);
+  if (!c.output.empty() && !r.tuned_yaml.empty()) Emit(c.output, r.tuned_yaml);
+
+  if (!c.quiet) {
+    const auto& j = r.report;
+    fmt::print("tune {}: {} ({}), {} evaluation(s), {}\n", c.scenario, j["algorithm"]["name"].get<std::string>(),
+               j["algorithm"]["nlopt"].get<std::string>(), j["evaluations"].get<long>(),
+               j["nlopt_result"]["name"].get<std::string>());
+    if (j["best_evaluation"].is_null()) {
+      fmt::print("no evaluation succeeded; the first error: {}\n",
+                 j["history"].empty() ? std::string("-") : Show(j["history"][0]["error"]));
+    } else {
+      fmt::print("best: evaluation {}{}\n", j["best_evaluation"].get<long>(),
+                 r.feasible ? "" : " (NO evaluated point meets every requirement; this one violates them least)");
+      for (const auto& p : j["parameters"])
+        fmt::print("  {} = {}   ({} in [{}, {}], start {})\n", p["key"].get<std::string>(), Show(p["best"]),
+                   p["scale"].get<std::string>(), Show(p["lower"]), Show(p["upper"]), Show(p["start"]));
+      fmt::print("  minimise {} = {}\n", j["objective"]["metric"].get<std::string>(), Show(j["objective"]["best"]));
+      for (const auto& q : j["requirements"])
+        fmt::print("  require {}: {} = {}  {}\n", q["requirement"].get<std::string>(), q["metric"].get<std::string>(),
+                   Show(q["value"]), q["met"].get<bool>() ? "met" : "NOT met");
+    }
+  }
+  return r.feasible ? static_cast<int>(kOk) : static_cast<int>(kNoFeasiblePoint);
+}
+
+}  // namespace
+
+void RegisterTune(CLI::App& app, Context& ctx) {
+  auto opt = std::make_shared<TuneCliOptions>();
+  auto* cmd = app.add_subcommand(
+      "tune", "Tune numeric scenario parameters: minimise a run metric subject to requirements (NLopt, derivative-free)");
+  cmd->add_option("scenario", opt->scenario, "Scenario YAML file")->required();
+  cmd->add_option("--param", opt->params,
+                  "KEY=LO:HI or KEY=LO:HI:log (optimise log10), optionally @X0 (start; default: the scenario's value "
+                  "clipped into the bounds); whole-number keys are rounded; repeatable")
+      ->required()
+      ->take_all();
+  cmd->add_option("--minimize", opt->minimize,
+                  "Metric to minimise: a summary KPI as sweep names it (p.iae, delta_a.control_effort, ...) or a loop "
+                  "margin (margins.gain_margin_db, margins.<input>.phase_margin_deg, ...)")
+      ->required();
+  cmd->add_option("--require", opt->requirement_specs, "Requirement METRIC<=V or METRIC>=V (cobyla only); repeatable")->take_all();
+  cmd->add_option("--algorithm", opt->algorithm,
+                  "cobyla (NLOPT_LN_COBYLA, takes requirements), bobyqa, neldermead, sbplx (bounds only)")
+      ->capture_default_str();
+  cmd->add_option("--max-evals", opt->max_evals, "Maximum number of evaluations (runs)")->capture_default_str();
+  cmd->add_option("--xtol", opt->xtol, "Stop when a step is below XTOL times each parameter's range (in its scale)")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", opt->output, "Write the best point's scenario (effective YAML; `uavmpc run` reproduces it)");
+  cmd->add_option("--report", opt->report, "Write the report JSON (parameters, best point, requirements, history)");
+  cmd->add_option("--history", opt->history, "Write every evaluation as CSV");
+  cmd->add_option("--set", opt->overrides, "Override a scenario key for every evaluation: key.path=value; repeatable")
+      ->take_all();
+  cmd->add_flag("-q,--quiet", opt->quiet, "No report on stdout");
+  cmd->callback([opt, &ctx] { ctx.action = [opt, &ctx] { return Tune(*opt, ctx); }; });
+}
+
+}  // namespace uavmpc::app
