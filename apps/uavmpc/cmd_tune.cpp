@@ -1,4 +1,4 @@
-// uavmpc tune SCENARIO --param KEY=LO:HI[:log][@X0]... --minimize METRIC [--require "METRIC<=V"]...
+// uavmpc tune SCENARIO --param KEY=LO:HI[:log][@X0]... --minimize|--maximize METRIC [--require "METRIC<=V"]...
 //             [--algorithm cobyla|bobyqa|neldermead|sbplx] [--max-evals N] [--xtol T]
 //             [-o TUNED.yaml] [--report R.json] [--history H.csv] [--set k=v]... [--quiet]
 // Controller design by time- and frequency-domain indices (lib/batch/tune.hpp has the specs and
@@ -18,7 +18,7 @@ namespace uavmpc::app {
 namespace {
 
 struct TuneCliOptions {
-  std::string scenario, minimize, algorithm = "cobyla", output, report, history;
+  std::string scenario, minimize, maximize, algorithm = "cobyla", output, report, history;
   std::vector<std::string> params, requirement_specs, overrides;
   int max_evals = 60;
   double xtol = 1e-6;
@@ -37,7 +37,10 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
   o.fixed_overrides = c.overrides;
   for (const auto& p : c.params) o.parameters.push_back(batch::ParseTuneParameter(p));
   for (const auto& r : c.requirement_specs) o.requirements.push_back(batch::ParseRequirement(r));
-  o.objective = c.minimize;
+  if (c.minimize.empty() == c.maximize.empty())
+    throw batch::UsageError("tune: give exactly one of --minimize METRIC and --maximize METRIC");
+  o.objective = c.minimize.empty() ? c.maximize : c.minimize;
+  o.maximize = !c.maximize.empty();
   o.algorithm = batch::ParseAlgorithm(c.algorithm);
   if (c.max_evals < 1) throw batch::UsageError("--max-evals must be at least 1");
   if (!(c.xtol > 0) || !std::isfinite(c.xtol)) throw batch::UsageError("--xtol must be a positive number");
@@ -65,7 +68,8 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
       for (const auto& p : j["parameters"])
         fmt::print("  {} = {}   ({} in [{}, {}], start {})\n", p["key"].get<std::string>(), Show(p["best"]),
                    p["scale"].get<std::string>(), Show(p["lower"]), Show(p["upper"]), Show(p["start"]));
-      fmt::print("  minimise {} = {}\n", j["objective"]["metric"].get<std::string>(), Show(j["objective"]["best"]));
+      fmt::print("  {} {} = {}\n", j["objective"]["sense"] == "maximize" ? "maximise" : "minimise",
+                 j["objective"]["metric"].get<std::string>(), Show(j["objective"]["best"]));
       for (const auto& q : j["requirements"])
         fmt::print("  require {}: {} = {}  {}\n", q["requirement"].get<std::string>(), q["metric"].get<std::string>(),
                    Show(q["value"]), q["met"].get<bool>() ? "met" : "NOT met");
@@ -88,8 +92,8 @@ void RegisterTune(CLI::App& app, Context& ctx) {
       ->take_all();
   cmd->add_option("--minimize", opt->minimize,
                   "Metric to minimise: a summary KPI as sweep names it (p.iae, delta_a.control_effort, ...) or a loop "
-                  "margin (margins.gain_margin_db, margins.<input>.phase_margin_deg, ...)")
-      ->required();
+                  "margin (margins.gain_margin_db, margins.<input>.phase_margin_deg, ...)");
+  cmd->add_option("--maximize", opt->maximize, "Metric to maximise instead (e.g. margins.phase_margin_deg)");
   cmd->add_option("--require", opt->requirement_specs, "Requirement METRIC<=V or METRIC>=V (cobyla only); repeatable")->take_all();
   cmd->add_option("--algorithm", opt->algorithm,
                   "cobyla (NLOPT_LN_COBYLA, takes requirements), bobyqa, neldermead, sbplx (bounds only)")

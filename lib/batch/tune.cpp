@@ -204,7 +204,7 @@ TuneResult RunTune(const TuneOptions& o) {
   const scenario::Scenario base = scenario::LoadScenarioText(text, o.scenario_path, o.fixed_overrides);
   const std::string base_yaml = scenario::ToYaml(base);
   if (o.parameters.empty()) throw UsageError("tune: give at least one --param KEY=LO:HI[:log]");
-  if (o.objective.empty()) throw UsageError("tune: give the metric to minimise (--minimize NAME)");
+  if (o.objective.empty()) throw UsageError("tune: give the metric to optimise (--minimize NAME or --maximize NAME)");
   if (o.max_evals < 1) throw UsageError("--max-evals must be at least 1");
   if (!o.requirements.empty() && !TakesConstraints(o.algorithm))
     throw UsageError("--algorithm " + AlgorithmName(o.algorithm) +
@@ -273,7 +273,7 @@ TuneResult RunTune(const TuneOptions& o) {
       }
       throw UsageError(where + ": unknown metric '" + name + "' (available: " + list + ")");
     };
-    check(o.objective, "--minimize");
+    check(o.objective, o.maximize ? "--maximize" : "--minimize");
     for (const auto& r : o.requirements) check(r.metric, "--require " + r.spec);
   }
 
@@ -317,7 +317,7 @@ TuneResult RunTune(const TuneOptions& o) {
             rec.error = "the metric " + o.requirements[k].metric + " of requirement " + o.requirements[k].spec +
                         " is undefined at this point";
       }
-      e.objective = rec.objective;
+      e.objective = o.maximize ? -rec.objective : rec.objective;
       for (std::size_t k = 0; k < o.requirements.size(); ++k) {
         const auto& r = o.requirements[k];
         const double v = rec.requirement_values[k];
@@ -374,7 +374,9 @@ TuneResult RunTune(const TuneOptions& o) {
                       {"best", best ? json(best->values[i]) : json(nullptr)}});
   }
   j["parameters"] = params;
-  j["objective"] = {{"metric", o.objective}, {"best", best ? NumOrNull(best->objective) : json(nullptr)}};
+  j["objective"] = {{"metric", o.objective},
+                    {"sense", o.maximize ? "maximize" : "minimize"},
+                    {"best", best ? NumOrNull(best->objective) : json(nullptr)}};
   json reqs = json::array();
   for (std::size_t k = 0; k < o.requirements.size(); ++k) {
     const auto& r = o.requirements[k];

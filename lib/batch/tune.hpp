@@ -58,7 +58,8 @@ struct TuneOptions {
   std::string scenario_path;
   std::vector<std::string> fixed_overrides;  ///< `--set`, before the parameters
   std::vector<TuneParameter> parameters;
-  std::string objective;                     ///< metric to minimise
+  std::string objective;                     ///< metric to minimise (or maximise)
+  bool maximize = false;                     ///< maximise the objective (NLopt minimises its negative)
   std::vector<Requirement> requirements;
   Algorithm algorithm = Algorithm::kCobyla;
   int max_evals = 60;

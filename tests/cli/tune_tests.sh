@@ -94,6 +94,15 @@ check failing-points 0 "$uavmpc" tune "$fig4" --param controller.prediction_hori
   || { bad "failing point not recorded"; json "$t/rf.json" 'j["history"][0]'; }
 [ "$(json "$t/rf.json" 'j["parameters"][0]["integer"]')" = True ] && ok || bad "prediction_horizon not integer"
 
+# --- --maximize: the reported best is the largest objective of the history (NLopt minimises its negative) ---
+check maximize 0 "$uavmpc" tune "$fig4" --param controller.move_weight=0.1:10:log --maximize margins.gain_margin_db \
+  --algorithm bobyqa --max-evals 3 --report "$t/rx.json"
+contains maximize "$tmp/out" "maximise margins.gain_margin_db = "
+[ "$(json "$t/rx.json" 'j["objective"]["sense"] == "maximize" and j["objective"]["best"] == max(h["objective"] for h in j["history"])')" = True ] \
+  && ok || bad "maximize: the best is not the largest gain margin"
+usage both-senses "exactly one of --minimize METRIC and --maximize METRIC" --param "$mw" --minimize p.iae --maximize p.iae
+usage no-sense "exactly one of --minimize METRIC and --maximize METRIC" --param "$mw"
+
 # --- a frequency-domain requirement (the analysis runs per evaluation: few of them) ---
 check margins 0 "$uavmpc" tune "$fig4" --param "$mw" --minimize p.iae --require "margins.gain_margin_db>=8" \
   --max-evals 2 --report "$t/rm.json"

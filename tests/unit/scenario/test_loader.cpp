@@ -84,3 +84,17 @@ TEST_CASE("The plant ODE carries the disturbance filter as states, outputs add",
   CHECK(G(0, 0) == Approx(1.1965));
   CHECK(G(0, 1) == Approx(0.1));
 }
+
+TEST_CASE("ScalarAtKeyPath reads a scalar at a --set key path and nothing elsewhere", "[scenario]") {
+  const std::string text = "a:\n  b: 3\n  c: [x, {d: 1.5}]\n  m: {k: v}\n";
+  CHECK(ScalarAtKeyPath(text, "a.b") == std::optional<std::string>("3"));
+  CHECK(ScalarAtKeyPath(text, "a.c[1].d") == std::optional<std::string>("1.5"));
+  CHECK(ScalarAtKeyPath(text, "a.c.0") == std::optional<std::string>("x"));
+  CHECK_FALSE(ScalarAtKeyPath(text, "a.m"));     // a map
+  CHECK_FALSE(ScalarAtKeyPath(text, "a.c"));     // a list
+  CHECK_FALSE(ScalarAtKeyPath(text, "a.c[2]"));  // no such element
+  CHECK_FALSE(ScalarAtKeyPath(text, "a.z"));
+  CHECK_FALSE(ScalarAtKeyPath(text, "a.b.c"));   // below a scalar
+  CHECK_FALSE(ScalarAtKeyPath(text, ""));
+  CHECK_FALSE(ScalarAtKeyPath("a: [", "a"));     // not YAML
+}
