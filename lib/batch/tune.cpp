@@ -123,6 +123,11 @@ std::string MetricList(const Kpis& metrics) {
 
 }  // namespace
 
+double ToOptimizer(const TuneParameter& p, double value) { return p.log ? std::log10(value) : value; }
+double FromOptimizer(const TuneParameter& p, double x) {
+  return std::clamp(p.log ? std::pow(10.0, x) : x, p.lower, p.upper);
+}
+
 bool IsMarginMetric(const std::string& name) { return name.rfind("margins.", 0) == 0; }
 
 TuneParameter ParseTuneParameter(const std::string& spec) {
@@ -252,9 +257,9 @@ TuneResult RunTune(const TuneOptions& o) {
     }
     const double x0 = p.start ? *p.start : current ? std::clamp(*current, p.lower, p.upper) : midpoint;
     start_value[i] = x0;
-    lower[i] = p.log ? std::log10(p.lower) : p.lower;
-    upper[i] = p.log ? std::log10(p.upper) : p.upper;
-    start[i] = std::clamp(p.log ? std::log10(x0) : x0, lower[i], upper[i]);
+    lower[i] = ToOptimizer(p, p.lower);
+    upper[i] = ToOptimizer(p, p.upper);
+    start[i] = std::clamp(ToOptimizer(p, x0), lower[i], upper[i]);
   }
 
   bool needs_margins = IsMarginMetric(o.objective);
@@ -287,8 +292,7 @@ TuneResult RunTune(const TuneOptions& o) {
   auto values_of = [&](const std::vector<double>& x) {
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i) {
-      v[i] = o.parameters[i].log ? std::pow(10.0, x[i]) : x[i];
-      v[i] = std::clamp(v[i], o.parameters[i].lower, o.parameters[i].upper);
+      v[i] = FromOptimizer(o.parameters[i], x[i]);
       if (integer[i]) v[i] = static_cast<double>(std::llround(v[i]));
     }
     return v;

@@ -45,6 +45,12 @@ struct TuneParameter {
 /// Parses KEY=LO:HI[:log][@X0]. Throws UsageError quoting the spec.
 TuneParameter ParseTuneParameter(const std::string& spec);
 
+/// The optimiser's variable of a parameter value: log10(value) for a log scale, else the value.
+double ToOptimizer(const TuneParameter& p, double value);
+/// The parameter value of an optimiser variable (10^x for a log scale), clipped into [LO, HI]
+/// (10^log10(HI) may round above HI). Whole-number keys are rounded after this (RunTune).
+double FromOptimizer(const TuneParameter& p, double x);
+
 struct Requirement {
   std::string metric;
   bool at_most = true;  ///< METRIC<=V (else METRIC>=V)

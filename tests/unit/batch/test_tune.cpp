@@ -149,6 +149,32 @@ TEST_CASE("Optimize treats failed evaluations as infeasible and never picks them
                     "bug");
 }
 
+TEST_CASE("A log-scaled parameter is optimised in log10 and mapped back into its bounds", "[batch][tune]") {
+  // f(w) = (ln w − ln 0.05)² + 1 over w in [1e-4, 100] on the log scale: the minimiser w* = 0.05. In
+  // the optimiser's variable x = log10 w this is a quadratic with minimum at log10 0.05; xtol 1e-9
+  // of the 6-decade range is a step of 6e-9 in x, so x* to 1e-6 and w* to a relative 2.3e-6 (ln 10 · 1e-6)
+  // are three decades above the stopping scale. On a linear scale the start 1 is 1e4 times the
+  // distance of w* from the lower bound; the log scale makes it one decade of six.
+  const TuneParameter p = ParseTuneParameter("k=1e-4:100:log");
+  CHECK(ToOptimizer(p, 1e-4) == Approx(-4.0));
+  CHECK(ToOptimizer(p, 100) == Approx(2.0));
+  CHECK(FromOptimizer(p, std::log10(100.0) + 1e-15) <= 100.0);  // clipped into the bounds
+  CHECK(FromOptimizer(p, -1.0) == Approx(0.1));
+  for (const Algorithm a : {Algorithm::kCobyla, Algorithm::kBobyqa, Algorithm::kNelderMead, Algorithm::kSbplx}) {
+    INFO(AlgorithmName(a));
+    const auto f = [&](const std::vector<double>& x) {
+      const double w = FromOptimizer(p, x[0]);
+      REQUIRE(w >= 1e-4);
+      REQUIRE(w <= 100);
+      Evaluation e;
+      e.objective = std::pow(std::log(w) - std::log(0.05), 2) + 1;
+      return e;
+    };
+    const auto r = Optimize(Box(a, {ToOptimizer(p, p.lower)}, {ToOptimizer(p, p.upper)}, {ToOptimizer(p, 1.0)}), f);
+    CHECK(FromOptimizer(p, Best(r).x[0]) == Approx(0.05).epsilon(1e-5));
+  }
+}
+
 TEST_CASE("Tune parameter and requirement specs are parsed strictly", "[batch][tune]") {
   const auto p = ParseTuneParameter("controller.move_weight=0.01:10:log@2");
   CHECK(p.key == "controller.move_weight");
