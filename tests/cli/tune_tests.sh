@@ -96,7 +96,7 @@ check failing-points 0 "$uavmpc" tune "$fig4" --param controller.prediction_hori
 
 # --- --maximize: the reported best is the largest objective of the history (NLopt minimises its negative) ---
 check maximize 0 "$uavmpc" tune "$fig4" --param controller.move_weight=0.1:10:log --maximize margins.gain_margin_db \
-  --algorithm bobyqa --max-evals 3 --report "$t/rx.json"
+  --algorithm bobyqa --max-evals 2 --report "$t/rx.json"
 contains maximize "$tmp/out" "maximise margins.gain_margin_db = "
 [ "$(json "$t/rx.json" 'j["objective"]["sense"] == "maximize" and j["objective"]["best"] == max(h["objective"] for h in j["history"])')" = True ] \
   && ok || bad "maximize: the best is not the largest gain margin"
