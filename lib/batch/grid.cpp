@@ -12,7 +12,6 @@
 #include <sstream>
 
 namespace uavmpc::batch {
-namespace {
 
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -34,6 +33,8 @@ std::optional<double> ParseNumber(const std::string& text) {
       return std::nullopt;
   return v;
 }
+
+namespace {
 
 /// A plain decimal literal [+-]digits[.digits] as mantissa · 10^-decimals.
 struct Decimal {

@@ -23,6 +23,7 @@
 /// Python's itertools.product). Point i's value on axis a is the mixed-radix digit of i.
 #include <cstddef>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,12 @@ struct GridAxis {
   std::string key;                  ///< scenario key path
   std::vector<std::string> values;  ///< YAML texts, in order
 };
+
+/// text without leading and trailing spaces, tabs, CR and LF.
+std::string Trim(const std::string& text);
+/// A finite plain number (the whole text after Trim: digits, '.', sign, exponent; no hex floats, no
+/// "inf"/"nan"), or nothing. Shared by the grid ranges and `tune`'s parameter specifications.
+std::optional<double> ParseNumber(const std::string& text);
 
 /// Parses one spec (see above). Throws GridError naming the spec.
 GridAxis ParseGridSpec(const std::string& spec);

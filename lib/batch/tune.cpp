@@ -26,25 +26,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
-
-/// A finite number, the whole text; nothing otherwise.
-std::optional<double> Number(const std::string& text) {
-  const std::string t = Trim(text);
-  if (t.empty()) return std::nullopt;
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-/// A JSON leaf of the analyze report as a number: "inf"/"-inf" strings, null → NaN, bool → 1/0.
 double JsonNumber(const json& j) {
   if (j.is_number()) return j.get<double>();
   if (j.is_boolean()) return j.get<bool>() ? 1.0 : 0.0;
@@ -143,7 +124,7 @@ TuneParameter ParseTuneParameter(const std::string& spec) {
   std::string rest = spec.substr(eq + 1);
   const auto at = rest.find('@');
   if (at != std::string::npos) {
-    const auto x0 = Number(rest.substr(at + 1));
+    const auto x0 = ParseNumber(rest.substr(at + 1));
     if (!x0) return fail("the start after '@' is not a number");
     p.start = *x0;
     rest = rest.substr(0, at);
@@ -153,7 +134,7 @@ TuneParameter ParseTuneParameter(const std::string& spec) {
   for (std::string item; std::getline(ss, item, ':');) parts.push_back(item);
   if (!rest.empty() && rest.back() == ':') parts.push_back("");
   if (parts.size() != 2 && parts.size() != 3) return fail("the bounds must read LO:HI or LO:HI:log");
-  const auto lo = Number(parts[0]), hi = Number(parts[1]);
+  const auto lo = ParseNumber(parts[0]), hi = ParseNumber(parts[1]);
   if (!lo || !hi) return fail("LO and HI must be finite numbers");
   p.lower = *lo;
   p.upper = *hi;
@@ -176,7 +157,7 @@ Requirement ParseRequirement(const std::string& spec) {
   const auto pos = le != std::string::npos ? le : ge;
   r.at_most = le != std::string::npos;
   r.metric = Trim(spec.substr(0, pos));
-  const auto v = Number(spec.substr(pos + 2));
+  const auto v = ParseNumber(spec.substr(pos + 2));
   if (r.metric.empty()) throw UsageError("--require " + spec + ": no metric name before the comparison");
   if (!v) throw UsageError("--require " + spec + ": the bound after the comparison is not a finite number");
   r.bound = *v;
@@ -232,7 +213,7 @@ TuneResult RunTune(const TuneOptions& o) {
     const double midpoint = p.log ? std::sqrt(p.lower * p.upper) : 0.5 * (p.lower + p.upper);
     std::optional<double> current;
     if (current_text) {
-      current = Number(*current_text);
+      current = ParseNumber(*current_text);
       if (!current)
         throw UsageError("--param " + p.spec + ": " + p.key + " is not numeric (its value is '" + *current_text + "')");
     }
