@@ -7,17 +7,7 @@ set -u
 uavmpc=$1; src=$2
 fig4=$src/configs/paper_fig4.yaml
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
-ok() { pass=$((pass+1)); }
-bad() { fail=$((fail+1)); echo "FAIL $*"; }
-check() {  # check NAME EXPECTED_RC COMMAND...  (stdout in $tmp/out, stderr in $tmp/err)
-  local name=$1 want=$2; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
-  if [ "$rc" -eq "$want" ]; then ok; else bad "$name: exit $rc, expected $want"; cat "$tmp/out" "$tmp/err"; fi
-}
-contains() {  # contains NAME FILE TEXT
-  if grep -qF -- "$3" "$2"; then ok; else bad "$1: $2 lacks '$3'"; head -c 2000 "$2"; echo; fi
-}
+. "$(dirname "$0")/checks.sh"  # pass/fail counters, check, contains, lacks
 json() {  # json FILE PYTHON-EXPR: prints the expression of the parsed JSON j
   python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"
 }
