@@ -268,11 +268,11 @@ ComplexVector Eigenvalues(const Matrix& A, Index* zero_count) {
   Matrix B = A;
   Index zeros = 0;
   if (A.rows() > 0) {
-    const double tol = 1e-9 * std::max(1.0, Eigen::JacobiSVD<Matrix>(A).singularValues()(0));
+    const double tol = 1e-9 * std::max(1.0, Eigen::BDCSVD<Matrix>(A).singularValues()(0));
     // Kublanovskaya's staircase for the eigenvalue 0: deflate the numerical null space by an
     // orthogonal similarity until the remaining block is nonsingular.
     while (B.rows() > 0) {
-      Eigen::JacobiSVD<Matrix> svd(B, Eigen::ComputeFullV);
+      Eigen::BDCSVD<Matrix> svd(B, Eigen::ComputeFullV);
       const Vector& sv = svd.singularValues();  // decreasing
       Index r = 0;
       while (r < sv.size() && sv(sv.size() - 1 - r) <= tol) ++r;

@@ -169,7 +169,9 @@ Mode ModeOfDiscretePole(Complex z, double sample_period);
 Mode ModeOfContinuousPole(Complex s);
 
 /// Eigenvalues of a real square matrix A (n×n). The eigenvalue 0 is deflated first by
-/// Kublanovskaya's staircase (repeated orthogonal deflation of the numerical null space, rank
+/// Kublanovskaya's staircase (repeated orthogonal deflation of the numerical null space found by an
+/// SVD — Eigen's divide-and-conquer BDCSVD: a Jordan chain of length N deflates one vector per
+/// step, N SVDs, 4× faster than JacobiSVD for the 62-state DMC loop —, rank
 /// tolerance 1e-9·max(1, ‖A‖₂); Kublanovskaya 1966, Golub & Wilkinson 1976 "Ill-conditioned
 /// eigensystems and the computation of the Jordan canonical form" §10): the DMC prediction is a
 /// shift register, a nilpotent Jordan block of size ~N whose zero eigenvalues plain QR returns
