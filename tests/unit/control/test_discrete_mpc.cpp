@@ -38,6 +38,25 @@ DesignSettings Weights(const AugmentedModel& m, double q_phi, double q_v, double
   return s;
 }
 
+/// Constrained settings on the lateral model, as most cases here use them: Weights(m, 1, 0.1, 0.01),
+/// Np, Nc, α; |Δu| ≤ 0.035, |u| ≤ u_lim for both inputs, y_lo ≤ y ≤ y_hi over the first n_con samples.
+DiscreteMpcSettings Limited(const AugmentedModel& m, double dt, int Np, int Nc, double alpha, double u_lim,
+                            const Vector& y_lo, const Vector& y_hi, int n_con) {
+  DiscreteMpcSettings st;
+  st.sample_period = dt;
+  st.design = Weights(m, 1.0, 0.1, 0.01);
+  st.design.prediction_horizon = Np;
+  st.design.control_horizon = Nc;
+  st.design.alpha = alpha;
+  st.du_max = Vector::Constant(2, 0.035);
+  st.u_min = Vector::Constant(2, -u_lim);
+  st.u_max = Vector::Constant(2, u_lim);
+  st.y_min = y_lo;
+  st.y_max = y_hi;
+  st.constraint_horizon = n_con;
+  return st;
+}
+
 /// Independent reference: the first gain of the finite-horizon LQ problem
 /// Σ_{j=1}^{Np} xᵀQx + Σ_{j=0}^{Np−1} ΔuᵀRΔu by the backward Riccati recursion (terminal P = Q).
 Matrix FiniteHorizonGain(const Matrix& A, const Matrix& B, const Matrix& Q, const Matrix& R, int Np) {
@@ -134,20 +153,8 @@ TEST_CASE("Discrete MPC: Laguerre moves with a = 0 and N = Nc reproduce the clas
   const auto zoh = models::DiscretizeZoh(plant, dt);
   const auto m = Augment(zoh);
   for (double alpha : {1.0, 1.1}) {
-    DiscreteMpcSettings classical;
-    classical.sample_period = dt;
-    classical.design = Weights(m, 1.0, 0.1, 0.01);
-    classical.design.prediction_horizon = 40;
-    classical.design.control_horizon = 5;
-    classical.design.alpha = alpha;
-    classical.du_max = Vector::Constant(2, 0.035);
-    classical.u_min = Vector::Constant(2, -0.436);
-    classical.u_max = Vector::Constant(2, 0.436);
-    classical.y_min = Vector::Constant(2, -kInf);
-    classical.y_max = Vector::Constant(2, kInf);
-    classical.y_min(0) = -0.785;
-    classical.y_max(0) = 0.6;
-    classical.constraint_horizon = 10;
+    DiscreteMpcSettings classical = Limited(m, dt, 40, 5, alpha, 0.436, (Vector(2) << -0.785, -kInf).finished(),
+                                            (Vector(2) << 0.6, kInf).finished(), 10);
     DiscreteMpcSettings laguerre = classical;
     laguerre.design.laguerre_pole = {0.0, 0.0};
     laguerre.design.terms = {5, 5};
@@ -210,22 +217,12 @@ TEST_CASE("Discrete MPC: limits on u and du and the predicted y hold at every sa
   for (int variant = 0; variant < 4; ++variant) {
     const int lag = variant % 2;
     const double alpha = variant < 2 ? 1.0 : 1.05;
-    DiscreteMpcSettings st;
-    st.sample_period = dt;
-    st.design = Weights(m, 1.0, 0.1, 0.01);
-    st.design.prediction_horizon = 60;
-    st.design.control_horizon = 5;
-    st.design.alpha = alpha;
+    DiscreteMpcSettings st = Limited(m, dt, 60, 5, alpha, 0.3, (Vector(2) << -0.45, -0.15).finished(),
+                                     (Vector(2) << 0.45, 0.15).finished(), 40);
     if (lag) {
       st.design.laguerre_pole = {0.7, 0.7};
       st.design.terms = {4, 4};
     }
-    st.du_max = Vector::Constant(2, 0.035);
-    st.u_min = Vector::Constant(2, -0.3);
-    st.u_max = Vector::Constant(2, 0.3);
-    st.y_min = (Vector(2) << -0.45, -0.15).finished();
-    st.y_max = (Vector(2) << 0.45, 0.15).finished();
-    st.constraint_horizon = 40;
     DiscreteMpcController c(plant, st);
     const auto& d = c.design();
     const Vector r = (Vector(2) << 0.5236, 0.0).finished();  // beyond the bank limit 0.45
@@ -262,17 +259,8 @@ TEST_CASE("Discrete MPC: soft output limits give zero slack when feasible and a 
   const double dt = 0.01;
   const auto zoh = models::DiscretizeZoh(plant, dt);
   const auto m = Augment(zoh);
-  DiscreteMpcSettings hard;
-  hard.sample_period = dt;
-  hard.design = Weights(m, 1.0, 0.1, 0.01);
-  hard.design.prediction_horizon = 50;
-  hard.design.control_horizon = 4;
-  hard.du_max = Vector::Constant(2, 0.035);
-  hard.u_min = Vector::Constant(2, -0.436);
-  hard.u_max = Vector::Constant(2, 0.436);
-  hard.y_min = (Vector(2) << -0.785, -kInf).finished();
-  hard.y_max = (Vector(2) << 0.45, kInf).finished();
-  hard.constraint_horizon = 40;
+  const DiscreteMpcSettings hard = Limited(m, dt, 50, 4, 1.0, 0.436, (Vector(2) << -0.785, -kInf).finished(),
+                                           (Vector(2) << 0.45, kInf).finished(), 40);
   DiscreteMpcSettings soft = hard;
   soft.soft_output_limits = true;
   const Vector r = (Vector(2) << 0.5236, 0.0).finished();
@@ -507,18 +495,8 @@ TEST_CASE("Discrete MPC: move blocks of all ones give exactly the scalar control
   const auto zoh = models::DiscretizeZoh(plant, dt);
   const auto m = Augment(zoh);
   for (double alpha : {1.0, 1.05}) {
-    DiscreteMpcSettings scalar;
-    scalar.sample_period = dt;
-    scalar.design = Weights(m, 1.0, 0.1, 0.01);
-    scalar.design.prediction_horizon = 40;
-    scalar.design.control_horizon = 5;
-    scalar.design.alpha = alpha;
-    scalar.du_max = Vector::Constant(2, 0.035);
-    scalar.u_min = Vector::Constant(2, -0.3);
-    scalar.u_max = Vector::Constant(2, 0.3);
-    scalar.y_min = (Vector(2) << -0.45, -kInf).finished();
-    scalar.y_max = (Vector(2) << 0.45, kInf).finished();
-    scalar.constraint_horizon = 20;
+    const DiscreteMpcSettings scalar = Limited(m, dt, 40, 5, alpha, 0.3, (Vector(2) << -0.45, -kInf).finished(),
+                                               (Vector(2) << 0.45, kInf).finished(), 20);
     DiscreteMpcSettings blocked = scalar;
     blocked.design.control_horizon = 99;  // ignored with blocks
     blocked.design.move_blocks = {1, 1, 1, 1, 1};
@@ -609,18 +587,9 @@ TEST_CASE("Discrete MPC: with move blocks the limits hold at every predicted sam
     return v;
   }();
   for (double alpha : {1.0, 1.05}) {
-    DiscreteMpcSettings st;
-    st.sample_period = dt;
-    st.design = Weights(m, 1.0, 0.1, 0.01);
-    st.design.prediction_horizon = 60;
-    st.design.move_blocks = blocks;
-    st.design.alpha = alpha;
-    st.du_max = Vector::Constant(2, 0.035);
-    st.u_min = Vector::Constant(2, -0.3);
-    st.u_max = Vector::Constant(2, 0.3);
-    st.y_min = (Vector(2) << -0.45, -0.15).finished();
-    st.y_max = (Vector(2) << 0.45, 0.15).finished();
-    st.constraint_horizon = 40;
+    DiscreteMpcSettings st = Limited(m, dt, 60, 3, alpha, 0.3, (Vector(2) << -0.45, -0.15).finished(),
+                                     (Vector(2) << 0.45, 0.15).finished(), 40);
+    st.design.move_blocks = blocks;  // (control_horizon is not used with blocks)
     DiscreteMpcController c(plant, st);
     const auto& d = c.design();
     REQUIRE(d.nz == 10);
