@@ -365,13 +365,7 @@ bool ResumeSkips(const PointStatus& s) {
 
 SweepReport RunSweep(const SweepOptions& o, const std::function<void(const SweepProgress&)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string base_text = [&] {
-    std::ifstream in(o.scenario_path, std::ios::binary);
-    if (!in) throw scenario::ScenarioError(o.scenario_path, "", "cannot open the scenario file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }();
+  const std::string base_text = scenario::ReadScenarioText(o.scenario_path);
   const Grid grid(o.axes);
   PrecheckLoads(o, base_text, grid);
   PrepareDir(o, base_text, grid);
@@ -450,13 +444,7 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
 
 std::size_t EmitJobs(const SweepOptions& o, const std::string& executable,
                      const std::function<void(const std::string&)>& emit) {
-  const std::string base_text = [&] {
-    std::ifstream in(o.scenario_path, std::ios::binary);
-    if (!in) throw scenario::ScenarioError(o.scenario_path, "", "cannot open the scenario file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }();
+  const std::string base_text = scenario::ReadScenarioText(o.scenario_path);
   const Grid grid(o.axes);
   PrecheckLoads(o, base_text, grid);
   PrepareDir(o, base_text, grid);

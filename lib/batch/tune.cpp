@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -25,17 +24,6 @@ namespace uavmpc::batch {
 namespace {
 
 using nlohmann::json;
-
-double JsonNumber(const json& j) {
-  if (j.is_number()) return j.get<double>();
-  if (j.is_boolean()) return j.get<bool>() ? 1.0 : 0.0;
-  if (j.is_string()) {
-    const auto s = j.get<std::string>();
-    if (s == "inf") return HUGE_VAL;
-    if (s == "-inf") return -HUGE_VAL;
-  }
-  return std::nan("");
-}
 
 /// The per-loop margin metrics: name, JSON path in the loop object, whether larger is worse.
 struct MarginField {
@@ -62,30 +50,24 @@ Kpis MarginMetrics(const json& linear) {
     double worst = std::nan("");
     bool any_nan = false;
     for (const auto& l : loops) {
-      const double v = JsonNumber(f.subkey ? l[f.key][f.subkey] : l[f.key]);
+      const double v = io::ReportValue(f.subkey ? l[f.key][f.subkey] : l[f.key]);
       if (std::isnan(v)) any_nan = true;
       else if (std::isnan(worst) || (f.peak ? v > worst : v < worst)) worst = v;
     }
     out.emplace_back(std::string("margins.") + f.name, any_nan ? std::nan("") : worst);
   }
-  out.emplace_back("margins.spectral_radius", JsonNumber(linear["spectral_radius"]));
-  out.emplace_back("margins.closed_loop_stable", JsonNumber(linear["closed_loop_stable"]));
+  out.emplace_back("margins.spectral_radius", io::ReportValue(linear["spectral_radius"]));
+  out.emplace_back("margins.closed_loop_stable", io::ReportValue(linear["closed_loop_stable"]));
   for (const auto& l : loops) {
     const std::string in = l["input"].get<std::string>();
     for (const auto& f : kMarginFields)
-      out.emplace_back("margins." + in + "." + f.name, JsonNumber(f.subkey ? l[f.key][f.subkey] : l[f.key]));
+      out.emplace_back("margins." + in + "." + f.name, io::ReportValue(f.subkey ? l[f.key][f.subkey] : l[f.key]));
   }
   return out;
 }
 
 std::string ValueText(double v, bool integer) {
   return integer ? fmt::format("{}", std::llround(v)) : CsvNumber(v);
-}
-
-json NumOrNull(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? json("inf") : json("-inf");
-  return v;
 }
 
 /// What one evaluation produced, beside what the optimiser sees.
@@ -179,14 +161,7 @@ Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source
 
 TuneResult RunTune(const TuneOptions& o) {
   // --- validation: nothing is optimised before every input is known to be good ---
-  std::string text;
-  {
-    std::ifstream in(o.scenario_path, std::ios::binary);
-    if (!in) throw scenario::ScenarioError(o.scenario_path, "", "cannot open the scenario file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
-  }
+  const std::string text = scenario::ReadScenarioText(o.scenario_path);
   const scenario::Scenario base = scenario::LoadScenarioText(text, o.scenario_path, o.fixed_overrides);
   const std::string base_yaml = scenario::ToYaml(base);
   if (o.parameters.empty()) throw UsageError("tune: give at least one --param KEY=LO:HI[:log]");
@@ -361,7 +336,7 @@ TuneResult RunTune(const TuneOptions& o) {
   j["parameters"] = params;
   j["objective"] = {{"metric", o.objective},
                     {"sense", o.maximize ? "maximize" : "minimize"},
-                    {"best", best ? NumOrNull(best->objective) : json(nullptr)}};
+                    {"best", best ? io::ReportNumber(best->objective) : json(nullptr)}};
   json reqs = json::array();
   for (std::size_t k = 0; k < o.requirements.size(); ++k) {
     const auto& r = o.requirements[k];
@@ -371,7 +346,7 @@ TuneResult RunTune(const TuneOptions& o) {
                     {"metric", r.metric},
                     {"comparison", r.at_most ? "<=" : ">="},
                     {"bound", r.bound},
-                    {"value", NumOrNull(v)},
+                    {"value", io::ReportNumber(v)},
                     {"met", met}});
   }
   j["requirements"] = reqs;
@@ -391,9 +366,9 @@ TuneResult RunTune(const TuneOptions& o) {
     json values = json::object();
     for (std::size_t i = 0; i < n; ++i) values[o.parameters[i].key] = rec.values[i];
     e["parameters"] = values;
-    e["objective"] = NumOrNull(rec.objective);
+    e["objective"] = io::ReportNumber(rec.objective);
     json rv = json::array();
-    for (double v : rec.requirement_values) rv.push_back(NumOrNull(v));
+    for (double v : rec.requirement_values) rv.push_back(io::ReportNumber(v));
     e["requirements"] = rv;
     e["feasible"] = res.history[h].feasible;
     e["error"] = rec.error.empty() ? json(nullptr) : json(rec.error);

@@ -30,15 +30,26 @@ json MatrixRows(const Matrix& m) {
   return rows;
 }
 
+json ReportNumber(double v) {
+  if (std::isinf(v)) return v > 0 ? json("inf") : json("-inf");
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+double ReportValue(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_boolean()) return j.get<bool>() ? 1.0 : 0.0;
+  if (j.is_string()) {
+    const auto s = j.get<std::string>();
+    if (s == "inf") return HUGE_VAL;
+    if (s == "-inf") return -HUGE_VAL;
+  }
+  return std::nan("");
+}
+
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-/// +inf as the string "inf" (a margin without crossing), NaN as null.
-json NumInf(double v) {
-  if (std::isinf(v)) return v > 0 ? json("inf") : json("-inf");
-  return Num(v);
-}
 json ModeJson(const analysis::Mode& m) {
   json j;
   j["z_real"] = m.z.real();
@@ -46,12 +57,12 @@ json ModeJson(const analysis::Mode& m) {
   j["magnitude"] = m.magnitude;
   j["at_origin"] = m.at_origin;
   j["stable"] = m.stable;
-  j["s_real"] = NumInf(m.s.real());
+  j["s_real"] = ReportNumber(m.s.real());
   j["s_imag"] = Num(m.at_origin ? 0.0 : m.s.imag());
   j["damping"] = Num(m.damping);
-  j["natural_frequency"] = NumInf(m.natural_frequency);
-  j["time_constant"] = NumInf(m.time_constant);
-  j[m.stable ? "time_to_half" : "time_to_double"] = NumInf(m.time_to_half_or_double);
+  j["natural_frequency"] = ReportNumber(m.natural_frequency);
+  j["time_constant"] = ReportNumber(m.time_constant);
+  j[m.stable ? "time_to_half" : "time_to_double"] = ReportNumber(m.time_to_half_or_double);
   return j;
 }
 
@@ -117,13 +128,13 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
       json lj;
       lj["input"] = s.plant.inputs[static_cast<std::size_t>(i)].name;
       lj["closed_loop_stable"] = m.closed_loop_stable;
-      lj["gain_margin"] = NumInf(m.gain_margin);
-      lj["gain_margin_db"] = NumInf(analysis::ToDecibel(m.gain_margin));
+      lj["gain_margin"] = ReportNumber(m.gain_margin);
+      lj["gain_margin_db"] = ReportNumber(analysis::ToDecibel(m.gain_margin));
       lj["gain_margin_frequency"] = Num(m.gain_margin_frequency);
-      lj["phase_margin_deg"] = NumInf(m.phase_margin);
+      lj["phase_margin_deg"] = ReportNumber(m.phase_margin);
       lj["phase_margin_frequency"] = Num(m.phase_margin_frequency);
-      lj["delay_margin_s"] = NumInf(m.delay_margin);
-      lj["delay_margin_samples"] = NumInf(m.delay_margin_samples);
+      lj["delay_margin_s"] = ReportNumber(m.delay_margin);
+      lj["delay_margin_samples"] = ReportNumber(m.delay_margin_samples);
       lj["sensitivity_peak"] = Num(m.sensitivity_peak);
       lj["sensitivity_peak_db"] = Num(analysis::ToDecibel(m.sensitivity_peak));
       lj["sensitivity_peak_frequency"] = Num(m.sensitivity_peak_frequency);
@@ -131,9 +142,9 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
       lj["complementary_sensitivity_peak_frequency"] = Num(m.complementary_peak_frequency);
       lj["disk_margin"] = {{"alpha", Num(m.disk_alpha)},
                            {"gain_low", Num(m.disk_gain_low)},
-                           {"gain_high", NumInf(m.disk_gain_high)},
-                           {"gain_low_db", NumInf(analysis::ToDecibel(m.disk_gain_low))},
-                           {"gain_high_db", NumInf(analysis::ToDecibel(m.disk_gain_high))},
+                           {"gain_high", ReportNumber(m.disk_gain_high)},
+                           {"gain_low_db", ReportNumber(analysis::ToDecibel(m.disk_gain_low))},
+                           {"gain_high_db", ReportNumber(analysis::ToDecibel(m.disk_gain_high))},
                            {"phase_deg", Num(m.disk_phase)},
                            {"frequency", Num(m.disk_frequency)},
                            {"skew", 0}};
@@ -213,7 +224,7 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
                         {"grade", analysis::LevelName(f.roll_mode)}};
       j["spiral"] = {{"found", md.spiral_found},
                      {"root", Num(md.spiral_s.real())},
-                     {"time_to_double", NumInf(md.spiral_time_to_double)},
+                     {"time_to_double", ReportNumber(md.spiral_time_to_double)},
                      {"level", f.spiral},
                      {"grade", analysis::LevelName(f.spiral)}};
       if (with_bank)

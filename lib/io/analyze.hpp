@@ -16,6 +16,12 @@ namespace uavmpc::io {
 /// A matrix as a JSON array of rows (r × c → [[…c…] × r]), as MATLAB/Octave jsondecode reads it.
 nlohmann::json MatrixRows(const Matrix& m);
 
+/// The report's number encoding: ±inf as the strings "inf" / "-inf" (a margin without crossing),
+/// NaN as null, finite values as numbers; ReportValue reads it back (booleans as 1/0, anything
+/// else NaN).
+nlohmann::json ReportNumber(double v);
+double ReportValue(const nlohmann::json& j);
+
 /// Everything `analyze` reports. `loop_matrices` adds each broken loop's state space. The design
 /// warnings of the build are stored in *warnings. Throws ScenarioError (design), NumericalError.
 nlohmann::json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_line, bool loop_matrices,

@@ -952,12 +952,16 @@ std::optional<std::string> ScalarAtKeyPath(const std::string& yaml_text, const s
   return node.Scalar();
 }
 
-Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {
+std::string ReadScenarioText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, "", "cannot open the scenario file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return LoadFromText(buffer.str(), path, overrides);
+  return buffer.str();
+}
+
+Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {
+  return LoadFromText(ReadScenarioText(path), path, overrides);
 }
 
 }  // namespace uavmpc::scenario

@@ -25,6 +25,9 @@ class ScenarioError : public std::runtime_error {
 
 /// Reads, applies the overrides ("a.b.c=value", value parsed as YAML), validates. Throws ScenarioError.
 Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides = {});
+/// The text of a scenario file (for LoadScenarioText with changing overrides: sweeps, tune).
+/// Throws ScenarioError "cannot open the scenario file" located at the path.
+std::string ReadScenarioText(const std::string& path);
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
                           const std::vector<std::string>& overrides = {});
 
