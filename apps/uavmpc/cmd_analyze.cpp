@@ -69,9 +69,9 @@ void PrintTables(const json& r) {
     for (auto l = u["limits"].begin(); l != u["limits"].end(); ++l)
       fmt::print("  {:<12} limit {} {}: largest violation {}{}\n", "", l.key(), Val(l.value(), "limit"),
                  Val(l.value(), "largest_violation"),
-                 l.value().contains("violation_duration") ? ", for " + Val(l.value(), "violation_duration") + " s"
-                                                          : ", in " + Val(l.value(), "violation_samples", "{:.0f}") +
-                                                                " samples");
+                 l.value().contains("violation_duration")
+                     ? ", for " + Val(l.value(), "violation_duration") + " s"
+                     : ", in " + Val(l.value(), "violation_samples", "{:.0f}") + " samples");
   }
   fmt::print("\n");
   const auto& lin = r["linear"];
@@ -80,14 +80,14 @@ void PrintTables(const json& r) {
   } else {
     fmt::print("Loop margins (loop broken at each plant input, others closed; {}; Δt = {} s)\n",
                lin["note"].get<std::string>(), Fmt(lin["sample_time"].get<double>()));
-    fmt::print("  {:<10} {:>8} {:>10} {:>8} {:>10} {:>9} {:>8} {:>7} {:>10} {:>16}  {}\n", "input", "GM[dB]", "at[rad/s]",
-               "PM[deg]", "at[rad/s]", "DM[s]", "DM[smp]", "Ms[dB]", "disk GM/PM", "MIL-F-9490D", "");
+    fmt::print("  {:<10} {:>8} {:>10} {:>8} {:>10} {:>9} {:>8} {:>7} {:>10} {:>16}  {}\n", "input", "GM[dB]",
+               "at[rad/s]", "PM[deg]", "at[rad/s]", "DM[s]", "DM[smp]", "Ms[dB]", "disk GM/PM", "MIL-F-9490D", "");
     for (const auto& l : lin["loops"]) {
       const auto& d = l["disk_margin"];
       fmt::print("  {:<10} {:>8} {:>10} {:>8} {:>10} {:>9} {:>8} {:>7} {:>10} {:>16}\n", l["input"].get<std::string>(),
-                 Val(l, "gain_margin_db", "{:.2f}"), Val(l, "gain_margin_frequency"), Val(l, "phase_margin_deg", "{:.1f}"),
-                 Val(l, "phase_margin_frequency"), Val(l, "delay_margin_s"), Val(l, "delay_margin_samples", "{:.2f}"),
-                 Val(l, "sensitivity_peak_db", "{:.2f}"),
+                 Val(l, "gain_margin_db", "{:.2f}"), Val(l, "gain_margin_frequency"),
+                 Val(l, "phase_margin_deg", "{:.1f}"), Val(l, "phase_margin_frequency"), Val(l, "delay_margin_s"),
+                 Val(l, "delay_margin_samples", "{:.2f}"), Val(l, "sensitivity_peak_db", "{:.2f}"),
                  Val(d, "gain_high_db", "{:.1f}") + "/" + Val(d, "phase_deg", "{:.0f}"),
                  l["mil_f_9490d"]["met"].get<bool>() ? "met (6dB/45°)" : "NOT met (6dB/45°)");
     }
@@ -101,8 +101,8 @@ void PrintTables(const json& r) {
       const double si = p["s_imag"].is_null() ? 0.0 : p["s_imag"].get<double>();
       const std::string z = zi > 0 ? fmt::format("{:.6g} ± {:.6g}j", p["z_real"].get<double>(), zi)
                                    : fmt::format("{:.6g}", p["z_real"].get<double>());
-      const std::string s = si != 0 ? fmt::format("{} ± {:.5g}j", Val(p, "s_real", "{:.5g}"), std::abs(si))
-                                    : Val(p, "s_real", "{:.5g}");
+      const std::string s =
+          si != 0 ? fmt::format("{} ± {:.5g}j", Val(p, "s_real", "{:.5g}"), std::abs(si)) : Val(p, "s_real", "{:.5g}");
       fmt::print("  {:>24} {:>9} {:>22} {:>8} {:>11} {:>10}{}\n", z, Val(p, "magnitude", "{:.6f}"), s,
                  Val(p, "damping", "{:.4f}"), Val(p, "natural_frequency"), Val(p, "time_constant"),
                  p["stable"].get<bool>() ? "" : "  UNSTABLE");
@@ -148,8 +148,10 @@ void RegisterAnalyze(CLI::App& app, Context& ctx) {
       std::vector<std::string> warnings;
       const json report = io::AnalyzeScenario(s, ctx.command_line, opt->loop_matrices, &warnings);
       for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-      if (opt->json_output) Emit("-", report.dump(2) + "\n");
-      else PrintTables(report);
+      if (opt->json_output)
+        Emit("-", report.dump(2) + "\n");
+      else
+        PrintTables(report);
       return static_cast<int>(kOk);
     };
   });

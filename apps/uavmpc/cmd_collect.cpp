@@ -25,12 +25,14 @@ void RegisterCollect(CLI::App& app, Context& ctx) {
     ctx.action = [opt] {
       const bool to_stdout = opt->output == "-";
       const auto r = batch::Collect(opt->dir, to_stdout ? "" : opt->output,
-                                    to_stdout ? std::function<void(const std::string&)>(
-                                                    [](const std::string& s) { std::fwrite(s.data(), 1, s.size(), stdout); })
+                                    to_stdout ? std::function<void(const std::string&)>([](const std::string& s) {
+                                      std::fwrite(s.data(), 1, s.size(), stdout);
+                                    })
                                               : std::function<void(const std::string&)>());
       std::fflush(stdout);
       if (!opt->quiet && (r.failed || r.missing))
-        fmt::print(stderr, "warning: {} of {} point(s): {} failed, {} missing (not run, or failed without an exit code)\n",
+        fmt::print(stderr,
+                   "warning: {} of {} point(s): {} failed, {} missing (not run, or failed without an exit code)\n",
                    r.failed + r.missing, r.points, r.failed, r.missing);
       return static_cast<int>(kOk);
     };

@@ -21,7 +21,8 @@ void RegisterCompare(CLI::App& app, Context& ctx) {
     bool no_plot = false, quiet = false;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("compare", "Run one task with several controllers and tabulate their KPIs side by side");
+  auto* cmd =
+      app.add_subcommand("compare", "Run one task with several controllers and tabulate their KPIs side by side");
   cmd->add_option("scenarios", opt->files, "Scenario YAML files (same task, different controllers)")->required();
   cmd->add_option("-o,--output", opt->dir, "Directory for traces, summaries, compare.csv/json and compare.svg");
   cmd->add_option("--set", opt->overrides, "Override a key in every scenario: key.path=value; repeatable")->take_all();
@@ -29,7 +30,8 @@ void RegisterCompare(CLI::App& app, Context& ctx) {
                   "A controller variant of the first scenario, 'LABEL:key.path=value;key.path=value' (its own column, "
                   "run with the common --set overrides then these); repeatable")
       ->take_all();
-  cmd->add_option("--kpi", opt->kpis, "Show only KPIs starting with this prefix in the table (e.g. p. or qp.); repeatable");
+  cmd->add_option("--kpi", opt->kpis,
+                  "Show only KPIs starting with this prefix in the table (e.g. p. or qp.); repeatable");
   cmd->add_flag("--no-plot", opt->no_plot, "Do not draw the overlay plot");
   cmd->add_flag("-q,--quiet", opt->quiet, "No warnings");
   cmd->callback([opt, &ctx] {
@@ -45,18 +47,21 @@ void RegisterCompare(CLI::App& app, Context& ctx) {
       std::fwrite(table.data(), 1, table.size(), stdout);
       std::fflush(stdout);
       for (const auto& e : r.entries)
-        if (e.status != "ok" && !opt->quiet) fmt::print(stderr, "warning: {} ({}) failed: {}\n", e.label, e.file, e.error);
+        if (e.status != "ok" && !opt->quiet)
+          fmt::print(stderr, "warning: {} ({}) failed: {}\n", e.label, e.file, e.error);
       if (!opt->dir.empty() && !opt->no_plot) {
         std::vector<batch::TraceInput> traces;
         for (const auto& e : r.entries)
           if (!e.trace_path.empty()) traces.push_back({e.trace_path, e.label});
         const std::string out = (std::filesystem::path(opt->dir) / "compare.svg").string();
         if (batch::FindOnPath("gnuplot").empty()) {
-          if (!opt->quiet) fmt::print(stderr, "warning: gnuplot is not installed: no overlay plot (apt-get install gnuplot-nox)\n");
+          if (!opt->quiet)
+            fmt::print(stderr, "warning: gnuplot is not installed: no overlay plot (apt-get install gnuplot-nox)\n");
         } else if (!traces.empty()) {
           batch::PlotOptions po;
           po.title = "compare";
-          for (const auto& w : batch::RenderPlot(out, [&](const std::string& tmp) { return batch::TracePlotScript(traces, tmp, po); }))
+          for (const auto& w :
+               batch::RenderPlot(out, [&](const std::string& tmp) { return batch::TracePlotScript(traces, tmp, po); }))
             if (!opt->quiet) fmt::print(stderr, "gnuplot: {}\n", w);
         }
       }

@@ -8,15 +8,15 @@
 #include <nlohmann/json.hpp>
 
 #include "app.hpp"
-#include "json_util.hpp"
 #include "control/dmc/dmc_controller.hpp"
 #include "control/laguerre/laguerre_controller.hpp"
 #include "control/laguerre/laguerre_report.hpp"
 #include "control/lq/lq_controller.hpp"
+#include "control/mpc/discrete_mpc_report.hpp"
 #include "control/pid/pid_controller.hpp"
 #include "estimation/riccati.hpp"
-#include "control/mpc/discrete_mpc_report.hpp"
 #include "exit_codes.hpp"
+#include "json_util.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
 
@@ -59,7 +59,8 @@ json LaguerreReport(const scenario::Scenario& s, const control::LaguerreControll
   j["quadrature_nodes"] = d.quadrature_nodes;
   j["laguerre"] = json::array();
   for (std::size_t k = 0; k < d.basis.size(); ++k)
-    j["laguerre"].push_back({{"input", s.plant.inputs[k].name}, {"pole", d.basis[k].pole}, {"terms", d.basis[k].terms}});
+    j["laguerre"].push_back(
+        {{"input", s.plant.inputs[k].name}, {"pole", d.basis[k].pole}, {"terms", d.basis[k].terms}});
   j["horizon"] = d.horizon;
   j["alpha"] = d.alpha;
   j["beta"] = d.beta;
@@ -113,7 +114,8 @@ json LqReport(const scenario::Scenario& s, const control::LqController& c, bool 
   j["type"] = st.kind;
   std::vector<std::string> order;
   for (const auto& x : s.plant.states) order.push_back(x.name);
-  for (int i = 0; i < t.nt; ++i) order.push_back("z_" + s.plant.outputs[static_cast<std::size_t>(t.tracked[static_cast<std::size_t>(i)])].name);
+  for (int i = 0; i < t.nt; ++i)
+    order.push_back("z_" + s.plant.outputs[static_cast<std::size_t>(t.tracked[static_cast<std::size_t>(i)])].name);
   std::vector<std::string> tracked;
   for (int o : t.tracked) tracked.push_back(s.plant.outputs[static_cast<std::size_t>(o)].name);
   j["state_order"] = order;
@@ -145,9 +147,8 @@ json LqReport(const scenario::Scenario& s, const control::LqController& c, bool 
     j["mode"] = st.finite_horizon ? "finite_horizon" : "receding";
     j["horizon"] = st.horizon;
     j["terminal_weight"] = Rows(S);
-    j["riccati_ode"] = {{"method", "adams"},
-                        {"steps", st.riccati_stats.steps},
-                        {"rhs_evaluations", st.riccati_stats.rhs_evaluations}};
+    j["riccati_ode"] = {
+        {"method", "adams"}, {"steps", st.riccati_stats.steps}, {"rhs_evaluations", st.riccati_stats.rhs_evaluations}};
     j["gain_distance_to_lqr"] = Eigen::JacobiSVD<Matrix>(st.K - care.K).singularValues()(0);
     if (st.finite_horizon) j["time_varying_gains"] = static_cast<int>(st.K_t.size());
   }
@@ -160,16 +161,19 @@ json LqReport(const scenario::Scenario& s, const control::LqController& c, bool 
   if (!stable) out["warnings"].push_back("the nominal sampled closed loop is unstable (|z| >= 1)");
   if (print) {
     fmt::print("{}: {} with integral action on [{}], dt = {} s\n", s.name,
-               st.kind == "lqr" ? (st.discrete ? "discrete LQR (DARE)" : "continuous LQR (CARE), sampled")
-                                : (st.finite_horizon ? "finite-horizon LQ (Riccati ODE)" : "receding-horizon LQ (Riccati ODE)"),
+               st.kind == "lqr"
+                   ? (st.discrete ? "discrete LQR (DARE)" : "continuous LQR (CARE), sampled")
+                   : (st.finite_horizon ? "finite-horizon LQ (Riccati ODE)" : "receding-horizon LQ (Riccati ODE)"),
                fmt::join(tracked, ", "), t.dt);
     fmt::print("  state order [{}]\n", fmt::join(order, ", "));
     PrintMatrix("gain K (u = N_u r - K_x (x - N_x r) - K_z z):", st.K);
     PrintMatrix("feed-forward N_u:", t.Nu);
-    if (st.kind == "lqr") fmt::print("Riccati residual {:.3g}\n", st.riccati_residual);
+    if (st.kind == "lqr")
+      fmt::print("Riccati residual {:.3g}\n", st.riccati_residual);
     else
       fmt::print("T_p = {} s, mode {}, Riccati ODE by CVODE (Adams): {} steps, {} right-hand sides\n", st.horizon,
-                 st.finite_horizon ? "finite_horizon" : "receding", st.riccati_stats.steps, st.riccati_stats.rhs_evaluations);
+                 st.finite_horizon ? "finite_horizon" : "receding", st.riccati_stats.steps,
+                 st.riccati_stats.rhs_evaluations);
     PrintMatrix("continuous LQR gain K_lqr (CARE, same Q, R):", care.K);
     fmt::print("CARE residual {:.3g}\n", care.residual);
     fmt::print("||F(0; T_p) - K_lqr||_2 (S = {}):\n", st.S.norm() > 0 ? "terminal_weight" : "0");
@@ -211,7 +215,10 @@ json MpcReport(const scenario::Scenario& s, const control::DiscreteMpcController
   out["warnings"] = rep.warnings;
   if (print) {
     fmt::print("{}: discrete state-space MPC (Wang ch. 1-4), {} moves, Np = {}", s.name,
-               d.laguerre ? "discrete Laguerre" : d.blocked ? "blocked" : "classical", d.Np);
+               d.laguerre  ? "discrete Laguerre"
+               : d.blocked ? "blocked"
+                           : "classical",
+               d.Np);
     if (!d.laguerre) fmt::print(", Nc = {}", d.Nc);
     if (d.blocked)
       fmt::print(" (blocks [{}] over the horizon, moves at samples [{}])", fmt::join(d.move_blocks, ", "),
@@ -225,8 +232,9 @@ json MpcReport(const scenario::Scenario& s, const control::DiscreteMpcController
       PrintMatrix("DLQR gain of the augmented model for the same Q, R:", rep.K_lqr);
       fmt::print("  ||K_mpc - K_lqr|| / ||K_lqr|| = {:.4g}\n", rep.lqr_distance);
     }
-    fmt::print("cond(H) = {:.4g}\nnominal closed-loop eigenvalues eig(A - B K_mpc) (z-plane), spectral radius {:.6g}:\n",
-               rep.hessian_condition, rep.spectral_radius);
+    fmt::print(
+        "cond(H) = {:.4g}\nnominal closed-loop eigenvalues eig(A - B K_mpc) (z-plane), spectral radius {:.6g}:\n",
+        rep.hessian_condition, rep.spectral_radius);
     for (const auto& z : rep.closed_loop) fmt::print("  {}\n", Complex(z));
     for (const auto& w : rep.warnings) fmt::print("warning: {}\n", w);
   }
@@ -239,7 +247,9 @@ json PidReport(const scenario::Scenario& s, const control::PidController& c, boo
   j["type"] = "pid";
   auto loop = [&](const scenario::PidLoopSpec& L) {
     if (!L.enabled) return json(nullptr);
-    return json{{"output", L.output}, {"input", L.input}, {"kp", L.kp}, {"ki", L.ki}, {"kd", L.kd}, {"tf", L.tf},
+    return json{{"output", L.output},   {"input", L.input},
+                {"kp", L.kp},           {"ki", L.ki},
+                {"kd", L.kd},           {"tf", L.tf},
                 {"washout", L.washout}, {"limit", std::isfinite(L.limit) ? json(L.limit) : json(nullptr)}};
   };
   j["outer"] = loop(p.outer);
@@ -294,7 +304,8 @@ json EstimatorReport(const scenario::Scenario& s, const estimation::KalmanFilter
     PrintMatrix("steady-state filter gain M (x(k|k) = x(k|k-1) + M innovation):", M);
     fmt::print("steady-state posterior standard deviations:");
     for (Index i = 0; i < n; ++i)
-      fmt::print(" {} {:.3g}", s.plant.states[static_cast<std::size_t>(i)].name, std::sqrt(k.steady_posterior_covariance()(i, i)));
+      fmt::print(" {} {:.3g}", s.plant.states[static_cast<std::size_t>(i)].name,
+                 std::sqrt(k.steady_posterior_covariance()(i, i)));
     fmt::print("\nestimation-error eigenvalues eig((I - M C) Phi) (z):\n");
     for (const auto& z : eig) fmt::print("  {}\n", Complex(z));
   }
@@ -321,9 +332,10 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, boo
   out["warnings"] = json::array();
   if (print) {
     fmt::print("{}: step-response (DMC) MPC, legacy cmpc semantics\n", s.name);
-    fmt::print("  N = {}, P = {}, moves at samples [{}], {} QP variable(s), {}\n", d.N, d.P, fmt::join(d.move_times, ", "),
-               d.nv, d.has_constraints ? "constrained" : "unconstrained");
-    fmt::print("  move Hessian condition number {:.4g}{}\n", d.hessian_condition, d.hessian_regularised ? " (regularised)" : "");
+    fmt::print("  N = {}, P = {}, moves at samples [{}], {} QP variable(s), {}\n", d.N, d.P,
+               fmt::join(d.move_times, ", "), d.nv, d.has_constraints ? "constrained" : "unconstrained");
+    fmt::print("  move Hessian condition number {:.4g}{}\n", d.hessian_condition,
+               d.hessian_regularised ? " (regularised)" : "");
     PrintMatrix("  S_N (steady-state gain of the model):", d.S.bottomRows(d.ny));
     PrintMatrix("  first-move gain on a constant reference (K_r):", d.K_reference_now);
     fmt::print("  estimator gains K_1..K_3 per output: ");
@@ -365,7 +377,8 @@ void RegisterInfo(CLI::App& app, Context& ctx) {
       if (setup.settings.estimator) report["estimator"] = EstimatorReport(s, *setup.settings.estimator, !opt->json);
       for (const auto& w : setup.warnings) report["warnings"].push_back(w);
       report["scenario"] = s.name;
-      if (opt->json) fmt::print("{}\n", report.dump(2));
+      if (opt->json)
+        fmt::print("{}\n", report.dump(2));
       else
         for (const auto& w : setup.warnings) fmt::print("warning: {}\n", w);
       return static_cast<int>(kOk);

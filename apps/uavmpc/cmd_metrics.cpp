@@ -115,9 +115,9 @@ int Metrics(const Options& o) {
   };
   fmt::print("{}: {} ({} rows), initial {} ({}), final {} ({})\n", o.path, ycol, t.size(), v("initial_value"),
              out["initial_value_source"].get<std::string>(), v("final_value"), final_source);
-  for (const char* key : {"rise_time", "transient_time", "settling_time", "settling_min", "settling_max",
-                          "overshoot_percent", "undershoot_percent", "peak", "peak_time", "steady_state_error", "iae",
-                          "ise", "itae", "itse"})
+  for (const char* key :
+       {"rise_time", "transient_time", "settling_time", "settling_min", "settling_max", "overshoot_percent",
+        "undershoot_percent", "peak", "peak_time", "steady_state_error", "iae", "ise", "itae", "itse"})
     fmt::print("  {:<20} {}\n", key, v(key));
   for (auto it = inputs.begin(); it != inputs.end(); ++it)
     fmt::print("  {}: control effort {:.6g}, total variation {:.6g}, range [{:.6g}, {:.6g}]\n", it.key(),

@@ -52,7 +52,9 @@ int Plot(const PlotCliOptions& o) {
       const auto cells = batch::ParseCsvRow(header);
       if (cells.size() > 2 && cells[2] != "status") x = cells[2];
     }
-    if (o.ys.empty()) throw batch::UsageError("plot " + o.inputs[0] + ": a sweep plot needs --y KPI (a column of summary.csv, e.g. p.settling_time)");
+    if (o.ys.empty())
+      throw batch::UsageError("plot " + o.inputs[0] +
+                              ": a sweep plot needs --y KPI (a column of summary.csv, e.g. p.settling_time)");
     script = [&o, &po, csv, x](const std::string& out) { return batch::SweepPlotScript(csv, x, o.ys, out, po); };
   } else {
     if (!o.x.empty() || !o.ys.empty()) throw batch::UsageError("plot: --x and --y apply to a sweep directory");
@@ -69,7 +71,8 @@ int Plot(const PlotCliOptions& o) {
     } else {
       for (std::size_t k = 0; k < o.inputs.size(); ++k) {
         if (fs::is_directory(o.inputs[k]))
-          throw batch::UsageError(o.inputs[k] + ": a directory that is neither a sweep (sweep.json) nor a comparison (compare.json)");
+          throw batch::UsageError(o.inputs[k] +
+                                  ": a directory that is neither a sweep (sweep.json) nor a comparison (compare.json)");
         traces.push_back({o.inputs[k], k < o.labels.size() ? o.labels[k] : ""});
       }
     }
@@ -92,14 +95,16 @@ void RegisterPlot(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("plot", "Plot traces (paper Fig. 4 style, overlays) or a KPI of a sweep with gnuplot");
   cmd->add_option("inputs", opt->inputs, "Trace CSV file(s), a sweep directory, or a compare directory")->required();
   cmd->add_option("-o,--output", opt->output, "The figure: .png or .svg")->required();
-  cmd->add_option("--style", opt->style, "Inputs as stairs (zero-order hold, Fig. 4.a) or lines (conventional, Fig. 4.b)")
+  cmd->add_option("--style", opt->style,
+                  "Inputs as stairs (zero-order hold, Fig. 4.a) or lines (conventional, Fig. 4.b)")
       ->check(CLI::IsMember({"stairs", "lines"}));
   cmd->add_option("--label", opt->labels, "Legend label of each trace, in order; repeatable");
   cmd->add_option("--x", opt->x, "Sweep plot: the x column (a grid key; default the first)");
   cmd->add_option("--y", opt->ys, "Sweep plot: the KPI column(s), e.g. p.settling_time; repeatable");
   cmd->add_option("--title", opt->title, "Figure title");
   cmd->add_option("--size", opt->size, "WIDTHxHEIGHT in pixels");
-  cmd->add_option("--script", opt->script, "Write the gnuplot script to this file ('-' for stdout) instead of running gnuplot");
+  cmd->add_option("--script", opt->script,
+                  "Write the gnuplot script to this file ('-' for stdout) instead of running gnuplot");
   cmd->add_flag("-q,--quiet", opt->quiet, "Do not relay gnuplot's warnings");
   cmd->callback([opt, &ctx] { ctx.action = [opt] { return Plot(*opt); }; });
 }

@@ -23,10 +23,10 @@ struct RunOptions {
 void PrintReport(const scenario::Scenario& s, const io::RunOutput& out) {
   const auto& json = out.summary;
   const auto& trace = out.result.trace;
-  fmt::print(stderr, "{}: {} samples of {} s, QP solved {} / infeasible {} / fallbacks {}, controller step mean {:.3g} us\n",
-             s.name, trace.num_rows(), s.simulation.sample_time, out.result.stats.qp_solved,
-             out.result.stats.qp_infeasible, out.result.stats.fallbacks,
-             json["controller_step_time_us"]["mean"].get<double>());
+  fmt::print(
+      stderr, "{}: {} samples of {} s, QP solved {} / infeasible {} / fallbacks {}, controller step mean {:.3g} us\n",
+      s.name, trace.num_rows(), s.simulation.sample_time, out.result.stats.qp_solved, out.result.stats.qp_infeasible,
+      out.result.stats.fallbacks, json["controller_step_time_us"]["mean"].get<double>());
   for (const auto& o : s.plant.outputs) {
     const auto& m = json["outputs"][o.name];
     auto show = [&](const char* key) {

@@ -108,7 +108,8 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
                  o.dir);
   }
   if (o.verbose)
-    fmt::print(stderr, "sweep: {} point(s), {} ok, {} failed, {} resumed, in {:.3f} s ({:.0f} runs/s, {} thread(s)): {}\n",
+    fmt::print(stderr,
+               "sweep: {} point(s), {} ok, {} failed, {} resumed, in {:.3f} s ({:.0f} runs/s, {} thread(s)): {}\n",
                report.points, report.ok, report.failed, report.skipped, report.wall_s,
                (report.points - report.skipped) / std::max(report.wall_s, 1e-9), so.jobs, report.summary_csv);
   return kOk;
@@ -118,17 +119,20 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
 
 void RegisterSweep(CLI::App& app, Context& ctx) {
   auto opt = std::make_shared<SweepCliOptions>();
-  auto* cmd = app.add_subcommand("sweep", "Run a scenario over a grid of parameters, one directory and one summary row per point");
+  auto* cmd = app.add_subcommand(
+      "sweep", "Run a scenario over a grid of parameters, one directory and one summary row per point");
   cmd->add_option("scenario", opt->scenario, "Scenario YAML file")->required();
   cmd->add_option("--grid", opt->grids,
                   "key.path=v1,v2,... or key.path=start:step:stop (inclusive), values as YAML; ';' separates "
                   "values that contain commas; repeatable (Cartesian product, the last varies fastest)")
       ->take_all();
   cmd->add_option("--sweep-file", opt->sweep_file, "File with one grid spec per line ('#' comments)");
-  cmd->add_option("--set", opt->overrides, "Override a scenario key for every point: key.path=value; repeatable")->take_all();
+  cmd->add_option("--set", opt->overrides, "Override a scenario key for every point: key.path=value; repeatable")
+      ->take_all();
   cmd->add_option("-o,--output", opt->dir, "Sweep directory (must be new or empty, unless --resume)")->required();
   cmd->add_option("-j,--jobs", opt->jobs, "Parallel runs (threads); 0: one per core")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--resume", opt->resume, "Continue the sweep in DIR: skip finished points (ok, or failed for the scenario or numerically)");
+  cmd->add_flag("--resume", opt->resume,
+                "Continue the sweep in DIR: skip finished points (ok, or failed for the scenario or numerically)");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress bar, no warnings");
   cmd->add_flag("-v,--verbose", opt->verbose, "Report counts, time and rate at the end");
   cmd->add_flag("--no-traces", opt->no_traces, "Do not write trace.csv per point (summaries only)");

@@ -83,7 +83,8 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
 void RegisterTune(CLI::App& app, Context& ctx) {
   auto opt = std::make_shared<TuneCliOptions>();
   auto* cmd = app.add_subcommand(
-      "tune", "Tune numeric scenario parameters: minimise a run metric subject to requirements (NLopt, derivative-free)");
+      "tune",
+      "Tune numeric scenario parameters: minimise a run metric subject to requirements (NLopt, derivative-free)");
   cmd->add_option("scenario", opt->scenario, "Scenario YAML file")->required();
   cmd->add_option("--param", opt->params,
                   "KEY=LO:HI or KEY=LO:HI:log (optimise log10), optionally @X0 (start; default: the scenario's value "
@@ -94,14 +95,16 @@ void RegisterTune(CLI::App& app, Context& ctx) {
                   "Metric to minimise: a summary KPI as sweep names it (p.iae, delta_a.control_effort, ...) or a loop "
                   "margin (margins.gain_margin_db, margins.<input>.phase_margin_deg, ...)");
   cmd->add_option("--maximize", opt->maximize, "Metric to maximise instead (e.g. margins.phase_margin_deg)");
-  cmd->add_option("--require", opt->requirement_specs, "Requirement METRIC<=V or METRIC>=V (cobyla only); repeatable")->take_all();
+  cmd->add_option("--require", opt->requirement_specs, "Requirement METRIC<=V or METRIC>=V (cobyla only); repeatable")
+      ->take_all();
   cmd->add_option("--algorithm", opt->algorithm,
                   "cobyla (NLOPT_LN_COBYLA, takes requirements), bobyqa, neldermead, sbplx (bounds only)")
       ->capture_default_str();
   cmd->add_option("--max-evals", opt->max_evals, "Maximum number of evaluations (runs)")->capture_default_str();
   cmd->add_option("--xtol", opt->xtol, "Stop when a step is below XTOL times each parameter's range (in its scale)")
       ->capture_default_str();
-  cmd->add_option("-o,--output", opt->output, "Write the best point's scenario (effective YAML; `uavmpc run` reproduces it)");
+  cmd->add_option("-o,--output", opt->output,
+                  "Write the best point's scenario (effective YAML; `uavmpc run` reproduces it)");
   cmd->add_option("--report", opt->report, "Write the report JSON (parameters, best point, requirements, history)");
   cmd->add_option("--history", opt->history, "Write every evaluation as CSV");
   cmd->add_option("--set", opt->overrides, "Override a scenario key for every evaluation: key.path=value; repeatable")

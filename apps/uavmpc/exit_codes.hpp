@@ -3,11 +3,11 @@
 namespace uavmpc::app {
 enum ExitCode : int {
   kOk = 0,
-  kScenarioError = 2,   ///< the scenario (file, YAML, schema, values, --set) is invalid
-  kNumericalError = 3,  ///< a computation failed at run time (integrator failure, …)
-  kIoError = 4,         ///< an output file could not be written, or an input file read
-  kNoFeasiblePoint = 5, ///< tune: no evaluated point meets every requirement (the report is still written)
-  kUsageError = 64,     ///< bad command-line usage (EX_USAGE)
-  kInternalError = 70,  ///< a bug: please report it (EX_SOFTWARE)
+  kScenarioError = 2,    ///< the scenario (file, YAML, schema, values, --set) is invalid
+  kNumericalError = 3,   ///< a computation failed at run time (integrator failure, …)
+  kIoError = 4,          ///< an output file could not be written, or an input file read
+  kNoFeasiblePoint = 5,  ///< tune: no evaluated point meets every requirement (the report is still written)
+  kUsageError = 64,      ///< bad command-line usage (EX_USAGE)
+  kInternalError = 70,   ///< a bug: please report it (EX_SOFTWARE)
 };
 }  // namespace uavmpc::app

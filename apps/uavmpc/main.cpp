@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("uavmpc ") + UAVMPC_VERSION + " (" + UAVMPC_GIT_REVISION + ")");
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune), 64 usage error,\n"
+      "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune), 64 usage "
+      "error,\n"
       "69 gnuplot missing (plot), 70 internal error.");
 
   app::Context ctx;

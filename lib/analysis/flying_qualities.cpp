@@ -29,20 +29,28 @@ Level AtMost(double x, double l1, double l2, double l3) {
 
 const char* ToString(FlightPhase phase) {
   switch (phase) {
-    case FlightPhase::kA: return "A";
-    case FlightPhase::kB: return "B";
-    case FlightPhase::kC: return "C";
+    case FlightPhase::kA:
+      return "A";
+    case FlightPhase::kB:
+      return "B";
+    case FlightPhase::kC:
+      return "C";
   }
   return "?";
 }
 
 std::string LevelName(Level level) {
   switch (level) {
-    case 1: return "Level 1";
-    case 2: return "Level 2";
-    case 3: return "Level 3";
-    case 4: return "worse than Level 3";
-    default: return "not graded";
+    case 1:
+      return "Level 1";
+    case 2:
+      return "Level 2";
+    case 3:
+      return "Level 3";
+    case 4:
+      return "worse than Level 3";
+    default:
+      return "not graded";
   }
 }
 
@@ -73,9 +81,12 @@ double TimeToBankAngle(FlightPhase phase) { return phase == FlightPhase::kC ? 30
 
 Level GradeTimeToBank(FlightPhase phase, double t) {
   switch (phase) {
-    case FlightPhase::kA: return AtMost(t, 1.3, 1.7, 2.6);
-    case FlightPhase::kB: return AtMost(t, 1.7, 2.5, 3.4);
-    case FlightPhase::kC: return AtMost(t, 1.3, 1.8, 2.6);
+    case FlightPhase::kA:
+      return AtMost(t, 1.3, 1.7, 2.6);
+    case FlightPhase::kB:
+      return AtMost(t, 1.7, 2.5, 3.4);
+    case FlightPhase::kC:
+      return AtMost(t, 1.3, 1.8, 2.6);
   }
   return 0;
 }
@@ -164,8 +175,10 @@ LateralModes IdentifyLateralModes(const Matrix& A, bool continuous, double dt, c
   }
   m.roll_time_constant = m.roll_found && m.roll_s.real() < 0 ? -1.0 / m.roll_s.real() : kNaN;
   // A root within 1e-9 1/s of 0 is neutral (e.g. the bank angle of a roll-rate loop): T2 = +inf.
-  if (m.spiral_found) m.spiral_time_to_double = m.spiral_s.real() > 1e-9 ? std::log(2.0) / m.spiral_s.real() : kInf;
-  else m.spiral_time_to_double = kNaN;
+  if (m.spiral_found)
+    m.spiral_time_to_double = m.spiral_s.real() > 1e-9 ? std::log(2.0) / m.spiral_s.real() : kInf;
+  else
+    m.spiral_time_to_double = kNaN;
   return m;
 }
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "core/types.hpp"
 #include "analysis/linear_loop.hpp"
+#include "core/types.hpp"
 
 namespace uavmpc::analysis {
 
@@ -64,14 +64,13 @@ struct LateralModes {
   bool dutch_roll_found = false, roll_found = false, spiral_found = false;
   Complex dutch_roll_s, roll_s, spiral_s;
   double dutch_roll_zeta = 0, dutch_roll_wn = 0, dutch_roll_zeta_wn = 0;
-  double roll_time_constant = 0;  ///< τ_R = −1/s_roll [s] (NaN if the roll root is unstable)
+  double roll_time_constant = 0;     ///< τ_R = −1/s_roll [s] (NaN if the roll root is unstable)
   double spiral_time_to_double = 0;  ///< ln 2/s_spiral if unstable, +inf if stable
 };
 
 /// A: the continuous system (n×n, continuous = true) or the discrete closed-loop matrix
 /// (continuous = false, sample_period > 0). roles index into A's states.
-LateralModes IdentifyLateralModes(const Matrix& A, bool continuous, double sample_period,
-                                  const LateralStates& roles);
+LateralModes IdentifyLateralModes(const Matrix& A, bool continuous, double sample_period, const LateralStates& roles);
 
 struct FlyingQualities {
   FlightPhase phase = FlightPhase::kB;
@@ -81,7 +80,6 @@ struct FlyingQualities {
 };
 /// Grades the identified modes, and the time to bank when one was simulated (empty: not graded;
 /// NaN: simulated but the bank angle was never reached, Level 4).
-FlyingQualities GradeFlyingQualities(FlightPhase phase, const LateralModes& modes,
-                                     std::optional<double> time_to_bank);
+FlyingQualities GradeFlyingQualities(FlightPhase phase, const LateralModes& modes, std::optional<double> time_to_bank);
 
 }  // namespace uavmpc::analysis

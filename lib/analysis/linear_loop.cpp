@@ -37,8 +37,8 @@ void CheckLoop(const SampledPlant& plant, const control::LinearControllerModel& 
   const Index m = plant.Gamma.cols();
   const Index nc = c.A.rows();
   const Index ny = c.feeds_back_state ? plant.num_model_states : plant.C.rows();
-  UAVMPC_DEMAND(c.A.cols() == nc && c.By.rows() == nc && c.C.cols() == nc && c.C.rows() == m &&
-                    c.Dy.rows() == m && c.By.cols() == ny && c.Dy.cols() == ny,
+  UAVMPC_DEMAND(c.A.cols() == nc && c.By.rows() == nc && c.C.cols() == nc && c.C.rows() == m && c.Dy.rows() == m &&
+                    c.By.cols() == ny && c.Dy.cols() == ny,
                 "the controller's matrices do not match the plant (" + std::to_string(m) + " inputs, " +
                     std::to_string(ny) + " measurements)");
   UAVMPC_DEMAND(std::abs(c.sample_period - plant.sample_period) <= 1e-9 * plant.sample_period,
@@ -134,8 +134,7 @@ ControlPath ControlPathOf(const sim::PlantModel& pm) {
   return path;
 }
 
-SampledPlant SamplePlant(const models::ContinuousLti& plant, const std::vector<double>& input_delays,
-                         double dt) {
+SampledPlant SamplePlant(const models::ContinuousLti& plant, const std::vector<double>& input_delays, double dt) {
   UAVMPC_DEMAND(std::isfinite(dt) && dt > 0.0, "the sample period must be > 0");
   const Index n = plant.num_states(), m = plant.num_inputs(), p = plant.num_outputs();
   UAVMPC_DEMAND(input_delays.empty() || static_cast<Index>(input_delays.size()) == m,
@@ -177,15 +176,17 @@ SampledPlant SamplePlant(const models::ContinuousLti& plant, const std::vector<d
     // Place a row-vector coefficient g (n) on "u_c(k − lag)": the input itself or a buffer state.
     auto place = [&](const Vector& g, int lag) {
       if (n == 0 || g.isZero(0.0)) return;
-      if (lag == 0) sp.Gamma.block(0, c, n, 1) += g;
-      else sp.Phi.block(0, offset[cc] + lag - 1, n, 1) += g;
+      if (lag == 0)
+        sp.Gamma.block(0, c, n, 1) += g;
+      else
+        sp.Phi.block(0, offset[cc] + lag - 1, n, 1) += g;
     };
     if (n > 0) {
       const Vector b = plant.B().col(c);
       const auto [phi1, g1] = Zoh(plant.A(), b, dt - tau);  // u_c(k−d) over [t_k+τ, t_{k+1})
       place(g1, d);
       if (tau > 0.0) {
-        const auto g2 = Zoh(plant.A(), b, tau).second;      // u_c(k−d−1) over [t_k, t_k+τ)
+        const auto g2 = Zoh(plant.A(), b, tau).second;  // u_c(k−d−1) over [t_k, t_k+τ)
         place(phi1 * g2, d + 1);
       }
     }

@@ -36,14 +36,15 @@ using ComplexVector = Eigen::VectorXcd;
 /// Dead time θ_c of input c = d_c Δt + τ_c, d_c = ⌊θ_c/Δt⌋, 0 ≤ τ_c < Δt. Whole samples are
 /// z^{−d} buffer states b_{c,i} = u_c(k−i); a fractional part τ_c by the modified ZOH
 /// (Franklin, Powell & Workman, "Digital Control of Dynamic Systems", 3rd ed., §4.3.4, the
-/// modified z-transform / "Γ1, Γ2" form of a fractional input delay): over [t_k, t_k+τ) the plant sees u_c(k−d−1), over [t_k+τ, t_{k+1}) u_c(k−d):
+/// modified z-transform / "Γ1, Γ2" form of a fractional input delay): over [t_k, t_k+τ) the plant sees u_c(k−d−1), over
+/// [t_k+τ, t_{k+1}) u_c(k−d):
 ///   x(k+1) = e^{AΔt} x(k) + Σ_c [Γ_2,c u_c(k−d_c−1) + Γ_1,c u_c(k−d_c)],
 ///   Γ_1,c = ∫_0^{Δt−τ} e^{Aσ} dσ B_c,   Γ_2,c = e^{A(Δt−τ)} ∫_0^{τ} e^{Aσ} dσ B_c.
 /// Exact (no Padé approximation): the sampled response equals the simulator's at every t_k.
 struct SampledPlant {
-  Matrix Phi;    ///< (n+nb) × (n+nb)
-  Matrix Gamma;  ///< (n+nb) × m
-  Matrix C;      ///< p × (n+nb)
+  Matrix Phi;                  ///< (n+nb) × (n+nb)
+  Matrix Gamma;                ///< (n+nb) × m
+  Matrix C;                    ///< p × (n+nb)
   Index num_model_states = 0;  ///< n (the first states of ξ are x)
   double sample_period = 0.0;
   std::vector<int> whole_sample_delays;   ///< d_c per input
@@ -53,7 +54,7 @@ struct SampledPlant {
 /// The path from the control inputs u to the outputs y of the simulator's plant (its model states
 /// and the first nu inputs; the disturbance filters are not driven by u), with u's dead times.
 struct ControlPath {
-  models::ContinuousLti plant;  ///< A n×n, B n×nu, C p×n, D p×nu
+  models::ContinuousLti plant;       ///< A n×n, B n×nu, C p×n, D p×nu
   std::vector<double> input_delays;  ///< nu entries, or empty
 };
 ControlPath ControlPathOf(const sim::PlantModel& plant);
@@ -77,8 +78,7 @@ struct SisoDiscrete {
 /// The loop transfer L_i(z) at plant input i (see the conventions above), states [ξ_plant; ξ_c]:
 ///   A_L = [Φ + Γ P D_y M, Γ P C_c; B_y M, A_c],  B_L = [Γ e_i; 0],  C_L = −e_iᵀ [D_y M, C_c],
 /// with P = I − e_i e_iᵀ (every other input closed). Closing v = −(−w) gives ClosedLoopMatrix.
-SisoDiscrete BreakLoopAtInput(const SampledPlant& plant, const control::LinearControllerModel& controller,
-                              Index input);
+SisoDiscrete BreakLoopAtInput(const SampledPlant& plant, const control::LinearControllerModel& controller, Index input);
 
 /// Frequency response of a SISO discrete system, O(n²) per frequency after one O(n³) reduction
 /// of A to Hessenberg form (Laub 1981, "Efficient multivariable frequency response computations").
@@ -104,8 +104,8 @@ struct Crossing {
 };
 
 struct MarginOptions {
-  int points_per_decade = 400;   ///< logarithmic grid density
-  double lowest_fraction = 1e-5; ///< grid from lowest_fraction·π/Δt to π/Δt
+  int points_per_decade = 400;    ///< logarithmic grid density
+  double lowest_fraction = 1e-5;  ///< grid from lowest_fraction·π/Δt to π/Δt
 };
 
 /// Stability margins of one loop (MATLAB margin/allmargin and Seiler, Packard & Gahinet, "An
@@ -161,7 +161,7 @@ struct Mode {
   Complex s;
   double magnitude = 0.0;  ///< |z|
   double damping = 0.0, natural_frequency = 0.0, time_constant = 0.0, time_to_half_or_double = 0.0;
-  bool stable = true;      ///< |z| < 1
+  bool stable = true;  ///< |z| < 1
   bool at_origin = false;
 };
 Mode ModeOfDiscretePole(Complex z, double sample_period);

@@ -15,32 +15,29 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 void DemandTimeVector(const Eigen::Ref<const Vector>& t, const char* caller) {
   const std::string who(caller);
   if (t.size() < 2) {
-    throw InvalidArgument(who + ": the time vector needs at least 2 samples, got " +
-                          std::to_string(t.size()));
+    throw InvalidArgument(who + ": the time vector needs at least 2 samples, got " + std::to_string(t.size()));
   }
   if (!t.allFinite()) throw InvalidArgument(who + ": the time vector has non-finite entries");
   for (Index k = 0; k + 1 < t.size(); ++k) {
     if (!(t[k + 1] > t[k])) {
-      throw InvalidArgument(who + ": the time vector is not strictly increasing at index " +
-                            std::to_string(k + 1));
+      throw InvalidArgument(who + ": the time vector is not strictly increasing at index " + std::to_string(k + 1));
     }
   }
 }
 
-void DemandSignal(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& s,
-                  const char* caller, const char* name) {
+void DemandSignal(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& s, const char* caller,
+                  const char* name) {
   const std::string who(caller);
   if (s.size() != t.size()) {
-    throw InvalidArgument(who + ": " + name + " has " + std::to_string(s.size()) +
-                          " samples but t has " + std::to_string(t.size()));
+    throw InvalidArgument(who + ": " + name + " has " + std::to_string(s.size()) + " samples but t has " +
+                          std::to_string(t.size()));
   }
   if (!s.allFinite()) throw InvalidArgument(who + ": " + name + " has non-finite entries");
 }
 
 /// First time (absolute) at which x reaches `level` going upward (x[k] >= level), linearly
 /// interpolated; index of the first sample at or above the level in *index (or -1). NaN if never.
-double FirstUpCrossing(const Eigen::Ref<const Vector>& t, const Vector& x, double level,
-                       Index* index) {
+double FirstUpCrossing(const Eigen::Ref<const Vector>& t, const Vector& x, double level, Index* index) {
   for (Index k = 0; k < x.size(); ++k) {
     if (x[k] >= level) {
       *index = k;
@@ -55,8 +52,7 @@ double FirstUpCrossing(const Eigen::Ref<const Vector>& t, const Vector& x, doubl
 
 /// Time from t(0) after which |y - center| <= band for the rest of the record, interpolated at the
 /// last exit from the band. 0 if inside throughout; NaN if the last sample is outside.
-double LastBandExit(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y,
-                    double center, double band) {
+double LastBandExit(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double center, double band) {
   const Index K = y.size();
   if (std::abs(y[K - 1] - center) > band) return kNaN;
   Index j = -1;
@@ -78,20 +74,17 @@ double Simpson(double f0, double fm, double f1, double h) { return h * (f0 + 4.0
 
 }  // namespace
 
-StepInfo ComputeStepInfo(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y,
-                         double y_init, double y_final, const StepInfoOptions& options) {
+StepInfo ComputeStepInfo(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double y_init,
+                         double y_final, const StepInfoOptions& options) {
   DemandTimeVector(t, __func__);
   DemandSignal(t, y, __func__, "y");
-  UAVMPC_DEMAND(std::isfinite(y_init) && std::isfinite(y_final),
-                "y_init and y_final must be finite");
+  UAVMPC_DEMAND(std::isfinite(y_init) && std::isfinite(y_final), "y_init and y_final must be finite");
   const double st = options.settling_threshold;
   const double lo = options.rise_low;
   const double hi = options.rise_high;
-  UAVMPC_DEMAND(st > 0.0 && st < 1.0,
-                "settling_threshold must lie in (0, 1), got " + std::to_string(st));
-  UAVMPC_DEMAND(lo >= 0.0 && lo < hi && hi <= 1.0,
-                "rise limits must satisfy 0 <= rise_low < rise_high <= 1, got [" +
-                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  UAVMPC_DEMAND(st > 0.0 && st < 1.0, "settling_threshold must lie in (0, 1), got " + std::to_string(st));
+  UAVMPC_DEMAND(lo >= 0.0 && lo < hi && hi <= 1.0, "rise limits must satisfy 0 <= rise_low < rise_high <= 1, got [" +
+                                                       std::to_string(lo) + ", " + std::to_string(hi) + "]");
 
   const Index K = y.size();
   const double t0 = t[0];
@@ -144,8 +137,7 @@ StepInfo ComputeStepInfo(const Eigen::Ref<const Vector>& t, const Eigen::Ref<con
   return info;
 }
 
-IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t,
-                                       const Eigen::Ref<const Vector>& r,
+IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& r,
                                        const Eigen::Ref<const Vector>& y) {
   DemandTimeVector(t, __func__);
   DemandSignal(t, r, __func__, "r");
@@ -183,8 +175,7 @@ IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t,
   return out;
 }
 
-double ControlEffort(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u,
-                     bool zero_order_hold) {
+double ControlEffort(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u, bool zero_order_hold) {
   DemandTimeVector(t, __func__);
   DemandSignal(t, u, __func__, "u");
   double sum = 0.0;

@@ -63,15 +63,15 @@ struct StepInfoOptions {
 ///                  signal is attained at a sample).
 ///  steady_state_error  y_final - y(t_end).
 struct StepInfo {
-  double rise_time, transient_time, settling_time, settling_min, settling_max, overshoot /*%*/,
-      undershoot /*%*/, peak, peak_time, steady_state_error /* y_final - y(t_end) */;
+  double rise_time, transient_time, settling_time, settling_min, settling_max, overshoot /*%*/, undershoot /*%*/, peak,
+      peak_time, steady_state_error /* y_final - y(t_end) */;
 };
 
 /// Step-response characteristics of the record (t, y), see StepInfo for the definitions.
 /// t: K >= 2 finite, strictly increasing samples; y: size K, finite; y_init, y_final finite.
 /// Throws InvalidArgument on bad sizes, non-increasing t, non-finite values or bad options.
-StepInfo ComputeStepInfo(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y,
-                         double y_init, double y_final, const StepInfoOptions& options = {});
+StepInfo ComputeStepInfo(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double y_init,
+                         double y_final, const StepInfoOptions& options = {});
 
 /// Integral error indices, e = r - y, tau = t - t(0).
 struct IntegralIndices {
@@ -88,8 +88,7 @@ struct IntegralIndices {
 /// e_k^2 (which overestimates int e^2 by h (e_{k+1} - e_k)^2 / 6 per interval); for IAE without a
 /// sign change inside an interval it coincides with the trapezoid rule.
 /// t: K >= 2 finite, strictly increasing; r, y: size K, finite.
-IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t,
-                                       const Eigen::Ref<const Vector>& r,
+IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& r,
                                        const Eigen::Ref<const Vector>& y);
 
 /// Control effort int u^2 dt over [t(0), t(K-1)].
@@ -100,8 +99,7 @@ IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t,
 ///                           sum h (u_k^2 + u_k u_{k+1} + u_{k+1}^2) / 3 (not the trapezoid rule on
 ///                           u_k^2, which exceeds it by h (u_{k+1} - u_k)^2 / 6 per interval).
 /// t: K >= 2 finite, strictly increasing; u: size K, finite.
-double ControlEffort(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u,
-                     bool zero_order_hold);
+double ControlEffort(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u, bool zero_order_hold);
 
 /// Total variation sum_{k=0}^{K-2} |u_{k+1} - u_k|. u: K >= 1 finite entries (K = 1 gives 0).
 double TotalVariation(const Eigen::Ref<const Vector>& u);

@@ -25,8 +25,8 @@ void Demand(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y
 double Tolerance(double limit) { return 1e-9 * std::max(1.0, std::abs(limit)); }
 }  // namespace
 
-LimitViolation ComputeLimitViolation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y,
-                                     double limit, bool upper, bool held) {
+LimitViolation ComputeLimitViolation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double limit,
+                                     bool upper, bool held) {
   Demand(t, y, "ComputeLimitViolation");
   UAVMPC_DEMAND(!std::isnan(limit), "the limit must not be NaN");
   LimitViolation v;

@@ -14,19 +14,18 @@ namespace uavmpc::analysis {
 /// How far and how long a signal went beyond one limit. Values within the tolerance
 /// tol = 1e-9·max(1, |limit|) of the limit count as on it (a hard-constrained input sits there).
 struct LimitViolation {
-  double largest = 0.0;   ///< max over the record of the excess beyond the limit (≥ 0; 0 if none)
-  double duration = 0.0;  ///< total time beyond limit + tol [s], exact for the interpolant
+  double largest = 0.0;     ///< max over the record of the excess beyond the limit (≥ 0; 0 if none)
+  double duration = 0.0;    ///< total time beyond limit + tol [s], exact for the interpolant
   double first_time = 0.0;  ///< τ = t − t(0) at which it first went beyond (NaN if never)
 };
 
 /// Excess y − limit (upper = true) or limit − y (upper = false). limit may be ±inf (no violation).
-LimitViolation ComputeLimitViolation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y,
-                                     double limit, bool upper, bool held);
+LimitViolation ComputeLimitViolation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double limit,
+                                     bool upper, bool held);
 
 /// Total time a held signal u sits at or beyond one of its limits lo ≤ hi (|u − limit| ≤ tol or
 /// beyond; tol as above) — "time in saturation" [s]. Infinite limits never saturate.
-double TimeInSaturation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u, double lo,
-                        double hi);
+double TimeInSaturation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u, double lo, double hi);
 
 /// Move-limit check on the per-sample moves du (|du_k| ≤ move_max): the largest excess
 /// max(|du_k| − move_max, 0) and the number of samples beyond move_max + tol.

@@ -27,7 +27,8 @@ std::vector<std::string> Lines(const std::string& text) {
 }
 
 /// Top-level sections of emitted YAML: key → [first line, end line).
-std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> Sections(const std::vector<std::string>& lines) {
+std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> Sections(
+    const std::vector<std::string>& lines) {
   std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> s;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const auto& l = lines[i];
@@ -49,8 +50,10 @@ std::string ValueOf(const std::string& line) {
   std::string t = b == std::string::npos ? "" : line.substr(b);
   if (t.rfind("- ", 0) == 0) return "'" + t + "'";
   const auto colon = t.find(": ");
-  if (colon != std::string::npos && t[0] != '{' && t[0] != '[') t = t.substr(colon + 2);
-  else if (!t.empty() && t.back() == ':') t = "(a map)";
+  if (colon != std::string::npos && t[0] != '{' && t[0] != '[')
+    t = t.substr(colon + 2);
+  else if (!t.empty() && t.back() == ':')
+    t = "(a map)";
   return t.empty() ? "(nothing)" : t;
 }
 
@@ -122,7 +125,8 @@ std::string FirstTaskDifference(const std::string& yaml_a, const std::string& ya
       if (ea && eb) break;
       if (!ea && !eb && la[a0 + k] == lb[b0 + k]) continue;
       const std::string path = !ea ? YamlLinePath(yaml_a, a0 + k) : YamlLinePath(yaml_b, b0 + k);
-      return fmt::format("{}: {} vs {}", path, ea ? "(nothing)" : ValueOf(la[a0 + k]), eb ? "(nothing)" : ValueOf(lb[b0 + k]));
+      return fmt::format("{}: {} vs {}", path, ea ? "(nothing)" : ValueOf(la[a0 + k]),
+                         eb ? "(nothing)" : ValueOf(lb[b0 + k]));
     }
   }
   for (const auto& [key, range] : sb)
@@ -249,8 +253,12 @@ CompareResult RunCompare(const CompareOptions& o) {
       maps.emplace_back(e.kpis.begin(), e.kpis.end());
       nlohmann::json k = nlohmann::json::object();
       for (const auto& [name, v] : e.kpis) k[name] = std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
-      j["controllers"].push_back({{"label", e.label}, {"file", e.file}, {"status", e.status},
-                                  {"exit_code", e.exit_code}, {"error", e.error}, {"kpis", k}});
+      j["controllers"].push_back({{"label", e.label},
+                                  {"file", e.file},
+                                  {"status", e.status},
+                                  {"exit_code", e.exit_code},
+                                  {"error", e.error},
+                                  {"kpis", k}});
     }
     for (const auto& name : r.kpi_names) {
       std::vector<std::string> c{name};

@@ -12,7 +12,8 @@
 /// DIR/compare.csv (rows = KPIs, columns = `kpi` then one per controller; rows `status`,
 /// `exit_code`, `file` first), DIR/compare.json ({"controllers": [{label, file, status, exit_code,
 /// error, kpis: {name: value|null}}], "kpis": [names]}). Files in DIR are replaced (like `run -o`).
-/// A label is the scenario's name (a variant's own label), made unique with `-2`, `-3`, … and restricted to [A-Za-z0-9_.-].
+/// A label is the scenario's name (a variant's own label), made unique with `-2`, `-3`, … and restricted to
+/// [A-Za-z0-9_.-].
 #include <string>
 #include <vector>
 
@@ -41,8 +42,8 @@ CompareVariant ParseVariant(const std::string& text);
 struct CompareOptions {
   std::vector<std::string> files;
   std::vector<CompareVariant> variants;  ///< after the files, each applied to files[0]
-  std::vector<std::string> overrides;  ///< applied to every scenario
-  std::string dir;                     ///< empty: run and tabulate only, write nothing
+  std::vector<std::string> overrides;    ///< applied to every scenario
+  std::string dir;                       ///< empty: run and tabulate only, write nothing
   std::string command_line;
 };
 

@@ -93,11 +93,14 @@ std::vector<std::string> SplitGridValues(const std::string& values) {
         if (c == quote) quote = 0;
         continue;
       }
-      if (c == '\'' || c == '"') quote = c;
-      else if (c == '[' || c == '{') ++depth;
+      if (c == '\'' || c == '"')
+        quote = c;
+      else if (c == '[' || c == '{')
+        ++depth;
       else if (c == ']' || c == '}') {
         if (--depth < 0) throw GridError(fmt::format("unbalanced '{}' in '{}'", c, values));
-      } else if (depth == 0) at_top_level(i, c);
+      } else if (depth == 0)
+        at_top_level(i, c);
     }
     if (quote) throw GridError(fmt::format("unterminated quote in '{}'", values));
     if (depth != 0) throw GridError(fmt::format("unbalanced brackets in '{}'", values));

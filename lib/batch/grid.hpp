@@ -22,8 +22,8 @@
 /// Point order: the axes in the order given, the LAST axis varying fastest (like nested loops, or
 /// Python's itertools.product). Point i's value on axis a is the mixed-radix digit of i.
 #include <cstddef>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

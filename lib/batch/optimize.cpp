@@ -55,7 +55,8 @@ struct State {
       return nullptr;
     }
     if (h.eval.ok && h.eval.constraints.size() != options->num_constraints) {
-      error = std::make_exception_ptr(std::logic_error("Optimize: the evaluation returned the wrong number of constraints"));
+      error = std::make_exception_ptr(
+          std::logic_error("Optimize: the evaluation returned the wrong number of constraints"));
       nlopt_force_stop(opt);
       return nullptr;
     }
@@ -109,27 +110,41 @@ bool TakesConstraints(Algorithm a) { return Info(a).constraints; }
 
 std::string NloptResultName(int code) {
   switch (code) {
-    case NLOPT_FAILURE: return "NLOPT_FAILURE";
-    case NLOPT_INVALID_ARGS: return "NLOPT_INVALID_ARGS";
-    case NLOPT_OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
-    case NLOPT_ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
-    case NLOPT_FORCED_STOP: return "NLOPT_FORCED_STOP";
-    case NLOPT_SUCCESS: return "NLOPT_SUCCESS";
-    case NLOPT_STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
-    case NLOPT_FTOL_REACHED: return "NLOPT_FTOL_REACHED";
-    case NLOPT_XTOL_REACHED: return "NLOPT_XTOL_REACHED";
-    case NLOPT_MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
-    case NLOPT_MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
-    default: return "NLOPT_UNKNOWN_RESULT_" + std::to_string(code);
+    case NLOPT_FAILURE:
+      return "NLOPT_FAILURE";
+    case NLOPT_INVALID_ARGS:
+      return "NLOPT_INVALID_ARGS";
+    case NLOPT_OUT_OF_MEMORY:
+      return "NLOPT_OUT_OF_MEMORY";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "NLOPT_ROUNDOFF_LIMITED";
+    case NLOPT_FORCED_STOP:
+      return "NLOPT_FORCED_STOP";
+    case NLOPT_SUCCESS:
+      return "NLOPT_SUCCESS";
+    case NLOPT_STOPVAL_REACHED:
+      return "NLOPT_STOPVAL_REACHED";
+    case NLOPT_FTOL_REACHED:
+      return "NLOPT_FTOL_REACHED";
+    case NLOPT_XTOL_REACHED:
+      return "NLOPT_XTOL_REACHED";
+    case NLOPT_MAXEVAL_REACHED:
+      return "NLOPT_MAXEVAL_REACHED";
+    case NLOPT_MAXTIME_REACHED:
+      return "NLOPT_MAXTIME_REACHED";
+    default:
+      return "NLOPT_UNKNOWN_RESULT_" + std::to_string(code);
   }
 }
 
 OptimizeResult Optimize(const OptimizeOptions& o, const std::function<Evaluation(const std::vector<double>&)>& f) {
   const std::size_t n = o.start.size();
-  if (n == 0 || o.lower.size() != n || o.upper.size() != n) throw UsageError("Optimize: bounds and start differ in size");
+  if (n == 0 || o.lower.size() != n || o.upper.size() != n)
+    throw UsageError("Optimize: bounds and start differ in size");
   for (std::size_t i = 0; i < n; ++i) {
     if (!(o.lower[i] < o.upper[i])) throw UsageError("Optimize: a lower bound is not below its upper bound");
-    if (!(o.start[i] >= o.lower[i] && o.start[i] <= o.upper[i])) throw UsageError("Optimize: the start is outside the bounds");
+    if (!(o.start[i] >= o.lower[i] && o.start[i] <= o.upper[i]))
+      throw UsageError("Optimize: the start is outside the bounds");
   }
   if (o.max_evals < 1) throw UsageError("the maximum number of evaluations must be at least 1");
   if (o.num_constraints > 0 && !TakesConstraints(o.algorithm))

@@ -38,12 +38,12 @@ enum class Algorithm { kCobyla, kBobyqa, kNelderMead, kSbplx };
 
 /// "cobyla", "bobyqa", "neldermead", "sbplx" (case-insensitive). Throws UsageError listing them.
 Algorithm ParseAlgorithm(const std::string& name);
-std::string AlgorithmName(Algorithm a);           ///< the short name above
-std::string AlgorithmNloptName(Algorithm a);      ///< e.g. "NLOPT_LN_COBYLA"
+std::string AlgorithmName(Algorithm a);       ///< the short name above
+std::string AlgorithmNloptName(Algorithm a);  ///< e.g. "NLOPT_LN_COBYLA"
 bool TakesConstraints(Algorithm a);
 
 struct Evaluation {
-  bool ok = true;                   ///< false: the point failed (objective and constraints meaningless)
+  bool ok = true;  ///< false: the point failed (objective and constraints meaningless)
   double objective = 0.0;
   std::vector<double> constraints;  ///< g_i(x); met when ≤ 0
   std::string error;                ///< why it failed
@@ -53,8 +53,8 @@ struct OptimizeOptions {
   Algorithm algorithm = Algorithm::kCobyla;
   std::vector<double> lower, upper, start;  ///< the optimiser's variables
   std::size_t num_constraints = 0;
-  int max_evals = 100;                      ///< NLopt's maxeval (objective evaluations)
-  double xtol = 1e-6;                       ///< NLopt xtol_abs per variable = xtol · (upper − lower)
+  int max_evals = 100;  ///< NLopt's maxeval (objective evaluations)
+  double xtol = 1e-6;   ///< NLopt xtol_abs per variable = xtol · (upper − lower)
   double penalty = 1e10;
 };
 
@@ -65,10 +65,10 @@ struct HistoryEntry {
 };
 
 struct OptimizeResult {
-  int nlopt_code = 0;             ///< nlopt_result
-  std::string nlopt_code_name;    ///< e.g. "NLOPT_XTOL_REACHED"
+  int nlopt_code = 0;           ///< nlopt_result
+  std::string nlopt_code_name;  ///< e.g. "NLOPT_XTOL_REACHED"
   std::vector<HistoryEntry> history;
-  std::ptrdiff_t best = -1;       ///< index into history (see above), -1 if no evaluation was ok
+  std::ptrdiff_t best = -1;  ///< index into history (see above), -1 if no evaluation was ok
   bool best_feasible = false;
 };
 

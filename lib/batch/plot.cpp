@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -79,9 +79,12 @@ std::string DidYouMean(const std::string& name, const std::vector<std::string>& 
 std::string GnuplotQuote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
-    if (c == '\'') q += "''";
-    else if (c == '\n') q += ' ';
-    else q += c;
+    if (c == '\'')
+      q += "''";
+    else if (c == '\n')
+      q += ' ';
+    else
+      q += c;
   }
   return q + "'";
 }
@@ -110,8 +113,7 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
       if (c.rfind("u_", 0) == 0) add(inputs, c.substr(2));
     }
   }
-  if (outputs.empty() && inputs.empty())
-    throw UsageError(traces[0].path + ": no y_* or u_* columns to plot");
+  if (outputs.empty() && inputs.empty()) throw UsageError(traces[0].path + ": no y_* or u_* columns to plot");
   const int panels = static_cast<int>(outputs.size() + inputs.size());
   const int w = o.width > 0 ? o.width : 900;
   const int h = o.height > 0 ? o.height : std::max(500, 250 * panels);
@@ -135,8 +137,8 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
       const auto& d = data[k];
       const std::string file = GnuplotQuote(traces[k].path);
       if (d.has_column("y_" + y))
-        parts.push_back(fmt::format("{} skip 1 using 1:{} with lines lw 2 lc {} title {}", file,
-                                    d.column("y_" + y) + 1, k + 1, series_title("y_" + y, k)));
+        parts.push_back(fmt::format("{} skip 1 using 1:{} with lines lw 2 lc {} title {}", file, d.column("y_" + y) + 1,
+                                    k + 1, series_title("y_" + y, k)));
       if (d.has_column("r_" + y) && (k == 0 || !SameColumn(data[0], d, "r_" + y)))
         parts.push_back(fmt::format("{} skip 1 using 1:{} with lines lw 1 dt 2 lc {} title {}", file,
                                     d.column("r_" + y) + 1, k == 0 ? "rgb 'black'" : std::to_string(k + 1),
@@ -168,9 +170,9 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
   if (!std::getline(in, line)) throw IoError(summary_csv + ": empty");
   const auto header = ParseCsvRow(line);
   auto find = [&](const std::string& name, const char* option) -> std::size_t {
-    for (const std::string& n : {name, name.rfind("outputs.", 0) == 0   ? name.substr(8)
+    for (const std::string& n : {name, name.rfind("outputs.", 0) == 0  ? name.substr(8)
                                        : name.rfind("inputs.", 0) == 0 ? name.substr(7)
-                                                                        : name}) {
+                                                                       : name}) {
       const auto it = std::find(header.begin(), header.end(), n);
       if (it != header.end()) return static_cast<std::size_t>(it - header.begin());
     }
@@ -264,14 +266,17 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
       ++block;
     }
   }
-  if (!any) throw UsageError(fmt::format("plot: {} has no ok point with a defined {}", summary_csv, fmt::join(ys, ", ")));
+  if (!any)
+    throw UsageError(fmt::format("plot: {} has no ok point with a defined {}", summary_csv, fmt::join(ys, ", ")));
   s += "set grid\nset key outside right top\n";
-  s += fmt::format("set title {}\n", GnuplotQuote(o.title.empty() ? fs::path(summary_csv).parent_path().string() : o.title));
+  s += fmt::format("set title {}\n",
+                   GnuplotQuote(o.title.empty() ? fs::path(summary_csv).parent_path().string() : o.title));
   s += fmt::format("set xlabel {}\nset ylabel {}\n", GnuplotQuote(header[xc]),
                    GnuplotQuote(ys.size() == 1 ? header[yc[0]] : "KPI"));
   if (!numeric) {
     std::vector<std::string> tics;
-    for (std::size_t i = 0; i < categories.size(); ++i) tics.push_back(fmt::format("{} {}", GnuplotQuote(categories[i]), i));
+    for (std::size_t i = 0; i < categories.size(); ++i)
+      tics.push_back(fmt::format("{} {}", GnuplotQuote(categories[i]), i));
     s += fmt::format("set xtics ({})\nset xrange [-0.5:{}]\n", fmt::join(tics, ", "), categories.size() - 0.5);
   }
   s += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nset output\n";
@@ -296,14 +301,14 @@ std::vector<std::string> RenderPlot(const std::string& output,
                                     const std::function<std::string(const std::string& tmp_output)>& script_for) {
   const std::string gnuplot = FindOnPath("gnuplot");
   if (gnuplot.empty())
-    throw ToolMissing("gnuplot is not installed (not found on PATH); install it (Debian: apt-get install gnuplot-nox), "
-                      "or write the script with --script FILE and run it elsewhere");
+    throw ToolMissing(
+        "gnuplot is not installed (not found on PATH); install it (Debian: apt-get install gnuplot-nox), "
+        "or write the script with --script FILE and run it elsewhere");
   // The temporary file keeps the extension (the script's terminal depends on it).
   const fs::path out_path(output);
-  const std::string tmp =
-      (out_path.parent_path() / fmt::format(".{}.tmp-{}{}", out_path.stem().string(), ::getpid(),
-                                            out_path.extension().string()))
-          .string();
+  const std::string tmp = (out_path.parent_path() / fmt::format(".{}.tmp-{}{}", out_path.stem().string(), ::getpid(),
+                                                                out_path.extension().string()))
+                              .string();
   const std::string script_path = tmp + ".gp", err_path = tmp + ".err";
   {
     std::ofstream probe(tmp, std::ios::binary);
@@ -341,9 +346,10 @@ std::vector<std::string> RenderPlot(const std::string& output,
   if (!ok || fs::file_size(tmp, ec) == 0 || ec) {
     std::string text;
     for (const auto& m : messages) text += "\n  " + m;
-    throw PlotFailed(fmt::format("gnuplot failed on the generated script ({}){}",
-                                 WIFEXITED(status) ? fmt::format("exit code {}", WEXITSTATUS(status)) : "killed by a signal",
-                                 text.empty() ? "; no output written" : text));
+    throw PlotFailed(
+        fmt::format("gnuplot failed on the generated script ({}){}",
+                    WIFEXITED(status) ? fmt::format("exit code {}", WEXITSTATUS(status)) : "killed by a signal",
+                    text.empty() ? "; no output written" : text));
   }
   if (std::rename(tmp.c_str(), output.c_str()) != 0) throw IoError(output + ": cannot write");
   return messages;

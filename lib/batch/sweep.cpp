@@ -94,7 +94,8 @@ nlohmann::json ReadSweepJson(const std::string& dir) {
 Grid GridFromJson(const nlohmann::json& j, const std::string& where) {
   try {
     std::vector<GridAxis> axes;
-    for (const auto& a : j.at("grid")) axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
+    for (const auto& a : j.at("grid"))
+      axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
     Grid g(axes);
     if (g.num_points() != j.at("points").get<std::size_t>()) throw UsageError(where + ": inconsistent point count");
     return g;
@@ -119,8 +120,8 @@ void PrepareDir(const SweepOptions& o, const std::string& base_text, const Grid&
       if (have.value(key, nlohmann::json()) == want[key]) continue;
       const std::string what = std::string(key) == "scenario_fnv1a64"
                                    ? fmt::format("the scenario {} has changed since the sweep started", o.scenario_path)
-                                   : fmt::format("{} differs (sweep: {}, now: {})", key, have.value(key, nlohmann::json()).dump(),
-                                                 want[key].dump());
+                                   : fmt::format("{} differs (sweep: {}, now: {})", key,
+                                                 have.value(key, nlohmann::json()).dump(), want[key].dump());
       throw UsageError(fmt::format("--resume {}: not the same sweep: {}", o.dir, what));
     }
     return;
@@ -310,13 +311,16 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
 }  // namespace
 
 std::string ShellQuote(const std::string& arg) {
-  if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%") ==
-                          std::string::npos)
+  if (!arg.empty() &&
+      arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%") ==
+          std::string::npos)
     return arg;
   std::string q = "'";
   for (char c : arg) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
   }
   return q + "'";
 }
@@ -360,7 +364,8 @@ PointStatus ReadPointStatus(const std::string& point_dir) {
 }
 
 bool ResumeSkips(const PointStatus& s) {
-  return s.status == "ok" || (s.status == "failed" && (s.exit_code == kPointScenario || s.exit_code == kPointNumerical));
+  return s.status == "ok" ||
+         (s.status == "failed" && (s.exit_code == kPointScenario || s.exit_code == kPointNumerical));
 }
 
 SweepReport RunSweep(const SweepOptions& o, const std::function<void(const SweepProgress&)>& progress) {
@@ -395,8 +400,10 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
       std::lock_guard<std::mutex> lock(mu);
       ++done;
       if (skipped) ++report.skipped;
-      if (st.status == "ok") ++report.ok;
-      else ++report.failed;
+      if (st.status == "ok")
+        ++report.ok;
+      else
+        ++report.failed;
       if (st.warnings > 0) ++report.with_warnings;
       if (st.status != "ok" && i < lowest_failed) {
         lowest_failed = i;
@@ -495,8 +502,10 @@ CollectReport Collect(const std::string& dir, const std::string& output,
   std::unique_ptr<StreamFile> file;
   if (!sink) file = std::make_unique<StreamFile>(report.output);
   auto line = [&](const std::string& s) {
-    if (sink) sink(s + "\n");
-    else file->Line(s);
+    if (sink)
+      sink(s + "\n");
+    else
+      file->Line(s);
   };
   auto header = FixedHeader(grid);
   header.insert(header.end(), names.begin(), names.end());

@@ -45,10 +45,10 @@ struct SweepOptions {
   std::vector<std::string> fixed_overrides;  ///< `--set`, applied to every point before the grid's
   std::vector<GridAxis> axes;
   std::string dir;
-  int jobs = 1;                 ///< worker threads (≥ 1)
-  bool resume = false;          ///< continue the sweep in a non-empty dir (it must be the same sweep)
+  int jobs = 1;         ///< worker threads (≥ 1)
+  bool resume = false;  ///< continue the sweep in a non-empty dir (it must be the same sweep)
   bool write_traces = true;
-  std::string command_line;     ///< for sweep.json and each point's provenance
+  std::string command_line;  ///< for sweep.json and each point's provenance
 };
 
 struct SweepProgress {
@@ -60,9 +60,9 @@ struct SweepReport {
   std::size_t points = 0, ok = 0, failed = 0, skipped = 0;  ///< skipped: finished earlier (--resume)
   std::size_t with_warnings = 0;
   double wall_s = 0.0;
-  bool rebuilt = false;           ///< summary.csv rebuilt because KPI columns differed between points
-  std::string summary_csv;        ///< its path
-  std::string first_failure;      ///< "point 3 (key=v): message" of the lowest failed index
+  bool rebuilt = false;       ///< summary.csv rebuilt because KPI columns differed between points
+  std::string summary_csv;    ///< its path
+  std::string first_failure;  ///< "point 3 (key=v): message" of the lowest failed index
 };
 
 /// Runs the sweep. `progress` (may be empty) is called from the calling thread about every 100 ms

@@ -51,8 +51,10 @@ Kpis MarginMetrics(const json& linear) {
     bool any_nan = false;
     for (const auto& l : loops) {
       const double v = io::ReportValue(f.subkey ? l[f.key][f.subkey] : l[f.key]);
-      if (std::isnan(v)) any_nan = true;
-      else if (std::isnan(worst) || (f.peak ? v > worst : v < worst)) worst = v;
+      if (std::isnan(v))
+        any_nan = true;
+      else if (std::isnan(worst) || (f.peak ? v > worst : v < worst))
+        worst = v;
     }
     out.emplace_back(std::string("margins.") + f.name, any_nan ? std::nan("") : worst);
   }
@@ -66,9 +68,7 @@ Kpis MarginMetrics(const json& linear) {
   return out;
 }
 
-std::string ValueText(double v, bool integer) {
-  return integer ? fmt::format("{}", std::llround(v)) : CsvNumber(v);
-}
+std::string ValueText(double v, bool integer) { return integer ? fmt::format("{}", std::llround(v)) : CsvNumber(v); }
 
 /// What one evaluation produced, beside what the optimiser sees.
 struct PointRecord {
@@ -266,7 +266,8 @@ TuneResult RunTune(const TuneOptions& o) {
         return std::nan("");  // a KPI this point's summary lacks
       };
       rec.objective = value(o.objective);
-      for (std::size_t k = 0; k < o.requirements.size(); ++k) rec.requirement_values[k] = value(o.requirements[k].metric);
+      for (std::size_t k = 0; k < o.requirements.size(); ++k)
+        rec.requirement_values[k] = value(o.requirements[k].metric);
       if (std::isnan(rec.objective)) {
         rec.error = "the objective " + o.objective + " is undefined at this point";
       } else if (std::isinf(rec.objective)) {
@@ -386,7 +387,8 @@ TuneResult RunTune(const TuneOptions& o) {
     out.best_overrides = overrides_of(best->values);
     out.tuned_yaml = scenario::ToYaml(scenario::LoadScenarioText(text, o.scenario_path, out.best_overrides));
     json bo = json::array();
-    for (std::size_t i = o.fixed_overrides.size(); i < out.best_overrides.size(); ++i) bo.push_back(out.best_overrides[i]);
+    for (std::size_t i = o.fixed_overrides.size(); i < out.best_overrides.size(); ++i)
+      bo.push_back(out.best_overrides[i]);
     j["best_overrides"] = bo;
   }
   return out;

@@ -64,8 +64,8 @@ struct TuneOptions {
   std::string scenario_path;
   std::vector<std::string> fixed_overrides;  ///< `--set`, before the parameters
   std::vector<TuneParameter> parameters;
-  std::string objective;                     ///< metric to minimise (or maximise)
-  bool maximize = false;                     ///< maximise the objective (NLopt minimises its negative)
+  std::string objective;  ///< metric to minimise (or maximise)
+  bool maximize = false;  ///< maximise the objective (NLopt minimises its negative)
   std::vector<Requirement> requirements;
   Algorithm algorithm = Algorithm::kCobyla;
   int max_evals = 60;
@@ -82,10 +82,10 @@ Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source
 bool IsMarginMetric(const std::string& name);
 
 struct TuneResult {
-  nlohmann::json report;      ///< the --report JSON
-  std::string tuned_yaml;     ///< the best point's effective scenario (empty if no point ran)
-  std::string history_csv;    ///< the --history CSV
-  bool feasible = false;      ///< the best point meets every requirement
+  nlohmann::json report;    ///< the --report JSON
+  std::string tuned_yaml;   ///< the best point's effective scenario (empty if no point ran)
+  std::string history_csv;  ///< the --history CSV
+  bool feasible = false;    ///< the best point meets every requirement
   std::vector<std::string> best_overrides;
 };
 

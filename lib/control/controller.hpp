@@ -20,10 +20,10 @@ const char* ToString(StepStatus status);
 
 struct StepInfo {
   StepStatus status = StepStatus::kUnconstrained;
-  int iterations = 0;      ///< QP iterations (0 without a QP)
-  int active = 0;          ///< active constraints at the solution
-  double slack = 0.0;      ///< soft-output-limit slack ε ≥ 0 (0 when hard or none)
-  bool fallback = false;   ///< the QP failed and the documented fallback was applied
+  int iterations = 0;     ///< QP iterations (0 without a QP)
+  int active = 0;         ///< active constraints at the solution
+  double slack = 0.0;     ///< soft-output-limit slack ε ≥ 0 (0 when hard or none)
+  bool fallback = false;  ///< the QP failed and the documented fallback was applied
 };
 
 /// The controller as a discrete LTI system when no constraint is active (for linear analysis:

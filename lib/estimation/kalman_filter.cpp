@@ -61,8 +61,9 @@ KalmanFilter::KalmanFilter(KalmanSettings settings) : s_(std::move(settings)) {
     x0_ = full;
   }
   UAVMPC_DEMAND(x0_.size() == na, "the initial estimate must have n (or n + p) entries");
-  if (s_.initial_covariance.size()) UAVMPC_DEMAND(s_.initial_covariance.rows() == na && s_.initial_covariance.cols() == na,
-                                                  "the initial covariance must be n(+p)×n(+p)");
+  if (s_.initial_covariance.size())
+    UAVMPC_DEMAND(s_.initial_covariance.rows() == na && s_.initial_covariance.cols() == na,
+                  "the initial covariance must be n(+p)×n(+p)");
   // Per-step storage.
   Pprior_ = X_;
   Ppost_ = Xpost_;

@@ -29,15 +29,15 @@ namespace uavmpc::estimation {
 Matrix DiscretiseProcessNoise(const Matrix& A, const Matrix& W, double dt);
 
 struct KalmanSettings {
-  models::DiscreteLti model;       ///< Φ, Γ, C (p×n, the measured rows), D (p×m)
-  Matrix process_noise;            ///< Q_d (n×n), per sample
-  Matrix measurement_noise;        ///< R_d (p×p) > 0, per sample
-  bool time_varying = false;       ///< covariance recursion; else the steady-state gain
+  models::DiscreteLti model;  ///< Φ, Γ, C (p×n, the measured rows), D (p×m)
+  Matrix process_noise;       ///< Q_d (n×n), per sample
+  Matrix measurement_noise;   ///< R_d (p×p) > 0, per sample
+  bool time_varying = false;  ///< covariance recursion; else the steady-state gain
   bool output_disturbance = false;
-  Matrix disturbance_noise;        ///< Q_dist (p×p), with output_disturbance
-  Vector initial_estimate;         ///< x̂(0|−1) (n, or n + p with disturbance states; empty: 0)
-  Matrix initial_covariance;       ///< P(0|−1) (empty: the steady-state X)
-  std::vector<int> measured;       ///< indices of the measured outputs in the measurement vector passed to Update
+  Matrix disturbance_noise;   ///< Q_dist (p×p), with output_disturbance
+  Vector initial_estimate;    ///< x̂(0|−1) (n, or n + p with disturbance states; empty: 0)
+  Matrix initial_covariance;  ///< P(0|−1) (empty: the steady-state X)
+  std::vector<int> measured;  ///< indices of the measured outputs in the measurement vector passed to Update
 };
 
 class KalmanFilter {
@@ -52,15 +52,15 @@ class KalmanFilter {
   /// Returns x̂(k|k) of the plant states (n; without the disturbance states). Allocation-free.
   const Vector& Update(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Vector>& u_prev);
 
-  Index num_states() const { return n_; }            ///< n (plant states)
+  Index num_states() const { return n_; }                  ///< n (plant states)
   Index num_filter_states() const { return Phi_.rows(); }  ///< n (+ p)
   const Vector& estimate() const { return xhat_out_; }
-  const Vector& full_estimate() const { return xpost_; }   ///< [x̂; d̂](k|k)
-  const Matrix& steady_prior_covariance() const { return X_; }      ///< X (filter DARE)
+  const Vector& full_estimate() const { return xpost_; }                ///< [x̂; d̂](k|k)
+  const Matrix& steady_prior_covariance() const { return X_; }          ///< X (filter DARE)
   const Matrix& steady_posterior_covariance() const { return Xpost_; }  ///< (I − M C) X
-  const Matrix& steady_gain() const { return M_ss_; }               ///< M (n(+p)×p)
-  const Matrix& gain() const { return M_; }                         ///< M_k of the last update
-  const Matrix& posterior_covariance() const { return Ppost_; }     ///< P(k|k) (time-varying)
+  const Matrix& steady_gain() const { return M_ss_; }                   ///< M (n(+p)×p)
+  const Matrix& gain() const { return M_; }                             ///< M_k of the last update
+  const Matrix& posterior_covariance() const { return Ppost_; }         ///< P(k|k) (time-varying)
   double dare_residual() const { return residual_; }
   const Matrix& Phi() const { return Phi_; }
   const Matrix& Gamma() const { return Gamma_; }

@@ -9,11 +9,10 @@
 extern "C" {
 // SLICOT SB02MD (Fortran 77): solution of the continuous- or discrete-time algebraic Riccati
 // equation by the Schur vectors method. Trailing arguments: hidden lengths of the CHARACTER*1 args.
-void sb02md_(const char* dico, const char* hinv, const char* uplo, const char* scal, const char* sort,
-             const int* n, double* a, const int* lda, double* g, const int* ldg, double* q, const int* ldq,
-             double* rcond, double* wr, double* wi, double* s, const int* lds, double* u, const int* ldu,
-             int* iwork, double* dwork, const int* ldwork, int* bwork, int* info, std::size_t, std::size_t,
-             std::size_t, std::size_t, std::size_t);
+void sb02md_(const char* dico, const char* hinv, const char* uplo, const char* scal, const char* sort, const int* n,
+             double* a, const int* lda, double* g, const int* ldg, double* q, const int* ldq, double* rcond, double* wr,
+             double* wi, double* s, const int* lds, double* u, const int* ldu, int* iwork, double* dwork,
+             const int* ldwork, int* bwork, int* info, std::size_t, std::size_t, std::size_t, std::size_t, std::size_t);
 }
 
 namespace uavmpc::estimation {
@@ -42,9 +41,8 @@ Matrix Solve(char dico, const Matrix& A, const Matrix& G, const Matrix& Q, doubl
   const int lds = 2 * n, ldwork = static_cast<int>(dwork.size());
   int info = 0;
   const char hinv = 'I', uplo = 'U', scal = 'G', sort = 'S';
-  sb02md_(&dico, &hinv, &uplo, &scal, &sort, &n, a.data(), &n, g.data(), &n, q.data(), &n, &rcond, wr.data(),
-          wi.data(), s.data(), &lds, u.data(), &lds, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1,
-          1, 1);
+  sb02md_(&dico, &hinv, &uplo, &scal, &sort, &n, a.data(), &n, g.data(), &n, q.data(), &n, &rcond, wr.data(), wi.data(),
+          s.data(), &lds, u.data(), &lds, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
   if (info != 0) {
     static const char* reasons[] = {"",
                                     "the matrix A is singular (discrete case)",
@@ -75,8 +73,7 @@ RiccatiResult SolveCare(const Matrix& A, const Matrix& B, const Matrix& Q, const
                          std::to_string(ev.real().maxCoeff()) + ")");
   const Matrix residual = A.transpose() * res.X + res.X * A - res.X * G * res.X + Q;
   res.residual = residual.norm() / std::max(1.0, Q.norm() + res.X.norm() * A.norm());
-  if (!(res.residual < 1e-8))
-    throw NumericalError("CARE residual " + std::to_string(res.residual) + " exceeds 1e-8");
+  if (!(res.residual < 1e-8)) throw NumericalError("CARE residual " + std::to_string(res.residual) + " exceeds 1e-8");
   return res;
 }
 
@@ -91,11 +88,9 @@ RiccatiResult SolveDare(const Matrix& A, const Matrix& B, const Matrix& Q, const
   if (!(ev.cwiseAbs().maxCoeff() < 1))
     throw NumericalError("DARE: the solution found does not stabilise A − B K (max |λ| = " +
                          std::to_string(ev.cwiseAbs().maxCoeff()) + ")");
-  const Matrix residual =
-      A.transpose() * res.X * A - res.X - A.transpose() * res.X * B * res.K + Q;
+  const Matrix residual = A.transpose() * res.X * A - res.X - A.transpose() * res.X * B * res.K + Q;
   res.residual = residual.norm() / std::max(1.0, Q.norm() + res.X.norm() * A.squaredNorm());
-  if (!(res.residual < 1e-8))
-    throw NumericalError("DARE residual " + std::to_string(res.residual) + " exceeds 1e-8");
+  if (!(res.residual < 1e-8)) throw NumericalError("DARE residual " + std::to_string(res.residual) + " exceeds 1e-8");
   return res;
 }
 

@@ -12,10 +12,10 @@
 namespace uavmpc::estimation {
 
 struct RiccatiResult {
-  Matrix X;                ///< n×n stabilising solution
-  Matrix K;                ///< m×n optimal gain
-  double residual = 0.0;   ///< ‖equation(X)‖_F / max(1, ‖Q‖_F + ‖X‖_F ‖A‖_F)
-  double rcond = 0.0;      ///< SLICOT's reciprocal condition estimate of the solution's linear system
+  Matrix X;               ///< n×n stabilising solution
+  Matrix K;               ///< m×n optimal gain
+  double residual = 0.0;  ///< ‖equation(X)‖_F / max(1, ‖Q‖_F + ‖X‖_F ‖A‖_F)
+  double rcond = 0.0;     ///< SLICOT's reciprocal condition estimate of the solution's linear system
 };
 
 RiccatiResult SolveCare(const Matrix& A, const Matrix& B, const Matrix& Q, const Matrix& R);

@@ -151,13 +151,14 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
       json gc = json::array(), pc = json::array();
       for (const auto& c : m.gain_crossings) gc.push_back({{"frequency", c.frequency}, {"phase_margin_deg", c.margin}});
       for (const auto& c : m.phase_crossings)
-        pc.push_back({{"frequency", c.frequency}, {"gain_margin", c.margin}, {"gain_margin_db", analysis::ToDecibel(c.margin)}});
+        pc.push_back(
+            {{"frequency", c.frequency}, {"gain_margin", c.margin}, {"gain_margin_db", analysis::ToDecibel(c.margin)}});
       lj["gain_crossings"] = gc;
       lj["phase_crossings"] = pc;
       if (loop_matrices)  // L_i(z) = C (zI − A)⁻¹ B + D, for an independent check (MATLAB, Octave)
-        lj["loop_state_space"] = {{"A", MatrixRows(L.A)}, {"B", MatrixRows(L.B)}, {"C", MatrixRows(L.C)},
-                                  {"D", L.D}, {"sample_time", L.sample_period},
-                                  {"closed_loop_A", MatrixRows(Acl)}};
+        lj["loop_state_space"] = {{"A", MatrixRows(L.A)},           {"B", MatrixRows(L.B)},
+                                  {"C", MatrixRows(L.C)},           {"D", L.D},
+                                  {"sample_time", L.sample_period}, {"closed_loop_A", MatrixRows(Acl)}};
       const double gm_db = analysis::ToDecibel(m.gain_margin);
       lj["mil_f_9490d"] = {{"required_gain_margin_db", 6.0},
                            {"required_phase_margin_deg", 45.0},
@@ -206,7 +207,8 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
     // to achieve it after a step of roll control); otherwise "not graded", with the reason.
     const double bank_span = phi.size() ? (phi.array() - phi(0)).abs().maxCoeff() : 0.0;
     const bool bank_reached = bank_span >= angle;
-    const double ttb = bank_reached ? analysis::TimeToChange(result.dense.t, phi, angle) : std::numeric_limits<double>::quiet_NaN();
+    const double ttb =
+        bank_reached ? analysis::TimeToChange(result.dense.t, phi, angle) : std::numeric_limits<double>::quiet_NaN();
     const std::optional<double> ttb_opt = bank_reached ? std::optional<double>(ttb) : std::nullopt;
     const int ttb_level = bank_reached ? analysis::GradeTimeToBank(phase, ttb) : 0;
     auto fq_json = [&](const analysis::FlyingQualities& f, bool with_bank) {
@@ -241,15 +243,13 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
     fq["caveat"] =
         "the dimensional limits (wn floors, roll time constant, spiral time to double, time to bank) come from "
         "full-size aircraft and do not Froude-scale to small UAVs";
-    fq["open_loop"] = fq_json(
-        analysis::GradeFlyingQualities(phase, analysis::IdentifyLateralModes(plant.A(), true, 0.0, roles),
-                                       std::nullopt),
-        false);
+    fq["open_loop"] = fq_json(analysis::GradeFlyingQualities(
+                                  phase, analysis::IdentifyLateralModes(plant.A(), true, 0.0, roles), std::nullopt),
+                              false);
     if (lin && sampled) {
       const Matrix Acl = analysis::ClosedLoopMatrix(*sampled, *lin);
       fq["closed_loop"] = fq_json(
-          analysis::GradeFlyingQualities(phase, analysis::IdentifyLateralModes(Acl, false, dt, roles), ttb_opt),
-          true);
+          analysis::GradeFlyingQualities(phase, analysis::IdentifyLateralModes(Acl, false, dt, roles), ttb_opt), true);
     } else {
       fq["closed_loop"] = nullptr;
     }

@@ -43,8 +43,10 @@ std::string FormatTraceCsv(const sim::Trace& trace) {
     for (Index c = 0; c < trace.num_columns(); ++c) {
       const double v = trace.at(r, c);
       if (c) out.push_back(',');
-      if (v == 0.0) out.push_back('0');  // also folds −0 to 0
-      else fmt::format_to(std::back_inserter(out), "{}", v);
+      if (v == 0.0)
+        out.push_back('0');  // also folds −0 to 0
+      else
+        fmt::format_to(std::back_inserter(out), "{}", v);
     }
     out.push_back('\n');
   }
@@ -125,8 +127,9 @@ CompareResult CompareTraces(const sim::Trace& actual, const sim::Trace& golden,
       const bool same = (std::isnan(a) && std::isnan(g)) || a == g || std::abs(a - g) <= atol + rtol * std::abs(g);
       if (!same) {
         res.equal = false;
-        res.message = fmt::format("row {} (t = {}), column {}: actual {} vs golden {} (|diff| {:.3g} > atol {} + rtol {}·|golden|)",
-                                  r + 1, golden.at(r, 0), name, a, g, std::abs(a - g), atol, rtol);
+        res.message = fmt::format(
+            "row {} (t = {}), column {}: actual {} vs golden {} (|diff| {:.3g} > atol {} + rtol {}·|golden|)", r + 1,
+            golden.at(r, 0), name, a, g, std::abs(a - g), atol, rtol);
         return res;
       }
     }

@@ -11,10 +11,10 @@
 namespace uavmpc::io {
 
 struct RunOutput {
-  std::string effective_yaml;          ///< the scenario as run (scenario::ToYaml)
-  sim::SimulationResult result;        ///< trace and statistics
-  nlohmann::json summary;              ///< BuildSummary(...)
-  std::vector<std::string> warnings;   ///< design review warnings (located)
+  std::string effective_yaml;         ///< the scenario as run (scenario::ToYaml)
+  sim::SimulationResult result;       ///< trace and statistics
+  nlohmann::json summary;             ///< BuildSummary(...)
+  std::vector<std::string> warnings;  ///< design review warnings (located)
 };
 
 /// Throws ScenarioError (design failures), NumericalError (integrator failures).

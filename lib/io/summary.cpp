@@ -33,10 +33,11 @@ const std::map<std::string, scenario::SignalLimits>& ScenarioLimits(const scenar
   return none;
 }
 
-
 nlohmann::json Violation(const Vector& t, const Vector& y, double limit, bool upper, bool held) {
   const auto v = analysis::ComputeLimitViolation(t, y, limit, upper, held);
-  return {{"limit", limit}, {"largest_violation", v.largest}, {"violation_duration", v.duration},
+  return {{"limit", limit},
+          {"largest_violation", v.largest},
+          {"violation_duration", v.duration},
           {"first_violation_time", Num(v.first_time)}};
 }
 }  // namespace
@@ -171,7 +172,8 @@ nlohmann::json BuildSummary(const scenario::Scenario& s, const sim::SimulationRe
   if (s.mission.turbulence) {
     const auto& tc = s.mission.turbulence->conditions;
     const auto ti = signals::Intensity(tc);
-    j["turbulence"] = {{"model", signals::ToString(tc.model)}, {"severity", signals::ToString(tc.severity)},
+    j["turbulence"] = {{"model", signals::ToString(tc.model)},
+                       {"severity", signals::ToString(tc.severity)},
                        {"noise_sample_time", s.mission.turbulence->noise_sample_time},
                        {"sigma_m_per_s", {{"u", ti.sigma_u}, {"v", ti.sigma_v}, {"w", ti.sigma_w}}},
                        {"scale_length_m", {{"u", ti.length_u}, {"v", ti.length_v}, {"w", ti.length_w}}}};
@@ -187,8 +189,8 @@ nlohmann::json BuildSummary(const scenario::Scenario& s, const sim::SimulationRe
              {"soft_limit_active", stats.qp_soft_active},
              {"fallbacks", stats.fallbacks},
              {"fallback_policy", control::ToString(s.controller.type == "laguerre" ? s.controller.laguerre.fallback
-                                                  : s.controller.type == "mpc"    ? s.controller.mpc.fallback
-                                                                                  : s.controller.dmc.fallback)},
+                                                   : s.controller.type == "mpc"    ? s.controller.mpc.fallback
+                                                                                   : s.controller.dmc.fallback)},
              {"iterations_total", stats.qp_iterations_total},
              {"iterations_max", stats.qp_iterations_max},
              {"iterations_mean", steps ? static_cast<double>(stats.qp_iterations_total) / steps : 0.0}};

@@ -12,14 +12,13 @@ std::string Shape(const Matrix& m) { return std::to_string(m.rows()) + "x" + std
 ContinuousLti::ContinuousLti(Matrix A, Matrix B, Matrix C, Matrix D)
     : A_(std::move(A)), B_(std::move(B)), C_(std::move(C)), D_(std::move(D)) {
   UAVMPC_DEMAND(A_.rows() == A_.cols(), "A must be square, got " + Shape(A_));
-  UAVMPC_DEMAND(B_.rows() == A_.rows(), "B must have as many rows as A (" + std::to_string(A_.rows()) +
-                                            "), got " + Shape(B_));
-  UAVMPC_DEMAND(C_.cols() == A_.rows(), "C must have as many columns as A has rows (" +
-                                            std::to_string(A_.rows()) + "), got " + Shape(C_));
+  UAVMPC_DEMAND(B_.rows() == A_.rows(),
+                "B must have as many rows as A (" + std::to_string(A_.rows()) + "), got " + Shape(B_));
+  UAVMPC_DEMAND(C_.cols() == A_.rows(),
+                "C must have as many columns as A has rows (" + std::to_string(A_.rows()) + "), got " + Shape(C_));
   UAVMPC_DEMAND(D_.rows() == C_.rows() && D_.cols() == B_.cols(),
                 "D must be " + std::to_string(C_.rows()) + "x" + std::to_string(B_.cols()) + ", got " + Shape(D_));
-  UAVMPC_DEMAND(A_.allFinite() && B_.allFinite() && C_.allFinite() && D_.allFinite(),
-                "model matrices must be finite");
+  UAVMPC_DEMAND(A_.allFinite() && B_.allFinite() && C_.allFinite() && D_.allFinite(), "model matrices must be finite");
 }
 
 Matrix ContinuousLti::DcGain() const {
@@ -32,9 +31,9 @@ Matrix ContinuousLti::DcGain() const {
 }
 
 ContinuousLti Series(const ContinuousLti& first, const ContinuousLti& second) {
-  UAVMPC_DEMAND(first.num_outputs() == second.num_inputs(),
-                "first has " + std::to_string(first.num_outputs()) + " outputs but second has " +
-                    std::to_string(second.num_inputs()) + " inputs");
+  UAVMPC_DEMAND(first.num_outputs() == second.num_inputs(), "first has " + std::to_string(first.num_outputs()) +
+                                                                " outputs but second has " +
+                                                                std::to_string(second.num_inputs()) + " inputs");
   const Index n1 = first.num_states(), n2 = second.num_states();
   Matrix A = Matrix::Zero(n1 + n2, n1 + n2);
   A.topLeftCorner(n1, n1) = first.A();

@@ -101,8 +101,7 @@ void Validate(const IntegratorSettings& settings) {
     add("max_steps must be > 0, got " + std::to_string(settings.max_steps) + ".");
   }
   if (!(std::isfinite(settings.max_step_size) && settings.max_step_size >= 0.0)) {
-    add("max_step_size must be >= 0 and finite (0: no limit), got " + FormatDouble(settings.max_step_size) +
-        ".");
+    add("max_step_size must be >= 0 and finite (0: no limit), got " + FormatDouble(settings.max_step_size) + ".");
   }
   if (!problems.empty()) {
     throw InvalidArgument("invalid integrator settings: " + problems);
@@ -242,8 +241,7 @@ struct CvodeIntegrator::Impl {
   /// CVodeInit and everything that must follow it (tolerances, solvers need the CVODE vectors).
   void InitialiseCvode(double t0) {
     Check(CVodeInit(cvode, &Impl::Rhs, t0, y), "CVodeInit");
-    Check(CVodeSStolerances(cvode, settings.relative_tolerance, settings.absolute_tolerance),
-          "CVodeSStolerances");
+    Check(CVodeSStolerances(cvode, settings.relative_tolerance, settings.absolute_tolerance), "CVodeSStolerances");
     Check(CVodeSetMaxNumSteps(cvode, settings.max_steps), "CVodeSetMaxNumSteps");
     if (settings.max_step_size > 0.0) {
       Check(CVodeSetMaxStep(cvode, settings.max_step_size), "CVodeSetMaxStep");
@@ -310,8 +308,8 @@ struct CvodeIntegrator::Impl {
 
   void Reset(double t0, const Eigen::Ref<const Vector>& x0) {
     UAVMPC_DEMAND(std::isfinite(t0), "t0 must be finite, got " + FormatDouble(t0));
-    UAVMPC_DEMAND(x0.size() == n, "x0 has size " + std::to_string(x0.size()) + ", the system dimension is " +
-                                      std::to_string(n));
+    UAVMPC_DEMAND(x0.size() == n,
+                  "x0 has size " + std::to_string(x0.size()) + ", the system dimension is " + std::to_string(n));
     UAVMPC_DEMAND(x0.allFinite(), "x0 must be finite");
     pending_exception = nullptr;
     last_message.clear();
@@ -360,9 +358,8 @@ struct CvodeIntegrator::Impl {
     UAVMPC_DEMAND(initialised, "Reset must be called before Interpolate");
     UAVMPC_DEMAND(std::isfinite(stop), "stop must be finite, got " + FormatDouble(stop));
     UAVMPC_DEMAND(std::isfinite(t), "t must be finite, got " + FormatDouble(t));
-    UAVMPC_DEMAND((stop - t) * (t - time) >= 0.0,
-                  "t = " + FormatDouble(t) + " must lie between time() = " + FormatDouble(time) +
-                      " and stop = " + FormatDouble(stop));
+    UAVMPC_DEMAND((stop - t) * (t - time) >= 0.0, "t = " + FormatDouble(t) + " must lie between time() = " +
+                                                      FormatDouble(time) + " and stop = " + FormatDouble(stop));
     if (n == 0 || t == time) {
       time = t;
       return state;

@@ -44,8 +44,8 @@ inline double Dot(const double* a, const double* b, int n) {
 }
 
 void ValidateSettings(const QpSettings& s) {
-  UAVMPC_DEMAND(s.max_iterations >= 0, "QpSettings.max_iterations must be >= 0, got " +
-                                           std::to_string(s.max_iterations));
+  UAVMPC_DEMAND(s.max_iterations >= 0,
+                "QpSettings.max_iterations must be >= 0, got " + std::to_string(s.max_iterations));
   UAVMPC_DEMAND(std::isfinite(s.primal_tolerance) && s.primal_tolerance >= 0.0,
                 "QpSettings.primal_tolerance must be finite and >= 0");
   UAVMPC_DEMAND(std::isfinite(s.dual_tolerance) && s.dual_tolerance >= 0.0,
@@ -71,36 +71,31 @@ const char* ToString(QpStatus status) {
 // ------------------------------------------------------------------------------------------------
 // Design time
 // ------------------------------------------------------------------------------------------------
-DualActiveSetSolver::DualActiveSetSolver(const Matrix& H, const Matrix& A, const Vector& lb,
-                                         const Vector& ub, QpSettings settings)
+DualActiveSetSolver::DualActiveSetSolver(const Matrix& H, const Matrix& A, const Vector& lb, const Vector& ub,
+                                         QpSettings settings)
     : settings_(settings), n_(H.rows()), m_(A.rows()) {
   ValidateSettings(settings_);
-  UAVMPC_DEMAND(n_ >= 1 && H.cols() == n_, "H must be square and non-empty, got " +
-                                               std::to_string(H.rows()) + "x" +
-                                               std::to_string(H.cols()));
-  UAVMPC_DEMAND(m_ == 0 || A.cols() == n_, "A must have n = " + std::to_string(n_) +
-                                               " columns, got " + std::to_string(A.cols()));
-  UAVMPC_DEMAND(lb.size() == n_ && ub.size() == n_,
-                "lb and ub must have n = " + std::to_string(n_) + " entries, got " +
-                    std::to_string(lb.size()) + " and " + std::to_string(ub.size()));
+  UAVMPC_DEMAND(n_ >= 1 && H.cols() == n_,
+                "H must be square and non-empty, got " + std::to_string(H.rows()) + "x" + std::to_string(H.cols()));
+  UAVMPC_DEMAND(m_ == 0 || A.cols() == n_,
+                "A must have n = " + std::to_string(n_) + " columns, got " + std::to_string(A.cols()));
+  UAVMPC_DEMAND(lb.size() == n_ && ub.size() == n_, "lb and ub must have n = " + std::to_string(n_) + " entries, got " +
+                                                        std::to_string(lb.size()) + " and " +
+                                                        std::to_string(ub.size()));
   UAVMPC_DEMAND(H.allFinite(), "H contains a non-finite entry");
   UAVMPC_DEMAND(m_ == 0 || A.allFinite(), "A contains a non-finite entry");
   const double h_scale = std::max(1.0, H.cwiseAbs().maxCoeff());
   const double asym = (H - H.transpose()).cwiseAbs().maxCoeff();
-  UAVMPC_DEMAND(asym <= 1e-10 * h_scale,
-                "H is not symmetric (max |H - H^T| = " + std::to_string(asym) + ")");
+  UAVMPC_DEMAND(asym <= 1e-10 * h_scale, "H is not symmetric (max |H - H^T| = " + std::to_string(asym) + ")");
   for (Index i = 0; i < n_; ++i) {
-    UAVMPC_DEMAND(!std::isnan(lb[i]) && !std::isnan(ub[i]), "lb/ub contain NaN at index " +
-                                                                 std::to_string(i));
+    UAVMPC_DEMAND(!std::isnan(lb[i]) && !std::isnan(ub[i]), "lb/ub contain NaN at index " + std::to_string(i));
     UAVMPC_DEMAND(lb[i] <= ub[i] && lb[i] < kInf && ub[i] > -kInf,
-                  "empty bound interval lb > ub (or lb = +inf / ub = -inf) at index " +
-                      std::to_string(i));
+                  "empty bound interval lb > ub (or lb = +inf / ub = -inf) at index " + std::to_string(i));
   }
 
   // Cholesky H = Lh Lhᵀ (R = Lhᵀ). Rejects indefinite / semidefinite H.
   Eigen::LLT<Matrix> llt(H);
-  UAVMPC_DEMAND(llt.info() == Eigen::Success,
-                "H is not symmetric positive definite (Cholesky factorisation failed)");
+  UAVMPC_DEMAND(llt.info() == Eigen::Success, "H is not symmetric positive definite (Cholesky factorisation failed)");
   const Matrix lh = llt.matrixL();
   const Vector diag = lh.diagonal();
   UAVMPC_DEMAND(diag.minCoeff() > 1e-8 * diag.maxCoeff(),
@@ -108,8 +103,7 @@ DualActiveSetSolver::DualActiveSetSolver(const Matrix& H, const Matrix& A, const
                     std::to_string(diag.minCoeff() / diag.maxCoeff()) + ")");
 
   // R⁻¹ = Lh⁻ᵀ (upper triangular); H⁻¹ = R⁻¹R⁻ᵀ.
-  const Matrix rinv =
-      lh.transpose().triangularView<Eigen::Upper>().solve(Matrix::Identity(n_, n_));
+  const Matrix rinv = lh.transpose().triangularView<Eigen::Upper>().solve(Matrix::Identity(n_, n_));
   hinv_ = rinv * rinv.transpose();
   hinv_ = 0.5 * (hinv_ + hinv_.transpose()).eval();
 
@@ -119,8 +113,8 @@ DualActiveSetSolver::DualActiveSetSolver(const Matrix& H, const Matrix& A, const
   a_row_ = a_col_;
   m_rows_.resize(n_ + m_, n_);
   g_rows_.resize(n_ + m_, n_);
-  m_rows_.topRows(n_) = rinv;    // m_cᵀ = e_cᵀ R⁻¹
-  g_rows_.topRows(n_) = hinv_;   // (H⁻¹e_c)ᵀ
+  m_rows_.topRows(n_) = rinv;   // m_cᵀ = e_cᵀ R⁻¹
+  g_rows_.topRows(n_) = hinv_;  // (H⁻¹e_c)ᵀ
   if (m_ > 0) {
     m_rows_.bottomRows(m_) = a_col_ * rinv;   // A R⁻¹
     g_rows_.bottomRows(m_) = a_col_ * hinv_;  // (H⁻¹Aᵀ)ᵀ
@@ -308,8 +302,8 @@ void DualActiveSetSolver::ComputeX(const double* lambda) {
 /// largest violation max(y − up, lo − y) of the block folded into *worst when lo/up are given.
 /// Fixed-size Eigen maps let Eigen emit its SIMD packets for the block.
 template <int B>
-inline void GemvBlock(const double* a, int r, int cols, int lda, const double* x, double* y,
-                      const double* lo, const double* up, double* worst, int* worst_row) {
+inline void GemvBlock(const double* a, int r, int cols, int lda, const double* x, double* y, const double* lo,
+                      const double* up, double* worst, int* worst_row) {
   using Vec = Eigen::Matrix<double, B, 1>;
   using CMap = Eigen::Map<const Vec>;
   Vec acc = CMap(a + r) * x[0];
@@ -328,8 +322,8 @@ inline void GemvBlock(const double* a, int r, int cols, int lda, const double* x
 /// 8 / 4 / 2 / 1 so that y is written once (a column sweep re-reads and re-writes y per column).
 /// When lo/up are given, returns the largest violation max_r max(y_r − up_r, lo_r − y_r) and in
 /// *block_begin/*block_end the row block that holds it (−inf and an empty block otherwise).
-inline double BlockedGemv(const double* a, int rows, int cols, int lda, const double* x, double* y,
-                          const double* lo, const double* up, int* block_begin, int* block_end) {
+inline double BlockedGemv(const double* a, int rows, int cols, int lda, const double* x, double* y, const double* lo,
+                          const double* up, int* block_begin, int* block_end) {
   double worst = -kInf;
   int wr = 0;
   int wb = 0;
@@ -388,8 +382,7 @@ int DualActiveSetSolver::FindMostViolated(int* side) {
   int row_begin = 0;
   int row_end = 0;
   if (m > 0) {
-    const double w =
-        BlockedGemv(a_col_.data(), m, n, m, x, ax_.data(), lbA_, ubA_, &row_begin, &row_end);
+    const double w = BlockedGemv(a_col_.data(), m, n, m, x, ax_.data(), lbA_, ubA_, &row_begin, &row_end);
     worst = worst > w ? worst : w;
   }
   if (!(worst > tol)) return -1;
@@ -522,13 +515,11 @@ QpStatus DualActiveSetSolver::Iterate(int budget) {
   }
 }
 
-QpStatus DualActiveSetSolver::Solve(const Eigen::Ref<const Vector>& f,
-                                    const Eigen::Ref<const Vector>& lbA,
+QpStatus DualActiveSetSolver::Solve(const Eigen::Ref<const Vector>& f, const Eigen::Ref<const Vector>& lbA,
                                     const Eigen::Ref<const Vector>& ubA) {
   UAVMPC_DEMAND(f.size() == n_ && lbA.size() == m_ && ubA.size() == m_,
-                "expected f of size " + std::to_string(n_) + " and lbA/ubA of size " +
-                    std::to_string(m_) + ", got " + std::to_string(f.size()) + ", " +
-                    std::to_string(lbA.size()) + ", " + std::to_string(ubA.size()));
+                "expected f of size " + std::to_string(n_) + " and lbA/ubA of size " + std::to_string(m_) + ", got " +
+                    std::to_string(f.size()) + ", " + std::to_string(lbA.size()) + ", " + std::to_string(ubA.size()));
   lbA_ = lbA.data();
   ubA_ = ubA.data();
   iterations_ = 0;
@@ -542,8 +533,7 @@ QpStatus DualActiveSetSolver::Solve(const Eigen::Ref<const Vector>& f,
   const bool empty_row = empty_rows != 0.0;
   if (empty_row) {
     for (int r = 0; r < m; ++r)
-      UAVMPC_DEMAND(!std::isnan(lbA_[r]) && !std::isnan(ubA_[r]),
-                    "lbA/ubA contain NaN at row " + std::to_string(r));
+      UAVMPC_DEMAND(!std::isnan(lbA_[r]) && !std::isnan(ubA_[r]), "lbA/ubA contain NaN at row " + std::to_string(r));
   }
 
   // x_u = −H⁻¹f (unconstrained minimiser; H⁻¹ = R⁻¹R⁻ᵀ from the design-time Cholesky).

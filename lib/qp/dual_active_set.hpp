@@ -77,15 +77,14 @@ class DualActiveSetSolver {
  public:
   /// Design time: Cholesky of H (throws InvalidArgument if H is not symmetric positive definite,
   /// not finite, or sizes disagree), M = A R⁻¹, H⁻¹, H⁻¹Aᵀ, ‖m_i‖², and all workspaces.
-  DualActiveSetSolver(const Matrix& H, const Matrix& A, const Vector& lb, const Vector& ub,
-                      QpSettings settings = {});
+  DualActiveSetSolver(const Matrix& H, const Matrix& A, const Vector& lb, const Vector& ub, QpSettings settings = {});
 
   /// Solve for new f (n), lbA, ubA (mA). Warm-started from the previous active set. No allocation.
   QpStatus Solve(const Eigen::Ref<const Vector>& f, const Eigen::Ref<const Vector>& lbA,
                  const Eigen::Ref<const Vector>& ubA);
 
-  const Vector& solution() const { return x_; }  // x (n) of the last solve (last iterate if not solved)
-  int iterations() const { return iterations_; }  // active-set changes in the last solve
+  const Vector& solution() const { return x_; }      // x (n) of the last solve (last iterate if not solved)
+  int iterations() const { return iterations_; }     // active-set changes in the last solve
   int num_active() const { return num_published_; }  // size of the active set after the last solve
   /// Active-set membership of the last solve (size n + mA): index i < n is the bound on x_i,
   /// n + j is row j of A; -1 lower side active, +1 upper side, 0 inactive. For an equality
@@ -125,40 +124,40 @@ class DualActiveSetSolver {
   Index m_ = 0;  // general rows (mA)
 
   // ---- design-time data (depends on H, A, lb, ub only) ----
-  Vector lb_, ub_;      // n
-  Matrix hinv_;         // n×n, H⁻¹ (column-major) for x_u = −H⁻¹ f
-  Matrix a_col_;        // mA×n, A column-major, for the A x sweep
-  RowMatrix a_row_;     // mA×n, A row-major, for single-row products
-  RowMatrix m_rows_;    // (n+mA)×n, rows m_cᵀ = a_cᵀ R⁻¹ with a_c = e_c (c < n) or A row c−n
-  RowMatrix g_rows_;    // (n+mA)×n, rows (H⁻¹ a_c)ᵀ
-  Vector m_norm2_;      // n+mA, ‖m_c‖²
+  Vector lb_, ub_;    // n
+  Matrix hinv_;       // n×n, H⁻¹ (column-major) for x_u = −H⁻¹ f
+  Matrix a_col_;      // mA×n, A column-major, for the A x sweep
+  RowMatrix a_row_;   // mA×n, A row-major, for single-row products
+  RowMatrix m_rows_;  // (n+mA)×n, rows m_cᵀ = a_cᵀ R⁻¹ with a_c = e_c (c < n) or A row c−n
+  RowMatrix g_rows_;  // (n+mA)×n, rows (H⁻¹ a_c)ᵀ
+  Vector m_norm2_;    // n+mA, ‖m_c‖²
 
   // ---- per-solve inputs ----
   const double* lbA_ = nullptr;  // mA, valid during Solve
   const double* ubA_ = nullptr;
 
   // ---- working set (capacity n: it is kept linearly independent) ----
-  int k_ = 0;                   // size
-  std::vector<int> w_index_;    // n, constraint index c of each member
-  std::vector<int> w_side_;     // n, ±1
-  std::vector<char> w_eq_;      // n, equality (free-sign multiplier, never removed)
-  std::vector<double> w_dt_;    // n, d̃ = s (b_side − a_cᵀ x_u)
-  std::vector<double> lambda_;  // n, current dual iterate (≥ 0 for inequalities)
-  std::vector<double> lstar_;   // n, λ* for the working set
-  std::vector<double> ldl_l_;   // n×n row-major, unit lower-triangular L (strict part)
-  std::vector<double> ldl_d_;   // n, D
-  std::vector<double> tmp_y_;   // n, scratch
-  std::vector<double> tmp_r_;   // n, scratch
-  std::vector<double> tmp_xi_;  // n, scratch
-  std::vector<int> tmp_idx_;    // n, scratch (refactor)
-  std::vector<int> tmp_side_;   // n, scratch (refactor)
+  int k_ = 0;                         // size
+  std::vector<int> w_index_;          // n, constraint index c of each member
+  std::vector<int> w_side_;           // n, ±1
+  std::vector<char> w_eq_;            // n, equality (free-sign multiplier, never removed)
+  std::vector<double> w_dt_;          // n, d̃ = s (b_side − a_cᵀ x_u)
+  std::vector<double> lambda_;        // n, current dual iterate (≥ 0 for inequalities)
+  std::vector<double> lstar_;         // n, λ* for the working set
+  std::vector<double> ldl_l_;         // n×n row-major, unit lower-triangular L (strict part)
+  std::vector<double> ldl_d_;         // n, D
+  std::vector<double> tmp_y_;         // n, scratch
+  std::vector<double> tmp_r_;         // n, scratch
+  std::vector<double> tmp_xi_;        // n, scratch
+  std::vector<int> tmp_idx_;          // n, scratch (refactor)
+  std::vector<int> tmp_side_;         // n, scratch (refactor)
   std::vector<signed char> side_of_;  // n+mA, side in the working set (0 = not a member)
   int updates_since_factor_ = 0;
 
   // ---- iterates and results ----
-  Vector xu_;   // n, unconstrained minimiser −H⁻¹f
-  Vector x_;    // n
-  Vector ax_;   // mA, A x
+  Vector xu_;                   // n, unconstrained minimiser −H⁻¹f
+  Vector x_;                    // n
+  Vector ax_;                   // mA, A x
   Eigen::VectorXi active_set_;  // n+mA
   Vector multipliers_;          // n+mA
   std::vector<int> published_;  // n, indices set in active_set_/multipliers_

@@ -16,8 +16,7 @@ HildrethSolver::HildrethSolver(const Matrix& H, const Matrix& M, HildrethSetting
   M_ = M;
   MHinv_ = M * Hinv_;
   P_ = MHinv_ * M.transpose();
-  for (Index i = 0; i < P_.rows(); ++i)
-    UAVMPC_DEMAND(P_(i, i) > 0, "a constraint row of M is zero");
+  for (Index i = 0; i < P_.rows(); ++i) UAVMPC_DEMAND(P_(i, i) > 0, "a constraint row of M is zero");
   x_ = Vector::Zero(H.rows());
   lambda_ = Vector::Zero(M.rows());
   lambda_prev_ = Vector::Zero(M.rows());

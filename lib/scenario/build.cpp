@@ -27,7 +27,8 @@ Matrix HorizonMatrix(const std::vector<SignalInfo>& signals, Get get) {
   Matrix m(static_cast<Index>(rows), static_cast<Index>(signals.size()));
   for (std::size_t c = 0; c < signals.size(); ++c) {
     const auto& v = get(signals[c].name);
-    for (std::size_t r = 0; r < rows; ++r) m(static_cast<Index>(r), static_cast<Index>(c)) = v[std::min(r, v.size() - 1)];
+    for (std::size_t r = 0; r < rows; ++r)
+      m(static_cast<Index>(r), static_cast<Index>(c)) = v[std::min(r, v.size() - 1)];
   }
   return m;
 }
@@ -49,8 +50,7 @@ models::ContinuousLti PlacedFilter(const Scenario& s, const DisturbanceSpec& d) 
 }  // namespace
 
 LtiWithDelays ToLti(const ModelSpec& spec) {
-  if (spec.kind == ModelSpec::Kind::kTransferFunction)
-    return {models::ToStateSpace(spec.tf), {spec.tf.dead_time}};
+  if (spec.kind == ModelSpec::Kind::kTransferFunction) return {models::ToStateSpace(spec.tf), {spec.tf.dead_time}};
   return {models::ContinuousLti(spec.A, spec.B, spec.C, spec.D), spec.input_delays};
 }
 
@@ -67,11 +67,12 @@ sim::PlantModel BuildPlant(const Scenario& s) {
     T << Matrix::Identity(ny, ny), Matrix::Identity(ny, ny);
     big = models::ContinuousLti(appended.A(), appended.B(), T * appended.C(), T * appended.D());
     delays.push_back(d.has_filter && d.filter.kind == ModelSpec::Kind::kTransferFunction ? d.filter.tf.dead_time
-                     : d.has_filter ? d.filter.input_delays.front()
-                                    : 0.0);
+                     : d.has_filter                                                      ? d.filter.input_delays.front()
+                                                                                         : 0.0);
   }
-  sim::PlantModel p{big, static_cast<Index>(s.plant.inputs.size()), base.model.num_states(), delays, Vector(),
-                    s.plant.initial_input, {}};
+  sim::PlantModel p{
+      big, static_cast<Index>(s.plant.inputs.size()), base.model.num_states(), delays, Vector(), s.plant.initial_input,
+      {}};
   p.initial_state = Vector::Zero(big.num_states());
   p.initial_state.head(s.plant.initial_state.size()) = s.plant.initial_state;
   detail::ApplyActuators(s, p);  // build_mission.cpp
@@ -98,11 +99,13 @@ control::DmcSettings BuildDmcSettings(const Scenario& s) {
   c.move_blocks = d.control_horizon.size() == 1
                       ? control::BlocksFromControlHorizon(d.control_horizon[0], d.prediction_horizon)
                       : d.control_horizon;
-  c.output_weight = HorizonMatrix(outs, [&](const std::string& n) -> const HorizonValues& { return d.output_weight.at(n); });
+  c.output_weight =
+      HorizonMatrix(outs, [&](const std::string& n) -> const HorizonValues& { return d.output_weight.at(n); });
   c.move_weight = HorizonMatrix(ins, [&](const std::string& n) -> const HorizonValues& { return d.move_weight.at(n); });
   c.u_min = HorizonMatrix(ins, [&](const std::string& n) -> const HorizonValues& { return d.constraints.at(n).min; });
   c.u_max = HorizonMatrix(ins, [&](const std::string& n) -> const HorizonValues& { return d.constraints.at(n).max; });
-  c.du_max = HorizonMatrix(ins, [&](const std::string& n) -> const HorizonValues& { return d.constraints.at(n).move_max; });
+  c.du_max =
+      HorizonMatrix(ins, [&](const std::string& n) -> const HorizonValues& { return d.constraints.at(n).move_max; });
   c.y_min = HorizonMatrix(outs, [&](const std::string& n) -> const HorizonValues& { return d.constraints.at(n).min; });
   c.y_max = HorizonMatrix(outs, [&](const std::string& n) -> const HorizonValues& { return d.constraints.at(n).max; });
   c.soft_output_limits = d.soft_output_limits;
@@ -147,7 +150,8 @@ control::LaguerreSettings BuildLaguerreSettings(const Scenario& s) {
     c.design.Q = l.state_weight;
   } else {  // Q = Cᵀ diag(Q_y) C with C = [0 I]
     c.design.Q = Matrix::Zero(n, n);
-    for (Index o = 0; o < q; ++o) c.design.Q(nm + o, nm + o) = l.output_weight.at(outs[static_cast<std::size_t>(o)].name);
+    for (Index o = 0; o < q; ++o)
+      c.design.Q(nm + o, nm + o) = l.output_weight.at(outs[static_cast<std::size_t>(o)].name);
   }
   c.design.rate_weight.resize(m);
   for (Index i = 0; i < m; ++i) c.design.rate_weight(i) = l.rate_weight.at(ins[static_cast<std::size_t>(i)].name);
@@ -185,8 +189,8 @@ control::LaguerreSettings BuildLaguerreSettings(const Scenario& s) {
   c.observer = l.state == "observer";
   c.process_noise = l.process_noise;
   c.measurement_noise = l.measurement_noise;
-  c.discretisation = l.discretisation == "euler" ? control::ObserverDiscretisation::kEuler
-                                                 : control::ObserverDiscretisation::kExact;
+  c.discretisation =
+      l.discretisation == "euler" ? control::ObserverDiscretisation::kEuler : control::ObserverDiscretisation::kExact;
   c.initial_input = s.plant.initial_input;
   return c;
 }
@@ -196,13 +200,15 @@ RunSetup BuildRun(const Scenario& s) {
   try {
     r.plant = BuildPlant(s);
     if (s.controller.type == "laguerre")
-      r.controller = std::make_unique<control::LaguerreController>(ToLti(s.plant.model).model, BuildLaguerreSettings(s));
+      r.controller =
+          std::make_unique<control::LaguerreController>(ToLti(s.plant.model).model, BuildLaguerreSettings(s));
     else if (s.controller.type == "lqr" || s.controller.type == "rhlq")
       r.controller = std::make_unique<control::LqController>(BuildLqSettings(s));
     else if (s.controller.type == "pid")
       r.controller = std::make_unique<control::PidController>(BuildPidSettings(s));
     else if (s.controller.type == "mpc")
-      r.controller = std::make_unique<control::DiscreteMpcController>(ToLti(s.plant.model).model, BuildDiscreteMpcSettings(s));
+      r.controller =
+          std::make_unique<control::DiscreteMpcController>(ToLti(s.plant.model).model, BuildDiscreteMpcSettings(s));
     else
       r.controller = std::make_unique<control::DmcController>(BuildDmcModel(s), BuildDmcSettings(s));
   } catch (const InvalidArgument& e) {
@@ -248,7 +254,7 @@ RunSetup BuildRun(const Scenario& s) {
   r.settings.integrator = s.simulation.integrator;
   r.settings.dense_subdivisions = s.output.dense_subdivisions;  // indices on the continuous output
   detail::ApplyMission(s, r);  // sensors, seed, trace columns, turbulence: build_mission.cpp
-  if (s.estimator.enabled) {  // top-level estimator: (build_lq.cpp)
+  if (s.estimator.enabled) {   // top-level estimator: (build_lq.cpp)
     try {
       r.settings.estimator = BuildEstimator(s);
     } catch (const std::exception& e) {

@@ -9,9 +9,9 @@
 #include "control/dmc/dmc_controller.hpp"
 #include "control/laguerre/laguerre_controller.hpp"
 #include "control/lq/lq_controller.hpp"
+#include "control/mpc/discrete_mpc_controller.hpp"
 #include "control/pid/pid_controller.hpp"
 #include "estimation/kalman_filter.hpp"
-#include "control/mpc/discrete_mpc_controller.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 

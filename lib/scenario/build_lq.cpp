@@ -46,7 +46,8 @@ control::LqSettings BuildLqSettings(const Scenario& s) {
   Qx += plant.C().transpose() * qy.asDiagonal() * plant.C();
   c.Q = Matrix::Zero(na, na);
   c.Q.topLeftCorner(n, n) = 0.5 * (Qx + Qx.transpose());
-  for (Index i = 0; i < t.nt; ++i) c.Q(n + i, n + i) = l.integral_weight.at(l.tracked_outputs[static_cast<std::size_t>(i)]);
+  for (Index i = 0; i < t.nt; ++i)
+    c.Q(n + i, n + i) = l.integral_weight.at(l.tracked_outputs[static_cast<std::size_t>(i)]);
   c.R = Matrix::Zero(t.m, t.m);
   for (Index i = 0; i < t.m; ++i) c.R(i, i) = l.input_weight.at(s.plant.inputs[static_cast<std::size_t>(i)].name);
   c.kind = s.controller.type;
@@ -60,9 +61,9 @@ control::LqSettings BuildLqSettings(const Scenario& s) {
     c.finite_horizon = l.mode == "finite_horizon";
     c.S = l.terminal_weight.size() ? l.terminal_weight : Matrix::Zero(na, na);
     c.horizon = l.horizon;
-    const auto d = control::lq::DesignRhlq(t, c.Q, c.R, c.S, l.horizon,
-                                           c.finite_horizon ? control::lq::RhlqMode::kFiniteHorizon
-                                                            : control::lq::RhlqMode::kReceding);
+    const auto d = control::lq::DesignRhlq(
+        t, c.Q, c.R, c.S, l.horizon,
+        c.finite_horizon ? control::lq::RhlqMode::kFiniteHorizon : control::lq::RhlqMode::kReceding);
     c.K = d.F0;
     c.K_t = d.F;
     c.riccati_stats = d.stats;
@@ -101,8 +102,8 @@ control::PidSettings BuildPidSettings(const Scenario& s) {
                   : p.anti_windup == "back_calculation" ? control::AntiWindup::kBackCalculation
                                                         : control::AntiWindup::kClamping;
   c.tracking_time = p.tracking_time;
-  c.discretisation =
-      p.discretisation == "backward_euler" ? control::PidDiscretisation::kBackwardEuler : control::PidDiscretisation::kTustin;
+  c.discretisation = p.discretisation == "backward_euler" ? control::PidDiscretisation::kBackwardEuler
+                                                          : control::PidDiscretisation::kTustin;
   c.initial_input = s.plant.initial_input;
   return c;
 }
@@ -130,7 +131,8 @@ std::shared_ptr<estimation::KalmanFilter> BuildEstimator(const Scenario& s) {
   k.output_disturbance = e.output_disturbance;
   if (k.output_disturbance) {
     k.disturbance_noise = Matrix::Zero(p, p);
-    for (Index i = 0; i < p; ++i) k.disturbance_noise(i, i) = e.disturbance_noise.at(e.measured[static_cast<std::size_t>(i)]);
+    for (Index i = 0; i < p; ++i)
+      k.disturbance_noise(i, i) = e.disturbance_noise.at(e.measured[static_cast<std::size_t>(i)]);
   }
   k.initial_estimate = e.initial_estimate;
   k.initial_covariance = e.initial_covariance;

@@ -80,7 +80,8 @@ void ApplyMission(const Scenario& s, RunSetup& run) {
   signals::TurbulenceGenerator gen(t.conditions, t.noise_sample_time, TurbulenceSeed(s.mission.seed));
   Matrix g = gen.Generate(count);
   if (t.fade_in > 0)  // gusts ramp in over fade_in: the aircraft starts trimmed in still air
-    for (Index j = 0; j < count; ++j) g.col(j) *= std::min(1.0, static_cast<double>(j) * t.noise_sample_time / t.fade_in);
+    for (Index j = 0; j < count; ++j)
+      g.col(j) *= std::min(1.0, static_cast<double>(j) * t.noise_sample_time / t.fade_in);
   auto gust_index = [](const std::string& name) {
     for (int k = 0; k < signals::kNumGusts; ++k)
       if (name == signals::GustName(k)) return k;

@@ -22,8 +22,10 @@ void EmitList(YAML::Emitter& e, const std::vector<double>& v) {
 }
 
 void EmitHorizon(YAML::Emitter& e, const std::vector<double>& v) {
-  if (v.size() == 1) e << Num(v[0]);
-  else EmitList(e, v);
+  if (v.size() == 1)
+    e << Num(v[0]);
+  else
+    EmitList(e, v);
 }
 
 void EmitMatrix(YAML::Emitter& e, const Matrix& m) {
@@ -77,7 +79,9 @@ void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value
       << (c.kind == K::kHeld ? "turbulence" : signals::ToString(c.kind));
     switch (c.kind) {
-      case K::kConstant: e << YAML::Key << "value" << YAML::Value << Num(c.value); break;
+      case K::kConstant:
+        e << YAML::Key << "value" << YAML::Value << Num(c.value);
+        break;
       case K::kStep:
         e << YAML::Key << "time" << YAML::Value << Num(c.time) << YAML::Key << "value" << YAML::Value << Num(c.value);
         break;
@@ -103,9 +107,8 @@ void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
         e << YAML::Key << "initial" << YAML::Value << Num(c.value) << YAML::Key << "segments" << YAML::Value
           << YAML::BeginSeq;
         for (const auto& sg : c.segments) {
-          e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << Num(sg.time) << YAML::Key
-            << "type" << YAML::Value << signals::ToString(sg.kind) << YAML::Key << "value" << YAML::Value
-            << Num(sg.value);
+          e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << Num(sg.time) << YAML::Key << "type"
+            << YAML::Value << signals::ToString(sg.kind) << YAML::Key << "value" << YAML::Value << Num(sg.value);
           if (sg.kind == signals::Segment::Kind::kRamp) e << YAML::Key << "duration" << YAML::Value << Num(sg.duration);
           if (sg.kind == signals::Segment::Kind::kExponential) e << YAML::Key << "tau" << YAML::Value << Num(sg.tau);
           e << YAML::EndMap;
@@ -199,7 +202,6 @@ void EmitDmc(YAML::Emitter& e, const Scenario& s) {
   e << YAML::Key << "tolerance" << YAML::Value << Num(d.qp_tolerance);
   e << YAML::Key << "fallback" << YAML::Value << control::ToString(d.fallback);
   e << YAML::EndMap << YAML::EndMap;
-
 }
 
 void EmitSquare(YAML::Emitter& e, const Matrix& m) {
@@ -288,9 +290,11 @@ std::string ToYaml(const Scenario& s) {
     EmitSignals(e, s.plant.states);
   }
   e << YAML::Key << "initial_state" << YAML::Value;
-  EmitList(e, std::vector<double>(s.plant.initial_state.data(), s.plant.initial_state.data() + s.plant.initial_state.size()));
+  EmitList(e, std::vector<double>(s.plant.initial_state.data(),
+                                  s.plant.initial_state.data() + s.plant.initial_state.size()));
   e << YAML::Key << "initial_input" << YAML::Value;
-  EmitList(e, std::vector<double>(s.plant.initial_input.data(), s.plant.initial_input.data() + s.plant.initial_input.size()));
+  EmitList(e, std::vector<double>(s.plant.initial_input.data(),
+                                  s.plant.initial_input.data() + s.plant.initial_input.size()));
   e << YAML::EndMap;
 
   e << YAML::Key << "disturbances" << YAML::Value << YAML::BeginSeq;
@@ -329,11 +333,16 @@ std::string ToYaml(const Scenario& s) {
   e << YAML::Key << "max_step" << YAML::Value << Num(is.max_step_size);
   e << YAML::EndMap << YAML::EndMap;
 
-  if (s.controller.type == "laguerre") EmitLaguerre(e, s);
-  else if (s.controller.type == "lqr" || s.controller.type == "rhlq") detail::EmitLq(e, s);
-  else if (s.controller.type == "pid") detail::EmitPid(e, s);
-  else if (s.controller.type == "mpc") detail::EmitMpc(e, s);
-  else EmitDmc(e, s);
+  if (s.controller.type == "laguerre")
+    EmitLaguerre(e, s);
+  else if (s.controller.type == "lqr" || s.controller.type == "rhlq")
+    detail::EmitLq(e, s);
+  else if (s.controller.type == "pid")
+    detail::EmitPid(e, s);
+  else if (s.controller.type == "mpc")
+    detail::EmitMpc(e, s);
+  else
+    EmitDmc(e, s);
   detail::EmitEstimator(e, s);  // emit_lq.cpp
 
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;

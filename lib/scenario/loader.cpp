@@ -6,16 +6,16 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <regex>
 #include <set>
-#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
 
+#include "control/laguerre/laguerre_design.hpp"
 #include "core/error.hpp"
 #include "models/continuous_lti.hpp"
-#include "control/laguerre/laguerre_design.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader_detail.hpp"
 #include "scenario/yaml_node.hpp"
@@ -271,9 +271,12 @@ void ParseQp(const Node& qp, int& max_iterations, double& tolerance, control::Qp
   const Node fb = qp["fallback"];
   if (fb.defined()) {
     const std::string f = fb.AsString();
-    if (f == "hold") fallback = control::QpFallback::kHold;
-    else if (f == "clip") fallback = control::QpFallback::kClip;
-    else fb.FailGot("must be 'hold' or 'clip'");
+    if (f == "hold")
+      fallback = control::QpFallback::kHold;
+    else if (f == "clip")
+      fallback = control::QpFallback::kClip;
+    else
+      fb.FailGot("must be 'hold' or 'clip'");
   }
 }
 
@@ -284,7 +287,9 @@ void ParseQp(const Node& qp, int& max_iterations, double& tolerance, control::Qp
 /// `dmc`); otherwise one number each.
 void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
                  bool per_horizon, bool rate_bounds, std::map<std::string, SignalLimits>& limits) {
-  auto value = [per_horizon](const Node& v) { return per_horizon ? ParseHorizon(v, true) : HorizonValues{v.AsDouble()}; };
+  auto value = [per_horizon](const Node& v) {
+    return per_horizon ? ParseHorizon(v, true) : HorizonValues{v.AsDouble()};
+  };
   for (const auto& n : all) limits[n] = SignalLimits{};
   cons.RequireMap();
   for (const auto& key : cons.keys()) {
@@ -292,9 +297,12 @@ void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const st
     if (std::find(all.begin(), all.end(), key) == all.end())
       v.Fail("unknown signal (constraints are keyed by input or output name)" + Suggest(key, all));
     const bool is_input = std::find(ins.begin(), ins.end(), key) != ins.end();
-    if (!is_input) v.CheckKeys({"min", "max"});
-    else if (rate_bounds) v.CheckKeys({"min", "max", "rate_min", "rate_max"});
-    else v.CheckKeys({"min", "max", "move_max"});
+    if (!is_input)
+      v.CheckKeys({"min", "max"});
+    else if (rate_bounds)
+      v.CheckKeys({"min", "max", "rate_min", "rate_max"});
+    else
+      v.CheckKeys({"min", "max", "move_max"});
     auto& lim = limits[key];
     if (v["min"].defined()) lim.min = value(v["min"]);
     if (v["max"].defined()) lim.max = value(v["max"]);
@@ -409,8 +417,8 @@ void ParseDmc(const Node& c, Scenario& s) {
     d.model = ParseModel(model, "controller.model");
     if (ModelInputs(*d.model) != static_cast<Index>(ins.size()) ||
         ModelOutputs(*d.model) != static_cast<Index>(outs.size()))
-      model.Fail("must have the plant's " + std::to_string(ins.size()) + " inputs and " +
-                 std::to_string(outs.size()) + " outputs");
+      model.Fail("must have the plant's " + std::to_string(ins.size()) + " inputs and " + std::to_string(outs.size()) +
+                 " outputs");
   }
   ParseQp(c["qp"], d.qp_max_iterations, d.qp_tolerance, d.fallback);
 }
@@ -434,28 +442,37 @@ Matrix ParseSquare(const Node& n, Index size, const char* what) {
   if (!M.allFinite()) n.FailGot(std::string(what) + " must be finite");
   if ((M - M.transpose()).norm() > 1e-12 * (1 + M.norm())) n.Fail(std::string(what) + " must be symmetric");
   const Eigen::SelfAdjointEigenSolver<Matrix> es(M);
-  if (es.eigenvalues().minCoeff() < -1e-12 * (1 + M.norm())) n.Fail(std::string(what) + " must be positive semidefinite");
+  if (es.eigenvalues().minCoeff() < -1e-12 * (1 + M.norm()))
+    n.Fail(std::string(what) + " must be positive semidefinite");
   return M;
 }
 
 void ParseLaguerre(const Node& c, Scenario& s, const Node& root) {
   auto& l = s.controller.laguerre;
-  c.CheckKeys({"type", "pole", "terms", "horizon", "output_weight", "state_weight", "rate_weight", "alpha", "beta",
-               "constraints", "lead_times", "soft_output_limits", "soft_penalty", "soft_quadratic_penalty", "solver",
-               "qp", "hildreth", "state", "observer", "quadrature_intervals"});
+  c.CheckKeys({"type",          "pole",
+               "terms",         "horizon",
+               "output_weight", "state_weight",
+               "rate_weight",   "alpha",
+               "beta",          "constraints",
+               "lead_times",    "soft_output_limits",
+               "soft_penalty",  "soft_quadratic_penalty",
+               "solver",        "qp",
+               "hildreth",      "state",
+               "observer",      "quadrature_intervals"});
   std::vector<std::string> outs, ins, all;
   for (const auto& o : s.plant.outputs) outs.push_back(o.name);
   for (const auto& i : s.plant.inputs) ins.push_back(i.name);
   all = ins;
   all.insert(all.end(), outs.begin(), outs.end());
   const auto& pm = s.plant.model;
-  if (pm.kind == ModelSpec::Kind::kTransferFunction ? pm.tf.dead_time > 0
-                                                    : std::any_of(pm.input_delays.begin(), pm.input_delays.end(),
-                                                                  [](double d) { return d > 0; }))
+  if (pm.kind == ModelSpec::Kind::kTransferFunction
+          ? pm.tf.dead_time > 0
+          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
     root["plant"].Fail("the Laguerre controller does not support plant dead time (use type: dmc)");
   for (std::size_t i = 0; i < s.disturbances.size(); ++i)
     if (s.disturbances[i].measured)
-      root["disturbances"].at(i)["measured"].Fail("the Laguerre controller has no feed-forward: measured must be false");
+      root["disturbances"].at(i)["measured"].Fail(
+          "the Laguerre controller has no feed-forward: measured must be false");
 
   const Node pole = c.Required("pole");
   PerSignal(pole, ins, [&](const std::string& name, const Node& v) {
@@ -492,7 +509,8 @@ void ParseLaguerre(const Node& c, Scenario& s, const Node& root) {
   if (alpha.defined()) l.alpha = alpha.AsFinite();
   if (l.alpha < 0) alpha.FailGot("must be >= 0 [1/s]");
   for (const auto& [name, p] : l.pole)
-    if (l.alpha > 0 && !(l.alpha < p)) alpha.Fail(fmt::format("must be smaller than every Laguerre pole (got {} >= pole {} of {})", l.alpha, p, name));
+    if (l.alpha > 0 && !(l.alpha < p))
+      alpha.Fail(fmt::format("must be smaller than every Laguerre pole (got {} >= pole {} of {})", l.alpha, p, name));
   if (beta.defined()) l.beta = beta.AsFinite();
   if (l.beta < 0) beta.FailGot("must be >= 0 [1/s]");
 
@@ -535,7 +553,8 @@ void ParseLaguerre(const Node& c, Scenario& s, const Node& root) {
     const Node w = obs.Required("process_noise"), v = obs.Required("measurement_noise");
     l.process_noise = ParseSquare(w, n, "process_noise W (n = plant states + outputs)");
     l.measurement_noise = ParseSquare(v, q, "measurement_noise V");
-    if (Eigen::LLT<Matrix>(l.measurement_noise).info() != Eigen::Success) v.Fail("measurement_noise V must be positive definite");
+    if (Eigen::LLT<Matrix>(l.measurement_noise).info() != Eigen::Success)
+      v.Fail("measurement_noise V must be positive definite");
     const Node disc = obs["discretisation"];
     if (disc.defined()) {
       l.discretisation = disc.AsString();
@@ -553,7 +572,8 @@ void ParseLaguerre(const Node& c, Scenario& s, const Node& root) {
   std::vector<double> poles;
   for (const auto& i : ins) poles.push_back(l.pole.at(i));
   if (control::laguerre::SylvesterSeparation(aug, poles, l.alpha) < 1e-9)
-    pole.Fail("−p is an eigenvalue of the augmented model A − αI: the Sylvester equation is singular; choose another pole");
+    pole.Fail(
+        "−p is an eigenvalue of the augmented model A − αI: the Sylvester equation is singular; choose another pole");
 }
 
 void Validate(const Scenario& s, const Node& root) {
@@ -573,8 +593,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node root(yaml, "", &ctx, YAML::Mark());
   if (!root.is_map()) root.FailGot("the scenario must be a map of keys");
   root.CheckKeys({"name", "description", "plant", "disturbances", "references", "simulation", "controller", "output",
-                  "analysis", "seed", "actuators", "sensors", "turbulence",
-                  "estimator"});
+                  "analysis", "seed", "actuators", "sensors", "turbulence", "estimator"});
   Scenario s;
   s.source = ctx.file;
   s.name = root.String("name", "");
@@ -586,7 +605,8 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
 
   // Plant.
   const Node plant = root.Required("plant");
-  plant.CheckKeys({"transfer_function", "state_space", "inputs", "outputs", "states", "initial_state", "initial_input"});
+  plant.CheckKeys(
+      {"transfer_function", "state_space", "inputs", "outputs", "states", "initial_state", "initial_input"});
   s.plant.model = ParseModel(plant, "plant");
   s.plant.inputs = ParseSignals(plant.Required("inputs"), true);
   s.plant.outputs = ParseSignals(plant.Required("outputs"), true);
@@ -718,9 +738,12 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
     const Node method = integ["method"];
     if (method.defined()) {
       const std::string mth = method.AsString();
-      if (mth == "bdf") is.method = ode::Method::kBdf;
-      else if (mth == "adams") is.method = ode::Method::kAdams;
-      else method.FailGot("must be 'bdf' or 'adams'");
+      if (mth == "bdf")
+        is.method = ode::Method::kBdf;
+      else if (mth == "adams")
+        is.method = ode::Method::kAdams;
+      else
+        method.FailGot("must be 'bdf' or 'adams'");
     }
     const Node rtol = integ["rtol"], atol = integ["atol"], ms = integ["max_steps"], mx = integ["max_step"];
     if (rtol.defined()) is.relative_tolerance = rtol.AsFinite();
@@ -738,12 +761,18 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   if (!ctrl.is_map()) ctrl.FailGot("must be a map");
   const Node type = ctrl.Required("type");
   s.controller.type = type.AsString();
-  if (s.controller.type == "dmc") ParseDmc(ctrl, s);
-  else if (s.controller.type == "laguerre") ParseLaguerre(ctrl, s, root);
-  else if (s.controller.type == "lqr" || s.controller.type == "rhlq") detail::ParseLq(ctrl, s, root);
-  else if (s.controller.type == "pid") detail::ParsePid(ctrl, s, root);
-  else if (s.controller.type == "mpc") detail::ParseMpc(ctrl, s, root);
-  else type.FailGot("unknown controller type; available: dmc, laguerre, mpc, lqr, rhlq, pid");
+  if (s.controller.type == "dmc")
+    ParseDmc(ctrl, s);
+  else if (s.controller.type == "laguerre")
+    ParseLaguerre(ctrl, s, root);
+  else if (s.controller.type == "lqr" || s.controller.type == "rhlq")
+    detail::ParseLq(ctrl, s, root);
+  else if (s.controller.type == "pid")
+    detail::ParsePid(ctrl, s, root);
+  else if (s.controller.type == "mpc")
+    detail::ParseMpc(ctrl, s, root);
+  else
+    type.FailGot("unknown controller type; available: dmc, laguerre, mpc, lqr, rhlq, pid");
   detail::ParseEstimator(root["estimator"], s, root);  // top-level estimator: (loader_lq.cpp)
 
   // Output options.

@@ -47,7 +47,8 @@ void ForEachSignal(const Node& n, const std::vector<std::string>& names, Parse p
   }
   if (!n.is_map()) n.FailGot("must be a number or a map signal -> number");
   for (const auto& key : n.keys())
-    if (std::find(names.begin(), names.end(), key) == names.end()) n[key].Fail("unknown signal" + SuggestName(key, names));
+    if (std::find(names.begin(), names.end(), key) == names.end())
+      n[key].Fail("unknown signal" + SuggestName(key, names));
   for (const auto& name : names)
     if (n[name].defined()) parse(name, n[name]);
 }
@@ -79,8 +80,8 @@ bool ParseExtraComponent(const Node& n, const std::string& type, signals::Signal
                          std::vector<signals::SignalComponent>& extra);
 
 /// Reads a two-column (or named-column) CSV table t, value. Throws ScenarioError located at at.
-void ReadSignalTable(const Node& at, const std::string& path, const std::string& column,
-                     std::vector<double>& times, std::vector<double>& values);
+void ReadSignalTable(const Node& at, const std::string& path, const std::string& column, std::vector<double>& times,
+                     std::vector<double>& values);
 
 /// The top-level `seed`, `actuators:`, `sensors:` and `turbulence:` blocks into s.mission.
 void ParseMission(const Node& root, Scenario& s);

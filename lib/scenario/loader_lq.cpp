@@ -13,7 +13,9 @@ namespace uavmpc::scenario::detail {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool Contains(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool Contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 std::vector<std::string> Names(const std::vector<SignalInfo>& v) {
   std::vector<std::string> out;
@@ -23,13 +25,14 @@ std::vector<std::string> Names(const std::vector<SignalInfo>& v) {
 
 void RejectDeadTimeAndFeedForward(const Scenario& s, const Node& root, const char* who) {
   const auto& pm = s.plant.model;
-  if (pm.kind == ModelSpec::Kind::kTransferFunction ? pm.tf.dead_time > 0
-                                                    : std::any_of(pm.input_delays.begin(), pm.input_delays.end(),
-                                                                  [](double d) { return d > 0; }))
+  if (pm.kind == ModelSpec::Kind::kTransferFunction
+          ? pm.tf.dead_time > 0
+          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
     root["plant"].Fail(fmt::format("the {} controller does not support plant dead time (use type: dmc)", who));
   for (std::size_t i = 0; i < s.disturbances.size(); ++i)
     if (s.disturbances[i].measured)
-      root["disturbances"].at(i)["measured"].Fail(fmt::format("the {} controller has no feed-forward: measured must be false", who));
+      root["disturbances"].at(i)["measured"].Fail(
+          fmt::format("the {} controller has no feed-forward: measured must be false", who));
 }
 
 /// constraints: {<input>: {min, max}} (inputs only).
@@ -66,7 +69,8 @@ void ParseLq(const Node& c, Scenario& s, const Node& root) {
     const Node d = c["design"];
     if (d.defined()) {
       l.design = d.AsString();
-      if (l.design != "discrete" && l.design != "continuous") d.FailGot("must be 'discrete' (DARE) or 'continuous' (CARE)");
+      if (l.design != "discrete" && l.design != "continuous")
+        d.FailGot("must be 'discrete' (DARE) or 'continuous' (CARE)");
     }
   }
   const Node tr = c["tracked_outputs"];
@@ -113,21 +117,26 @@ void ParseLq(const Node& c, Scenario& s, const Node& root) {
     }
     const Index na = n + (l.integral_action ? static_cast<Index>(l.tracked_outputs.size()) : 0);
     const Node S = c["terminal_weight"];
-    if (S.defined()) l.terminal_weight = ParseSquareMatrix(S, na, "terminal_weight S (na = plant states + integrators)");
+    if (S.defined())
+      l.terminal_weight = ParseSquareMatrix(S, na, "terminal_weight S (na = plant states + integrators)");
   }
 }
 
 void ParsePid(const Node& c, Scenario& s, const Node& root) {
   auto& p = s.controller.pid;
-  c.CheckKeys({"type", "outer", "inner", "yaw_damper", "constraints", "anti_windup", "tracking_time", "discretisation"});
+  c.CheckKeys(
+      {"type", "outer", "inner", "yaw_damper", "constraints", "anti_windup", "tracking_time", "discretisation"});
   RejectDeadTimeAndFeedForward(s, root, "pid");
   const auto outs = Names(s.plant.outputs), ins = Names(s.plant.inputs);
   auto loop = [&](const Node& n, PidLoopSpec& L, bool has_input, bool full) {
     if (!n.defined()) return;
     n.RequireMap();
-    if (full && has_input) n.CheckKeys({"output", "input", "kp", "ki", "kd", "tf"});
-    else if (full) n.CheckKeys({"output", "kp", "ki", "kd", "tf", "limit"});
-    else n.CheckKeys({"output", "input", "kp", "washout"});
+    if (full && has_input)
+      n.CheckKeys({"output", "input", "kp", "ki", "kd", "tf"});
+    else if (full)
+      n.CheckKeys({"output", "kp", "ki", "kd", "tf", "limit"});
+    else
+      n.CheckKeys({"output", "input", "kp", "washout"});
     L.enabled = true;
     const Node o = n.Required("output");
     L.output = o.AsString();
@@ -141,7 +150,8 @@ void ParsePid(const Node& c, Scenario& s, const Node& root) {
     if (!std::isfinite(L.kp)) n["kp"].FailGot("must be finite");
     if (!full) {
       L.washout = n.Double("washout", 0.0);
-      if (!(L.washout >= 0) || !std::isfinite(L.washout)) n["washout"].FailGot("the washout time constant must be >= 0 s");
+      if (!(L.washout >= 0) || !std::isfinite(L.washout))
+        n["washout"].FailGot("the washout time constant must be >= 0 s");
     }
     if (full) {
       L.ki = n.Double("ki", 0.0);
@@ -193,7 +203,8 @@ void ParseEstimator(const Node& e, Scenario& s, const Node&) {
   const Node mode = e["mode"];
   if (mode.defined()) {
     est.mode = mode.AsString();
-    if (est.mode != "steady_state" && est.mode != "time_varying") mode.FailGot("must be 'steady_state' or 'time_varying'");
+    if (est.mode != "steady_state" && est.mode != "time_varying")
+      mode.FailGot("must be 'steady_state' or 'time_varying'");
   }
   if (s.plant.model.kind != ModelSpec::Kind::kStateSpace)
     e.Fail("the Kalman filter needs a state_space plant (named states)");
@@ -215,7 +226,8 @@ void ParseEstimator(const Node& e, Scenario& s, const Node&) {
   est.process_noise = ParseSquareMatrix(e.Required("process_noise"), n, "process_noise W (n = plant states)");
   const Node v = e.Required("measurement_noise");
   est.measurement_noise = ParseSquareMatrix(v, p, "measurement_noise V (one row per measured output)");
-  if (Eigen::LLT<Matrix>(est.measurement_noise).info() != Eigen::Success) v.Fail("measurement_noise V must be positive definite");
+  if (Eigen::LLT<Matrix>(est.measurement_noise).info() != Eigen::Success)
+    v.Fail("measurement_noise V must be positive definite");
   est.output_disturbance = e.Bool("output_disturbance", false);
   for (const auto& o : est.measured) est.disturbance_noise[o] = 1e-6;
   const Node dn = e["disturbance_noise"];
@@ -227,7 +239,8 @@ void ParseEstimator(const Node& e, Scenario& s, const Node&) {
   const Node x0 = e["initial_estimate"];
   if (x0.defined()) {
     const auto vals = x0.AsDoubleList();
-    if (static_cast<Index>(vals.size()) != n) x0.Fail(fmt::format("must have one entry per state ({}, got {})", n, vals.size()));
+    if (static_cast<Index>(vals.size()) != n)
+      x0.Fail(fmt::format("must have one entry per state ({}, got {})", n, vals.size()));
     est.initial_estimate = Eigen::Map<const Vector>(vals.data(), n);
     if (!est.initial_estimate.allFinite()) x0.FailGot("must be finite");
   } else {
@@ -235,7 +248,8 @@ void ParseEstimator(const Node& e, Scenario& s, const Node&) {
   }
   const Node p0 = e["initial_covariance"];
   const Index na = n + (est.output_disturbance ? p : 0);
-  if (p0.defined()) est.initial_covariance = ParseSquareMatrix(p0, na, "initial_covariance (n = states [+ output disturbances])");
+  if (p0.defined())
+    est.initial_covariance = ParseSquareMatrix(p0, na, "initial_covariance (n = states [+ output disturbances])");
 }
 
 }  // namespace uavmpc::scenario::detail

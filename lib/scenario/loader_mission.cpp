@@ -89,18 +89,26 @@ void ParseMission(const Node& root, Scenario& s) {
     const Node model = tb["model"];
     if (model.defined()) {
       const std::string v = model.AsString();
-      if (v == "dryden_8785c") c.model = signals::TurbulenceModel::kDryden8785C;
-      else if (v == "dryden_1797") c.model = signals::TurbulenceModel::kDryden1797;
-      else if (v == "von_karman") c.model = signals::TurbulenceModel::kVonKarman;
-      else model.FailGot("must be dryden_8785c, dryden_1797 or von_karman");
+      if (v == "dryden_8785c")
+        c.model = signals::TurbulenceModel::kDryden8785C;
+      else if (v == "dryden_1797")
+        c.model = signals::TurbulenceModel::kDryden1797;
+      else if (v == "von_karman")
+        c.model = signals::TurbulenceModel::kVonKarman;
+      else
+        model.FailGot("must be dryden_8785c, dryden_1797 or von_karman");
     }
     const Node sev = tb["severity"];
     if (sev.defined()) {
       const std::string v = sev.AsString();
-      if (v == "light") c.severity = signals::Severity::kLight;
-      else if (v == "moderate") c.severity = signals::Severity::kModerate;
-      else if (v == "severe") c.severity = signals::Severity::kSevere;
-      else sev.FailGot("must be light, moderate or severe");
+      if (v == "light")
+        c.severity = signals::Severity::kLight;
+      else if (v == "moderate")
+        c.severity = signals::Severity::kModerate;
+      else if (v == "severe")
+        c.severity = signals::Severity::kSevere;
+      else
+        sev.FailGot("must be light, moderate or severe");
     }
     const Node w20 = tb["wind_speed_6m"];
     if (w20.defined()) c.wind_speed_6m = NonNegative(w20, "m/s");
@@ -126,8 +134,9 @@ void ParseMission(const Node& root, Scenario& s) {
     const Node cp = tb["coupling"];
     if (cp.defined()) {
       if (s.plant.model.kind != ModelSpec::Kind::kStateSpace)
-        cp.Fail("needs a state_space plant (for a transfer function, use a disturbance with signal {type: "
-                "turbulence, gust: ...} and a filter)");
+        cp.Fail(
+            "needs a state_space plant (for a transfer function, use a disturbance with signal {type: "
+            "turbulence, gust: ...} and a filter)");
       std::vector<std::string> states;
       for (const auto& x : s.plant.states) states.push_back(x.name);
       ByName(cp, {"u", "v", "w", "p", "r"}, "gust", [&](const std::string& gust, const Node& v) {
@@ -161,7 +170,8 @@ void ParseMission(const Node& root, Scenario& s) {
   };
   for (const auto& d : s.disturbances)
     if (uses_turbulence(d.signal) && !m.turbulence)
-      root["disturbances"].Fail("disturbance '" + d.name + "' uses a turbulence gust but the scenario has no "
+      root["disturbances"].Fail("disturbance '" + d.name +
+                                "' uses a turbulence gust but the scenario has no "
                                 "'turbulence' block");
   for (const auto& [name, sig] : s.references)
     if (uses_turbulence(sig)) root["references"][name].Fail("a reference cannot be a turbulence gust");

@@ -42,13 +42,14 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
   const auto lti = ToLti(pm).model;
   if (!lti.D().isZero(0.0))
     root["plant"].Fail("the discrete state-space MPC (type: mpc) needs a strictly proper plant (D = 0)");
-  if (pm.kind == ModelSpec::Kind::kTransferFunction ? pm.tf.dead_time > 0
-                                                    : std::any_of(pm.input_delays.begin(), pm.input_delays.end(),
-                                                                  [](double d) { return d > 0; }))
+  if (pm.kind == ModelSpec::Kind::kTransferFunction
+          ? pm.tf.dead_time > 0
+          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
     root["plant"].Fail("the discrete state-space MPC (type: mpc) does not support plant dead time (use type: dmc)");
   for (std::size_t i = 0; i < s.disturbances.size(); ++i)
     if (s.disturbances[i].measured)
-      root["disturbances"].at(i)["measured"].Fail("the discrete state-space MPC has no feed-forward: measured must be false");
+      root["disturbances"].at(i)["measured"].Fail(
+          "the discrete state-space MPC has no feed-forward: measured must be false");
 
   const Node np = c["prediction_horizon"];
   m.prediction_horizon = PositiveInt(np, 10, 1, "the prediction horizon Np");
@@ -60,7 +61,8 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
     if (nc.defined()) nc.Fail("is not used with Laguerre moves (laguerre_pole, terms); remove it");
     ForEachSignal(pole, ins, [&](const std::string& name, const Node& v) {
       m.laguerre_pole[name] = v.AsFinite();
-      if (!(m.laguerre_pole[name] >= 0 && m.laguerre_pole[name] < 1)) v.FailGot("the discrete Laguerre pole a must lie in [0, 1)");
+      if (!(m.laguerre_pole[name] >= 0 && m.laguerre_pole[name] < 1))
+        v.FailGot("the discrete Laguerre pole a must lie in [0, 1)");
     });
     ForEachSignal(terms, ins, [&](const std::string& name, const Node& v) {
       m.terms[name] = v.AsInt();
@@ -79,7 +81,8 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
   } else {  // a number, or a one-element list [Nc] read as Nc (as for dmc)
     m.control_horizon = PositiveInt(nc.is_sequence() ? nc.at(0) : nc, 3, 1, "the control horizon Nc");
     if (m.control_horizon > m.prediction_horizon)
-      nc.Fail(fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.control_horizon));
+      nc.Fail(
+          fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.control_horizon));
   }
   for (const auto& o : outs) m.output_weight[o] = 1.0;
   ForEachSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
@@ -96,7 +99,8 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
   });
   const Node alpha = c["exponential_weight"];
   if (alpha.defined()) m.exponential_weight = alpha.AsFinite();
-  if (!(m.exponential_weight >= 1 && m.exponential_weight <= 10)) alpha.FailGot("the exponential weight alpha must lie in [1, 10]");
+  if (!(m.exponential_weight >= 1 && m.exponential_weight <= 10))
+    alpha.FailGot("the exponential weight alpha must lie in [1, 10]");
   const Node mode = c["exponential_weighting"];
   if (mode.defined()) {
     m.exponential_weighting = mode.AsString();
@@ -108,7 +112,8 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
   const Node ncon = c["constraint_horizon"];
   m.constraint_horizon = PositiveInt(ncon, 0, 0, "the constraint horizon");
   if (m.constraint_horizon > m.prediction_horizon)
-    ncon.Fail(fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.constraint_horizon));
+    ncon.Fail(
+        fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.constraint_horizon));
   ParseSoftLimits(c, m.soft_output_limits, m.soft_penalty, m.soft_quadratic_penalty);
   m.preview = c.Bool("preview", true);
   ParseQpBlock(c["qp"], m.qp_max_iterations, m.qp_tolerance, m.fallback);

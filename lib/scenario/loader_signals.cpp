@@ -93,11 +93,13 @@ void ReadSignalTable(const Node& at, const std::string& path, const std::string&
     if (cells.size() <= col)
       at.Fail(fmt::format("{}:{}: expected at least {} columns (got {})", path, line_no, col + 1, cells.size()));
     double tv = 0.0, vv = 0.0;
-    if (!ToNumber(cells[0], tv)) at.Fail(fmt::format("{}:{}: the time '{}' is not a finite number", path, line_no, cells[0]));
+    if (!ToNumber(cells[0], tv))
+      at.Fail(fmt::format("{}:{}: the time '{}' is not a finite number", path, line_no, cells[0]));
     if (!ToNumber(cells[col], vv))
       at.Fail(fmt::format("{}:{}: the value '{}' is not a finite number", path, line_no, cells[col]));
     if (!times.empty() && !(tv > times.back()))
-      at.Fail(fmt::format("{}:{}: times must be strictly increasing (got {} after {})", path, line_no, tv, times.back()));
+      at.Fail(
+          fmt::format("{}:{}: times must be strictly increasing (got {} after {})", path, line_no, tv, times.back()));
     times.push_back(tv);
     values.push_back(vv);
   }

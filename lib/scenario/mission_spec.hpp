@@ -36,8 +36,8 @@ struct GustCoupling {
 
 struct TurbulenceSpec {
   signals::TurbulenceConditions conditions;
-  double noise_sample_time = 0.0;  ///< T_n [s]: Δt/m (m ≥ 1 integer)
-  double fade_in = 0.0;            ///< [s]: gusts scaled by min(1, t/fade_in) (0: full from t = 0)
+  double noise_sample_time = 0.0;                ///< T_n [s]: Δt/m (m ≥ 1 integer)
+  double fade_in = 0.0;                          ///< [s]: gusts scaled by min(1, t/fade_in) (0: full from t = 0)
   std::map<std::string, GustCoupling> coupling;  ///< by gust name u, v, w, p, r
 };
 

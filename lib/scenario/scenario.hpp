@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/types.hpp"
 #include "control/dmc/dmc_controller.hpp"
+#include "core/types.hpp"
 #include "models/transfer_function.hpp"
 #include "ode/cvode_integrator.hpp"
 #include "scenario/mission_spec.hpp"
@@ -40,10 +40,10 @@ struct PlantSpec {
 
 struct DisturbanceSpec {
   std::string name, unit;
-  std::string output;             ///< the output it enters
-  bool has_filter = false;        ///< false: static gain 1 (an output step disturbance)
-  ModelSpec filter;               ///< SISO, e.g. Y_d(s) = 0.1/(0.01 s + 1)
-  bool measured = false;          ///< fed forward to the controller
+  std::string output;       ///< the output it enters
+  bool has_filter = false;  ///< false: static gain 1 (an output step disturbance)
+  ModelSpec filter;         ///< SISO, e.g. Y_d(s) = 0.1/(0.01 s + 1)
+  bool measured = false;    ///< fed forward to the controller
   signals::Signal signal;
 };
 
@@ -61,14 +61,14 @@ struct SignalLimits {
   HorizonValues min{-std::numeric_limits<double>::infinity()};
   HorizonValues max{std::numeric_limits<double>::infinity()};
   HorizonValues move_max{std::numeric_limits<double>::infinity()};  ///< inputs only, |Δu| per sample
-  double rate_min = -std::numeric_limits<double>::infinity();        ///< Laguerre: u̇ limits [unit/s]
+  double rate_min = -std::numeric_limits<double>::infinity();       ///< Laguerre: u̇ limits [unit/s]
   double rate_max = std::numeric_limits<double>::infinity();
 };
 
 struct DmcSpec {
   int model_horizon = 0;
   int prediction_horizon = 0;
-  std::vector<int> control_horizon{1};  ///< one entry: M; several: block lengths
+  std::vector<int> control_horizon{1};                 ///< one entry: M; several: block lengths
   std::map<std::string, HorizonValues> output_weight;  ///< per output name
   std::map<std::string, HorizonValues> move_weight;    ///< per input name
   std::map<std::string, SignalLimits> constraints;     ///< per input or output name (all present after loading)
@@ -87,42 +87,43 @@ struct DmcSpec {
 
 /// Continuous-time Laguerre MPC (Wang 2009; paper section 6).
 struct LaguerreSpec {
-  std::map<std::string, double> pole;         ///< p_k > 0 [1/s] per input
-  std::map<std::string, int> terms;           ///< N_k ≥ 1 per input
-  double horizon = 0.0;                       ///< Tp [s]
+  std::map<std::string, double> pole;           ///< p_k > 0 [1/s] per input
+  std::map<std::string, int> terms;             ///< N_k ≥ 1 per input
+  double horizon = 0.0;                         ///< Tp [s]
   std::map<std::string, double> output_weight;  ///< Q_y per output (Q = Cᵀ diag(Q_y) C)
-  Matrix state_weight;                        ///< full Q (n×n), overrides output_weight when given
-  std::map<std::string, double> rate_weight;  ///< r_k > 0 per input
+  Matrix state_weight;                          ///< full Q (n×n), overrides output_weight when given
+  std::map<std::string, double> rate_weight;    ///< r_k > 0 per input
   double alpha = 0.0, beta = 0.0;
-  std::map<std::string, SignalLimits> constraints;  ///< inputs: min, max (u) and rate_min, rate_max (u̇); outputs: min, max
-  std::vector<double> lead_times;             ///< [s]
+  std::map<std::string, SignalLimits>
+      constraints;                 ///< inputs: min, max (u) and rate_min, rate_max (u̇); outputs: min, max
+  std::vector<double> lead_times;  ///< [s]
   bool soft_output_limits = false;
   double soft_penalty = 1e5, soft_quadratic_penalty = 1.0;
-  std::string solver = "active_set";          ///< active_set | hildreth
+  std::string solver = "active_set";  ///< active_set | hildreth
   int qp_max_iterations = 200;
   double qp_tolerance = 1e-9;
   control::QpFallback fallback = control::QpFallback::kHold;
   int hildreth_max_sweeps = 38;
   double hildreth_tolerance = 1e-7;
-  std::string state = "measured";             ///< measured | observer
-  Matrix process_noise, measurement_noise;    ///< W (n×n), V (q×q)
-  std::string discretisation = "exact";       ///< exact | euler
+  std::string state = "measured";           ///< measured | observer
+  Matrix process_noise, measurement_noise;  ///< W (n×n), V (q×q)
+  std::string discretisation = "exact";     ///< exact | euler
   int quadrature_intervals = 0;
 };
 
 /// Discrete state-space MPC (Wang 2009 ch. 1–4), classical or discrete-Laguerre moves.
 struct MpcSpec {
-  int prediction_horizon = 10;                 ///< Np
-  int control_horizon = 3;                     ///< Nc (classical)
-  std::vector<int> move_blocks;                ///< control_horizon as a list: block lengths (empty: Nc)
-  std::map<std::string, double> laguerre_pole;  ///< a ∈ [0, 1) per input (empty: classical)
-  std::map<std::string, int> terms;            ///< N per input (Laguerre)
-  std::map<std::string, double> output_weight;  ///< q per output
-  std::map<std::string, double> move_weight;    ///< r > 0 per input
-  double exponential_weight = 1.0;             ///< α ≥ 1
-  std::string exponential_weighting = "stable";  ///< stable | plain
+  int prediction_horizon = 10;                      ///< Np
+  int control_horizon = 3;                          ///< Nc (classical)
+  std::vector<int> move_blocks;                     ///< control_horizon as a list: block lengths (empty: Nc)
+  std::map<std::string, double> laguerre_pole;      ///< a ∈ [0, 1) per input (empty: classical)
+  std::map<std::string, int> terms;                 ///< N per input (Laguerre)
+  std::map<std::string, double> output_weight;      ///< q per output
+  std::map<std::string, double> move_weight;        ///< r > 0 per input
+  double exponential_weight = 1.0;                  ///< α ≥ 1
+  std::string exponential_weighting = "stable";     ///< stable | plain
   std::map<std::string, SignalLimits> constraints;  ///< inputs: min, max, move_max; outputs: min, max
-  int constraint_horizon = 0;                  ///< N_con (0: Np)
+  int constraint_horizon = 0;                       ///< N_con (0: Np)
   bool soft_output_limits = false;
   double soft_penalty = 1e5, soft_quadratic_penalty = 1.0;
   bool preview = true;
@@ -141,7 +142,7 @@ struct ControllerSpec {
 };
 
 struct OutputSpec {
-  double settling_band = 0.02;   ///< fraction of the step
+  double settling_band = 0.02;  ///< fraction of the step
   double rise_low = 0.1, rise_high = 0.9;
   /// Dense output: each sample interval is divided into this many equal parts and the plant is
   /// recorded there too (CVODE stops exactly at each point); the time-domain indices use that
@@ -153,8 +154,8 @@ struct OutputSpec {
 
 /// `analysis:` — optional inputs of `uavmpc analyze` (lib/analysis/flying_qualities.hpp).
 struct AnalysisSpec {
-  bool flying_qualities = false;      ///< analysis.flying_qualities given
-  std::string category = "B";         ///< MIL-F-8785C flight-phase category A, B or C (Class I)
+  bool flying_qualities = false;  ///< analysis.flying_qualities given
+  std::string category = "B";     ///< MIL-F-8785C flight-phase category A, B or C (Class I)
   /// Lateral roles → plant state names: keys v, p, r, phi (all four). phi's unit is rad or deg.
   std::map<std::string, std::string> lateral_states;
 };
@@ -169,7 +170,7 @@ struct Scenario {
   ControllerSpec controller;
   OutputSpec output;
   AnalysisSpec analysis;
-  MissionSpec mission;  ///< seed, actuators, sensors, turbulence (scenario/mission_spec.hpp)
+  MissionSpec mission;      ///< seed, actuators, sensors, turbulence (scenario/mission_spec.hpp)
   EstimatorSpec estimator;  ///< top-level `estimator:` (scenario_lq.hpp)
 };
 

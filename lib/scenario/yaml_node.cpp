@@ -9,7 +9,9 @@
 
 namespace uavmpc::scenario::detail {
 namespace {
-std::string Join(const std::string& parent, const std::string& key) { return parent.empty() ? key : parent + "." + key; }
+std::string Join(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
 }  // namespace
 
 Node Node::operator[](const std::string& key) const {

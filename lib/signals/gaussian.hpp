@@ -18,7 +18,8 @@ class GaussianSource {
     }
     constexpr double kTwoPi = 6.283185307179586476925286766559;
     double u1 = 0.0;
-    do u1 = Uniform(); while (u1 <= 0.0);
+    do u1 = Uniform();
+    while (u1 <= 0.0);
     const double u2 = Uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
     spare_ = r * std::sin(kTwoPi * u2);

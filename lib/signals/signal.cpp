@@ -13,10 +13,12 @@ bool Reached(double t, double t0) { return t >= t0 - 1e-9 * std::max(1.0, std::a
 double SegmentValue(const Segment& s, double start, double t) {
   const double dt = std::max(0.0, t - s.time);
   switch (s.kind) {
-    case Segment::Kind::kStep: return s.value;
+    case Segment::Kind::kStep:
+      return s.value;
     case Segment::Kind::kRamp:
       return dt >= s.duration ? s.value : start + (s.value - start) * (dt / s.duration);
-    case Segment::Kind::kExponential: return s.value + (start - s.value) * std::exp(-dt / s.tau);
+    case Segment::Kind::kExponential:
+      return s.value + (start - s.value) * std::exp(-dt / s.tau);
   }
   return s.value;
 }
@@ -33,13 +35,20 @@ Signal::Signal(std::vector<SignalComponent> components) : components_(std::move(
         UAVMPC_DEMAND(!c.times.empty() && c.times.size() == c.values.size(),
                       "a sequence or table needs as many values as times, and at least one");
         for (std::size_t i = 0; i < c.times.size(); ++i)
-          UAVMPC_DEMAND(std::isfinite(c.times[i]) && std::isfinite(c.values[i]), "signal values and times must be finite");
+          UAVMPC_DEMAND(std::isfinite(c.times[i]) && std::isfinite(c.values[i]),
+                        "signal values and times must be finite");
         for (std::size_t i = 1; i < c.times.size(); ++i)
           UAVMPC_DEMAND(c.times[i] > c.times[i - 1], "sequence and table times must be strictly increasing");
         break;
-      case K::kRamp: UAVMPC_DEMAND(c.duration > 0, "a ramp's duration must be > 0"); break;
-      case K::kExponential: UAVMPC_DEMAND(c.tau > 0 && std::isfinite(c.tau), "an exponential's tau must be > 0"); break;
-      case K::kDoublet: UAVMPC_DEMAND(c.width > 0 && std::isfinite(c.width), "a doublet's width must be > 0"); break;
+      case K::kRamp:
+        UAVMPC_DEMAND(c.duration > 0, "a ramp's duration must be > 0");
+        break;
+      case K::kExponential:
+        UAVMPC_DEMAND(c.tau > 0 && std::isfinite(c.tau), "an exponential's tau must be > 0");
+        break;
+      case K::kDoublet:
+        UAVMPC_DEMAND(c.width > 0 && std::isfinite(c.width), "a doublet's width must be > 0");
+        break;
       case K::kHeld:
         UAVMPC_DEMAND(c.width > 0 && std::isfinite(c.width) && !c.values.empty(),
                       "a held sequence needs a period > 0 and at least one value");
@@ -60,7 +69,8 @@ Signal::Signal(std::vector<SignalComponent> components) : components_(std::move(
         }
         break;
       }
-      default: break;
+      default:
+        break;
     }
     segment_starts_.push_back(std::move(starts));
   }
@@ -95,8 +105,10 @@ double Signal::Evaluate(double t) const {
       case SignalComponent::Kind::kSequence: {
         double v = 0.0;
         for (std::size_t i = 0; i < c.times.size(); ++i) {
-          if (Reached(t, c.times[i])) v = c.values[i];
-          else break;
+          if (Reached(t, c.times[i]))
+            v = c.values[i];
+          else
+            break;
         }
         sum += v;
         break;
@@ -132,8 +144,10 @@ double Signal::Evaluate(double t) const {
       case SignalComponent::Kind::kTable: {
         const auto& ts = c.times;
         const auto& vs = c.values;
-        if (t <= ts.front()) sum += vs.front();
-        else if (t >= ts.back()) sum += vs.back();
+        if (t <= ts.front())
+          sum += vs.front();
+        else if (t >= ts.back())
+          sum += vs.back();
         else {
           const auto it = std::upper_bound(ts.begin(), ts.end(), t);
           const std::size_t j = static_cast<std::size_t>(it - ts.begin());  // ts[j-1] <= t < ts[j]
@@ -149,24 +163,36 @@ double Signal::Evaluate(double t) const {
 
 const char* ToString(SignalComponent::Kind kind) {
   switch (kind) {
-    case SignalComponent::Kind::kConstant: return "constant";
-    case SignalComponent::Kind::kStep: return "step";
-    case SignalComponent::Kind::kSequence: return "sequence";
-    case SignalComponent::Kind::kRamp: return "ramp";
-    case SignalComponent::Kind::kExponential: return "exponential";
-    case SignalComponent::Kind::kDoublet: return "doublet";
-    case SignalComponent::Kind::kSegments: return "segments";
-    case SignalComponent::Kind::kTable: return "table";
-    case SignalComponent::Kind::kHeld: return "held";
+    case SignalComponent::Kind::kConstant:
+      return "constant";
+    case SignalComponent::Kind::kStep:
+      return "step";
+    case SignalComponent::Kind::kSequence:
+      return "sequence";
+    case SignalComponent::Kind::kRamp:
+      return "ramp";
+    case SignalComponent::Kind::kExponential:
+      return "exponential";
+    case SignalComponent::Kind::kDoublet:
+      return "doublet";
+    case SignalComponent::Kind::kSegments:
+      return "segments";
+    case SignalComponent::Kind::kTable:
+      return "table";
+    case SignalComponent::Kind::kHeld:
+      return "held";
   }
   return "?";
 }
 
 const char* ToString(Segment::Kind kind) {
   switch (kind) {
-    case Segment::Kind::kStep: return "step";
-    case Segment::Kind::kRamp: return "ramp";
-    case Segment::Kind::kExponential: return "exponential";
+    case Segment::Kind::kStep:
+      return "step";
+    case Segment::Kind::kRamp:
+      return "ramp";
+    case Segment::Kind::kExponential:
+      return "exponential";
   }
   return "?";
 }

@@ -38,17 +38,17 @@ struct Segment {
 struct SignalComponent {
   enum class Kind { kConstant, kStep, kSequence, kRamp, kExponential, kDoublet, kSegments, kTable, kHeld };
   Kind kind = Kind::kConstant;
-  double value = 0.0;          ///< constant value, step height, ramp slope [unit/s], exponential final
-                               ///< change, doublet amplitude, segments: value before the first segment
-  double time = 0.0;           ///< start time t0 [s]
+  double value = 0.0;  ///< constant value, step height, ramp slope [unit/s], exponential final
+                       ///< change, doublet amplitude, segments: value before the first segment
+  double time = 0.0;   ///< start time t0 [s]
   double duration = std::numeric_limits<double>::infinity();  ///< ramp duration T [s]
-  double tau = 0.0;            ///< exponential time constant τ > 0 [s]
+  double tau = 0.0;                                           ///< exponential time constant τ > 0 [s]
   double width = 0.0;          ///< doublet half-width w > 0 [s]; held: the hold period T > 0 [s]
   std::vector<double> times;   ///< sequence / table times (strictly increasing) [s]
   std::vector<double> values;  ///< sequence / table values, one per time
   std::vector<Segment> segments;
-  std::string source;          ///< table: the file as written in the scenario (for --print-config)
-  std::string column;          ///< table: the value column's header name (empty: the second column)
+  std::string source;  ///< table: the file as written in the scenario (for --print-config)
+  std::string column;  ///< table: the value column's header name (empty: the second column)
 };
 
 class Signal {

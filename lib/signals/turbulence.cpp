@@ -83,17 +83,23 @@ Matrix SymmetricSqrt(const Matrix& Q) {
 
 const char* ToString(TurbulenceModel m) {
   switch (m) {
-    case TurbulenceModel::kDryden8785C: return "dryden_8785c";
-    case TurbulenceModel::kDryden1797: return "dryden_1797";
-    case TurbulenceModel::kVonKarman: return "von_karman";
+    case TurbulenceModel::kDryden8785C:
+      return "dryden_8785c";
+    case TurbulenceModel::kDryden1797:
+      return "dryden_1797";
+    case TurbulenceModel::kVonKarman:
+      return "von_karman";
   }
   return "?";
 }
 const char* ToString(Severity s) {
   switch (s) {
-    case Severity::kLight: return "light";
-    case Severity::kModerate: return "moderate";
-    case Severity::kSevere: return "severe";
+    case Severity::kLight:
+      return "light";
+    case Severity::kModerate:
+      return "moderate";
+    case Severity::kSevere:
+      return "severe";
   }
   return "?";
 }
@@ -104,7 +110,7 @@ const char* GustName(int gust) {
 
 TurbulenceIntensity Intensity(const TurbulenceConditions& c) {
   UAVMPC_DEMAND(c.altitude >= 0 && std::isfinite(c.altitude), "turbulence altitude must be >= 0 m");
-  const double w20 = c.wind_speed_6m >= 0 ? c.wind_speed_6m
+  const double w20 = c.wind_speed_6m >= 0                ? c.wind_speed_6m
                      : c.severity == Severity::kLight    ? 15.0 * kKt
                      : c.severity == Severity::kModerate ? 30.0 * kKt
                                                          : 45.0 * kKt;
@@ -134,8 +140,8 @@ FormingFilters MakeFormingFilters(const TurbulenceConditions& c, const Turbulenc
   auto lateral = [&](double sigma, double L, Index noise, Index row) {
     if (m == TurbulenceModel::kVonKarman) {
       const double a = L / V, k = sigma * std::sqrt(L / (kPi * V));
-      return Append(A, B, C, {k * 0.3398 * a * a, k * 2.7478 * a, k}, {0.1539 * a * a * a, 1.9754 * a * a, 2.9958 * a, 1.0},
-                    noise, row);
+      return Append(A, B, C, {k * 0.3398 * a * a, k * 2.7478 * a, k},
+                    {0.1539 * a * a * a, 1.9754 * a * a, 2.9958 * a, 1.0}, noise, row);
     }
     if (m == TurbulenceModel::kDryden1797) {
       const double Lh = 0.5 * L, a = Lh / V, k = sigma * std::sqrt(2.0 * Lh / (kPi * V));

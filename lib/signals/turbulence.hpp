@@ -47,11 +47,11 @@ const char* GustName(int gust);  ///< "u", "v", "w", "p", "r"
 
 struct TurbulenceConditions {
   TurbulenceModel model = TurbulenceModel::kDryden8785C;
-  double altitude = 0.0;       ///< h [m] above ground
-  double airspeed = 0.0;       ///< V > 0 [m/s]
-  double wingspan = 0.0;       ///< b > 0 [m]
+  double altitude = 0.0;                 ///< h [m] above ground
+  double airspeed = 0.0;                 ///< V > 0 [m/s]
+  double wingspan = 0.0;                 ///< b > 0 [m]
   Severity severity = Severity::kLight;  ///< high-altitude POE level (and the default W20)
-  double wind_speed_6m = -1.0; ///< W20 [m/s]; < 0: from the severity (15, 30, 45 kt)
+  double wind_speed_6m = -1.0;           ///< W20 [m/s]; < 0: from the severity (15, 30, 45 kt)
 };
 
 /// σ [m/s] and the MIL-F-8785C scale lengths L [m] of u, v, w.

@@ -28,10 +28,10 @@
 namespace uavmpc::sim {
 
 struct ActuatorModel {
-  double min = -std::numeric_limits<double>::infinity();       ///< position limits [input unit]
+  double min = -std::numeric_limits<double>::infinity();  ///< position limits [input unit]
   double max = std::numeric_limits<double>::infinity();
-  double rate_max = std::numeric_limits<double>::infinity();   ///< |ȧ| ≤ R [input unit/s]
-  double time_constant = 0.0;                                  ///< servo lag τ [s] (0: none)
+  double rate_max = std::numeric_limits<double>::infinity();  ///< |ȧ| ≤ R [input unit/s]
+  double time_constant = 0.0;                                 ///< servo lag τ [s] (0: none)
   bool has_state() const { return time_constant > 0.0 || std::isfinite(rate_max); }
 };
 

@@ -37,8 +37,9 @@ class PlantOde final : public ode::OdeSystem {
     dx.noalias() += m_.B() * weff_;
     for (std::size_t i = 0; i < channels_.size(); ++i) {
       const double a = z[nx_ + static_cast<Index>(i)];
-      zdot[nx_ + static_cast<Index>(i)] =
-          mode_[i] == Mode::kHold ? 0.0 : mode_[i] == Mode::kSlope ? slope_[i] : (target_[i] - a) / taus_[i];
+      zdot[nx_ + static_cast<Index>(i)] = mode_[i] == Mode::kHold    ? 0.0
+                                          : mode_[i] == Mode::kSlope ? slope_[i]
+                                                                     : (target_[i] - a) / taus_[i];
     }
   }
   bool has_jacobian() const override { return true; }
@@ -180,7 +181,8 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
   UAVMPC_DEMAND(u_prev.size() == nu, "initial_input must have one entry per control input");
   Vector z(nx + na);  // [x; a]
   z.head(nx) = x;
-  for (Index i = 0; i < na; ++i) z(nx + i) = clip(act_channel[static_cast<std::size_t>(i)], u_prev(act_channel[static_cast<std::size_t>(i)]));
+  for (Index i = 0; i < na; ++i)
+    z(nx + i) = clip(act_channel[static_cast<std::size_t>(i)], u_prev(act_channel[static_cast<std::size_t>(i)]));
 
   // Command history u(t_k) for delayed channels; u_prev0 before t = 0.
   Matrix u_history(nu, K);
@@ -328,10 +330,18 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
     stats.step_time_us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(stop - start).count();
     const auto& info = controller.last_step();
     switch (info.status) {
-      case control::StepStatus::kUnconstrained: ++stats.unconstrained; break;
-      case control::StepStatus::kSolved: ++stats.qp_solved; break;
-      case control::StepStatus::kMaxIterations: ++stats.qp_max_iterations; break;
-      case control::StepStatus::kInfeasible: ++stats.qp_infeasible; break;
+      case control::StepStatus::kUnconstrained:
+        ++stats.unconstrained;
+        break;
+      case control::StepStatus::kSolved:
+        ++stats.qp_solved;
+        break;
+      case control::StepStatus::kMaxIterations:
+        ++stats.qp_max_iterations;
+        break;
+      case control::StepStatus::kInfeasible:
+        ++stats.qp_infeasible;
+        break;
     }
     if (info.fallback) ++stats.fallbacks;
     if (info.slack > 1e-9) ++stats.qp_soft_active;

@@ -27,12 +27,12 @@
 namespace uavmpc::sim {
 
 struct PlantModel {
-  models::ContinuousLti model;        ///< inputs [u (nu); d (nd)], outputs y (ny)
-  Index num_control_inputs = 0;       ///< nu (the first nu inputs of model)
-  Index num_model_states = -1;        ///< the first states are the plant model's (−1: all)
-  std::vector<double> input_delays;   ///< per model input, [s] (empty: none)
-  Vector initial_state;               ///< x(0) (empty: zero)
-  Vector initial_input;               ///< u before t = 0 (empty: zero)
+  models::ContinuousLti model;       ///< inputs [u (nu); d (nd)], outputs y (ny)
+  Index num_control_inputs = 0;      ///< nu (the first nu inputs of model)
+  Index num_model_states = -1;       ///< the first states are the plant model's (−1: all)
+  std::vector<double> input_delays;  ///< per model input, [s] (empty: none)
+  Vector initial_state;              ///< x(0) (empty: zero)
+  Vector initial_input;              ///< u before t = 0 (empty: zero)
   /// Per control input (empty: ideal actuators, the applied input is the held command). An
   /// actuator with a state adds one state to the ODE after the model's (sim/mission.hpp).
   std::vector<ActuatorModel> actuators;
@@ -40,8 +40,8 @@ struct PlantModel {
 
 struct SignalNames {
   std::vector<std::string> outputs, inputs, disturbances;
-  bool applied_inputs = false;   ///< add ua_<u> columns (the applied input, after the actuator)
-  bool measured_outputs = false; ///< add ym_<y> columns (the measurement the controller sees)
+  bool applied_inputs = false;    ///< add ua_<u> columns (the applied input, after the actuator)
+  bool measured_outputs = false;  ///< add ym_<y> columns (the measurement the controller sees)
 };
 
 struct SimulationSettings {
@@ -84,8 +84,7 @@ struct DenseRecord {
 
 struct SimulationStats {
   std::vector<double> step_time_us;  ///< wall time of every Controller::Step call [µs]
-  int qp_solved = 0, qp_max_iterations = 0, qp_infeasible = 0, qp_soft_active = 0, fallbacks = 0,
-      unconstrained = 0;
+  int qp_solved = 0, qp_max_iterations = 0, qp_infeasible = 0, qp_soft_active = 0, fallbacks = 0, unconstrained = 0;
   long qp_iterations_total = 0;
   int qp_iterations_max = 0;
   ode::IntegratorStats integrator;

@@ -97,8 +97,9 @@ void BM_PidStep_lateral(benchmark::State& state) {
 BENCHMARK(BM_PidStep_lateral);
 
 void BM_KalmanUpdate_lateral(benchmark::State& state) {
-  const auto s = scenario::LoadScenarioFile(Config("trainer60_bank_lqr_kalman"),
-                                            {std::string("estimator.mode=") + (state.range(0) ? "time_varying" : "steady_state")});
+  const auto s =
+      scenario::LoadScenarioFile(Config("trainer60_bank_lqr_kalman"),
+                                 {std::string("estimator.mode=") + (state.range(0) ? "time_varying" : "steady_state")});
   auto kf = scenario::BuildEstimator(s);
   Vector y = Vector::Zero(2), u = Vector::Zero(2);
   long allocations = 0, steps = 0;

@@ -63,7 +63,9 @@ void MpcStep(benchmark::State& state, const char* name, const std::vector<std::s
 
 const std::vector<std::string> kFiftyConstraints = {"controller.constraints.v={min: -0.4, max: 0.4}"};
 
-void BM_MpcStep_lateral_constrained(benchmark::State& s) { MpcStep(s, "trainer60_bank_mpc_full_state", kFiftyConstraints); }
+void BM_MpcStep_lateral_constrained(benchmark::State& s) {
+  MpcStep(s, "trainer60_bank_mpc_full_state", kFiftyConstraints);
+}
 void BM_MpcStep_lateral_unconstrained(benchmark::State& s) {
   MpcStep(s, "trainer60_bank_mpc_full_state", {"controller.constraints={}"});
 }

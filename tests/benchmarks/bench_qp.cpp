@@ -33,9 +33,7 @@ const uavmpc::test::QpsSequence& Sequence(const std::string& file) {
   static std::map<std::string, uavmpc::test::QpsSequence> cache;
   auto it = cache.find(file);
   if (it == cache.end()) {
-    it = cache.emplace(file, uavmpc::test::ReadQps(std::string(UAVMPC_SOURCE_DIR) + "/data/qp/" +
-                                                   file))
-             .first;
+    it = cache.emplace(file, uavmpc::test::ReadQps(std::string(UAVMPC_SOURCE_DIR) + "/data/qp/" + file)).first;
   }
   return it->second;
 }
@@ -139,9 +137,7 @@ void BM_DualActiveSet(benchmark::State& state, const std::string& file) {
   state.counters["mA"] = seq.mA;
 }
 
-BENCHMARK_CAPTURE(BM_DualActiveSet, siso_roll, std::string("siso_roll.qps"))
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_DualActiveSet, lateral, std::string("lateral.qps"))
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DualActiveSet, siso_roll, std::string("siso_roll.qps"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DualActiveSet, lateral, std::string("lateral.qps"))->Unit(benchmark::kMicrosecond);
 
 }  // namespace

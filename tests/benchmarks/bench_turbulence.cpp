@@ -25,8 +25,8 @@ void Run60s(benchmark::State& state, bool turbulence) {
   const auto s = Avoidance(turbulence);
   for (auto _ : state) {
     auto setup = scenario::BuildRun(s);  // includes the gust generation
-    const auto r = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,
-                                 setup.measured, setup.names, setup.settings);
+    const auto r = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances, setup.measured,
+                                 setup.names, setup.settings);
     benchmark::DoNotOptimize(r.trace.data().data());
   }
   state.SetLabel(turbulence ? "avoidance_roll_light, 60 s, dt 0.01 s, with turbulence"
@@ -49,8 +49,8 @@ void Mission60s(benchmark::State& state, bool turbulence) {
   if (!turbulence) s.mission.turbulence.reset();
   for (auto _ : state) {
     auto setup = scenario::BuildRun(s);
-    const auto r = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,
-                                 setup.measured, setup.names, setup.settings);
+    const auto r = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances, setup.measured,
+                                 setup.names, setup.settings);
     benchmark::DoNotOptimize(r.trace.data().data());
     state.counters["cvode_steps"] = r.stats.integrator.steps;
   }

@@ -14,9 +14,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::vector<uavmpc::io::ColumnTolerance> tolerances = {
-      {"t", 1e-12, 0.0},             // sample instants
-      {"qp_", 0.0, 0.0},             // status, iterations and active-set size: exact
-      {"", 1e-7, 1e-6},              // r_, y_, u_, du_, d_: signals
+      {"t", 1e-12, 0.0},  // sample instants
+      {"qp_", 0.0, 0.0},  // status, iterations and active-set size: exact
+      {"", 1e-7, 1e-6},   // r_, y_, u_, du_, d_: signals
   };
   try {
     const auto actual = uavmpc::io::ReadTraceCsv(argv[1]);

@@ -58,8 +58,7 @@ class QpsTokenizer {
   }
 
   [[noreturn]] void Fail(const std::string& what) const {
-    const int line = pos_ < tokens_.size() ? tokens_[pos_].line
-                                           : (tokens_.empty() ? 0 : tokens_.back().line);
+    const int line = pos_ < tokens_.size() ? tokens_[pos_].line : (tokens_.empty() ? 0 : tokens_.back().line);
     throw std::runtime_error(name_ + ":" + std::to_string(line) + ": " + what);
   }
 
@@ -83,8 +82,7 @@ class QpsTokenizer {
     errno = 0;
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
-    if (end == t.c_str() || *end != '\0' || std::isnan(v) ||
-        (errno == ERANGE && std::isinf(v))) {
+    if (end == t.c_str() || *end != '\0' || std::isnan(v) || (errno == ERANGE && std::isinf(v))) {
       --pos_;
       Fail("expected a number for " + what + ", got '" + t + "'");
     }
@@ -97,8 +95,7 @@ class QpsTokenizer {
     const long v = std::strtol(t.c_str(), &end, 10);
     if (end == t.c_str() || *end != '\0' || v < min_value || v > 1000000) {
       --pos_;
-      Fail("expected an integer >= " + std::to_string(min_value) + " for " + what + ", got '" +
-           t + "'");
+      Fail("expected an integer >= " + std::to_string(min_value) + " for " + what + ", got '" + t + "'");
     }
     return static_cast<int>(v);
   }

@@ -19,26 +19,32 @@ double RowValue(const Matrix& m, int row, int col) {
 }
 
 void CheckHorizonMatrix(const Matrix& m, Index cols, const char* name) {
-  UAVMPC_DEMAND(m.rows() >= 1 && m.cols() == cols,
-                std::string(name) + " must have at least one row and " + std::to_string(cols) + " columns, got " +
-                    std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+  UAVMPC_DEMAND(m.rows() >= 1 && m.cols() == cols, std::string(name) + " must have at least one row and " +
+                                                       std::to_string(cols) + " columns, got " +
+                                                       std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
 }
 }  // namespace
 
 const char* ToString(StepStatus status) {
   switch (status) {
-    case StepStatus::kUnconstrained: return "unconstrained";
-    case StepStatus::kSolved: return "solved";
-    case StepStatus::kMaxIterations: return "max_iterations";
-    case StepStatus::kInfeasible: return "infeasible";
+    case StepStatus::kUnconstrained:
+      return "unconstrained";
+    case StepStatus::kSolved:
+      return "solved";
+    case StepStatus::kMaxIterations:
+      return "max_iterations";
+    case StepStatus::kInfeasible:
+      return "infeasible";
   }
   return "?";
 }
 
 const char* ToString(QpFallback fallback) {
   switch (fallback) {
-    case QpFallback::kHold: return "hold";
-    case QpFallback::kClip: return "clip";
+    case QpFallback::kHold:
+      return "hold";
+    case QpFallback::kClip:
+      return "clip";
   }
   return "?";
 }
@@ -330,8 +336,8 @@ std::optional<LinearControllerModel> DmcController::Linearize() const {
       Tsh(last, last) = 1.0;
     }
   }
-  const Matrix KM = d.K_free * M;    // nu × nY
-  const Matrix KG = d.K_free * Ge;   // nu × ny
+  const Matrix KM = d.K_free * M;   // nu × nY
+  const Matrix KG = d.K_free * Ge;  // nu × ny
   LinearControllerModel lin;
   lin.sample_period = settings_.sample_period;
   lin.A = Matrix::Zero(nY + nu, nY + nu);
@@ -381,9 +387,12 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
       for (int j = 1; j <= P; ++j) E_.segment((j - 1) * ny, ny) = r.col(j);
     for (int i = 0; i < d.nu; ++i) {
       double v;
-      if (!settings_.preview) v = d.K_reference_now.row(i).dot(r.col(0));
-      else if (contiguous) v = d.K_unconstrained_t.col(i).dot(Eigen::Map<const Vector>(r.data() + ny, P * ny));
-      else v = d.K_unconstrained_t.col(i).dot(E_);
+      if (!settings_.preview)
+        v = d.K_reference_now.row(i).dot(r.col(0));
+      else if (contiguous)
+        v = d.K_unconstrained_t.col(i).dot(Eigen::Map<const Vector>(r.data() + ny, P * ny));
+      else
+        v = d.K_unconstrained_t.col(i).dot(E_);
       du_(i) = v - d.K_free_t.col(i).dot(Y_);
     }
   } else {
@@ -457,8 +466,12 @@ void DmcController::SolveConstrained() {
       du_ = solver_->solution().head(nu);
       if (d.nv > nmove) info_.slack = solver_->solution()(nmove);
       return;
-    case qp::QpStatus::kMaxIterations: info_.status = StepStatus::kMaxIterations; break;
-    case qp::QpStatus::kInfeasible: info_.status = StepStatus::kInfeasible; break;
+    case qp::QpStatus::kMaxIterations:
+      info_.status = StepStatus::kMaxIterations;
+      break;
+    case qp::QpStatus::kInfeasible:
+      info_.status = StepStatus::kInfeasible;
+      break;
   }
   ApplyFallback();
 }

@@ -39,24 +39,24 @@ struct DmcModel {
 };
 
 struct DmcSettings {
-  double sample_period = 0.1;        ///< Δt [s]
-  int model_horizon = 60;            ///< N: step coefficients S_1 … S_N
-  int prediction_horizon = 10;       ///< P
-  std::vector<int> move_blocks;      ///< block lengths (sum extended/truncated to P); see BlocksFromControlHorizon
-  Matrix output_weight;              ///< rows × ny, row i for prediction step i (last repeats); √-weights
-  Matrix move_weight;                ///< rows × nu, row j for move j (last repeats); √-weights
-  Matrix u_min, u_max;               ///< rows × nu, row j for move j (±inf: none)
-  Matrix du_max;                     ///< rows × nu, |Δu_j| ≤ du_max (inf: none), ≥ 0
-  Matrix y_min, y_max;               ///< rows × ny, row i for prediction step i
-  bool soft_output_limits = false;   ///< output limits softened by one slack ε ≥ 0
-  double soft_linear_penalty = 1e5;  ///< ρ in ρ·ε (exact penalty)
-  double soft_quadratic_penalty = 1; ///< ½σ ε² (keeps the Hessian positive definite)
-  Vector noise_filter_time_constant;  ///< τf per output [s] (0: no filter)
-  Vector disturbance_time_constant;   ///< τd per output [s] (0: step disturbance)
+  double sample_period = 0.1;             ///< Δt [s]
+  int model_horizon = 60;                 ///< N: step coefficients S_1 … S_N
+  int prediction_horizon = 10;            ///< P
+  std::vector<int> move_blocks;           ///< block lengths (sum extended/truncated to P); see BlocksFromControlHorizon
+  Matrix output_weight;                   ///< rows × ny, row i for prediction step i (last repeats); √-weights
+  Matrix move_weight;                     ///< rows × nu, row j for move j (last repeats); √-weights
+  Matrix u_min, u_max;                    ///< rows × nu, row j for move j (±inf: none)
+  Matrix du_max;                          ///< rows × nu, |Δu_j| ≤ du_max (inf: none), ≥ 0
+  Matrix y_min, y_max;                    ///< rows × ny, row i for prediction step i
+  bool soft_output_limits = false;        ///< output limits softened by one slack ε ≥ 0
+  double soft_linear_penalty = 1e5;       ///< ρ in ρ·ε (exact penalty)
+  double soft_quadratic_penalty = 1;      ///< ½σ ε² (keeps the Hessian positive definite)
+  Vector noise_filter_time_constant;      ///< τf per output [s] (0: no filter)
+  Vector disturbance_time_constant;       ///< τd per output [s] (0: step disturbance)
   std::vector<bool> integrating_outputs;  ///< per output: extrapolate the step response linearly beyond N
-  bool preview = true;               ///< use r(k+j) for prediction step j; otherwise r(k) over the horizon
-  Vector initial_input;              ///< u(−1), nu (default 0)
-  Vector initial_output;             ///< ŷ(0|−1) for every prediction element, ny (default 0)
+  bool preview = true;                    ///< use r(k+j) for prediction step j; otherwise r(k) over the horizon
+  Vector initial_input;                   ///< u(−1), nu (default 0)
+  Vector initial_output;                  ///< ŷ(0|−1) for every prediction element, ny (default 0)
   qp::QpSettings qp;
   QpFallback fallback = QpFallback::kHold;
 };
@@ -72,19 +72,19 @@ Vector DmcEstimatorGains(double sample_period, double noise_filter_tc, double di
 /// Everything that depends only on the design, computed once.
 struct DmcDesign {
   int ny = 0, nu = 0, nd = 0, N = 0, P = 0, nb = 0, nv = 0;
-  std::vector<int> move_times;   ///< nb sample offsets at which a move may occur
-  Matrix S;                      ///< (N+1)·ny × nu: S_0 … S_N (S_0 = D, unused in the prediction)
-  Matrix Sd;                     ///< N·ny × nd: S^d_0 … S^d_{N−1}
-  Matrix Su;                     ///< P·ny × nu·nb dynamic matrix
-  Matrix H;                      ///< nv × nv
-  Matrix G;                      ///< nu·nb × P·ny: S_uᵀΓ²
-  Matrix K_unconstrained;        ///< nu × P·ny: first nu rows of H⁻¹G (unconstrained gain)
-  Matrix K_free;                 ///< nu × N·ny: K_unconstrained·T with Y_f = T·Y
+  std::vector<int> move_times;         ///< nb sample offsets at which a move may occur
+  Matrix S;                            ///< (N+1)·ny × nu: S_0 … S_N (S_0 = D, unused in the prediction)
+  Matrix Sd;                           ///< N·ny × nd: S^d_0 … S^d_{N−1}
+  Matrix Su;                           ///< P·ny × nu·nb dynamic matrix
+  Matrix H;                            ///< nv × nv
+  Matrix G;                            ///< nu·nb × P·ny: S_uᵀΓ²
+  Matrix K_unconstrained;              ///< nu × P·ny: first nu rows of H⁻¹G (unconstrained gain)
+  Matrix K_free;                       ///< nu × N·ny: K_unconstrained·T with Y_f = T·Y
   Matrix K_free_t, K_unconstrained_t;  ///< transposes, for contiguous row dots in Step()
-  Matrix K_reference_now;        ///< nu × ny: Σ_j of K_unconstrained's blocks (preview off)
-  Matrix estimator_gain;         ///< N × ny
-  Vector estimator_gain_flat;    ///< N·ny, time-major like Y
-  Matrix S_step;                 ///< N·ny × nu: S_1 … S_N (the prediction update)
+  Matrix K_reference_now;              ///< nu × ny: Σ_j of K_unconstrained's blocks (preview off)
+  Matrix estimator_gain;               ///< N × ny
+  Vector estimator_gain_flat;          ///< N·ny, time-major like Y
+  Matrix S_step;                       ///< N·ny × nu: S_1 … S_N (the prediction update)
   bool has_constraints = false;
   bool hessian_regularised = false;
   double hessian_condition = 0;  ///< σ_max/σ_min of the move Hessian
@@ -126,9 +126,9 @@ class DmcController final : public Controller {
   DmcDesign design_;
   std::unique_ptr<qp::DualActiveSetSolver> solver_;
   // Constraint row bookkeeping (design time): which rows of the QP's A are u rows and y rows.
-  std::vector<int> u_row_var_;      ///< per u row: input index i and move b encoded as b·nu + i
-  std::vector<int> y_row_index_;    ///< per y row: prediction element (j−1)·ny + o
-  std::vector<char> y_row_is_upper_;///< soft limits: per y row, 1 upper side, 0 lower side, 2 both (hard)
+  std::vector<int> u_row_var_;        ///< per u row: input index i and move b encoded as b·nu + i
+  std::vector<int> y_row_index_;      ///< per y row: prediction element (j−1)·ny + o
+  std::vector<char> y_row_is_upper_;  ///< soft limits: per y row, 1 upper side, 0 lower side, 2 both (hard)
   Vector u_row_min_, u_row_max_, y_row_min_, y_row_max_;
   // Per-step storage (allocation-free Step()).
   Vector Y_, Yf_, E_, f_, lbA_, ubA_, du_, u_, u_prev_, d_prev_, shift_tmp_, e_;

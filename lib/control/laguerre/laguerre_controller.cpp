@@ -16,9 +16,7 @@ bool Finite(double v) { return std::isfinite(v); }
 Vector OrInf(const Vector& v, Index n, double inf) { return v.size() ? v : Vector::Constant(n, inf); }
 }  // namespace
 
-const char* ToString(LaguerreSolver solver) {
-  return solver == LaguerreSolver::kHildreth ? "hildreth" : "active_set";
-}
+const char* ToString(LaguerreSolver solver) { return solver == LaguerreSolver::kHildreth ? "hildreth" : "active_set"; }
 
 LaguerreController::LaguerreController(const models::ContinuousLti& plant, LaguerreSettings settings)
     : settings_(std::move(settings)), plant_(plant) {
@@ -224,8 +222,12 @@ void LaguerreController::SolveConstrained() {
     const int kind = row_kind_[static_cast<std::size_t>(r)];
     if (kind == 0) continue;
     double shift;
-    if (kind == 1) shift = u_prev_(row_index_[static_cast<std::size_t>(r)]);
-    else shift = CeA_[static_cast<std::size_t>(row_tau_[static_cast<std::size_t>(r)])].row(row_index_[static_cast<std::size_t>(r)]).dot(x_);
+    if (kind == 1)
+      shift = u_prev_(row_index_[static_cast<std::size_t>(r)]);
+    else
+      shift = CeA_[static_cast<std::size_t>(row_tau_[static_cast<std::size_t>(r)])]
+                  .row(row_index_[static_cast<std::size_t>(r)])
+                  .dot(x_);
     lbA_(r) = row_lo_(r) - shift;
     ubA_(r) = row_hi_(r) - shift;
   }

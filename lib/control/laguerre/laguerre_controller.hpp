@@ -33,9 +33,9 @@ struct LaguerreSettings {
   double sample_period = 0.01;
   laguerre::DesignSettings design;
   // Constraints (per input / output; ±inf: none).
-  Vector du_min, du_max;  ///< u̇ limits [unit/s], m
-  Vector u_min, u_max;    ///< m
-  Vector y_min, y_max;    ///< q
+  Vector du_min, du_max;           ///< u̇ limits [unit/s], m
+  Vector u_min, u_max;             ///< m
+  Vector y_min, y_max;             ///< q
   std::vector<double> lead_times;  ///< τ_j [s] in [0, Tp]
   bool soft_output_limits = false;
   double soft_linear_penalty = 1e5, soft_quadratic_penalty = 1.0;
@@ -48,7 +48,7 @@ struct LaguerreSettings {
   Matrix process_noise;      ///< W (n×n)
   Matrix measurement_noise;  ///< V (q×q)
   ObserverDiscretisation discretisation = ObserverDiscretisation::kExact;
-  Vector initial_input;      ///< u(−1) (m)
+  Vector initial_input;  ///< u(−1) (m)
 };
 
 class LaguerreController final : public Controller {
@@ -81,13 +81,13 @@ class LaguerreController final : public Controller {
   Matrix K_ob_, Phi_ob_, Gamma_u_ob_, Gamma_y_ob_;  // observer: x̂⁺ = Φ x̂ + Γ_u u̇ + Γ_y y
   // Constraint rows: lbA ≤ M η ≤ ubA (M fixed; y rows' bounds move with x).
   bool has_constraints_ = false, use_slack_ = false;
-  Matrix M_;                       ///< rows × (nη [+1])
-  Vector row_lo_, row_hi_;         ///< fixed parts of the bounds
-  std::vector<int> row_kind_;      ///< 0 u̇, 1 u (input index in row_index_), 2 y
-  std::vector<int> row_index_;     ///< input or output index
-  std::vector<int> row_tau_;       ///< lead-time index (y rows)
-  std::vector<Matrix> CeA_;        ///< C e^{Aτ_j} (q×n) per lead time
-  Matrix M_stacked_;               ///< Hildreth: [M; −M] finite sides only
+  Matrix M_;                    ///< rows × (nη [+1])
+  Vector row_lo_, row_hi_;      ///< fixed parts of the bounds
+  std::vector<int> row_kind_;   ///< 0 u̇, 1 u (input index in row_index_), 2 y
+  std::vector<int> row_index_;  ///< input or output index
+  std::vector<int> row_tau_;    ///< lead-time index (y rows)
+  std::vector<Matrix> CeA_;     ///< C e^{Aτ_j} (q×n) per lead time
+  Matrix M_stacked_;            ///< Hildreth: [M; −M] finite sides only
   std::vector<int> stacked_row_, stacked_sign_;
   std::unique_ptr<qp::DualActiveSetSolver> active_set_;
   std::unique_ptr<qp::HildrethSolver> hildreth_;

@@ -152,7 +152,8 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   const int G = static_cast<int>(gl.nodes.size());
   d.quadrature_nodes = S * G;
   std::vector<Matrix> E_node(static_cast<std::size_t>(G));
-  for (int g = 0; g < G; ++g) E_node[static_cast<std::size_t>(g)] = (d.A_design * (0.5 * h * (1.0 + gl.nodes(g)))).exp();
+  for (int g = 0; g < G; ++g)
+    E_node[static_cast<std::size_t>(g)] = (d.A_design * (0.5 * h * (1.0 + gl.nodes(g)))).exp();
   const Matrix E_h = (d.A_design * h).exp();
   // Per input: e^{Ap τ_g} L(0)-type stepping on vectors, L(s·h + τ_g) = e^{Ap τ_g} (e^{Ap s h} L(0)).
   std::vector<std::vector<Matrix>> L_node(static_cast<std::size_t>(m));
@@ -206,8 +207,9 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   d.Omega = 0.5 * (d.Omega + d.Omega.transpose());
   for (int k = 0; k < m; ++k) {
     const auto& b = d.basis[static_cast<std::size_t>(k)];
-    d.Omega.block(d.offsets[static_cast<std::size_t>(k)], d.offsets[static_cast<std::size_t>(k)], b.terms, b.terms).diagonal().array() +=
-        s.rate_weight(k);
+    d.Omega.block(d.offsets[static_cast<std::size_t>(k)], d.offsets[static_cast<std::size_t>(k)], b.terms, b.terms)
+        .diagonal()
+        .array() += s.rate_weight(k);
   }
   d.Lzero_t = Matrix::Zero(m, d.n_eta);
   for (int k = 0; k < m; ++k)

@@ -36,13 +36,13 @@ struct AugmentedModel {
 AugmentedModel Augment(const models::ContinuousLti& plant);
 
 struct DesignSettings {
-  std::vector<double> poles;  ///< p_k per input
-  std::vector<int> terms;     ///< N_k per input
-  double horizon = 1.0;       ///< Tp [s]
-  Matrix Q;                   ///< n×n state weight (usually Cᵀ Q_y C)
-  Vector rate_weight;         ///< r_k > 0 per input (R = diag(r_k), R_L = blockdiag(r_k I_{N_k}))
-  double alpha = 0.0;         ///< exponential data weighting α ≥ 0 (Wang ch. 8)
-  double beta = 0.0;          ///< prescribed degree of stability β ≥ 0 (Wang ch. 8); 0: none
+  std::vector<double> poles;     ///< p_k per input
+  std::vector<int> terms;        ///< N_k per input
+  double horizon = 1.0;          ///< Tp [s]
+  Matrix Q;                      ///< n×n state weight (usually Cᵀ Q_y C)
+  Vector rate_weight;            ///< r_k > 0 per input (R = diag(r_k), R_L = blockdiag(r_k I_{N_k}))
+  double alpha = 0.0;            ///< exponential data weighting α ≥ 0 (Wang ch. 8)
+  double beta = 0.0;             ///< prescribed degree of stability β ≥ 0 (Wang ch. 8); 0: none
   int quadrature_intervals = 0;  ///< Gauss–Legendre sub-intervals over [0, Tp]; 0: automatic
 };
 
@@ -50,13 +50,13 @@ struct Design {
   AugmentedModel model;
   std::vector<LaguerreBasis> basis;
   int n_eta = 0;
-  std::vector<int> offsets;  ///< start of η_k in η
-  Matrix A_design;           ///< A − αI (n×n): the model the cost is designed on
-  Matrix Q_design;           ///< Q, Q + 2αP∞, or Q + 2(α+β)P_β (n×n)
-  Matrix Omega;              ///< nη×nη: ∫_0^Tp φ Q φᵀ dτ + R_L
-  Matrix Psi;                ///< nη×n:  ∫_0^Tp φ Q e^{Aτ} dτ
-  Matrix Lzero_t;            ///< m×nη: blockdiag(L_k(0)ᵀ)
-  Matrix K;                  ///< m×n: K_mpc = Lzeroᵀ Ω⁻¹ Ψ;  u̇ = −K (x − x_s)
+  std::vector<int> offsets;      ///< start of η_k in η
+  Matrix A_design;               ///< A − αI (n×n): the model the cost is designed on
+  Matrix Q_design;               ///< Q, Q + 2αP∞, or Q + 2(α+β)P_β (n×n)
+  Matrix Omega;                  ///< nη×nη: ∫_0^Tp φ Q φᵀ dτ + R_L
+  Matrix Psi;                    ///< nη×n:  ∫_0^Tp φ Q e^{Aτ} dτ
+  Matrix Lzero_t;                ///< m×nη: blockdiag(L_k(0)ᵀ)
+  Matrix K;                      ///< m×n: K_mpc = Lzeroᵀ Ω⁻¹ Ψ;  u̇ = −K (x − x_s)
   double omega_condition = 0.0;  ///< cond₂(Ω)
   int quadrature_nodes = 0;
   double alpha = 0.0, beta = 0.0, horizon = 0.0;

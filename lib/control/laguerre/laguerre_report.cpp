@@ -14,7 +14,8 @@ namespace {
 std::vector<std::complex<double>> Eigenvalues(const Matrix& M) {
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(M, false).eigenvalues();
   std::vector<std::complex<double>> v(ev.data(), ev.data() + ev.size());
-  std::sort(v.begin(), v.end(), [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
+  std::sort(v.begin(), v.end(),
+            [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   return v;
 }
 double Norm2(const Matrix& M) { return M.size() ? Eigen::JacobiSVD<Matrix>(M).singularValues()(0) : 0.0; }
@@ -41,19 +42,26 @@ DesignReport ReviewDesign(const LaguerreController& c) {
     r.warnings.push_back(std::string("no LQR reference: ") + e.what());
   }
   if (r.omega_condition > 1e8)
-    r.warnings.push_back(fmt::format("Ω is ill conditioned (cond {:.3g}): shorten Tp, or use exponential weighting alpha",
-                                     r.omega_condition));
+    r.warnings.push_back(fmt::format(
+        "Ω is ill conditioned (cond {:.3g}): shorten Tp, or use exponential weighting alpha", r.omega_condition));
   for (const auto& b : d.basis)
     if (b.pole * d.horizon > 50)
-      r.warnings.push_back(fmt::format("p·Tp = {:.3g} is large: the Laguerre functions vanish long before Tp", b.pole * d.horizon));
+      r.warnings.push_back(
+          fmt::format("p·Tp = {:.3g} is large: the Laguerre functions vanish long before Tp", b.pole * d.horizon));
   if (r.sylvester_separation < 1e-3)
-    r.warnings.push_back(fmt::format("a Laguerre pole is within {:.2g} of −eig(A − αI): the prediction is nearly singular",
-                                     r.sylvester_separation));
-  const double max_re = r.closed_loop.empty() ? 0.0 : std::max_element(r.closed_loop.begin(), r.closed_loop.end(), [](auto a, auto b) { return a.real() < b.real(); })->real();
-  if (max_re >= 0) r.warnings.push_back(fmt::format("the nominal closed loop is not asymptotically stable (max Re λ = {:.3g})", max_re));
+    r.warnings.push_back(fmt::format(
+        "a Laguerre pole is within {:.2g} of −eig(A − αI): the prediction is nearly singular", r.sylvester_separation));
+  const double max_re =
+      r.closed_loop.empty() ? 0.0 : std::max_element(r.closed_loop.begin(), r.closed_loop.end(), [](auto a, auto b) {
+                                      return a.real() < b.real();
+                                    })->real();
+  if (max_re >= 0)
+    r.warnings.push_back(
+        fmt::format("the nominal closed loop is not asymptotically stable (max Re λ = {:.3g})", max_re));
   if (d.beta > 0 && max_re >= -d.beta)
-    r.warnings.push_back(fmt::format("the prescribed degree of stability β = {} is not reached (max Re λ = {:.4g}); increase N or Tp",
-                                     d.beta, max_re));
+    r.warnings.push_back(
+        fmt::format("the prescribed degree of stability β = {} is not reached (max Re λ = {:.4g}); increase N or Tp",
+                    d.beta, max_re));
   // Observability of (A, C) by the PBH test, for the observer.
   if (c.settings().observer) {
     const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(mdl.A, false).eigenvalues();
@@ -63,7 +71,8 @@ DesignReport ReviewDesign(const LaguerreController& c) {
       P.bottomRows(mdl.q) = mdl.C.cast<std::complex<double>>();
       const auto sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(P).singularValues();
       if (sv(sv.size() - 1) < 1e-8 * std::max(1.0, sv(0)))
-        r.warnings.push_back(fmt::format("the mode λ = {:.4g}{:+.4g}j is unobservable from the outputs", ev(i).real(), ev(i).imag()));
+        r.warnings.push_back(
+            fmt::format("the mode λ = {:.4g}{:+.4g}j is unobservable from the outputs", ev(i).real(), ev(i).imag()));
     }
   }
   return r;

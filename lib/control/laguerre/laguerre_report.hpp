@@ -12,13 +12,13 @@
 namespace uavmpc::control::laguerre {
 
 struct DesignReport {
-  Matrix K;                                         ///< m×n, u̇ = −K (x − x_s)
-  std::vector<std::complex<double>> closed_loop;    ///< eig(A − B K)
-  std::vector<std::complex<double>> observer;       ///< eig(A − K_ob C) (empty without observer)
-  Matrix K_lqr;                                     ///< m×n (empty if the CARE failed)
-  double lqr_distance = 0.0;                        ///< ‖K − K_lqr‖₂ / ‖K_lqr‖₂ (NaN if no LQR)
+  Matrix K;                                       ///< m×n, u̇ = −K (x − x_s)
+  std::vector<std::complex<double>> closed_loop;  ///< eig(A − B K)
+  std::vector<std::complex<double>> observer;     ///< eig(A − K_ob C) (empty without observer)
+  Matrix K_lqr;                                   ///< m×n (empty if the CARE failed)
+  double lqr_distance = 0.0;                      ///< ‖K − K_lqr‖₂ / ‖K_lqr‖₂ (NaN if no LQR)
   double omega_condition = 0.0;
-  double sylvester_separation = 0.0;                ///< min |λ(A − αI) + p_k| / max(1, p_k)
+  double sylvester_separation = 0.0;  ///< min |λ(A − αI) + p_k| / max(1, p_k)
   std::vector<std::string> warnings;
 };
 

@@ -25,12 +25,12 @@ struct LqSettings {
   Vector u_min, u_max;      ///< m (±inf: none; empty: none)
   Vector initial_input;     ///< u before t = 0 (m)
   // The design, for the report (uavmpc info); not used by Step().
-  std::string kind;         ///< "lqr", "rhlq"
-  bool discrete = true;     ///< lqr: DARE (true) or CARE
-  bool finite_horizon = false;  ///< rhlq mode
-  Matrix Q, R, S;           ///< na×na, m×m, na×na (S: rhlq terminal weight)
-  double horizon = 0.0;     ///< rhlq T_p [s]
-  double riccati_residual = 0.0;  ///< lqr: relative residual of the CARE/DARE
+  std::string kind;                    ///< "lqr", "rhlq"
+  bool discrete = true;                ///< lqr: DARE (true) or CARE
+  bool finite_horizon = false;         ///< rhlq mode
+  Matrix Q, R, S;                      ///< na×na, m×m, na×na (S: rhlq terminal weight)
+  double horizon = 0.0;                ///< rhlq T_p [s]
+  double riccati_residual = 0.0;       ///< lqr: relative residual of the CARE/DARE
   ode::IntegratorStats riccati_stats;  ///< rhlq: CVODE counters of the design
 };
 

@@ -14,9 +14,8 @@ std::vector<std::complex<double>> Eigenvalues(const Matrix& M) {
   if (M.rows() == 0) return out;
   const Eigen::EigenSolver<Matrix> es(M, false);
   for (Index i = 0; i < M.rows(); ++i) out.push_back(es.eigenvalues()(i));
-  std::sort(out.begin(), out.end(), [](auto a, auto b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
+  std::sort(out.begin(), out.end(),
+            [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   return out;
 }
 

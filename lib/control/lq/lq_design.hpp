@@ -26,10 +26,10 @@
 namespace uavmpc::control::lq {
 
 struct TrackingModel {
-  Matrix A, B;          ///< continuous augmented (na×na, na×m)
-  Matrix Phi, Gamma;    ///< sampled augmented (na×na, na×m)
-  Matrix Ct, Dt;        ///< tracked rows of C, D (nt×n, nt×m)
-  Matrix Nx, Nu;        ///< feed-forward (n×nt, m×nt); zero without feed-forward
+  Matrix A, B;               ///< continuous augmented (na×na, na×m)
+  Matrix Phi, Gamma;         ///< sampled augmented (na×na, na×m)
+  Matrix Ct, Dt;             ///< tracked rows of C, D (nt×n, nt×m)
+  Matrix Nx, Nu;             ///< feed-forward (n×nt, m×nt); zero without feed-forward
   std::vector<int> tracked;  ///< indices of the tracked outputs among the plant's q
   int n = 0, m = 0, nt = 0;
   double dt = 0.0;
@@ -42,9 +42,9 @@ TrackingModel MakeTrackingModel(const models::ContinuousLti& plant, const std::v
                                 bool integral, bool feedforward);
 
 struct LqrDesign {
-  Matrix K;                ///< m×na
-  Matrix P;                ///< na×na, the CARE or DARE solution
-  double residual = 0.0;   ///< relative residual reported by SolveCare/SolveDare
+  Matrix K;               ///< m×na
+  Matrix P;               ///< na×na, the CARE or DARE solution
+  double residual = 0.0;  ///< relative residual reported by SolveCare/SolveDare
   bool discrete = true;
   std::vector<std::complex<double>> sampled_eigenvalues;  ///< eig(Φ_a − Γ_a K), z-plane
 };
@@ -68,11 +68,11 @@ enum class RhlqMode { kReceding, kFiniteHorizon };
 
 struct RhlqDesign {
   RhlqMode mode = RhlqMode::kReceding;
-  double horizon = 0.0;         ///< T_p [s]
-  Matrix F0;                    ///< m×na: F(0; T_p) = R⁻¹ B_aᵀ P(t = 0)   (paper eq. 9)
-  std::vector<Matrix> F;        ///< finite horizon: F(t_k), t_k = kΔt, k = 0 … K−1, K = round(T_p/Δt)
-  Matrix P0;                    ///< P(t = 0)
-  ode::IntegratorStats stats;   ///< CVODE counters of the design integration
+  double horizon = 0.0;        ///< T_p [s]
+  Matrix F0;                   ///< m×na: F(0; T_p) = R⁻¹ B_aᵀ P(t = 0)   (paper eq. 9)
+  std::vector<Matrix> F;       ///< finite horizon: F(t_k), t_k = kΔt, k = 0 … K−1, K = round(T_p/Δt)
+  Matrix P0;                   ///< P(t = 0)
+  ode::IntegratorStats stats;  ///< CVODE counters of the design integration
   std::vector<std::complex<double>> sampled_eigenvalues;  ///< eig(Φ_a − Γ_a F0)
 };
 

@@ -31,16 +31,16 @@ namespace uavmpc::control {
 struct DiscreteMpcSettings {
   double sample_period = 0.01;
   mpc::DesignSettings design;
-  Vector du_max;            ///< |Δu| per sample, nu (inf: none)
-  Vector u_min, u_max;      ///< nu
-  Vector y_min, y_max;      ///< ny
+  Vector du_max;               ///< |Δu| per sample, nu (inf: none)
+  Vector u_min, u_max;         ///< nu
+  Vector y_min, y_max;         ///< ny
   int constraint_horizon = 0;  ///< N_con samples with constraints; 0: Np
   bool soft_output_limits = false;
   double soft_linear_penalty = 1e5, soft_quadratic_penalty = 1.0;
   bool preview = true;
   qp::QpSettings qp;
   QpFallback fallback = QpFallback::kHold;
-  Vector initial_input;     ///< u(−1), nu
+  Vector initial_input;  ///< u(−1), nu
 };
 
 class DiscreteMpcController final : public Controller {
@@ -76,7 +76,7 @@ class DiscreteMpcController final : public Controller {
   DiscreteMpcSettings settings_;
   models::DiscreteLti zoh_;
   mpc::Design design_;
-  Matrix Phi_inv_;  // Φ⁻¹ for x_m(−1)
+  Matrix Phi_inv_;    // Φ⁻¹ for x_m(−1)
   Matrix Kxr_, Gxr_;  // [−K_x, K_r0] (nu × (n+ny)), [G_x, −G_r0] (nz × (n+ny)): one product for [x; r]
   // Constraints: lbA ≤ M [z; ε] ≤ ubA, bounds lb ≤ [z; ε] ≤ ub.
   bool has_constraints_ = false, use_slack_ = false;

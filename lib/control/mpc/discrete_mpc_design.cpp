@@ -120,7 +120,8 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
     // T_j = I (nu×nu) in column block b if j = s_b, else 0 (scalar Nc: T = [I_{Nc·nu}; 0]).
     d.nz = d.Nc * nu;
     d.T = Matrix::Zero(Np * nu, d.nz);
-    for (int b = 0; b < d.Nc; ++b) d.T.block(d.move_samples[static_cast<std::size_t>(b)] * nu, b * nu, nu, nu).setIdentity();
+    for (int b = 0; b < d.Nc; ++b)
+      d.T.block(d.move_samples[static_cast<std::size_t>(b)] * nu, b * nu, nu, nu).setIdentity();
   }
   const int nz = d.nz;
 

@@ -37,8 +37,8 @@
 ///   kPlain  Q̃ = Q, R̃ = R: the exponentially weighted cost (it changes the closed loop; for
 ///           α > 1 stability is not guaranteed);
 ///   kStable Q̃ = α^{−2} Q + (1 − α^{−2}) P_∞, R̃ = α^{−2} R, with P_∞ the DARE solution of the
-///           unweighted (A, B, Q, R) (Wang §4.4, MPC with asymptotic stability): the scaled problem's Riccati solution is P_∞, so as
-///           Np, Nc → ∞ the gain is the unweighted DLQR gain and the closed loop is the same
+///           unweighted (A, B, Q, R) (Wang §4.4, MPC with asymptotic stability): the scaled problem's Riccati solution
+///           is P_∞, so as Np, Nc → ∞ the gain is the unweighted DLQR gain and the closed loop is the same
 ///           (asymptotically stable). This is the default and what "exponential_weight" means.
 /// For the Laguerre case Δû(j) = L(j)ᵀ η (the scaled moves are expanded, Wang §4.4), so the actual
 /// move is Δu(k+j) = α^j L(j)ᵀ η.
@@ -75,30 +75,30 @@ struct AugmentedModel {
 AugmentedModel Augment(const models::DiscreteLti& plant);
 
 /// The first `length` samples of the N discrete Laguerre functions with pole a ∈ [0, 1)
-/// (Wang §3.2.1, the discrete Laguerre network): row m is L(m)ᵀ, L(m+1) = A_l L(m), L(0) = √β [1, −a, a², …, (−a)^{N−1}]ᵀ,
-/// β = 1 − a², A_l lower triangular with a on the diagonal and (−a)^{i−j−1} β below it.
-/// Sizes: length × N.
+/// (Wang §3.2.1, the discrete Laguerre network): row m is L(m)ᵀ, L(m+1) = A_l L(m), L(0) = √β [1, −a, a², …,
+/// (−a)^{N−1}]ᵀ, β = 1 − a², A_l lower triangular with a on the diagonal and (−a)^{i−j−1} β below it. Sizes: length ×
+/// N.
 Matrix DiscreteLaguerreBasis(double a, int N, int length);
 
 enum class ExponentialWeighting { kPlain, kStable };
 
 struct DesignSettings {
-  int prediction_horizon = 10;     ///< Np ≥ 1
-  int control_horizon = 3;         ///< Nc, 1 ≤ Nc ≤ Np (classical only, when move_blocks is empty)
-  std::vector<int> move_blocks;    ///< block lengths ≥ 1 (classical move blocking); empty: control_horizon
+  int prediction_horizon = 10;        ///< Np ≥ 1
+  int control_horizon = 3;            ///< Nc, 1 ≤ Nc ≤ Np (classical only, when move_blocks is empty)
+  std::vector<int> move_blocks;       ///< block lengths ≥ 1 (classical move blocking); empty: control_horizon
   std::vector<double> laguerre_pole;  ///< a_i ∈ [0, 1) per input; empty: classical parameterisation
-  std::vector<int> terms;          ///< N_i ≥ 1 per input (Laguerre)
-  Matrix Q;                        ///< n×n state weight on the augmented state (≥ 0), e.g. Cᵀ diag(q) C
-  Vector move_weight;              ///< R = diag(r_i), r_i > 0 (nu)
-  double alpha = 1.0;              ///< exponential weight α ≥ 1 (1: none)
+  std::vector<int> terms;             ///< N_i ≥ 1 per input (Laguerre)
+  Matrix Q;                           ///< n×n state weight on the augmented state (≥ 0), e.g. Cᵀ diag(q) C
+  Vector move_weight;                 ///< R = diag(r_i), r_i > 0 (nu)
+  double alpha = 1.0;                 ///< exponential weight α ≥ 1 (1: none)
   ExponentialWeighting weighting = ExponentialWeighting::kStable;
 };
 
 struct Design {
   AugmentedModel model;
   bool laguerre = false;
-  bool blocked = false;     ///< classical moves given as blocks (DesignSettings::move_blocks)
-  int Np = 0, Nc = 0, nz = 0;  ///< Nc: free moves per input (classical/blocked), Np for Laguerre
+  bool blocked = false;           ///< classical moves given as blocks (DesignSettings::move_blocks)
+  int Np = 0, Nc = 0, nz = 0;     ///< Nc: free moves per input (classical/blocked), Np for Laguerre
   std::vector<int> move_samples;  ///< classical/blocked: the samples s_b of the free moves (Nc)
   std::vector<int> move_blocks;   ///< classical/blocked: the kept block lengths, the last one to Np (sum Np)
   double alpha = 1.0;
@@ -115,8 +115,8 @@ struct Design {
   Matrix K_r0;              ///< nu×ny: Σ_j of K_r's blocks (reference held over the horizon, Wang's K_y)
   Matrix Hinv_T0t;          ///< nz×nu: H⁻¹ T_0ᵀ (unused outside tests)
   double hessian_condition = 0;  ///< σ_max/σ_min of H
-  std::vector<Matrix> S;    ///< S_1 … S_Np (n×nz each), kept for the constraint rows
-  std::vector<Matrix> CA;   ///< C A^j (ny×n), j = 1 … Np (unscaled free response)
+  std::vector<Matrix> S;         ///< S_1 … S_Np (n×nz each), kept for the constraint rows
+  std::vector<Matrix> CA;        ///< C A^j (ny×n), j = 1 … Np (unscaled free response)
 };
 
 /// Everything above, once (throws InvalidArgument for bad settings, NumericalError if the DARE of

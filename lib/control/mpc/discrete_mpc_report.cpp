@@ -50,9 +50,9 @@ DesignReport ReviewDesign(const DiscreteMpcController& c) {
           d.alpha, rho));
   }
   if (r.hessian_condition > 1e10)
-    r.warnings.push_back(fmt::format(
-        "the Hessian is ill conditioned (cond {:.3g}): use exponential_weight > 1 or Laguerre functions",
-        r.hessian_condition));
+    r.warnings.push_back(
+        fmt::format("the Hessian is ill conditioned (cond {:.3g}): use exponential_weight > 1 or Laguerre functions",
+                    r.hessian_condition));
   return r;
 }
 

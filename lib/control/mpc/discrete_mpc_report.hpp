@@ -15,8 +15,8 @@ struct DesignReport {
   Matrix K, K_r0;                                 ///< nu×n, nu×ny
   std::vector<std::complex<double>> closed_loop;  ///< eig(A − B K) (z-plane)
   double spectral_radius = 0.0;
-  Matrix K_lqr;                                   ///< nu×n (empty if the DARE failed)
-  double lqr_distance = 0.0;                      ///< NaN without LQR
+  Matrix K_lqr;               ///< nu×n (empty if the DARE failed)
+  double lqr_distance = 0.0;  ///< NaN without LQR
   double hessian_condition = 0.0;
   std::vector<std::string> warnings;
 };

@@ -58,9 +58,9 @@ PidController::PidController(PidSettings settings) : s_(std::move(settings)) {
   const int m = s_.num_inputs, q = s_.num_outputs;
   UAVMPC_DEMAND(std::isfinite(s_.sample_period) && s_.sample_period > 0, "the sample period must be > 0");
   UAVMPC_DEMAND(m >= 1 && q >= 1, "the PID needs inputs and outputs");
-  UAVMPC_DEMAND(s_.inner.enabled && s_.inner.input >= 0 && s_.inner.input < m && s_.inner.output >= 0 &&
-                    s_.inner.output < q,
-                "the inner loop needs an output and an input");
+  UAVMPC_DEMAND(
+      s_.inner.enabled && s_.inner.input >= 0 && s_.inner.input < m && s_.inner.output >= 0 && s_.inner.output < q,
+      "the inner loop needs an output and an input");
   if (s_.outer.enabled) UAVMPC_DEMAND(s_.outer.output >= 0 && s_.outer.output < q, "the outer loop needs an output");
   if (s_.yaw_damper.enabled)
     UAVMPC_DEMAND(s_.yaw_damper.output >= 0 && s_.yaw_damper.output < q && s_.yaw_damper.input >= 0 &&
@@ -107,8 +107,8 @@ void PidController::Map(const Vector& xi, const Eigen::Ref<const Vector>& y, con
     const double yi = y(L.output), e = setpoint - yi;
     const double e_prev = init ? e : xi(7), y_prev = init ? yi : xi(6);
     Term t = PidTerm(L, e, e_prev, yi, y_prev, xi(4), xi(5), dt, s_.discretisation);
-    u(L.input) = Limit(L, t, xi(4), e, s_.u_min(L.input), s_.u_max(L.input), s_.anti_windup, TrackingTime(s_, L), dt,
-                       saturate);
+    u(L.input) =
+        Limit(L, t, xi(4), e, s_.u_min(L.input), s_.u_max(L.input), s_.anti_windup, TrackingTime(s_, L), dt, saturate);
     xn(4) = t.I;
     xn(5) = t.D;
     xn(6) = yi;
@@ -118,9 +118,12 @@ void PidController::Map(const Vector& xi, const Eigen::Ref<const Vector>& y, con
     const auto& L = s_.yaw_damper;
     const double x = -y(L.output), x_prev = init ? x : -xi(9), tw = L.washout;
     double w;
-    if (tw == 0.0) w = x;
-    else if (s_.discretisation == PidDiscretisation::kTustin) w = ((2 * tw - dt) * xi(8) + 2 * tw * (x - x_prev)) / (2 * tw + dt);
-    else w = tw * (xi(8) + x - x_prev) / (tw + dt);
+    if (tw == 0.0)
+      w = x;
+    else if (s_.discretisation == PidDiscretisation::kTustin)
+      w = ((2 * tw - dt) * xi(8) + 2 * tw * (x - x_prev)) / (2 * tw + dt);
+    else
+      w = tw * (xi(8) + x - x_prev) / (tw + dt);
     const double v = L.kp * w;
     u(L.input) = saturate ? std::clamp(v, s_.u_min(L.input), s_.u_max(L.input)) : v;
     xn(8) = w;

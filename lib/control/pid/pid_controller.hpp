@@ -60,8 +60,8 @@ class PidController final : public Controller {
  private:
   /// ξ⁺, u from ξ, y, r; saturate = false ignores every limit (linear map + constant); init: the first
   /// sample (the previous y and e are taken equal to the current ones).
-  void Map(const Vector& xi, const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Vector>& r, bool saturate, bool init,
-           Vector& xi_next, Vector& u) const;
+  void Map(const Vector& xi, const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Vector>& r, bool saturate,
+           bool init, Vector& xi_next, Vector& u) const;
   PidSettings s_;
   Vector xi_, xi_next_, u_;
   bool first_ = true;

@@ -20,7 +20,8 @@ TEST_CASE("LQR on the Kalman estimate: closed-loop poles are the regulator's and
   const auto composite = analysis::ComposeWithEstimator(*lin, kf, 2);
   CHECK_FALSE(composite.feeds_back_state);
   const auto plant = scenario::ToLti(s.plant.model).model;
-  const auto eig = control::lq::Eigenvalues(analysis::ClosedLoopMatrix(analysis::SamplePlant(plant, {0.0, 0.0}, 0.01), composite));
+  const auto eig =
+      control::lq::Eigenvalues(analysis::ClosedLoopMatrix(analysis::SamplePlant(plant, {0.0, 0.0}, 0.01), composite));
   const auto c = scenario::BuildLqSettings(s);
   auto expected = control::lq::Eigenvalues(c.model.Phi - c.model.Gamma * c.K);
   const Matrix Ae = (Matrix::Identity(4, 4) - kf.steady_gain() * kf.C()) * kf.Phi();

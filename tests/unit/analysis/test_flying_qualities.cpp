@@ -14,10 +14,10 @@ using Approx = Catch::Detail::Approx;
 
 namespace {
 Matrix Eq48() {
-  Matrix A(4, 4);  // states v [m/s], p, r [rad/s], phi [rad]
+  Matrix A(4, 4);                     // states v [m/s], p, r [rad/s], phi [rad]
   A << -0.7724, 0, -18.9671, 9.0867,  //
-      1.9247, -19.9149, 7.7565, 0,     //
-      69.1314, -23.8689, -2.5966, 0,   //
+      1.9247, -19.9149, 7.7565, 0,    //
+      69.1314, -23.8689, -2.5966, 0,  //
       0, 1, 0, 0;
   return A;
 }

@@ -82,7 +82,8 @@ TEST_CASE("Closed-loop pole of a first-order plant under a static gain", "[analy
   CHECK(unstable.time_to_half_or_double == Approx(std::log(2.0) * dt / std::log(1.2)));
 }
 
-TEST_CASE("Margins of K/(s(s+1)) under a pure gain, against an independent sweep and the closed loop", "[analysis][margins]") {
+TEST_CASE("Margins of K/(s(s+1)) under a pure gain, against an independent sweep and the closed loop",
+          "[analysis][margins]") {
   const double dt = 0.1;
   for (double K : {0.5, 1.0, 3.0}) {
     const auto sp = SamplePlant(models::ToStateSpace({{1.0}, {1.0, 1.0, 0.0}, 0.0}), {}, dt);
@@ -130,8 +131,10 @@ TEST_CASE("Margins of K/(s(s+1)) under a pure gain, against an independent sweep
     for (int d : {below, below + 1}) {
       const auto spd = SamplePlant(models::ToStateSpace({{1.0}, {1.0, 1.0, 0.0}, 0.0}), {d * dt}, dt);
       const double rho = SortedEigenvalues(ClosedLoopMatrix(spd, ctrl)).cwiseAbs().maxCoeff();
-      if (d == below) CHECK(rho < 1.0);
-      else CHECK(rho > 1.0);
+      if (d == below)
+        CHECK(rho < 1.0);
+      else
+        CHECK(rho > 1.0);
     }
     CHECK(m.delay_margin == Approx(m.phase_margin * kPi / 180 / m.phase_margin_frequency).epsilon(1e-12));
     // Sensitivity peak against the sweep.
@@ -142,7 +145,8 @@ TEST_CASE("Margins of K/(s(s+1)) under a pure gain, against an independent sweep
   }
 }
 
-TEST_CASE("Disk margin: every gain in the disk keeps the loop stable, a slightly larger disk does not", "[analysis][margins]") {
+TEST_CASE("Disk margin: every gain in the disk keeps the loop stable, a slightly larger disk does not",
+          "[analysis][margins]") {
   const double dt = 0.1;
   const auto sp = SamplePlant(models::ToStateSpace({{1.0}, {1.0, 1.0, 0.0}, 0.0}), {}, dt);
   const auto ctrl = StaticGain(1.5, dt);
@@ -164,7 +168,8 @@ TEST_CASE("Disk margin: every gain in the disk keeps the loop stable, a slightly
   CHECK(m.disk_phase == Approx(2 * std::atan(m.disk_alpha / 2) * 180 / kPi));
 }
 
-TEST_CASE("Eigenvalues: a nilpotent shift register gives exact zeros, not a ring of radius eps^(1/n)", "[analysis][linear]") {
+TEST_CASE("Eigenvalues: a nilpotent shift register gives exact zeros, not a ring of radius eps^(1/n)",
+          "[analysis][linear]") {
   // Companion-like: a 60-step shift register with output feedback into a stable first-order state.
   const Index n = 60;
   Matrix A = Matrix::Zero(n + 1, n + 1);
@@ -196,8 +201,8 @@ TEST_CASE("DMC Linearize() reproduces the real controller's moves to 1e-12", "[a
   const std::vector<Case> cases{
       {"paper_fig4.yaml", {}},
       {"paper_fig4.yaml", {"controller.preview=false"}},
-      {"paper_fig4.yaml", {"controller.estimator.noise_filter_time_constant=0.2",
-                           "controller.estimator.disturbance_time_constant=0.5"}},
+      {"paper_fig4.yaml",
+       {"controller.estimator.noise_filter_time_constant=0.2", "controller.estimator.disturbance_time_constant=0.5"}},
       {"paper_fig4.yaml", {"controller.integrating_outputs=[p]", "controller.control_horizon=[1, 3, 4]"}},
       {"roll_rate_model_mismatch.yaml", {}},
   };
@@ -275,9 +280,9 @@ TEST_CASE("A loop broken at one input of a MIMO plant keeps the other loop close
   c.Dr = Matrix::Identity(2, 2) * 4.0;
   const auto sp = SamplePlant(plant, {}, dt);
   const auto L0 = BreakLoopAtInput(sp, c, 0);
-  const auto siso = SamplePlant(models::ContinuousLti(A.topLeftCorner(1, 1), B.topLeftCorner(1, 1),
-                                                      C.topLeftCorner(1, 1), Matrix::Zero(1, 1)),
-                                {}, dt);
+  const auto siso = SamplePlant(
+      models::ContinuousLti(A.topLeftCorner(1, 1), B.topLeftCorner(1, 1), C.topLeftCorner(1, 1), Matrix::Zero(1, 1)),
+      {}, dt);
   const auto Ls = BreakLoopAtInput(siso, StaticGain(4.0, dt), 0);
   for (double w : {0.1, 1.0, 10.0, 50.0})
     CHECK(std::abs(FrequencyResponse(L0).At(w) - FrequencyResponse(Ls).At(w)) < 1e-12);

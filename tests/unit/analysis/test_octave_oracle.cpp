@@ -5,8 +5,8 @@
 /// closed-loop poles with eig(); uavmpc uses a Hessenberg frequency response, bisection on its own
 /// grid and a deflating eigenvalue solver. Agreement to 1e-8 relative checks the margin
 /// algorithm, not the loop model (which other tests check against the simulator).
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -68,7 +68,8 @@ TEST_CASE("analysis: margins and closed-loop modes agree with the Octave oracle"
       const auto m = analysis::ComputeMargins(analysis::BreakLoopAtInput(sampled, *lin, static_cast<Index>(i)), Acl);
       CheckClose("gain margin", m.gain_margin, Number(loops[i].at("gain_margin")), 1e-8);
       if (std::isfinite(m.gain_margin))
-        CheckClose("gain margin frequency", m.gain_margin_frequency, Number(loops[i].at("gain_margin_frequency")), 1e-8);
+        CheckClose("gain margin frequency", m.gain_margin_frequency, Number(loops[i].at("gain_margin_frequency")),
+                   1e-8);
       CheckClose("phase margin", m.phase_margin, Number(loops[i].at("phase_margin_deg")), 1e-8);
       if (std::isfinite(m.phase_margin))
         CheckClose("phase margin frequency", m.phase_margin_frequency, Number(loops[i].at("phase_margin_frequency")),

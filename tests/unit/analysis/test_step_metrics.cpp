@@ -43,8 +43,7 @@ double Bisect(const std::function<double(double)>& f, double a, double b) {
 /// Unit step response of wn^2 / (s^2 + 2 zeta wn s + wn^2), 0 < zeta < 1.
 double SecondOrder(double t, double zeta, double wn) {
   const double wd = wn * std::sqrt(1.0 - zeta * zeta);
-  return 1.0 - std::exp(-zeta * wn * t) *
-                   (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t));
+  return 1.0 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t));
 }
 
 }  // namespace
@@ -99,19 +98,13 @@ TEST_CASE("StepInfo: underdamped second order overshoot and peak time", "[analys
   REQUIRE(std::isfinite(si.settling_time));
   CHECK(std::abs(SecondOrder(si.settling_time, zeta, wn) - 1.0) == Approx(0.02).margin(1e-7));
   const Vector later = Grid(si.settling_time + 1e-3, 30.0, 50000);
-  CHECK(((Sample(later, [&](double s) { return SecondOrder(s, zeta, wn); }).array() - 1.0).abs() <=
-         0.02)
-            .all());
+  CHECK(((Sample(later, [&](double s) { return SecondOrder(s, zeta, wn); }).array() - 1.0).abs() <= 0.02).all());
   // ...and outside it shortly before (it is the last exit).
   const Vector before = Grid(si.settling_time - 1.0, si.settling_time - 1e-3, 2000);
-  CHECK(((Sample(before, [&](double s) { return SecondOrder(s, zeta, wn); }).array() - 1.0).abs() >
-         0.02)
-            .any());
+  CHECK(((Sample(before, [&](double s) { return SecondOrder(s, zeta, wn); }).array() - 1.0).abs() > 0.02).any());
   // Rise time 10 % -> 90 %: first crossings found by bisection on the exact response.
-  const double t10 =
-      Bisect([&](double s) { return SecondOrder(s, zeta, wn) - 0.1; }, 0.0, kPi / wd);
-  const double t90 =
-      Bisect([&](double s) { return SecondOrder(s, zeta, wn) - 0.9; }, 0.0, kPi / wd);
+  const double t10 = Bisect([&](double s) { return SecondOrder(s, zeta, wn) - 0.1; }, 0.0, kPi / wd);
+  const double t90 = Bisect([&](double s) { return SecondOrder(s, zeta, wn) - 0.9; }, 0.0, kPi / wd);
   CHECK(si.rise_time == Approx(t90 - t10).margin(1e-7));
 }
 
@@ -136,8 +129,7 @@ TEST_CASE("StepInfo: negative step measures overshoot in the step direction", "[
   CHECK(neg.peak_time == Approx(pos.peak_time).margin(1e-12));
   CHECK(neg.settling_min == Approx(yf - 4.0 * os / 100.0).margin(1e-7));
   CHECK(neg.settling_max ==
-        Approx(y0 + (yf - y0) * (1.0 - std::exp(-zeta * wn * 2.0 * kPi /
-                                                (wn * std::sqrt(1 - zeta * zeta)))))
+        Approx(y0 + (yf - y0) * (1.0 - std::exp(-zeta * wn * 2.0 * kPi / (wn * std::sqrt(1 - zeta * zeta)))))
             .margin(1e-7));
   CHECK(neg.steady_state_error == Approx(yf - y[y.size() - 1]));
 }
@@ -168,16 +160,14 @@ TEST_CASE("StepInfo: non-minimum-phase (1-s)/(s+1)^2 undershoot", "[analysis][st
   const double t10 = Bisect([&](double s) { return f(s) - 0.1; }, 0.5, 25.0);
   const double t90 = Bisect([&](double s) { return f(s) - 0.9; }, 0.5, 25.0);
   CHECK(si.rise_time == Approx(t90 - t10).margin(1e-7));
-  const double ts =
-      Bisect([&](double s) { return (1.0 + 2.0 * s) * std::exp(-s) - 0.02; }, 0.5, 25.0);
+  const double ts = Bisect([&](double s) { return (1.0 + 2.0 * s) * std::exp(-s) - 0.02; }, 0.5, 25.0);
   CHECK(si.settling_time == Approx(ts).margin(1e-7));
   // Peak of |y - y_init| is near the end (|min| = 0.213 < 1).
   CHECK(si.peak == Approx(f(25.0)).margin(1e-12));
   // Transient band is relative to the peak error max |y - 1| = max (1+2t)e^{-t} = 2 e^{-1/2} (t =
   // 1/2).
   const double tt =
-      Bisect([&](double s) { return (1.0 + 2.0 * s) * std::exp(-s) - 0.02 * 2.0 * std::exp(-0.5); },
-             0.5, 25.0);
+      Bisect([&](double s) { return (1.0 + 2.0 * s) * std::exp(-s) - 0.02 * 2.0 * std::exp(-0.5); }, 0.5, 25.0);
   CHECK(si.transient_time == Approx(tt).margin(1e-7));
 }
 
@@ -251,8 +241,7 @@ TEST_CASE("IntegralIndices: e = exp(-t) over a long horizon", "[analysis][integr
   CHECK(jj.itse == Approx(ii.itse));
 }
 
-TEST_CASE("IntegralIndices: sign-changing piecewise-linear error, hand-computed",
-          "[analysis][integral]") {
+TEST_CASE("IntegralIndices: sign-changing piecewise-linear error, hand-computed", "[analysis][integral]") {
   // e = [2, -2, 2, 2] at t = [0, 1, 3, 4] (zero crossings at t = 0.5 and t = 2).
   // IAE = 0.5 + 2 + 2 = 5; ISE = 4/3 + 8/3 + 4 = 8;
   // ITAE = (1/12 + 5/12) + (4/3 + 8/3) + 7 = 11.5; ITSE = 2/3 + 16/3 + 14 = 20.

@@ -100,7 +100,7 @@ TEST_CASE("Dense output: a first-order lag's rise time 2.197 T and settling time
   const Vector y = r.dense.y.col(0);
   // The record starts at t = 0 with u(0⁻) = 0, so the step acts from t = 0.
   const auto si = ComputeStepInfo(r.dense.t, y, 0.0, 1.0);
-  CHECK(si.rise_time == Approx(std::log(9.0) * T).epsilon(1e-4));    // 2.197 T
+  CHECK(si.rise_time == Approx(std::log(9.0) * T).epsilon(1e-4));       // 2.197 T
   CHECK(si.settling_time == Approx(std::log(50.0) * T).epsilon(1e-4));  // 3.912 T
   CHECK(si.overshoot == 0.0);
   const auto sampled = ComputeStepInfo(r.trace.Column("t"), r.trace.Column("y_y"), 0.0, 1.0);

@@ -53,7 +53,7 @@ TEST_CASE("Grid ranges are inclusive, exact in decimal, integers stay integers",
 }
 
 TEST_CASE("Bad grid specs are errors that quote the spec", "[batch]") {
-  CHECK(Error("controller.move_weight") .find("--grid 'controller.move_weight': a grid reads key.path=") == 0);
+  CHECK(Error("controller.move_weight").find("--grid 'controller.move_weight': a grid reads key.path=") == 0);
   CHECK(Error("=1,2").find("the key is empty") != std::string::npos);
   CHECK(Error("a.b=").find("no values") != std::string::npos);
   CHECK(Error("a.b=1,,2").find("--grid 'a.b=1,,2': empty value") == 0);
@@ -66,7 +66,8 @@ TEST_CASE("Bad grid specs are errors that quote the spec", "[batch]") {
 }
 
 TEST_CASE("Sweep files: one spec per line, comments, located errors", "[batch]") {
-  const auto axes = ParseSweepFile("# horizons\ncontroller.prediction_horizon=10,20\n\n  controller.move_weight=0.5:0.5:1\n", "f.grid");
+  const auto axes = ParseSweepFile(
+      "# horizons\ncontroller.prediction_horizon=10,20\n\n  controller.move_weight=0.5:0.5:1\n", "f.grid");
   REQUIRE(axes.size() == 2);
   CHECK(axes[1].values == Values{"0.5", "1"});
   try {

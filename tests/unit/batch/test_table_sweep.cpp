@@ -1,10 +1,10 @@
 // Summary flattening, CSV cells, the sweep layout (resume, collect), comparison checks.
+#include <unistd.h>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "batch/compare.hpp"
 #include "batch/sweep.hpp"
@@ -38,7 +38,8 @@ std::vector<std::string> LinesOf(const fs::path& p) {
 }
 struct TempDir {
   fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("uavmpc_test_" + name + std::to_string(::getpid()))) {
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("uavmpc_test_" + name + std::to_string(::getpid()))) {
     fs::remove_all(path);
   }
   ~TempDir() { fs::remove_all(path); }
@@ -188,8 +189,8 @@ TEST_CASE("Emitted jobs reproduce the in-process sweep, collect marks missing po
   CHECK(EmitJobs(o, "/opt/uavmpc", [&](const std::string& l) { jobs.push_back(l); }) == 2);  // P = 0 fails to load
   REQUIRE(jobs.size() == 2);
   const auto abs = fs::absolute(tmp.path).string();
-  CHECK(jobs[0] == "/opt/uavmpc run " + abs + "/points/0001/scenario.yaml -o " + abs + "/points/0001/trace.csv --summary " +
-                       abs + "/points/0001/summary.json");
+  CHECK(jobs[0] == "/opt/uavmpc run " + abs + "/points/0001/scenario.yaml -o " + abs +
+                       "/points/0001/trace.csv --summary " + abs + "/points/0001/summary.json");
   CHECK(fs::exists(tmp.path / "points" / "0002" / "scenario.yaml"));
   const auto c = Collect(tmp.path.string(), "");
   CHECK(c.failed == 1);
@@ -206,15 +207,17 @@ TEST_CASE("Emitted jobs reproduce the in-process sweep, collect marks missing po
 
 TEST_CASE("Compare: the same task is required, the first difference is named with its key path", "[batch]") {
   const auto a = scenario::ToYaml(scenario::LoadScenarioFile(kFig4));
-  const auto b = scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"controller.prediction_horizon=20", "name=other"}));
+  const auto b =
+      scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"controller.prediction_horizon=20", "name=other"}));
   CHECK(FirstTaskDifference(a, b).empty());
   const auto c = scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"plant.transfer_function.numerator=[1.2]"}));
   CHECK(FirstTaskDifference(a, c) == "plant.transfer_function.numerator: [1.1965] vs [1.2]");
   const auto d = scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"simulation.duration=5"}));
   CHECK(FirstTaskDifference(a, d) == "simulation.duration: 6 vs 5");
-  const auto dist = scenario::ToYaml(scenario::LoadScenarioFile(std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_disturbance.yaml"));
-  const auto dist2 = scenario::ToYaml(scenario::LoadScenarioFile(std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_disturbance.yaml",
-                                                                 {"disturbances[0].signal.value=5"}));
+  const auto dist = scenario::ToYaml(
+      scenario::LoadScenarioFile(std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_disturbance.yaml"));
+  const auto dist2 = scenario::ToYaml(scenario::LoadScenarioFile(
+      std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_disturbance.yaml", {"disturbances[0].signal.value=5"}));
   CHECK(FirstTaskDifference(dist, dist2).find("disturbances[0].signal: ") == 0);
   CHECK(FirstTaskDifference(a, dist).find("disturbances") == 0);
 }

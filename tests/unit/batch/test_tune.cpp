@@ -231,8 +231,10 @@ TEST_CASE("Tune on paper Fig. 4 matches a dense sweep of the log-scaled move wei
     const Kpis m = EvaluateMetrics(text, kFig4, {"controller.move_weight=" + CsvNumber(wi)}, false);
     const double v = Get(m, "p.iae");
     const bool ok = Get(m, "p.overshoot_percent") <= 2 && Get(m, "delta_a.largest_move") <= 4;
-    if (ok) best_feasible = std::min(best_feasible, v);
-    else best_infeasible_above = std::max(best_infeasible_above, v);  // IAE of the heaviest infeasible weight
+    if (ok)
+      best_feasible = std::min(best_feasible, v);
+    else
+      best_infeasible_above = std::max(best_infeasible_above, v);  // IAE of the heaviest infeasible weight
   }
   REQUIRE(std::isfinite(best_feasible));
   // The tuned point is at least as good as the sweep's best feasible point (COBYLA locates the
@@ -247,7 +249,8 @@ TEST_CASE("Tune on paper Fig. 4 matches a dense sweep of the log-scaled move wei
   CHECK(Get(again, "p.iae") == iae);
 }
 
-TEST_CASE("Tune rejects unknown keys, non-numeric keys, unknown metrics and constraints without COBYLA", "[batch][tune]") {
+TEST_CASE("Tune rejects unknown keys, non-numeric keys, unknown metrics and constraints without COBYLA",
+          "[batch][tune]") {
   auto base = [] {
     TuneOptions o;
     o.scenario_path = kFig4;

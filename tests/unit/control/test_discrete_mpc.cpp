@@ -92,7 +92,8 @@ Matrix RunLoop(DiscreteMpcController& c, const models::DiscreteLti& p, Vector x,
 }
 }  // namespace
 
-TEST_CASE("Discrete MPC: Laguerre functions are sqrt(1-a2) a^k at first, orthonormal, and unit pulses for a = 0", "[mpc]") {
+TEST_CASE("Discrete MPC: Laguerre functions are sqrt(1-a2) a^k at first, orthonormal, and unit pulses for a = 0",
+          "[mpc]") {
   const double a = 0.6;
   const Matrix L = DiscreteLaguerreBasis(a, 5, 400);
   for (int k = 0; k < 20; ++k) CHECK(L(k, 0) == Approx(std::sqrt(1 - a * a) * std::pow(a, k)).epsilon(1e-12));
@@ -108,8 +109,8 @@ TEST_CASE("Discrete MPC: Laguerre functions are sqrt(1-a2) a^k at first, orthono
 TEST_CASE("Discrete MPC: first-order plant with Np = Nc = 1 has the closed-form gain", "[mpc]") {
   // x⁺ = a x + b u, y = x; augmented [Δx; y]: y(k+1) = a Δx + y + b Δu, J = q (r − y(k+1))² + ρ Δu².
   const double a = 0.8, b = 0.5, q = 2.0, rho = 0.3;
-  models::DiscreteLti p{Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, b), Matrix::Ones(1, 1),
-                        Matrix::Zero(1, 1), 0.1};
+  models::DiscreteLti p{Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, b), Matrix::Ones(1, 1), Matrix::Zero(1, 1),
+                        0.1};
   DesignSettings s;
   s.prediction_horizon = 1;
   s.control_horizon = 1;
@@ -147,7 +148,8 @@ TEST_CASE("Discrete MPC: the gain equals the finite-horizon Riccati recursion an
   CHECK(previous < 1e-10);
 }
 
-TEST_CASE("Discrete MPC: Laguerre moves with a = 0 and N = Nc reproduce the classical gain and constrained trajectory", "[mpc]") {
+TEST_CASE("Discrete MPC: Laguerre moves with a = 0 and N = Nc reproduce the classical gain and constrained trajectory",
+          "[mpc]") {
   const auto plant = Lateral();
   const double dt = 0.01;
   const auto zoh = models::DiscretizeZoh(plant, dt);
@@ -163,11 +165,13 @@ TEST_CASE("Discrete MPC: Laguerre moves with a = 0 and N = Nc reproduce the clas
     CHECK((c1.design().K_x - c2.design().K_x).norm() < 1e-10 * c1.design().K_x.norm());
     CHECK((c1.design().K_r - c2.design().K_r).norm() < 1e-10 * c1.design().K_r.norm());
     const Vector r = (Vector(2) << 0.5236, 0.0).finished();
-    const Matrix U1 = RunLoop(c1, zoh, Vector::Zero(4), r, 150, [](int, const DiscreteMpcController&, const Vector&) {});
+    const Matrix U1 =
+        RunLoop(c1, zoh, Vector::Zero(4), r, 150, [](int, const DiscreteMpcController&, const Vector&) {});
     int solved = 0;
-    const Matrix U2 = RunLoop(c2, zoh, Vector::Zero(4), r, 150, [&](int, const DiscreteMpcController& c, const Vector&) {
-      solved += c.last_step().status == StepStatus::kSolved;
-    });
+    const Matrix U2 =
+        RunLoop(c2, zoh, Vector::Zero(4), r, 150, [&](int, const DiscreteMpcController& c, const Vector&) {
+          solved += c.last_step().status == StepStatus::kSolved;
+        });
     CHECK(solved == 150);
     CHECK((U1 - U2).cwiseAbs().maxCoeff() < 1e-8);
     CHECK(U1.cwiseAbs().maxCoeff() == Approx(0.436));  // the input limit was active
@@ -267,14 +271,16 @@ TEST_CASE("Discrete MPC: soft output limits give zero slack when feasible and a 
   {
     DiscreteMpcController ch(plant, hard), cs(plant, soft);
     double max_slack = 0.0;
-    const Matrix Uh = RunLoop(ch, zoh, Vector::Zero(4), r, 200, [](int k, const DiscreteMpcController& c, const Vector&) {
-      INFO("sample " << k);
-      REQUIRE(c.last_step().status == StepStatus::kSolved);
-    });
-    const Matrix Us = RunLoop(cs, zoh, Vector::Zero(4), r, 200, [&](int, const DiscreteMpcController& c, const Vector&) {
-      REQUIRE(c.last_step().status == StepStatus::kSolved);
-      max_slack = std::max(max_slack, c.last_step().slack);
-    });
+    const Matrix Uh =
+        RunLoop(ch, zoh, Vector::Zero(4), r, 200, [](int k, const DiscreteMpcController& c, const Vector&) {
+          INFO("sample " << k);
+          REQUIRE(c.last_step().status == StepStatus::kSolved);
+        });
+    const Matrix Us =
+        RunLoop(cs, zoh, Vector::Zero(4), r, 200, [&](int, const DiscreteMpcController& c, const Vector&) {
+          REQUIRE(c.last_step().status == StepStatus::kSolved);
+          max_slack = std::max(max_slack, c.last_step().slack);
+        });
     CHECK(max_slack <= 1e-9);
     CHECK((Uh - Us).cwiseAbs().maxCoeff() < 1e-7);
   }
@@ -475,7 +481,7 @@ Vector BruteForceFirstMove(const models::DiscreteLti& p, const std::vector<int>&
     e(i) = 1.0;
     Jp(i) = cost(e);
     Jm(i) = cost(-e);
-    g(i) = 0.5 * (Jp(i) - Jm(i));   // ∂J/∂z_i = (J(e) − J(−e)) / 2, exact for a quadratic
+    g(i) = 0.5 * (Jp(i) - Jm(i));      // ∂J/∂z_i = (J(e) − J(−e)) / 2, exact for a quadratic
     H(i, i) = Jp(i) + Jm(i) - 2 * J0;  // ∂²J/∂z_i²
   }
   for (int i = 0; i < nz; ++i)
@@ -519,8 +525,10 @@ TEST_CASE("Discrete MPC: move blocks of all ones give exactly the scalar control
     CHECK(c1.num_constraint_rows() == c2.num_constraint_rows());
     CHECK(c1.num_variables() == c2.num_variables());
     const Vector r = (Vector(2) << 0.5236, 0.0).finished();
-    const Matrix U1 = RunLoop(c1, zoh, Vector::Zero(4), r, 120, [](int, const DiscreteMpcController&, const Vector&) {});
-    const Matrix U2 = RunLoop(c2, zoh, Vector::Zero(4), r, 120, [](int, const DiscreteMpcController&, const Vector&) {});
+    const Matrix U1 =
+        RunLoop(c1, zoh, Vector::Zero(4), r, 120, [](int, const DiscreteMpcController&, const Vector&) {});
+    const Matrix U2 =
+        RunLoop(c2, zoh, Vector::Zero(4), r, 120, [](int, const DiscreteMpcController&, const Vector&) {});
     CHECK((U1 - U2).cwiseAbs().maxCoeff() == 0.0);
     CHECK(U1.cwiseAbs().maxCoeff() == Approx(0.3));  // the u limit was active
   }
@@ -575,7 +583,8 @@ TEST_CASE("Discrete MPC: blocked first move equals a brute-force minimisation of
   CHECK_THROWS_AS(DesignMpc(zoh, s), InvalidArgument);
 }
 
-TEST_CASE("Discrete MPC: with move blocks the limits hold at every predicted sample and moves only at block starts", "[mpc]") {
+TEST_CASE("Discrete MPC: with move blocks the limits hold at every predicted sample and moves only at block starts",
+          "[mpc]") {
   const auto plant = Lateral();
   const double dt = 0.01;
   const auto zoh = models::DiscretizeZoh(plant, dt);

@@ -195,7 +195,8 @@ TEST_CASE("Conflicting hard output limits: infeasible with fallback, soft limits
 TEST_CASE("A measured disturbance is fed forward: the prediction stays exact", "[dmc]") {
   // y = plant + 0.5·d (a static disturbance path), d steps at sample 10 and is measured.
   DmcModel model = PaperModel();
-  model.measured.push_back(models::ContinuousLti(Matrix(0, 0), Matrix(0, 1), Matrix(1, 0), Matrix::Constant(1, 1, 0.5)));
+  model.measured.push_back(
+      models::ContinuousLti(Matrix(0, 0), Matrix(0, 1), Matrix(1, 0), Matrix::Constant(1, 1, 0.5)));
   DmcController c(model, PaperSettings());
   ExactLag plant;
   Matrix R = Matrix::Constant(1, 51, 5.0);

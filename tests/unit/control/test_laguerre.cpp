@@ -11,8 +11,8 @@
 #include "core/error.hpp"
 #include "estimation/riccati.hpp"
 #include "models/discretize.hpp"
-#include "qp/hildreth.hpp"
 #include "qp/dual_active_set.hpp"
+#include "qp/hildreth.hpp"
 
 using namespace uavmpc;
 using namespace uavmpc::control;
@@ -79,8 +79,9 @@ TEST_CASE("The Sylvester solution equals the direct convolution integral", "[lag
   for (double tau : {0.05, 0.4, 2.0}) {
     const Matrix phi_t = PhiTranspose(m.A, m.B, basis, tau);
     // I(τ) = ∫_0^τ e^{A(τ−γ)} B L(γ)ᵀ dγ
-    const Matrix conv = Simpson(
-        [&](double g) -> Matrix { return (m.A * (tau - g)).exp() * m.B * BasisAt(basis[0], g).transpose(); }, tau, 4000);
+    const Matrix conv =
+        Simpson([&](double g) -> Matrix { return (m.A * (tau - g)).exp() * m.B * BasisAt(basis[0], g).transpose(); },
+                tau, 4000);
     CHECK((phi_t - conv).cwiseAbs().maxCoeff() < 1e-9 * std::max(1.0, conv.cwiseAbs().maxCoeff()));
   }
 }
@@ -90,13 +91,15 @@ TEST_CASE("Omega and Psi match a brute-force fine quadrature, also for large p*T
   for (auto [p, Tp] : {std::pair{3.0, 3.0}, std::pair{15.0, 4.0}}) {  // p·Tp = 9 and 60
     const auto s = Settings(m, p, 4, Tp, 0.01);
     const Design d = DesignLaguerre(m, s);
-    const auto omega = Simpson([&](double t) -> Matrix {
-      const Matrix ph = PhiTranspose(m.A, m.B, d.basis, t);
-      return ph.transpose() * s.Q * ph;
-    }, Tp, 6000);
-    const auto psi = Simpson([&](double t) -> Matrix {
-      return PhiTranspose(m.A, m.B, d.basis, t).transpose() * s.Q * (m.A * t).exp();
-    }, Tp, 6000);
+    const auto omega = Simpson(
+        [&](double t) -> Matrix {
+          const Matrix ph = PhiTranspose(m.A, m.B, d.basis, t);
+          return ph.transpose() * s.Q * ph;
+        },
+        Tp, 6000);
+    const auto psi = Simpson(
+        [&](double t) -> Matrix { return PhiTranspose(m.A, m.B, d.basis, t).transpose() * s.Q * (m.A * t).exp(); }, Tp,
+        6000);
     const Matrix omega_ref = omega + 0.01 * Matrix::Identity(4, 4);
     CHECK((d.Omega - omega_ref).norm() <= 1e-9 * omega_ref.norm());
     CHECK((d.Psi - psi).norm() <= 1e-9 * psi.norm());
@@ -117,7 +120,8 @@ TEST_CASE("K_mpc tends to the LQR gain as N and Tp grow", "[laguerre]") {
   CHECK(previous < 1e-3);
 }
 
-TEST_CASE("Exponential weighting with Q_alpha keeps the LQR limit, beta places all eigenvalues left of -beta", "[laguerre]") {
+TEST_CASE("Exponential weighting with Q_alpha keeps the LQR limit, beta places all eigenvalues left of -beta",
+          "[laguerre]") {
   const auto m = Augment(RollAngle());
   const Matrix R = Matrix::Constant(1, 1, 0.01);
   const Matrix K_lqr = estimation::SolveCare(m.A, m.B, m.C.transpose() * m.C, R).K;
@@ -140,7 +144,8 @@ TEST_CASE("Exponential weighting with Q_alpha keeps the LQR limit, beta places a
 }
 
 TEST_CASE("A Laguerre pole at -eig(A) is rejected", "[laguerre]") {
-  const models::ContinuousLti lag(Matrix::Constant(1, 1, -3.0), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1));
+  const models::ContinuousLti lag(Matrix::Constant(1, 1, -3.0), Matrix::Ones(1, 1), Matrix::Ones(1, 1),
+                                  Matrix::Zero(1, 1));
   const auto m = Augment(lag);
   CHECK(SylvesterSeparation(m, {3.0}, 0.0) < 1e-12);
   CHECK_THROWS_AS(DesignLaguerre(m, Settings(m, 3.0, 3, 1.0, 0.1)), NumericalError);

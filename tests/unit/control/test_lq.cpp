@@ -24,8 +24,8 @@ signals::Signal Constant(double v) {
 
 models::ContinuousLti Lateral(double roll_damping_scale = 1.0, double aileron_scale = 1.0) {
   Matrix A(4, 4), B(4, 2), C(2, 4);
-  A << -0.7724, 0, -18.9671, 9.0867, 1.9247, -19.9149 * roll_damping_scale, 7.7565, 0, 69.1314, -23.8689, -2.5966, 0,
-      0, 1, 0, 0;
+  A << -0.7724, 0, -18.9671, 9.0867, 1.9247, -19.9149 * roll_damping_scale, 7.7565, 0, 69.1314, -23.8689, -2.5966, 0, 0,
+      1, 0, 0;
   B << 0, 2.2582, -23.8289 * aileron_scale, 1.5015, -11.7532 * aileron_scale, -15.2855, 0, 0;
   C << 0, 0, 0, 1, 1, 0, 0, 0;  // outputs phi, v
   return models::ContinuousLti(A, B, C, Matrix::Zero(2, 2));

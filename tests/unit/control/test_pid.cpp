@@ -57,8 +57,10 @@ TEST_CASE("PID: a P loop on a first-order plant has the closed-loop pole phi - g
   const auto eig = lq::Eigenvalues(analysis::ClosedLoopMatrix(analysis::SamplePlant(plant, {0.0}, kDt), *lin));
   int at_pole = 0;
   for (const auto& z : eig) {
-    if (std::abs(z - pole) < 1e-12) ++at_pole;
-    else CHECK(std::abs(z) < 1e-12);
+    if (std::abs(z - pole) < 1e-12)
+      ++at_pole;
+    else
+      CHECK(std::abs(z) < 1e-12);
   }
   CHECK(at_pole == 1);
 }

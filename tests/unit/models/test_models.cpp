@@ -27,8 +27,7 @@ TEST_CASE("ZOH of a first-order lag: Phi = exp(-dt/T), Gamma = K (1 - exp(-dt/T)
 TEST_CASE("Step-response coefficients S_k = K (1 - exp(-k dt/T))", "[models]") {
   const auto S = StepResponseCoefficients(ToStateSpace(Lag()), dt, 60);
   REQUIRE(S.size() == 60);
-  for (int k = 1; k <= 60; ++k)
-    CHECK(S[k - 1](0, 0) == Approx(K * (1 - std::exp(-k * dt / T))).epsilon(1e-12));
+  for (int k = 1; k <= 60; ++k) CHECK(S[k - 1](0, 0) == Approx(K * (1 - std::exp(-k * dt / T))).epsilon(1e-12));
 }
 
 TEST_CASE("Step-response coefficients with a fractional dead time: S_k = K (1 - exp(-(k dt - theta)/T))", "[models]") {
@@ -80,8 +79,8 @@ TEST_CASE("Invalid transfer functions and models are rejected", "[models]") {
 }
 
 TEST_CASE("Series and parallel connections multiply and add DC gains", "[models]") {
-  const auto a = ToStateSpace({{2}, {1, 1}, 0});       // 2/(s+1)
-  const auto b = ToStateSpace({{3}, {0.5, 1}, 0});     // 3/(0.5 s + 1)
+  const auto a = ToStateSpace({{2}, {1, 1}, 0});    // 2/(s+1)
+  const auto b = ToStateSpace({{3}, {0.5, 1}, 0});  // 3/(0.5 s + 1)
   CHECK(Series(a, b).DcGain()(0, 0) == Approx(6.0));
   CHECK(Parallel(a, b).DcGain()(0, 0) == Approx(5.0));
   const auto app = Append(a, b);

@@ -100,7 +100,9 @@ class RiccatiSystem : public OdeSystem {
     pdot[0] = -(q_ + 2.0 * a_ * p[0] - s_ * p[0] * p[0]);
   }
   bool has_jacobian() const override { return true; }
-  void Jacobian(double /*t*/, const double* p, double* jacobian) override { jacobian[0] = -(2.0 * a_ - 2.0 * s_ * p[0]); }
+  void Jacobian(double /*t*/, const double* p, double* jacobian) override {
+    jacobian[0] = -(2.0 * a_ - 2.0 * s_ * p[0]);
+  }
 
  private:
   double a_, s_, q_;
@@ -254,8 +256,8 @@ TEST_CASE("ode: piecewise-constant input matches the exact zero-order-hold solut
             // u_k may only act on [t_k, t_{k+1}]: CVODE must never evaluate f beyond the stop time.
             stayed_in_sample = stayed_in_sample && system.t_min >= t_k && system.t_max <= t_next;
             worst_one_sample = std::max(worst_one_sample, RelativeError(x, x_one_sample));
-            INFO("sample " << k + 1 << ": x = " << x.transpose() << ", one-sample exact = "
-                           << x_one_sample.transpose() << ", trajectory exact = " << x_exact.transpose());
+            INFO("sample " << k + 1 << ": x = " << x.transpose() << ", one-sample exact = " << x_one_sample.transpose()
+                           << ", trajectory exact = " << x_exact.transpose());
             REQUIRE(Close(x, x_one_sample, one_sample_bound));
             trajectory_scale = std::max(trajectory_scale, x_exact.norm());
             REQUIRE((x - x_exact).norm() <= (k + 1) * one_sample_bound * trajectory_scale + 1e-12);

@@ -65,9 +65,7 @@ void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
   NoteAllocation();
   return std::malloc(size == 0 ? 1 : size);
 }
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return ::operator new(size, std::nothrow);
-}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return ::operator new(size, std::nothrow); }
 // The deletes go through one out-of-line function (keeps GCC's -Wmismatched-new-delete quiet when
 // it inlines a delete next to the matching new).
 namespace {
@@ -104,9 +102,7 @@ class AllocationCounter {
   }
 };
 
-std::string DataPath(const std::string& name) {
-  return std::string(UAVMPC_SOURCE_DIR) + "/data/qp/" + name;
-}
+std::string DataPath(const std::string& name) { return std::string(UAVMPC_SOURCE_DIR) + "/data/qp/" + name; }
 
 struct Qp {
   Matrix H, A;
@@ -197,7 +193,10 @@ Qp MakeRandomQp(const RandomOptions& o, std::mt19937& rng) {
       q.ubA[r] = U(rng) < o.p_inf ? kInf : ax0 + U(rng);
       if (U(rng) < o.p_weak) {  // row bound through x_u: active with zero multiplier
         const double axu = q.A.row(r).dot(xu);
-        if (axu > ax0) q.ubA[r] = axu; else q.lbA[r] = axu;
+        if (axu > ax0)
+          q.ubA[r] = axu;
+        else
+          q.lbA[r] = axu;
       }
     } else {
       const double c = 3.0 * N(rng);
@@ -250,9 +249,8 @@ KktError CheckKkt(const Qp& q, const DualActiveSetSolver& s) {
 void RequireKkt(const Qp& q, const DualActiveSetSolver& s, double tol) {
   const KktError e = CheckKkt(q, s);
   const double scale = 1.0 + q.f.cwiseAbs().maxCoeff();
-  INFO("stationarity " << e.stationarity << " primal " << e.primal << " dual " << e.dual
-                       << " complementarity " << e.complementarity << " active "
-                       << e.active_consistency);
+  INFO("stationarity " << e.stationarity << " primal " << e.primal << " dual " << e.dual << " complementarity "
+                       << e.complementarity << " active " << e.active_consistency);
   CHECK(e.stationarity <= tol * scale);
   CHECK(e.primal <= tol);
   CHECK(e.dual <= tol);
@@ -388,8 +386,8 @@ TEST_CASE("qp: KKT conditions on random problems", "[qp]") {
     o.p_inf = 0.4;
     variants.push_back(o);  // everything
   }
-  const std::vector<std::pair<int, int>> sizes = {{1, 0}, {1, 3}, {2, 5}, {3, 8}, {5, 20},
-                                                  {8, 30}, {12, 60}, {20, 100}};
+  const std::vector<std::pair<int, int>> sizes = {{1, 0},  {1, 3},  {2, 5},   {3, 8},
+                                                  {5, 20}, {8, 30}, {12, 60}, {20, 100}};
   int solved = 0;
   for (const auto& [n, m] : sizes) {
     for (const RandomOptions& base : variants) {
@@ -437,7 +435,8 @@ TEST_CASE("qp: warm-started sequences agree with cold solves", "[qp]") {
         // keep x0 feasible so that every QP of the sequence is feasible
         if (std::isfinite(q.ubA[r])) q.ubA[r] = std::max(q.ubA[r] + d, q.A.row(r).dot(q.x0));
         if (step % 13 == 5 && r % 5 == 0) q.ubA[r] = kInf;
-        if (step % 13 == 9 && r % 5 == 0 && std::isfinite(q.lbA[r])) q.ubA[r] = std::max(q.lbA[r] + 0.5, q.A.row(r).dot(q.x0));
+        if (step % 13 == 9 && r % 5 == 0 && std::isfinite(q.lbA[r]))
+          q.ubA[r] = std::max(q.lbA[r] + 0.5, q.A.row(r).dot(q.x0));
       }
       INFO("trial " << trial << " step " << step);
       const QpStatus sw = warm.Solve(q.f, q.lbA, q.ubA);
@@ -662,15 +661,12 @@ TEST_CASE("qp: non-SPD or malformed H is rejected", "[qp]") {
   CHECK_THROWS_AS(DualActiveSetSolver(indefinite, A, lb, ub), uavmpc::InvalidArgument);
   CHECK_THROWS_WITH(DualActiveSetSolver(indefinite, A, lb, ub),
                     Catch::Contains("H is not symmetric positive definite"));
-  CHECK_THROWS_WITH(DualActiveSetSolver(singular, A, lb, ub),
-                    Catch::Contains("positive definite"));
-  CHECK_THROWS_WITH(DualActiveSetSolver(-Matrix::Identity(2, 2), A, lb, ub),
-                    Catch::Contains("positive definite"));
+  CHECK_THROWS_WITH(DualActiveSetSolver(singular, A, lb, ub), Catch::Contains("positive definite"));
+  CHECK_THROWS_WITH(DualActiveSetSolver(-Matrix::Identity(2, 2), A, lb, ub), Catch::Contains("positive definite"));
   CHECK_THROWS_WITH(DualActiveSetSolver(nonsym, A, lb, ub), Catch::Contains("symmetric"));
   CHECK_THROWS_AS(DualActiveSetSolver(nan, A, lb, ub), uavmpc::InvalidArgument);
   CHECK_THROWS_AS(DualActiveSetSolver(Matrix(2, 3), A, lb, ub), uavmpc::InvalidArgument);
-  CHECK_THROWS_AS(DualActiveSetSolver(Matrix::Identity(2, 2), Matrix(1, 3), lb, ub),
-                  uavmpc::InvalidArgument);
+  CHECK_THROWS_AS(DualActiveSetSolver(Matrix::Identity(2, 2), Matrix(1, 3), lb, ub), uavmpc::InvalidArgument);
   CHECK_THROWS_AS(DualActiveSetSolver(Matrix::Identity(2, 2), A, ub, lb), uavmpc::InvalidArgument);
 
   DualActiveSetSolver ok(Matrix::Identity(2, 2), Matrix::Ones(1, 2), lb, ub);

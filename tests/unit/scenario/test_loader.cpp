@@ -57,7 +57,8 @@ TEST_CASE("The effective configuration round-trips", "[scenario]") {
 }
 
 TEST_CASE("Overrides are validated like the file and located at --set", "[scenario]") {
-  const Scenario s = LoadScenarioText(kMinimal, "s.yaml", {"controller.prediction_horizon=30", "simulation.integrator.method=adams"});
+  const Scenario s =
+      LoadScenarioText(kMinimal, "s.yaml", {"controller.prediction_horizon=30", "simulation.integrator.method=adams"});
   CHECK(s.controller.dmc.prediction_horizon == 30);
   CHECK(s.simulation.integrator.method == ode::Method::kAdams);
   CHECK(ErrorOf(kMinimal, {"controller.prediction_horizon=0"}) ==
@@ -94,7 +95,7 @@ TEST_CASE("ScalarAtKeyPath reads a scalar at a --set key path and nothing elsewh
   CHECK_FALSE(ScalarAtKeyPath(text, "a.c"));     // a list
   CHECK_FALSE(ScalarAtKeyPath(text, "a.c[2]"));  // no such element
   CHECK_FALSE(ScalarAtKeyPath(text, "a.z"));
-  CHECK_FALSE(ScalarAtKeyPath(text, "a.b.c"));   // below a scalar
+  CHECK_FALSE(ScalarAtKeyPath(text, "a.b.c"));  // below a scalar
   CHECK_FALSE(ScalarAtKeyPath(text, ""));
-  CHECK_FALSE(ScalarAtKeyPath("a: [", "a"));     // not YAML
+  CHECK_FALSE(ScalarAtKeyPath("a: [", "a"));  // not YAML
 }

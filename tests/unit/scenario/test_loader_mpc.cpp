@@ -50,11 +50,17 @@ TEST_CASE("MPC scenario: defaults and the controller settings", "[scenario]") {
 
 TEST_CASE("MPC scenario: Laguerre moves, weights and limits per signal round-trip through print-config", "[scenario]") {
   const std::vector<std::string> set = {
-      "controller.laguerre_pole={delta_a: 0.5, delta_r: 0.7}", "controller.terms=[4]", "controller.terms=4",
-      "controller.output_weight={phi: 2, v: 0.1}", "controller.exponential_weight=1.2",
-      "controller.exponential_weighting=plain", "controller.prediction_horizon=30",
+      "controller.laguerre_pole={delta_a: 0.5, delta_r: 0.7}",
+      "controller.terms=[4]",
+      "controller.terms=4",
+      "controller.output_weight={phi: 2, v: 0.1}",
+      "controller.exponential_weight=1.2",
+      "controller.exponential_weighting=plain",
+      "controller.prediction_horizon=30",
       "controller.constraints={delta_a: {min: -0.4, max: 0.4, move_max: 0.03}, phi: {max: 0.7}}",
-      "controller.constraint_horizon=5", "controller.soft_output_limits=true", "controller.preview=false"};
+      "controller.constraint_horizon=5",
+      "controller.soft_output_limits=true",
+      "controller.preview=false"};
   const auto s = LoadScenarioText(kLateral, "lateral.yaml", set);
   const auto& m = s.controller.mpc;
   CHECK(m.laguerre_pole.at("delta_r") == 0.7);
@@ -80,8 +86,9 @@ TEST_CASE("MPC scenario: Laguerre moves, weights and limits per signal round-tri
 TEST_CASE("MPC scenario: errors are located at the key", "[scenario]") {
   CHECK_THROWS_WITH(LoadScenarioText(kLateral, "lateral.yaml", {"controller.terms=3"}),
                     Catch::Contains("laguerre_pole and terms go together"));
-  CHECK_THROWS_WITH(LoadScenarioText(kLateral, "lateral.yaml", {"controller.laguerre_pole={delta_x: 0.5}", "controller.terms=2"}),
-                    Catch::Contains("unknown signal; did you mean 'delta_a'?"));
+  CHECK_THROWS_WITH(
+      LoadScenarioText(kLateral, "lateral.yaml", {"controller.laguerre_pole={delta_x: 0.5}", "controller.terms=2"}),
+      Catch::Contains("unknown signal; did you mean 'delta_a'?"));
   CHECK_THROWS_WITH(LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=11"}),
                     Catch::Contains("controller.control_horizon: must not exceed the prediction horizon 10"));
 }
@@ -95,6 +102,7 @@ TEST_CASE("MPC scenario: control_horizon as blocks, and a one-element list read 
   const auto again = LoadScenarioText(ToYaml(blocks), "again.yaml");  // --print-config round trip
   CHECK(again.controller.mpc.move_blocks == std::vector<int>{1, 2, 4});
   CHECK(BuildDiscreteMpcSettings(again).design.move_blocks == std::vector<int>{1, 2, 4});
-  CHECK_THROWS_WITH(LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[11]"}),
-                    Catch::Contains("controller.control_horizon") && Catch::Contains("must not exceed the prediction horizon 10"));
+  CHECK_THROWS_WITH(
+      LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[11]"}),
+      Catch::Contains("controller.control_horizon") && Catch::Contains("must not exceed the prediction horizon 10"));
 }

@@ -24,7 +24,8 @@ TEST_CASE("Estimator hook: the full-state controller receives x_hat, the trace c
   const auto res = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances, setup.measured,
                                  setup.names, setup.settings);
   const auto& tr = res.trace;
-  for (const char* c : {"x_v", "x_p", "x_r", "x_phi", "xhat_v", "xhat_p", "xhat_r", "xhat_phi"}) CHECK(tr.has_column(c));
+  for (const char* c : {"x_v", "x_p", "x_r", "x_phi", "xhat_v", "xhat_p", "xhat_r", "xhat_phi"})
+    CHECK(tr.has_column(c));
   const Vector xv = tr.Column("x_v"), xh = tr.Column("xhat_v");
   // Independent: a fresh filter and controller fed by hand at t = 0.
   auto kf = scenario::BuildEstimator(s);
@@ -44,8 +45,8 @@ TEST_CASE("Estimator hook: the full-state controller receives x_hat, the trace c
 }
 
 TEST_CASE("LQ, PID and estimator scenarios: --print-config loads back to the same scenario", "[lq_scenario]") {
-  for (const char* name : {"trainer60_bank_lqr", "trainer60_bank_rhlq", "trainer60_bank_pid", "trainer60_bank_lqr_kalman",
-                           "trainer60_spiral_rhlq"}) {
+  for (const char* name : {"trainer60_bank_lqr", "trainer60_bank_rhlq", "trainer60_bank_pid",
+                           "trainer60_bank_lqr_kalman", "trainer60_spiral_rhlq"}) {
     INFO(name);
     const auto s = scenario::LoadScenarioFile(Config(name));
     const auto text = scenario::ToYaml(s);

@@ -76,7 +76,7 @@ TEST_CASE("A doublet is +A for one width, -A for the next, then 0", "[signals]")
 TEST_CASE("Segments chain continuously: step, ramp and exponential from the value reached", "[signals]") {
   SignalComponent c;
   c.kind = K::kSegments;
-  c.value = 1.0;  // before the first segment
+  c.value = 1.0;                                                     // before the first segment
   c.segments = {{Segment::Kind::kRamp, 1.0, 5.0, 2.0, 0.0},          // 1 → 5 over [1, 3]
                 {Segment::Kind::kExponential, 4.0, -1.0, 0.0, 0.5},  // from 5 towards -1
                 {Segment::Kind::kStep, 6.0, 2.0, 0.0, 0.0},          // jump to 2
@@ -84,11 +84,16 @@ TEST_CASE("Segments chain continuously: step, ramp and exponential from the valu
   const Signal s({c});
   for (double t : Instants({1.0, 3.0, 4.0, 6.0, 7.0})) {
     double expected;
-    if (t < 1.0) expected = 1.0;
-    else if (t < 4.0) expected = t >= 3.0 ? 5.0 : 1.0 + 4.0 * (t - 1.0) / 2.0;
-    else if (t < 6.0) expected = -1.0 + 6.0 * std::exp(-(t - 4.0) / 0.5);
-    else if (t < 7.0) expected = 2.0;
-    else expected = 2.0 - 2.0 * (t - 7.0) / 10.0;
+    if (t < 1.0)
+      expected = 1.0;
+    else if (t < 4.0)
+      expected = t >= 3.0 ? 5.0 : 1.0 + 4.0 * (t - 1.0) / 2.0;
+    else if (t < 6.0)
+      expected = -1.0 + 6.0 * std::exp(-(t - 4.0) / 0.5);
+    else if (t < 7.0)
+      expected = 2.0;
+    else
+      expected = 2.0 - 2.0 * (t - 7.0) / 10.0;
     CHECK(s.Evaluate(t) == Approx(expected).margin(1e-9));
   }
   // Continuity at a ramp and exponential start, exact jump at the step.
@@ -105,9 +110,12 @@ TEST_CASE("A table interpolates linearly and holds its end values", "[signals]")
   const Signal s({c});
   for (double t : Instants({0.0, 1.0, 3.0, 3.5})) {
     double expected;
-    if (t <= 1.0) expected = 2.0 * std::max(t, 0.0);
-    else if (t <= 3.0) expected = 2.0 - 2.0 * (t - 1.0);
-    else expected = -2.0;
+    if (t <= 1.0)
+      expected = 2.0 * std::max(t, 0.0);
+    else if (t <= 3.0)
+      expected = 2.0 - 2.0 * (t - 1.0);
+    else
+      expected = -2.0;
     CHECK(s.Evaluate(t) == Approx(expected).margin(1e-12));
   }
   CHECK(s.Evaluate(-1.0) == 0.0);
@@ -141,8 +149,13 @@ controller: {type: dmc, model_horizon: 20}
   const auto& r = s.references.at("p");
   for (double t : {0.0, 0.7, 1.0, 1.3, 1.5, 2.2, 2.7, 3.5, 5.0}) {
     const double expected = (t < 1 ? 10.0 : 4.0 + 6.0 * std::exp(-(t - 1) / 2)) + 2.0 * std::min(t, 1.5) +
-                            (t >= 2 && t < 2.5 ? 1.0 : t >= 2.5 && t < 3 ? -1.0 : 0.0) + (t < 1 ? 0.5 * t : 0.5) +
-                            (t < 1 ? -1.0 : t < 2 ? -1.0 + 2.0 * (t - 1) : 1.0);
+                            (t >= 2 && t < 2.5   ? 1.0
+                             : t >= 2.5 && t < 3 ? -1.0
+                                                 : 0.0) +
+                            (t < 1 ? 0.5 * t : 0.5) +
+                            (t < 1   ? -1.0
+                             : t < 2 ? -1.0 + 2.0 * (t - 1)
+                                     : 1.0);
     CHECK(r.Evaluate(t) == Approx(expected).margin(1e-12));
   }
   // The printed configuration loads to the same signal.
@@ -160,10 +173,13 @@ TEST_CASE("A bad reference table is a located error", "[signals]") {
     back << "0,1\n2,1\n1,1\n";
   }
   auto load = [&](const std::string& file) {
-    const std::string text = "plant:\n  transfer_function: {numerator: [1], denominator: [1, 1]}\n"
-                             "  inputs: [{name: u, unit: deg}]\n  outputs: [{name: p, unit: deg}]\n"
-                             "references:\n  p: {type: table, file: " + file + "}\n"
-                             "simulation: {duration: 1, sample_time: 0.1}\ncontroller: {type: dmc, model_horizon: 20}\n";
+    const std::string text =
+        "plant:\n  transfer_function: {numerator: [1], denominator: [1, 1]}\n"
+        "  inputs: [{name: u, unit: deg}]\n  outputs: [{name: p, unit: deg}]\n"
+        "references:\n  p: {type: table, file: " +
+        file +
+        "}\n"
+        "simulation: {duration: 1, sample_time: 0.1}\ncontroller: {type: dmc, model_horizon: 20}\n";
     scenario::LoadScenarioText(text, dir + "/s.yaml");
   };
   CHECK_THROWS_WITH(load("bad.csv"), Catch::Contains("bad.csv:3: the value 'x' is not a finite number"));

@@ -118,12 +118,12 @@ TEST_CASE("Forming filters: Dryden variances are sigma squared, von Karman 0.96-
   // The two Dryden forms give the same spectrum: the same covariances, r included.
   const auto a = MakeFormingFilters(Low(TurbulenceModel::kDryden8785C), Intensity(Low()));
   const auto b = MakeFormingFilters(Low(TurbulenceModel::kDryden1797), Intensity(Low()));
-  const Matrix Ga = a.C * ContinuousCovariance(a) * a.C.transpose(), Gb = b.C * ContinuousCovariance(b) * b.C.transpose();
+  const Matrix Ga = a.C * ContinuousCovariance(a) * a.C.transpose(),
+               Gb = b.C * ContinuousCovariance(b) * b.C.transpose();
   CHECK((Ga - Gb).norm() < 1e-9 * Ga.norm());
 }
 
-TEST_CASE("The exact discretisation reproduces the analytic Dryden autocorrelation at any noise period",
-          "[signals]") {
+TEST_CASE("The exact discretisation reproduces the analytic Dryden autocorrelation at any noise period", "[signals]") {
   const auto c = Low();
   for (double T : {0.01, 0.1, 0.5}) {
     const TurbulenceGenerator gen(c, T, 1);

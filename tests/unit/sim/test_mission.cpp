@@ -99,7 +99,8 @@ TEST_CASE("Position and rate limits hold on the dense applied input, which follo
 TEST_CASE("A servo lag gives a = 1 - exp(-t/tau), and the plant sees it", "[sim]") {
   sim::ActuatorModel act;
   act.time_constant = 0.2;
-  const auto r = Run(FirstOrder(act), [](int) { return 1.0; }, 3.0, 0.05, 10);
+  const auto r = Run(
+      FirstOrder(act), [](int) { return 1.0; }, 3.0, 0.05, 10);
   const double tau = 0.2, c = tau / (1.0 - tau);
   for (Index i = 0; i < r.dense.t.size(); ++i) {
     const double t = r.dense.t(i);
@@ -113,7 +114,8 @@ TEST_CASE("A rate-limited servo lag ramps at the limit, then follows the lag", "
   sim::ActuatorModel act;
   act.time_constant = 0.2;
   act.rate_max = 2.0;
-  const auto r = Run(FirstOrder(act), [](int) { return 1.0; }, 2.0, 0.05, 20);
+  const auto r = Run(
+      FirstOrder(act), [](int) { return 1.0; }, 2.0, 0.05, 20);
   // ȧ = min((1 − a)/τ, R): ramp 2t until 1 − a = Rτ = 0.4 at t* = 0.3, then 1 − 0.4 e^{−(t − 0.3)/τ}.
   for (Index i = 0; i < r.dense.t.size(); ++i) {
     const double t = r.dense.t(i);
@@ -129,9 +131,12 @@ TEST_CASE("Sensor noise: same seed bit-identical, different seeds differ, mean a
   const std::vector<sim::SensorModel> sensors{{0.3, 0.1, 0.0}};
   const double dt = 0.01, T = 400.0;  // N = 40001 independent samples
   Playback seen(dt, 1, [](int) { return 0.0; });
-  const auto a = Run(plant, [](int) { return 0.0; }, T, dt, 1, sensors, 42, &seen);
-  const auto b = Run(plant, [](int) { return 0.0; }, T, dt, 1, sensors, 42);
-  const auto c = Run(plant, [](int) { return 0.0; }, T, dt, 1, sensors, 43);
+  const auto a = Run(
+      plant, [](int) { return 0.0; }, T, dt, 1, sensors, 42, &seen);
+  const auto b = Run(
+      plant, [](int) { return 0.0; }, T, dt, 1, sensors, 42);
+  const auto c = Run(
+      plant, [](int) { return 0.0; }, T, dt, 1, sensors, 43);
   CHECK(a.trace.data() == b.trace.data());
   CHECK(a.trace.Column("ym_y") != c.trace.Column("ym_y"));
   const Vector ym = a.trace.Column("ym_y");
@@ -188,8 +193,10 @@ seed: 7
   CHECK(again.mission.seed == 7);
 }
 
-TEST_CASE("Scenario turbulence: coupling columns are minus the A columns without the kinematic rows, runs reproducible by seed",
-          "[scenario]") {
+TEST_CASE(
+    "Scenario turbulence: coupling columns are minus the A columns without the kinematic rows, runs reproducible by "
+    "seed",
+    "[scenario]") {
   const std::string path = std::string(UAVMPC_SOURCE_DIR) + "/configs/avoidance_lateral_moderate.yaml";
   const auto s = scenario::LoadScenarioFile(path);
   REQUIRE(s.mission.turbulence);
@@ -198,8 +205,8 @@ TEST_CASE("Scenario turbulence: coupling columns are minus the A columns without
   const Matrix& B = plant.model.B();
   REQUIRE(B.cols() == 2 + 3);  // delta_a, delta_r, then the gusts p, r, v (map order)
   Vector p = -A.col(1), r = -A.col(2), v = -A.col(0);
-  p(3) = 0;             // phi_dot = p is kinematic
-  r(0) = r(3) = 0;      // -U0 r and phi rows
+  p(3) = 0;         // phi_dot = p is kinematic
+  r(0) = r(3) = 0;  // -U0 r and phi rows
   CHECK(B.col(2).head(4) == p);
   CHECK(B.col(3).head(4) == r);
   CHECK(B.col(4).head(4) == v);

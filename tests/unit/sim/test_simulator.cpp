@@ -17,7 +17,8 @@ namespace {
 /// Open loop: plays a prescribed input sequence u_k = f(k).
 class Playback final : public control::Controller {
  public:
-  Playback(double dt, Index nu, Index ny, std::function<double(int, int)> f) : dt_(dt), ny_(ny), f_(std::move(f)), u_(nu) {}
+  Playback(double dt, Index nu, Index ny, std::function<double(int, int)> f)
+      : dt_(dt), ny_(ny), f_(std::move(f)), u_(nu) {}
   double sample_period() const override { return dt_; }
   Index num_inputs() const override { return u_.size(); }
   Index num_outputs() const override { return ny_; }
