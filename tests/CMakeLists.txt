@@ -26,3 +26,9 @@ add_subdirectory(golden)
 if(UAVMPC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# Style: every tracked C++ file is as clang-format-14 leaves it (.clang-format at the top level).
+# Apply with: git ls-files '*.cpp' '*.hpp' | xargs clang-format-14 -i
+find_program(UAVMPC_CLANG_FORMAT NAMES clang-format-14 clang-format)
+add_test(NAME "format: clang-format-14 finds nothing to change"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh "${UAVMPC_CLANG_FORMAT}" ${PROJECT_SOURCE_DIR})
