@@ -206,7 +206,8 @@ void EmitDmc(YAML::Emitter& e, const Scenario& s) {
 
 void EmitSquare(YAML::Emitter& e, const Matrix& m) {
   if (m.isDiagonal(0.0)) {
-    EmitList(e, std::vector<double>(m.diagonal().data(), m.diagonal().data() + m.rows()));
+    const Vector d = m.diagonal();  // (m.diagonal().data() is strided: not the diagonal's entries)
+    EmitList(e, std::vector<double>(d.data(), d.data() + d.size()));
   } else {
     EmitMatrix(e, m);
   }
