@@ -6,7 +6,7 @@
 # (0.1885 rad/s at 0.35 rad), so the turn needs little rudder.
 # Note: eq. 48's Dutch roll (6.1 Hz, zeta 0.078) responds strongly to the side gust v_g: expect
 # yaw-rate excursions of several tenths of a rad/s in moderate turbulence.
-# Gust coupling through the air-relative terms (uav_domain.md "Coupling"):
+# Gust coupling through the air-relative terms (docs/missions.md, "Gusts on a state-space plant"):
 #   v_g: -A[:, v] v_g;  p_g: -A[:, p] p_g without the phi row (phi_dot = p is kinematic);
 #   r_g: -A[:, r] r_g without the v row (the -U0 r term) and the phi row.
 # Servos +-25 deg, 250 deg/s, 20 ms lag; MPC limits +-0.4 rad on both surfaces.

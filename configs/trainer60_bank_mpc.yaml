@@ -6,7 +6,7 @@
 # measured outputs. States v [m/s], p [rad/s], r [rad/s], phi [rad]; inputs delta_a, delta_r [rad];
 # outputs phi and r. Task: bank 0 -> 30 deg (0.5236 rad) at t = 0 and back to 0 at t = 5 s with
 # zero sideslip: the yaw-rate reference is that of the zero-sideslip turn of eq. 48 at 30 deg,
-# r = 0.239421 rad/s (trim: v = p = 0, delta_a = 0.0719, delta_r = -0.0959 rad). Limits (uav_domain.md section 4): aileron and
+# r = 0.239421 rad/s (trim: v = p = 0, delta_a = 0.0719, delta_r = -0.0959 rad). Limits (docs/missions.md, "Typical limits"): aileron and
 # rudder +-25 deg = +-0.436 rad, surface rate 3.5 rad/s (~200 deg/s) = 0.035 rad per 0.01 s sample,
 # bank <= 45 deg = 0.785 rad on the first 15 predicted samples. The full-state version of the same
 # controller (outputs phi and v) is trainer60_bank_mpc_full_state.yaml. Move weight 1 (0.01 there):

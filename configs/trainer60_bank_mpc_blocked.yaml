@@ -2,7 +2,7 @@
 # v [m/s], p [rad/s], r [rad/s], phi [rad]; inputs delta_a, delta_r [rad]; outputs phi and v (the
 # sideslip velocity, beta ~ v/U0 with U0 ~ 19 m/s). A bank-angle step 0 -> 30 deg (0.5236 rad) at
 # t = 0 and back to 0 at t = 5 s with zero sideslip: the steady state is a turn with p = 0, r > 0.
-# Full-state feedback (the plant model's state). Limits (uav_domain.md section 4): aileron and
+# Full-state feedback (the plant model's state). Limits (docs/missions.md, "Typical limits"): aileron and
 # rudder +-25 deg = +-0.436 rad, surface rate 3.5 rad/s (~200 deg/s) = 0.035 rad per 0.01 s sample,
 # bank <= 45 deg = 0.785 rad on the first 15 predicted samples.
 # Move blocking (the legacy cmpc/dmc blocking): control_horizon [1, 2, 4, 8] allows moves only at

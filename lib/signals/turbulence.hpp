@@ -1,6 +1,6 @@
 #pragma once
-/// Dryden and von Kármán atmospheric turbulence (MIL-F-8785C, MIL-HDBK-1797; design notes
-/// shared/design/uav_domain.md §1): gusts u_g, v_g, w_g [m/s] and rotary p_g, r_g [rad/s].
+/// Dryden and von Kármán atmospheric turbulence (MIL-F-8785C, MIL-HDBK-1797; design notes in
+/// docs/missions.md, "Turbulence"): gusts u_g, v_g, w_g [m/s] and rotary p_g, r_g [rad/s].
 ///
 /// Intensities and scale lengths (h in ft):
 ///   low altitude h < 1000 ft (h clipped at 10 ft): L_w = h, L_u = L_v = h/(0.177 + 0.000823h)^1.2,
