@@ -1,7 +1,7 @@
 #pragma once
-/// Lateral-directional flying qualities per MIL-F-8785C (Class I: small, light airplanes), from
-/// ../shared/design/uav_domain.md §3 (Tables VI–IXa as transcribed there), and the loop-margin
-/// requirement of MIL-F-9490D (gain margin ≥ 6 dB, phase margin ≥ 45°).
+/// Lateral-directional flying qualities per MIL-F-8785C (Class I: small, light airplanes), Tables
+/// VI–IXa (the thresholds below; also tabulated in docs/analysis.md, "Flying qualities"), and the
+/// loop-margin requirement of MIL-F-9490D (gain margin ≥ 6 dB, phase margin ≥ 45°).
 ///
 /// CAVEAT (reported with every grade): the dimensional limits (ω_n floors, τ_R, T2, time to
 /// bank) were written for full-size aircraft and do not Froude-scale to small UAVs; the levels
