@@ -5,6 +5,7 @@ add_subdirectory(models)
 add_subdirectory(qp)
 add_subdirectory(ode)
 add_subdirectory(signals)
+add_subdirectory(guidance)
 add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(sim)
@@ -15,5 +16,5 @@ add_subdirectory(batch)
 
 # Everything, for the app, the tests and the benchmarks.
 add_library(uavmpc_all INTERFACE)
-target_link_libraries(uavmpc_all INTERFACE uavmpc_core uavmpc_models uavmpc_qp uavmpc_ode uavmpc_signals uavmpc_estimation
+target_link_libraries(uavmpc_all INTERFACE uavmpc_core uavmpc_models uavmpc_qp uavmpc_ode uavmpc_signals uavmpc_guidance uavmpc_estimation
                       uavmpc_control uavmpc_sim uavmpc_analysis uavmpc_scenario uavmpc_io uavmpc_batch)
