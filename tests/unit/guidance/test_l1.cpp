@@ -164,6 +164,21 @@ TEST_CASE("A bank bias leaves the steady offset g tan(b) L1^2 / (K V^2), the cro
   const auto with = fly(L1Parameters{}, 600.0);
   INFO("offset after 600 s with NAVL1_XTRACK_I = 0.02: " << with.back().state(1) << " m");
   CHECK(std::abs(with.back().state(1)) < 0.05 * expected);
+  // The offset decays with the slow real root of the linearised loop with the integrator,
+  //   lambda^3 + 2 zeta w lambda^2 + w^2 lambda + w^2 k_i = 0   (docs/guidance.md),
+  // once the fast pair has died out (|eta1| < 5 deg and |I| < 0.1 throughout: the linear regime).
+  const double w = 2.0 * kPi / plain.period, ki = L1Parameters{}.xtrack_i_gain;
+  Eigen::Matrix3d companion;
+  companion << -2.0 * plain.damping * w, -w * w, -w * w * ki, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  const Eigen::Vector3cd roots = companion.eigenvalues();
+  double slow = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(roots(i).imag()) < 1e-12) slow = roots(i).real();
+  }
+  const auto at = [&](double t) { return with[static_cast<std::size_t>(t / 0.02 + 0.5)].state(1); };
+  const double rate = std::log(at(300.0) / at(150.0)) / 150.0;
+  INFO("measured decay rate " << rate << " 1/s, slow root " << slow << " 1/s");
+  CHECK(rate == Approx(slow).epsilon(0.01));
 }
 
 TEST_CASE("Loiter: captured from outside and inside, the aircraft settles on the radius in either direction",
