@@ -113,7 +113,7 @@ ClosestApproach ClosestPointOfApproach(const Vec2& p1, const Vec2& v1, const Vec
 /// The deterministic side-to-pass rule: pass on the side of the path away from the region's centre
 /// (its centre right of the path → pass left, and vice versa); a centre on the path (|e_y| ≤
 /// tolerance) → pass right, as the rules of the air prescribe for aircraft approaching head-on
-/// (ICAO Annex 2 §3.2.2.2, SERA.3210(b)(1): each alters its heading to the right).
+/// (ICAO Annex 2 §3.2.2.2 and SERA.3210, approaching head-on: each alters its heading to the right).
 enum class PassSide { kLeft, kRight };
 /// From the signed cross-track offset of the region's centre (+ right of the path).
 PassSide PassSideForOffset(double centre_cross_track, double tolerance = 1e-6);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 
+#include "core/error.hpp"
 #include "flight.hpp"
 #include "guidance/l1.hpp"
 #include "guidance/path.hpp"
@@ -68,6 +69,15 @@ TEST_CASE("L1 commands zero bank on the line and turns back towards it from eith
   CHECK(behind.mode == L1Mode::kToWaypoint);
   CHECK(std::abs(behind.eta) == Approx(0.5 * kPi));
   CHECK(std::abs(behind.bank) == Approx(45.0 * kDeg));
+  // Parameters are checked.
+  L1Parameters bad;
+  bad.period = 0.0;
+  CHECK_THROWS_AS(L1Guidance(bad), InvalidArgument);
+  bad = L1Parameters{};
+  bad.max_bank = 0.5 * kPi;
+  CHECK_THROWS_AS(L1Guidance(bad), InvalidArgument);
+  CHECK_THROWS_AS(l1.Line(Vec2(0, 0), Vec2(19, 0), Vec2(0, 0), Vec2(1, 0), -0.1), InvalidArgument);
+  CHECK_THROWS_AS(l1.Loiter(Vec2(0, 0), Vec2(19, 0), Vec2(0, 0), 0.0, TurnDirection::kClockwise), InvalidArgument);
 }
 
 TEST_CASE("Linearised about a straight line the L1 loop has damping zeta and natural frequency 2 pi / P",
@@ -189,7 +199,7 @@ TEST_CASE("Loiter: captured from outside and inside, the aircraft settles on the
   const double radius = 80.0;
   for (const TurnDirection direction : {TurnDirection::kClockwise, TurnDirection::kCounterClockwise}) {
     for (const AircraftState& x0 : {AircraftState(300 + 600, -200, 0.5 * kPi, 0.0), AircraftState(300, -200, 0.0, 0.0),
-                                    AircraftState(300 - 90, -200, 0.0, 0.0)}) {
+                                    AircraftState(300 - 40, -200, 0.0, 0.0)}) {
       L1Guidance l1;
       bool captured = false;
       const auto flight = Fly(aircraft, x0, 240.0, 0.02, [&](double, const AircraftState& x, const Vec2& vg) {

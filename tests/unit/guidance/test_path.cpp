@@ -297,6 +297,10 @@ TEST_CASE("Route validation names the waypoint: errors and warnings", "[guidance
   CHECK_THAT(warnings[0].message, Contains("waypoint 1: the route reverses here"));
   const double r_min = 19.0 * 19.0 / kStandardGravity;
   CHECK(reverse.length() == Approx(300.0 - 2.0 * r_min + 0.5 * kPi * r_min));
+  // Turn limits themselves.
+  CHECK_THROWS_WITH(Path::Route({Wp(0, 0), Wp(500, 0), Wp(500, 500)}, false, TurnLimits{19.0, 0.0}),
+                    Contains("the bank limit must be within (0, pi/2) rad (got 0)"));
+  CHECK_THROWS_AS(Path::Route({Wp(0, 0), Wp(500, 0), Wp(500, 500)}, false, TurnLimits{-19.0, 0.5}), InvalidArgument);
   // Orbits.
   CHECK_THROWS_WITH(Path::Orbit(Vec2(0, 0), 30.0, TurnDirection::kClockwise, limits),
                     Contains("the orbit radius 30 m is below the minimum turn radius 36.8118 m"));
