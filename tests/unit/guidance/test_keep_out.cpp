@@ -167,7 +167,7 @@ TEST_CASE("The supporting half-plane excludes the region, touches it and measure
   CHECK(corner.offset == Approx(0.6 * 10 + 0.8 * 10));
 }
 
-TEST_CASE("Polygon validation: vertex count, coincident, collinear, non-convex, self-crossing; orientation",
+TEST_CASE("Polygon validation: vertex count, coincident, collinear, non-convex, self-crossing, and the orientation",
           "[guidance]") {
   CHECK_THROWS_WITH(KeepOutRegion::Polygon({Vec2(0, 0), Vec2(1, 0)}),
                     "keep-out polygon: at least 3 vertices are needed (got 2)");
