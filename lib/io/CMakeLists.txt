@@ -6,8 +6,8 @@ add_custom_target(uavmpc_version
   BYPRODUCTS ${UAVMPC_VERSION_HEADER}
   COMMENT "uavmpc version header")
 
-add_library(uavmpc_io csv.cpp summary.cpp runner.cpp analyze.cpp)
+add_library(uavmpc_io csv.cpp summary.cpp runner.cpp analyze.cpp geometry.cpp)
 add_dependencies(uavmpc_io uavmpc_version)
 target_include_directories(uavmpc_io PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(uavmpc_io PUBLIC uavmpc_core uavmpc_sim uavmpc_scenario uavmpc_analysis nlohmann_json::nlohmann_json
+target_link_libraries(uavmpc_io PUBLIC uavmpc_core uavmpc_guidance uavmpc_sim uavmpc_scenario uavmpc_analysis nlohmann_json::nlohmann_json
                       PRIVATE uavmpc_dep_fmt)
