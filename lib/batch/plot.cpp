@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -279,6 +280,426 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
       tics.push_back(fmt::format("{} {}", GnuplotQuote(categories[i]), i));
     s += fmt::format("set xtics ({})\nset xrange [-0.5:{}]\n", fmt::join(tics, ", "), categories.size() - 0.5);
   }
+  s += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nset output\n";
+  return s;
+}
+
+namespace {
+
+// --- top view ---------------------------------------------------------------------------------
+
+constexpr const char* kPathColour = "#303030";
+constexpr const char* kKeepOutFill = "#f6c4c4";
+constexpr const char* kKeepOutLine = "#b71c1c";
+constexpr const char* kIntruderColour = "#8e24aa";
+constexpr const char* kPredictionColour = "#0d1b3e";
+// Distinct trace colours, none of them red (the keep-out regions) or purple (the intruders).
+constexpr const char* kTraceColours[] = {"#1565c0", "#ef6c00", "#2e7d32", "#00838f", "#6d4c41", "#9e9d24"};
+
+struct Flight {
+  std::vector<double> t, north, east;
+  sim::Trace data;
+  std::string label, colour;
+};
+
+/// Linear interpolation of (t, v) at time x, held outside [t_0, t_end].
+double Interpolate(const std::vector<double>& t, const std::vector<double>& v, double x) {
+  if (t.empty()) return 0.0;
+  if (x <= t.front()) return v.front();
+  if (x >= t.back()) return v.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), x);
+  const std::size_t i = static_cast<std::size_t>(it - t.begin());
+  const double dt = t[i] - t[i - 1];
+  return dt > 0.0 ? v[i - 1] + (v[i] - v[i - 1]) * (x - t[i - 1]) / dt : v[i];
+}
+
+/// A data block of (east, north) rows (x = east, y = north), comma-separated like the traces.
+std::string Block(const std::string& name, const std::vector<double>& north, const std::vector<double>& east) {
+  std::string s = "$" + name + " << EOD\n";
+  for (std::size_t i = 0; i < north.size(); ++i) s += fmt::format("{},{}\n", east[i], north[i]);
+  return s + "EOD\n";
+}
+std::string Block(const std::string& name, const io::Polyline& p) { return Block(name, p.north, p.east); }
+
+io::Polyline Circle(double north, double east, double radius) {
+  io::Polyline c = io::SampleArc({north, east}, radius, 0.0, 2.0 * guidance::kPi);
+  c.north.back() = c.north.front(), c.east.back() = c.east.front();
+  return c;
+}
+
+/// 1, 2 or 5 × 10^k: the smallest such step that gives at most `marks` intervals over `span`.
+double NiceStep(double span, int marks) {
+  if (!(span > 0.0)) return 1.0;
+  const double raw = span / marks;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * decade >= raw * (1.0 - 1e-9)) return m * decade;
+  return 10.0 * decade;
+}
+
+std::string Seconds(double t) { return fmt::format("{:g}", std::round(t * 1000.0) / 1000.0 + 0.0); }  // no "-0"
+
+using Drawn = std::vector<std::pair<const std::vector<double>*, const std::vector<double>*>>;  // (north, east)
+
+/// The points of the drawn lines (sampled every 2 pixels at `scale` m per pixel) inside a box.
+std::size_t CountInside(const Drawn& drawn, double n0, double n1, double e0, double e1, double scale) {
+  auto inside = [&](double n, double e) { return n >= n0 && n <= n1 && e >= e0 && e <= e1; };
+  std::size_t count = 0;
+  for (const auto& [north, east] : drawn) {
+    for (std::size_t i = 0; i < north->size(); ++i) {
+      if (i == 0) {
+        count += inside((*north)[0], (*east)[0]);
+        continue;
+      }
+      const double dn = (*north)[i] - (*north)[i - 1], de = (*east)[i] - (*east)[i - 1];
+      const int steps = std::max(1, static_cast<int>(std::min(1e4, std::hypot(dn, de) / (2.0 * scale))));
+      for (int k = 1; k <= steps; ++k)
+        count += inside((*north)[i - 1] + dn * k / steps, (*east)[i - 1] + de * k / steps);
+    }
+  }
+  return count;
+}
+
+struct ClosestApproach {
+  std::size_t flight = 0, intruder = 0;
+  double t = 0.0, separation = 0.0;
+  double north = 0.0, east = 0.0;                    // the aircraft
+  double intruder_north = 0.0, intruder_east = 0.0;  // the intruder
+};
+
+}  // namespace
+
+std::string TopViewScript(const std::vector<TraceInput>& traces, const io::MissionGeometry& g,
+                          const std::string& output, const TopViewOptions& o) {
+  if (traces.empty()) throw UsageError("plot: no traces");
+  std::vector<Flight> flights;
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    Flight f;
+    f.data = io::ReadTraceCsv(traces[k].path);
+    for (const char* c : {"t", "north", "east"}) {
+      if (!f.data.has_column(c)) {
+        throw UsageError(fmt::format(
+            "{}: not a mission trace: the top view needs the columns t, north and east (no {})", traces[k].path, c));
+      }
+    }
+    if (f.data.num_rows() == 0) throw UsageError(traces[k].path + ": the trace has no rows");
+    const Vector t = f.data.Column("t"), n = f.data.Column("north"), e = f.data.Column("east");
+    f.t.assign(t.data(), t.data() + t.size());
+    f.north.assign(n.data(), n.data() + n.size());
+    f.east.assign(e.data(), e.data() + e.size());
+    f.label = Label(traces[k]);
+    f.colour = kTraceColours[k % (sizeof kTraceColours / sizeof kTraceColours[0])];
+    flights.push_back(std::move(f));
+  }
+
+  // The aircraft's closest approach to each intruder: the least separation_<name> of the trace (the
+  // simulator's signed distance to the zone, margin included), or, without that column, the distance
+  // to the intruder's track less its radius and margin.
+  std::vector<ClosestApproach> approaches;
+  for (std::size_t k = 0; k < flights.size(); ++k) {
+    const Flight& f = flights[k];
+    for (std::size_t j = 0; j < g.intruders.size(); ++j) {
+      const auto& in = g.intruders[j];
+      const std::string column = "separation_" + in.name;
+      std::vector<double> sep(f.t.size());
+      for (std::size_t i = 0; i < f.t.size(); ++i) {
+        if (f.data.has_column(column)) {
+          sep[i] = f.data.at(static_cast<Index>(i), f.data.column(column));
+        } else {
+          sep[i] = std::hypot(f.north[i] - Interpolate(in.t, in.track.north, f.t[i]),
+                              f.east[i] - Interpolate(in.t, in.track.east, f.t[i])) -
+                   in.radius - in.margin;
+        }
+      }
+      const std::size_t i = static_cast<std::size_t>(std::min_element(sep.begin(), sep.end()) - sep.begin());
+      approaches.push_back({k, j, f.t[i], sep[i], f.north[i], f.east[i], Interpolate(in.t, in.track.north, f.t[i]),
+                            Interpolate(in.t, in.track.east, f.t[i])});
+    }
+  }
+
+  // Everything drawn, for the ranges and the legend's corner.
+  Drawn drawn;
+  std::vector<io::Polyline> extra;  // zones at the closest approach, regions' own outlines
+  extra.reserve(approaches.size() * 2 + g.obstacles.size());
+  drawn.push_back({&g.path.polyline.north, &g.path.polyline.east});
+  for (const auto& ob : g.obstacles) drawn.push_back({&ob.outline.north, &ob.outline.east});
+  for (const auto& p : g.predictions) drawn.push_back({&p.positions.north, &p.positions.east});
+  for (const auto& f : flights) drawn.push_back({&f.north, &f.east});
+  for (const auto& a : approaches) {
+    const auto& in = g.intruders[a.intruder];
+    extra.push_back(Circle(a.intruder_north, a.intruder_east, std::max(in.radius + in.margin, 1e-3)));
+    drawn.push_back({&extra.back().north, &extra.back().east});
+  }
+  // The view: the mission itself (path, regions, flights, predictions, the intruders' zones at the
+  // closest approach); an intruder's track may run far beyond it and is clipped at the frame.
+  const std::size_t in_view = drawn.size();
+  for (const auto& in : g.intruders) drawn.push_back({&in.track.north, &in.track.east});
+  double n0 = 1e300, n1 = -1e300, e0 = 1e300, e1 = -1e300;
+  for (std::size_t d = 0; d < in_view; ++d) {
+    const auto& [north, east] = drawn[d];
+    for (std::size_t i = 0; i < north->size(); ++i) {
+      n0 = std::min(n0, (*north)[i]), n1 = std::max(n1, (*north)[i]);
+      e0 = std::min(e0, (*east)[i]), e1 = std::max(e1, (*east)[i]);
+    }
+  }
+  for (const auto& wp : g.path.waypoints) {
+    n0 = std::min(n0, wp.position.north), n1 = std::max(n1, wp.position.north);
+    e0 = std::min(e0, wp.position.east), e1 = std::max(e1, wp.position.east);
+  }
+  const double pad = std::max(1.0, 0.05 * std::max(n1 - n0, e1 - e0));
+  n0 -= pad, n1 += pad, e0 -= pad, e1 += pad;
+
+  // The legend's entries (for its size) in plot order.
+  std::vector<std::string> entries;
+  bool any_margin = false;
+  for (const auto& ob : g.obstacles) any_margin = any_margin || ob.margin > 0.0;
+  if (!g.obstacles.empty()) entries.push_back("keep-out region");
+  if (any_margin) entries.push_back("margin");
+  for (const auto& in : g.intruders) entries.push_back("intruder " + in.name);
+  for (const auto& f : flights) entries.push_back(f.label);
+  entries.push_back("path");
+  if (!g.path.waypoints.empty()) entries.push_back("waypoints");
+  if (!g.predictions.empty()) entries.push_back("MPC prediction");
+  std::vector<std::string> approach_titles;
+  for (const auto& a : approaches) {
+    approach_titles.push_back(fmt::format("{}closest to {} at t = {} s (separation {:.1f} m)",
+                                          flights.size() > 1 ? flights[a.flight].label + ": " : "",
+                                          g.intruders[a.intruder].name, Seconds(a.t), a.separation));
+    entries.push_back(approach_titles.back());
+  }
+  entries.push_back("start");
+  // Its size in pixels, measured on the pngcairo (sans 10) and svg (sans 12) renderings.
+  const bool svg = PlotFormatOf(output) == PlotFormat::kSvg;
+  std::size_t widest = 0;
+  for (const auto& e : entries) widest = std::max(widest, e.size());
+  const double key_w = static_cast<double>(widest) * (svg ? 7.6 : 7.2) + 80.0;
+  const double key_h = static_cast<double>(entries.size()) * (svg ? 19.0 : 17.0) + 12.0;
+
+  // Equal scales: fixed margins (pixels) and one scale [m per pixel] on both axes, the larger of the
+  // two the data need; the ranges are widened about the data's centre. A band of `band` pixels at
+  // the top or bottom of the plot area is kept free of data for the legend.
+  const int left = 78, right = 24, top = 44, bottom = 56;
+  const int w = o.width > 0 ? o.width : 900;
+  const int pw = w - left - right;
+  int h = o.height > 0
+              ? o.height
+              : std::clamp(static_cast<int>(std::lround(pw * (n1 - n0) / (e1 - e0))) + top + bottom, 450, 1200);
+  struct Frame {
+    double e0, e1, n0, n1, scale;
+    int ph;
+  };
+  const double dn0 = n0, dn1 = n1, de0 = e0, de1 = e1;  // the data
+  auto layout = [&](int height, double band, bool band_top) {
+    Frame f;
+    f.ph = height - top - bottom;
+    band = std::min(band, 0.5 * f.ph);
+    f.scale = std::max((de1 - de0) / pw, (dn1 - dn0) / (f.ph - band));
+    const double ce = 0.5 * (de0 + de1), cn = 0.5 * (dn0 + dn1), half = 0.5 * f.scale * (f.ph - band);
+    f.e0 = ce - 0.5 * f.scale * pw, f.e1 = ce + 0.5 * f.scale * pw;
+    f.n0 = band_top ? cn - half : cn + half - f.scale * f.ph;
+    f.n1 = f.n0 + f.scale * f.ph;
+    return f;
+  };
+  Frame frame = layout(h, 0.0, true);
+  // The corner whose legend box covers the fewest drawn points (lines sampled every 2 pixels).
+  auto covered = [&](const Frame& f, std::size_t corner) {
+    const bool at_top = corner < 2, at_left = corner % 2 == 0;
+    const double kh = key_h * f.scale, kw = key_w * f.scale;
+    return CountInside(drawn, at_top ? f.n1 - kh : f.n0, at_top ? f.n1 : f.n0 + kh, at_left ? f.e0 : f.e1 - kw,
+                       at_left ? f.e0 + kw : f.e1, f.scale);
+  };
+  const char* corners[] = {"top left", "top right", "bottom left", "bottom right"};
+  std::size_t best_corner = 0, best_count = std::numeric_limits<std::size_t>::max();
+  for (std::size_t c = 0; c < 4; ++c) {
+    const std::size_t count = covered(frame, c);
+    if (count < best_count) best_count = count, best_corner = c;
+  }
+  if (best_count > 0) {
+    // A band free of the mission for the legend, at the top or the bottom (a taller figure, or with
+    // --size a smaller scale); the intruders' tracks may still cross it: the least covered wins.
+    const double band = key_h + 8.0;
+    const int banded = o.height == 0 ? std::min(h + static_cast<int>(band), 1400) : h;
+    std::size_t best_band = std::numeric_limits<std::size_t>::max();
+    Frame chosen = frame;
+    for (std::size_t c = 0; c < 4; ++c) {
+      const Frame f = layout(banded, band, c < 2);
+      const std::size_t count = covered(f, c);
+      if (count < best_band) best_band = count, best_corner = c, chosen = f;
+    }
+    frame = chosen, h = banded;
+  }
+  e0 = frame.e0, e1 = frame.e1, n0 = frame.n0, n1 = frame.n1;
+  const double scale = frame.scale;
+  const int ph = frame.ph;
+
+  std::string title = o.title;
+  if (title.empty()) {
+    for (const auto& f : flights) title += (title.empty() ? "" : " vs ") + f.label;
+  }
+  std::string s = "# uavmpc plot --top-view: north up, east to the right, equal scales\n";
+  s += Terminal(svg ? PlotFormat::kSvg : PlotFormat::kPng, w, h);
+  s += "set output " + GnuplotQuote(output) + "\n";
+  s += "set datafile separator ','\n";
+  s += fmt::format("# equal scales: {} m per pixel on both axes ({} x {} pixels of plot area)\n", scale, pw, ph);
+  s += fmt::format(
+      "set lmargin at screen {}\nset rmargin at screen {}\nset tmargin at screen {}\nset bmargin at screen {}\n",
+      static_cast<double>(left) / w, 1.0 - static_cast<double>(right) / w, 1.0 - static_cast<double>(top) / h,
+      static_cast<double>(bottom) / h);
+  s += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", e0, e1, n0, n1);
+  s += fmt::format("set title {}\nset xlabel 'east [m]'\nset ylabel 'north [m]'\n", GnuplotQuote(title));
+  s += "set grid back lt 1 lc rgb '#e4e4e4' lw 1\nset border back\n";
+  s += fmt::format("set key inside {} reverse Left opaque box lc rgb '#b0b0b0' samplen 2.5 spacing 1.1\n",
+                   corners[best_corner]);
+
+  // Data and labels.
+  std::vector<std::string> plots;
+  for (std::size_t k = 0; k < g.obstacles.size(); ++k) {
+    const auto& ob = g.obstacles[k];
+    io::Polyline base;
+    if (ob.kind == io::GeometryObstacle::Kind::kDisc) {
+      if (ob.radius > 0.0) base = Circle(ob.centre.north, ob.centre.east, ob.radius);
+    } else {
+      base = ob.vertices;
+      base.Add(ob.vertices.north.front(), ob.vertices.east.front());
+    }
+    const bool has_area = base.size() > 0;
+    if (has_area) s += Block(fmt::format("region{}", k), base);
+    s += Block(fmt::format("outline{}", k), ob.outline);
+    // a disc of radius 0 (a point with a margin) has no area of its own: its inflated region is filled
+    plots.push_back(fmt::format("${}{} using 1:2 with filledcurves closed fc rgb '{}' fs solid 1.0 noborder {}",
+                                has_area ? "region" : "outline", k, kKeepOutFill,
+                                k == 0 ? "title 'keep-out region'" : "notitle"));
+    if (has_area)
+      plots.push_back(fmt::format("$region{} using 1:2 with lines lc rgb '{}' lw 1.5 notitle", k, kKeepOutLine));
+    // The name beside the region: above, right of, below or left of it, where it covers the fewest
+    // drawn points (ties in that order).
+    double bn0 = 1e300, bn1 = -1e300, be0 = 1e300, be1 = -1e300;
+    for (std::size_t i = 0; i < ob.outline.size(); ++i) {
+      bn0 = std::min(bn0, ob.outline.north[i]), bn1 = std::max(bn1, ob.outline.north[i]);
+      be0 = std::min(be0, ob.outline.east[i]), be1 = std::max(be1, ob.outline.east[i]);
+    }
+    const double tw = (static_cast<double>(ob.name.size()) * (svg ? 7.6 : 7.2) + 4.0) * scale;
+    const double th = (svg ? 16.0 : 14.0) * scale, gap = 4.0 * scale;
+    const double cn = 0.5 * (bn0 + bn1), ce = 0.5 * (be0 + be1);
+    struct Place {
+      double n, e;            // the label's anchor
+      const char* align;      // gnuplot's justification at the anchor
+      double n0, n1, e0, e1;  // the text's box
+    };
+    const Place places[] = {
+        {bn1 + gap + 0.5 * th, ce, "center", bn1 + gap, bn1 + gap + th, ce - 0.5 * tw, ce + 0.5 * tw},
+        {cn, be1 + gap, "left", cn - 0.5 * th, cn + 0.5 * th, be1 + gap, be1 + gap + tw},
+        {bn0 - gap - 0.5 * th, ce, "center", bn0 - gap - th, bn0 - gap, ce - 0.5 * tw, ce + 0.5 * tw},
+        {cn, be0 - gap, "right", cn - 0.5 * th, cn + 0.5 * th, be0 - gap - tw, be0 - gap}};
+    std::size_t best = 0, best_count = std::numeric_limits<std::size_t>::max();
+    for (std::size_t c = 0; c < 4; ++c) {
+      const Place& q = places[c];
+      if (q.n0 < n0 || q.n1 > n1 || q.e0 < e0 || q.e1 > e1) continue;  // not inside the frame
+      const std::size_t count = CountInside(drawn, q.n0, q.n1, q.e0, q.e1, scale);
+      if (count < best_count) best_count = count, best = c;
+    }
+    s += fmt::format("set label {} at {},{} {} textcolor rgb '{}' front\n", GnuplotQuote(ob.name), places[best].e,
+                     places[best].n, places[best].align, kKeepOutLine);
+  }
+  bool margin_titled = false;
+  for (std::size_t k = 0; k < g.obstacles.size(); ++k) {
+    if (g.obstacles[k].margin <= 0.0) continue;
+    plots.push_back(fmt::format("$outline{} using 1:2 with lines lc rgb '{}' lw 1 dt 2 {}", k, kKeepOutLine,
+                                margin_titled ? "notitle" : "title 'margin'"));
+    margin_titled = true;
+  }
+  // Intruder tracks beneath the flights, then the flown tracks, the path over them (thin) and the
+  // predictions over everything but the markers.
+  for (std::size_t j = 0; j < g.intruders.size(); ++j) {
+    const auto& in = g.intruders[j];
+    s += Block(fmt::format("intruder{}", j), in.track);
+    plots.push_back(fmt::format("$intruder{} using 1:2 with lines lc rgb '{}' lw 1.5 title {}", j, kIntruderColour,
+                                GnuplotQuote("intruder " + in.name)));
+    // time marks over the part of the track inside the frame (labels are not clipped)
+    auto in_frame = [&](double n, double e) { return n >= n0 && n <= n1 && e >= e0 && e <= e1; };
+    double t_first = 1e300, t_last = -1e300;
+    for (std::size_t i = 0; i < in.t.size(); ++i) {
+      if (in_frame(in.track.north[i], in.track.east[i])) t_first = std::min(t_first, in.t[i]), t_last = in.t[i];
+    }
+    if (t_first > t_last) continue;
+    const double step = o.time_marks > 0.0 ? o.time_marks : NiceStep(t_last - t_first, 8);
+    io::Polyline marks;
+    for (long m = static_cast<long>(std::ceil(t_first / step - 1e-9)); m * step <= t_last + 1e-9 * step; ++m) {
+      const double t = static_cast<double>(m) * step;
+      const double n = Interpolate(in.t, in.track.north, t), e = Interpolate(in.t, in.track.east, t);
+      if (!in_frame(n, e)) continue;
+      marks.Add(n, e);
+      // right of the mark, or left of it where the text would cross the frame's right edge
+      const std::string text = "t = " + Seconds(t) + " s";
+      const bool room = e + (static_cast<double>(text.size()) * 6.0 + 12.0) * scale < e1;
+      s += fmt::format("set label {} at {},{} {} offset character {},-0.1 font ',8' textcolor rgb '{}' front\n",
+                       GnuplotQuote(text), e, n, room ? "left" : "right", room ? 0.6 : -0.6, kIntruderColour);
+      if (marks.size() >= 100) break;  // a tiny --time-marks: never thousands of labels
+    }
+    if (marks.size() > 0) {
+      s += Block(fmt::format("marks{}", j), marks);
+      plots.push_back(
+          fmt::format("$marks{} using 1:2 with points pt 7 ps 0.5 lc rgb '{}' notitle", j, kIntruderColour));
+    }
+  }
+  for (std::size_t k = 0; k < flights.size(); ++k) {
+    const auto& f = flights[k];
+    plots.push_back(fmt::format("{} skip 1 using {}:{} with lines lc rgb '{}' lw 2.5 title {}",
+                                GnuplotQuote(traces[k].path), f.data.column("east") + 1, f.data.column("north") + 1,
+                                f.colour, GnuplotQuote(f.label)));
+  }
+  s += Block("path", g.path.polyline);
+  plots.push_back(fmt::format("$path using 1:2 with lines lc rgb '{}' lw 0.8 title 'path'", kPathColour));
+  if (!g.path.waypoints.empty()) {
+    io::Polyline wps;
+    for (std::size_t i = 0; i < g.path.waypoints.size(); ++i) {
+      const auto& wp = g.path.waypoints[i];
+      wps.Add(wp.position.north, wp.position.east);
+      s += fmt::format("set label '{}' at {},{} left offset character 0.7,0.7 textcolor rgb '{}' front\n", i,
+                       wp.position.east, wp.position.north, kPathColour);
+    }
+    s += Block("waypoints", wps);
+    plots.push_back(
+        fmt::format("$waypoints using 1:2 with points pt 6 ps 1.4 lw 1.2 lc rgb '{}' title 'waypoints'", kPathColour));
+  }
+  for (std::size_t p = 0; p < g.predictions.size(); ++p) {
+    // from the aircraft's position at the instant of the prediction (the first trace's)
+    const auto& pr = g.predictions[p];
+    io::Polyline line;
+    line.Add(Interpolate(flights[0].t, flights[0].north, pr.t), Interpolate(flights[0].t, flights[0].east, pr.t));
+    for (std::size_t i = 0; i < pr.positions.size(); ++i) line.Add(pr.positions.north[i], pr.positions.east[i]);
+    s += Block(fmt::format("prediction{}", p), line);
+    plots.push_back(fmt::format("$prediction{} using 1:2 with lines lc rgb '{}' lw 1.2 dt 2 {}", p, kPredictionColour,
+                                p == 0 ? "title 'MPC prediction'" : "notitle"));
+    plots.push_back(fmt::format("$prediction{} every ::0::0 using 1:2 with points pt 7 ps 0.6 lc rgb '{}' notitle", p,
+                                kPredictionColour));
+  }
+  for (std::size_t a = 0; a < approaches.size(); ++a) {
+    const auto& ap = approaches[a];
+    const auto& in = g.intruders[ap.intruder];
+    const std::string colour = flights[ap.flight].colour;
+    if (in.radius > 0.0) {
+      s += Block(fmt::format("zone{}", a), Circle(ap.intruder_north, ap.intruder_east, in.radius));
+      plots.push_back(fmt::format("$zone{} using 1:2 with lines lc rgb '{}' lw 1.2 notitle", a, kIntruderColour));
+    }
+    if (in.margin > 0.0) {
+      s += Block(fmt::format("zone_margin{}", a), Circle(ap.intruder_north, ap.intruder_east, in.radius + in.margin));
+      plots.push_back(
+          fmt::format("$zone_margin{} using 1:2 with lines lc rgb '{}' lw 1 dt 2 notitle", a, kIntruderColour));
+    }
+    s += Block(fmt::format("link{}", a), {ap.north, ap.intruder_north}, {ap.east, ap.intruder_east});
+    s += Block(fmt::format("intruder_at{}", a), {ap.intruder_north}, {ap.intruder_east});
+    s += Block(fmt::format("aircraft_at{}", a), {ap.north}, {ap.east});
+    plots.push_back(fmt::format("$link{} using 1:2 with lines lc rgb '{}' lw 1 dt 3 notitle", a, colour));
+    plots.push_back(
+        fmt::format("$intruder_at{} using 1:2 with points pt 7 ps 1.1 lc rgb '{}' notitle", a, kIntruderColour));
+    plots.push_back(fmt::format("$aircraft_at{} using 1:2 with points pt 9 ps 1.6 lc rgb '{}' title {}", a, colour,
+                                GnuplotQuote(approach_titles[a])));
+  }
+  io::Polyline starts;
+  for (const auto& f : flights) starts.Add(f.north.front(), f.east.front());
+  s += Block("start", starts);
+  plots.push_back("$start using 1:2 with points pt 5 ps 1.3 lc rgb 'black' title 'start'");
   s += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nset output\n";
   return s;
 }

@@ -18,10 +18,20 @@
 /// series per combination of the other grid keys that take more than one value; failed points and
 /// undefined KPIs are left out. A non-numeric x (e.g. list values) is plotted at positions 0, 1, …
 /// labelled with the values.
+///
+/// Top view of a mission (issue 11; docs/batch.md, "Top view"): north up, east to the right, equal
+/// scales (the ranges are widened so that a metre spans as many pixels north as east); the path
+/// (thin dark line, waypoints numbered), keep-out regions (filled light red, the margin ring dashed,
+/// the name above), intruder tracks with time marks and their keep-out disc at the aircraft's
+/// closest approach, the MPC's predicted paths (thin dashed), the flown track of each trace with its
+/// start, and the legend inside the corner that hides the fewest drawn points. The geometry comes
+/// from the sidecar (io::MissionGeometry) of the first trace.
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "io/geometry.hpp"
 
 namespace uavmpc::batch {
 
@@ -62,6 +72,17 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
 /// did-you-mean) or a sweep without ok points.
 std::string SweepPlotScript(const std::string& summary_csv, const std::string& x, const std::vector<std::string>& ys,
                             const std::string& output, const PlotOptions& o);
+
+struct TopViewOptions {
+  std::string title;          ///< empty: the first trace's label (all labels joined by " vs " for several)
+  int width = 0, height = 0;  ///< pixels; 0: 900 wide, the height from the mission's aspect (450 … 1200)
+  double time_marks = 0.0;    ///< [s] between the time marks on intruder tracks; 0: 1, 2 or 5 × 10^k s, ≤ 8 marks
+};
+
+/// The script for the top view of traces (each with t, north and east columns) over the mission
+/// geometry. Throws UsageError for a trace without those columns, IoError for an unreadable trace.
+std::string TopViewScript(const std::vector<TraceInput>& traces, const io::MissionGeometry& geometry,
+                          const std::string& output, const TopViewOptions& o);
 
 /// Runs gnuplot on script_for(tmp), where tmp is the temporary output it must write; renames tmp
 /// to output. Returns gnuplot's warnings (stderr lines). Throws ToolMissing, PlotFailed, IoError.
