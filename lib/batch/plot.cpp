@@ -532,6 +532,10 @@ std::string TopViewScript(const std::vector<TraceInput>& traces, const io::Missi
   const double scale = frame.scale;
   const int ph = frame.ph;
 
+  // gnuplot's svg terminal draws points about twice as large as pngcairo at the same size
+  auto ps = [svg](double size) { return svg ? 0.65 * size : size; };
+  // and its dash patterns differently: the same look from different patterns
+  const std::string dash = svg ? "(7,4)" : "2", dot = svg ? "(2,3)" : "3";
   std::string title = o.title;
   if (title.empty()) {
     for (const auto& f : flights) title += (title.empty() ? "" : " vs ") + f.label;
@@ -604,8 +608,8 @@ std::string TopViewScript(const std::vector<TraceInput>& traces, const io::Missi
   bool margin_titled = false;
   for (std::size_t k = 0; k < g.obstacles.size(); ++k) {
     if (g.obstacles[k].margin <= 0.0) continue;
-    plots.push_back(fmt::format("$outline{} using 1:2 with lines lc rgb '{}' lw 1 dt 2 {}", k, kKeepOutLine,
-                                margin_titled ? "notitle" : "title 'margin'"));
+    plots.push_back(fmt::format("$outline{} using 1:2 with lines lc rgb '{}' lw 1 dt {dash} {}", k, kKeepOutLine,
+                                margin_titled ? "notitle" : "title 'margin'", fmt::arg("dash", dash)));
     margin_titled = true;
   }
   // Intruder tracks beneath the flights, then the flown tracks, the path over them (thin) and the
@@ -639,7 +643,7 @@ std::string TopViewScript(const std::vector<TraceInput>& traces, const io::Missi
     if (marks.size() > 0) {
       s += Block(fmt::format("marks{}", j), marks);
       plots.push_back(
-          fmt::format("$marks{} using 1:2 with points pt 7 ps 0.5 lc rgb '{}' notitle", j, kIntruderColour));
+          fmt::format("$marks{} using 1:2 with points pt 7 ps {} lc rgb '{}' notitle", j, ps(0.7), kIntruderColour));
     }
   }
   for (std::size_t k = 0; k < flights.size(); ++k) {
@@ -659,8 +663,8 @@ std::string TopViewScript(const std::vector<TraceInput>& traces, const io::Missi
                        wp.position.east, wp.position.north, kPathColour);
     }
     s += Block("waypoints", wps);
-    plots.push_back(
-        fmt::format("$waypoints using 1:2 with points pt 6 ps 1.4 lw 1.2 lc rgb '{}' title 'waypoints'", kPathColour));
+    plots.push_back(fmt::format("$waypoints using 1:2 with points pt 6 ps {} lw 1.2 lc rgb '{}' title 'waypoints'",
+                                ps(1.4), kPathColour));
   }
   for (std::size_t p = 0; p < g.predictions.size(); ++p) {
     // from the aircraft's position at the instant of the prediction (the first trace's)
@@ -669,10 +673,11 @@ std::string TopViewScript(const std::vector<TraceInput>& traces, const io::Missi
     line.Add(Interpolate(flights[0].t, flights[0].north, pr.t), Interpolate(flights[0].t, flights[0].east, pr.t));
     for (std::size_t i = 0; i < pr.positions.size(); ++i) line.Add(pr.positions.north[i], pr.positions.east[i]);
     s += Block(fmt::format("prediction{}", p), line);
-    plots.push_back(fmt::format("$prediction{} using 1:2 with lines lc rgb '{}' lw 1.2 dt 2 {}", p, kPredictionColour,
-                                p == 0 ? "title 'MPC prediction'" : "notitle"));
-    plots.push_back(fmt::format("$prediction{} every ::0::0 using 1:2 with points pt 7 ps 0.6 lc rgb '{}' notitle", p,
-                                kPredictionColour));
+    plots.push_back(fmt::format("$prediction{} using 1:2 with lines lc rgb '{}' lw 1.2 dt {dash} {}", p,
+                                kPredictionColour, p == 0 ? "title 'MPC prediction'" : "notitle",
+                                fmt::arg("dash", dash)));
+    plots.push_back(fmt::format("$prediction{} every ::0::0 using 1:2 with points pt 7 ps {} lc rgb '{}' notitle", p,
+                                ps(0.6), kPredictionColour));
   }
   for (std::size_t a = 0; a < approaches.size(); ++a) {
     const auto& ap = approaches[a];
@@ -684,22 +689,23 @@ std::string TopViewScript(const std::vector<TraceInput>& traces, const io::Missi
     }
     if (in.margin > 0.0) {
       s += Block(fmt::format("zone_margin{}", a), Circle(ap.intruder_north, ap.intruder_east, in.radius + in.margin));
-      plots.push_back(
-          fmt::format("$zone_margin{} using 1:2 with lines lc rgb '{}' lw 1 dt 2 notitle", a, kIntruderColour));
+      plots.push_back(fmt::format("$zone_margin{} using 1:2 with lines lc rgb '{}' lw 1 dt {dash} notitle", a,
+                                  kIntruderColour, fmt::arg("dash", dash)));
     }
     s += Block(fmt::format("link{}", a), {ap.north, ap.intruder_north}, {ap.east, ap.intruder_east});
     s += Block(fmt::format("intruder_at{}", a), {ap.intruder_north}, {ap.intruder_east});
     s += Block(fmt::format("aircraft_at{}", a), {ap.north}, {ap.east});
-    plots.push_back(fmt::format("$link{} using 1:2 with lines lc rgb '{}' lw 1 dt 3 notitle", a, colour));
     plots.push_back(
-        fmt::format("$intruder_at{} using 1:2 with points pt 7 ps 1.1 lc rgb '{}' notitle", a, kIntruderColour));
-    plots.push_back(fmt::format("$aircraft_at{} using 1:2 with points pt 9 ps 1.6 lc rgb '{}' title {}", a, colour,
-                                GnuplotQuote(approach_titles[a])));
+        fmt::format("$link{} using 1:2 with lines lc rgb '{}' lw 1 dt {dot} notitle", a, colour, fmt::arg("dot", dot)));
+    plots.push_back(fmt::format("$intruder_at{} using 1:2 with points pt 7 ps {} lc rgb '{}' notitle", a, ps(1.1),
+                                kIntruderColour));
+    plots.push_back(fmt::format("$aircraft_at{} using 1:2 with points pt 9 ps {} lc rgb '{}' title {}", a, ps(1.6),
+                                colour, GnuplotQuote(approach_titles[a])));
   }
   io::Polyline starts;
   for (const auto& f : flights) starts.Add(f.north.front(), f.east.front());
   s += Block("start", starts);
-  plots.push_back("$start using 1:2 with points pt 5 ps 1.3 lc rgb 'black' title 'start'");
+  plots.push_back(fmt::format("$start using 1:2 with points pt 5 ps {} lc rgb 'black' title 'start'", ps(1.3)));
   s += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nset output\n";
   return s;
 }

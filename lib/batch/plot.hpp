@@ -22,7 +22,7 @@
 /// Top view of a mission (issue 11; docs/batch.md, "Top view"): north up, east to the right, equal
 /// scales (the ranges are widened so that a metre spans as many pixels north as east); the path
 /// (thin dark line, waypoints numbered), keep-out regions (filled light red, the margin ring dashed,
-/// the name above), intruder tracks with time marks and their keep-out disc at the aircraft's
+/// the name beside it), intruder tracks with time marks and their keep-out disc at the aircraft's
 /// closest approach, the MPC's predicted paths (thin dashed), the flown track of each trace with its
 /// start, and the legend inside the corner that hides the fewest drawn points. The geometry comes
 /// from the sidecar (io::MissionGeometry) of the first trace.

@@ -115,6 +115,13 @@ done
 check topview-size-png 0 "$uavmpc" plot --top-view "$m/run.csv" -o "$m/wide.png" --size 1200x500 --time-marks 5
 quiet topview-size-png;  png_ok "$m/wide.png" && ok || bad "topview --size: not a PNG"
 
+# A compare directory: its controllers' traces, the geometry beside the first.
+c=$tmp/cmp; mkdir -p "$c/mpc" "$c/l1"; echo '{}' > "$c/compare.json"; echo 'kpi,mpc,l1' > "$c/compare.csv"
+cp "$m/run.csv" "$c/mpc/trace.csv"; cp "$m/run.geometry.json" "$c/mpc/trace.geometry.json"
+awk -F, -v OFS=, 'NR > 1 { $3 = 5 } { print }' "$m/run.csv" > "$c/l1/trace.csv"
+check topview-compare-dir 0 "$uavmpc" plot --top-view "$c" -o "$c/top.svg";  quiet topview-compare-dir
+for series in ">mpc<" ">l1<" ">mpc vs l1<" ">l1: closest to glider at t = "; do contains topview-compare-dir "$c/top.svg" "$series"; done
+
 # --- errors --------------------------------------------------------------------------------------
 mkdir -p "$tmp/alone"; cp "$m/run.csv" "$tmp/alone/run.csv"
 check topview-no-sidecar 4 "$uavmpc" plot --top-view "$tmp/alone/run.csv" -o "$tmp/alone/top.png"
