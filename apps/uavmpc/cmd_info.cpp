@@ -6,6 +6,7 @@
 #include <complex>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <variant>
 
 #include "app.hpp"
 #include "control/dmc/dmc_controller.hpp"
@@ -14,6 +15,7 @@
 #include "control/lq/lq_controller.hpp"
 #include "control/mpc/discrete_mpc_report.hpp"
 #include "control/pid/pid_controller.hpp"
+#include "core/error.hpp"
 #include "estimation/riccati.hpp"
 #include "exit_codes.hpp"
 #include "json_util.hpp"
@@ -241,8 +243,7 @@ json MpcReport(const scenario::Scenario& s, const control::DiscreteMpcController
   return out;
 }
 
-json PidReport(const scenario::Scenario& s, const control::PidController& c, bool print) {
-  const auto& p = s.controller.pid;
+json PidReport(const scenario::Scenario& s, const scenario::PidSpec& p, const control::PidController& c, bool print) {
   json j;
   j["type"] = "pid";
   auto loop = [&](const scenario::PidLoopSpec& L) {
@@ -346,6 +347,21 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, boo
   }
   return out;
 }
+
+template <typename... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <typename... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+/// The controller BuildController made for the scenario's type (throws if the row broke that contract).
+template <typename C>
+const C& As(const control::Controller& c) {
+  const auto* p = dynamic_cast<const C*>(&c);
+  if (!p) throw InvalidArgument("the built controller does not match the scenario's controller type");
+  return *p;
+}
 }  // namespace
 
 void RegisterInfo(CLI::App& app, Context& ctx) {
@@ -363,17 +379,22 @@ void RegisterInfo(CLI::App& app, Context& ctx) {
     ctx.action = [opt] {
       const auto s = scenario::LoadScenarioFile(opt->scenario, opt->overrides);
       const auto setup = scenario::BuildRun(s);
-      json report;
-      if (const auto* l = dynamic_cast<const control::LaguerreController*>(setup.controller.get()))
-        report = LaguerreReport(s, *l, !opt->json);
-      else if (const auto* m = dynamic_cast<const control::DiscreteMpcController*>(setup.controller.get()))
-        report = MpcReport(s, *m, !opt->json);
-      else if (const auto* d = dynamic_cast<const control::DmcController*>(setup.controller.get()))
-        report = DmcReport(s, *d, !opt->json);
-      else if (const auto* q = dynamic_cast<const control::LqController*>(setup.controller.get()))
-        report = LqReport(s, *q, !opt->json);
-      else if (const auto* p = dynamic_cast<const control::PidController*>(setup.controller.get()))
-        report = PidReport(s, *p, !opt->json);
+      const bool print = !opt->json;
+      const control::Controller& c = *setup.controller;
+      // One report per controller type (the registry's alternatives, scenario/controller_spec.hpp);
+      // a type without one does not compile.
+      json report = std::visit(
+          Overloaded{
+              [&](const scenario::DmcSpec&) { return DmcReport(s, As<control::DmcController>(c), print); },
+              [&](const scenario::LaguerreSpec&) {
+                return LaguerreReport(s, As<control::LaguerreController>(c), print);
+              },
+              [&](const scenario::MpcSpec&) { return MpcReport(s, As<control::DiscreteMpcController>(c), print); },
+              [&](const scenario::LqrSpec&) { return LqReport(s, As<control::LqController>(c), print); },
+              [&](const scenario::RhlqSpec&) { return LqReport(s, As<control::LqController>(c), print); },
+              [&](const scenario::PidSpec& p) { return PidReport(s, p, As<control::PidController>(c), print); },
+          },
+          s.controller);
       if (setup.settings.estimator) report["estimator"] = EstimatorReport(s, *setup.settings.estimator, !opt->json);
       for (const auto& w : setup.warnings) report["warnings"].push_back(w);
       report["scenario"] = s.name;

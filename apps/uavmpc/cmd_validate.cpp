@@ -4,7 +4,6 @@
 #include <memory>
 
 #include "app.hpp"
-#include "control/dmc/dmc_controller.hpp"
 #include "exit_codes.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
@@ -28,13 +27,8 @@ void RegisterValidate(CLI::App& app, Context& ctx) {
       fmt::print("{}: valid ({} input(s), {} output(s), {} disturbance(s), {} samples of {} s)\n", opt->scenario,
                  s.plant.inputs.size(), s.plant.outputs.size(), s.disturbances.size(),
                  sim::NumSamples(s.simulation.duration, s.simulation.sample_time), s.simulation.sample_time);
-      if (const auto* dmc = dynamic_cast<const control::DmcController*>(setup.controller.get())) {
-        const auto& d = dmc->design();
-        fmt::print("  controller dmc: N = {}, P = {}, {} free move(s) per input, {} QP variable(s), {}\n", d.N, d.P,
-                   d.nb, d.nv, d.has_constraints ? "constrained (QP each sample)" : "unconstrained (closed-form gain)");
-        fmt::print("  move Hessian condition number {:.3g}{}\n", d.hessian_condition,
-                   d.hessian_regularised ? " (regularised)" : "");
-      }
+      for (const auto& line : scenario::ControllerDesignSummary(s.controller, *setup.controller))
+        fmt::print("  {}\n", line);
       return static_cast<int>(kOk);
     };
   });

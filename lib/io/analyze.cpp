@@ -104,7 +104,8 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
   std::optional<analysis::SampledPlant> sampled;
   if (!lin) {
     linear["available"] = false;
-    linear["reason"] = "controller type '" + s.controller.type + "' provides no equivalent linear model";
+    linear["reason"] = "controller type '" + std::string(scenario::ControllerType(s.controller)) +
+                       "' provides no equivalent linear model";
   } else {
     sampled = analysis::SamplePlant(plant, delays, dt);
     const Matrix Acl = analysis::ClosedLoopMatrix(*sampled, *lin);

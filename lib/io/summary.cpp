@@ -24,15 +24,6 @@ std::string Fnv1a64(const std::string& text) {
 namespace {
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-/// The limits the scenario's controller enforces, per input or output name (none: empty map).
-const std::map<std::string, scenario::SignalLimits>& ScenarioLimits(const scenario::Scenario& s) {
-  static const std::map<std::string, scenario::SignalLimits> none;
-  if (s.controller.type == "dmc") return s.controller.dmc.constraints;
-  if (s.controller.type == "laguerre") return s.controller.laguerre.constraints;
-  if (s.controller.type == "mpc") return s.controller.mpc.constraints;
-  return none;
-}
-
 nlohmann::json Violation(const Vector& t, const Vector& y, double limit, bool upper, bool held) {
   const auto v = analysis::ComputeLimitViolation(t, y, limit, upper, held);
   return {{"limit", limit},
@@ -79,7 +70,7 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::Simulat
   opt.settling_threshold = s.output.settling_band;
   opt.rise_low = s.output.rise_low;
   opt.rise_high = s.output.rise_high;
-  const auto& limits = ScenarioLimits(s);
+  const auto& limits = scenario::ControllerLimits(s.controller);
   json outputs = json::object();
   for (std::size_t oi = 0; oi < s.plant.outputs.size(); ++oi) {
     const auto& o = s.plant.outputs[oi];
@@ -188,9 +179,7 @@ nlohmann::json BuildSummary(const scenario::Scenario& s, const sim::SimulationRe
              {"infeasible", stats.qp_infeasible},
              {"soft_limit_active", stats.qp_soft_active},
              {"fallbacks", stats.fallbacks},
-             {"fallback_policy", control::ToString(s.controller.type == "laguerre" ? s.controller.laguerre.fallback
-                                                   : s.controller.type == "mpc"    ? s.controller.mpc.fallback
-                                                                                   : s.controller.dmc.fallback)},
+             {"fallback_policy", control::ToString(scenario::ControllerFallback(s.controller))},
              {"iterations_total", stats.qp_iterations_total},
              {"iterations_max", stats.qp_iterations_max},
              {"iterations_mean", steps ? static_cast<double>(stats.qp_iterations_total) / steps : 0.0}};

@@ -32,13 +32,13 @@ control::DmcModel BuildDmcModel(const Scenario& s);
 control::DmcSettings BuildDmcSettings(const Scenario& s);
 /// The Laguerre settings of a "laguerre" controller.
 control::LaguerreSettings BuildLaguerreSettings(const Scenario& s);
-/// The design of an "lqr" or "rhlq" controller (build_lq.cpp); throws InvalidArgument/NumericalError.
+/// The design of an "lqr" or "rhlq" controller (controllers/lq.cpp); throws InvalidArgument/NumericalError.
 control::LqSettings BuildLqSettings(const Scenario& s);
-/// The settings of a "pid" controller (build_lq.cpp).
+/// The settings of a "pid" controller (controllers/pid.cpp).
 control::PidSettings BuildPidSettings(const Scenario& s);
 /// The Kalman filter of the top-level `estimator:` (build_lq.cpp); nullptr without one.
 std::shared_ptr<estimation::KalmanFilter> BuildEstimator(const Scenario& s);
-/// The settings of an "mpc" controller (discrete state-space MPC; lib/scenario/loader_mpc.cpp).
+/// The settings of an "mpc" controller (discrete state-space MPC; controllers/mpc.cpp).
 control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s);
 
 struct RunSetup {
@@ -53,5 +53,9 @@ struct RunSetup {
 
 /// Throws ScenarioError (located at the scenario file's controller) if the design fails.
 RunSetup BuildRun(const Scenario& s);
+
+/// Lines describing the built controller's design for `uavmpc validate` (the row's DesignSummary;
+/// empty for most types).
+std::vector<std::string> ControllerDesignSummary(const ControllerSpec& spec, const control::Controller& controller);
 
 }  // namespace uavmpc::scenario

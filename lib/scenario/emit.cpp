@@ -8,7 +8,7 @@
 #include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
-namespace {
+namespace detail {
 
 std::string Num(double v) {
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
@@ -62,6 +62,50 @@ void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
     e << YAML::EndMap;
   }
 }
+
+void EmitQp(YAML::Emitter& e, const QpSpec& qp) {
+  e << YAML::Key << "qp" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "max_iterations" << YAML::Value << qp.max_iterations;
+  e << YAML::Key << "tolerance" << YAML::Value << Num(qp.tolerance);
+  e << YAML::Key << "fallback" << YAML::Value << control::ToString(qp.fallback);
+  e << YAML::EndMap;
+}
+
+void EmitSoft(YAML::Emitter& e, const SoftLimitsSpec& soft) {
+  e << YAML::Key << "soft_output_limits" << YAML::Value << soft.soft_output_limits;
+  e << YAML::Key << "soft_penalty" << YAML::Value << Num(soft.soft_penalty);
+  e << YAML::Key << "soft_quadratic_penalty" << YAML::Value << Num(soft.soft_quadratic_penalty);
+}
+
+void EmitNames(YAML::Emitter& e, const char* key, const std::vector<std::string>& v) {
+  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const auto& x : v) e << x;
+  e << YAML::EndSeq;
+}
+
+void EmitInputLimits(YAML::Emitter& e, const std::map<std::string, double>& lo,
+                     const std::map<std::string, double>& hi) {
+  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : lo)
+    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "min" << YAML::Value << Num(v)
+      << YAML::Key << "max" << YAML::Value << Num(hi.at(k)) << YAML::EndMap;
+  e << YAML::EndMap;
+}
+
+void EmitSquare(YAML::Emitter& e, const Matrix& m) {
+  if (m.isDiagonal(0.0)) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (Index i = 0; i < m.rows(); ++i) e << Num(m(i, i));
+    e << YAML::EndSeq;
+  } else {
+    EmitMatrix(e, m);
+  }
+}
+
+}  // namespace detail
+
+namespace {
+using namespace detail;
 
 void EmitSignals(YAML::Emitter& e, const std::vector<SignalInfo>& v) {
   e << YAML::BeginSeq;
@@ -137,141 +181,6 @@ void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
   }
 }
 
-void EmitDmc(YAML::Emitter& e, const Scenario& s) {
-  const auto& d = s.controller.dmc;
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "type" << YAML::Value << s.controller.type;
-  e << YAML::Key << "model_horizon" << YAML::Value << d.model_horizon;
-  e << YAML::Key << "prediction_horizon" << YAML::Value << d.prediction_horizon;
-  e << YAML::Key << "control_horizon" << YAML::Value;
-  if (d.control_horizon.size() == 1) {
-    e << d.control_horizon[0];
-  } else {
-    e << YAML::Flow << YAML::BeginSeq;
-    for (int b : d.control_horizon) e << b;
-    e << YAML::EndSeq;
-  }
-  e << YAML::Key << "output_weight" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : d.output_weight) {
-    e << YAML::Key << k << YAML::Value;
-    EmitHorizon(e, v);
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "move_weight" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : d.move_weight) {
-    e << YAML::Key << k << YAML::Value;
-    EmitHorizon(e, v);
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, lim] : d.constraints) {
-    const bool is_input = d.move_weight.count(k) > 0;
-    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginMap;
-    e << YAML::Key << "min" << YAML::Value;
-    EmitHorizon(e, lim.min);
-    e << YAML::Key << "max" << YAML::Value;
-    EmitHorizon(e, lim.max);
-    if (is_input) {
-      e << YAML::Key << "move_max" << YAML::Value;
-      EmitHorizon(e, lim.move_max);
-    }
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "soft_output_limits" << YAML::Value << d.soft_output_limits;
-  e << YAML::Key << "soft_penalty" << YAML::Value << Num(d.soft_penalty);
-  e << YAML::Key << "soft_quadratic_penalty" << YAML::Value << Num(d.soft_quadratic_penalty);
-  e << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "noise_filter_time_constant" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  for (const auto& [k, v] : d.noise_filter_time_constant) e << YAML::Key << k << YAML::Value << Num(v);
-  e << YAML::EndMap;
-  e << YAML::Key << "disturbance_time_constant" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  for (const auto& [k, v] : d.disturbance_time_constant) e << YAML::Key << k << YAML::Value << Num(v);
-  e << YAML::EndMap << YAML::EndMap;
-  e << YAML::Key << "integrating_outputs" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (const auto& o : d.integrating_outputs) e << o;
-  e << YAML::EndSeq;
-  e << YAML::Key << "preview" << YAML::Value << d.preview;
-  if (d.model) {
-    e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
-    EmitModel(e, *d.model);
-    e << YAML::EndMap;
-  }
-  e << YAML::Key << "qp" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "max_iterations" << YAML::Value << d.qp_max_iterations;
-  e << YAML::Key << "tolerance" << YAML::Value << Num(d.qp_tolerance);
-  e << YAML::Key << "fallback" << YAML::Value << control::ToString(d.fallback);
-  e << YAML::EndMap << YAML::EndMap;
-}
-
-void EmitSquare(YAML::Emitter& e, const Matrix& m) {
-  if (m.isDiagonal(0.0)) {
-    EmitList(e, std::vector<double>(m.diagonal().data(), m.diagonal().data() + m.rows()));
-  } else {
-    EmitMatrix(e, m);
-  }
-}
-
-void EmitLaguerre(YAML::Emitter& e, const Scenario& s) {
-  const auto& l = s.controller.laguerre;
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "type" << YAML::Value << "laguerre";
-  auto per = [&](const char* key, const auto& map) {
-    e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
-    for (const auto& [k, v] : map) e << YAML::Key << k << YAML::Value << Num(static_cast<double>(v));
-    e << YAML::EndMap;
-  };
-  per("pole", l.pole);
-  per("terms", l.terms);
-  e << YAML::Key << "horizon" << YAML::Value << Num(l.horizon);
-  per("output_weight", l.output_weight);
-  if (l.state_weight.size()) {
-    e << YAML::Key << "state_weight" << YAML::Value;
-    EmitSquare(e, l.state_weight);
-  }
-  per("rate_weight", l.rate_weight);
-  e << YAML::Key << "alpha" << YAML::Value << Num(l.alpha);
-  e << YAML::Key << "beta" << YAML::Value << Num(l.beta);
-  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, lim] : l.constraints) {
-    const bool is_input = l.rate_weight.count(k) > 0;
-    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginMap;
-    e << YAML::Key << "min" << YAML::Value << Num(lim.min[0]) << YAML::Key << "max" << YAML::Value << Num(lim.max[0]);
-    if (is_input)
-      e << YAML::Key << "rate_min" << YAML::Value << Num(lim.rate_min) << YAML::Key << "rate_max" << YAML::Value
-        << Num(lim.rate_max);
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "lead_times" << YAML::Value;
-  EmitList(e, l.lead_times);
-  e << YAML::Key << "soft_output_limits" << YAML::Value << l.soft_output_limits;
-  e << YAML::Key << "soft_penalty" << YAML::Value << Num(l.soft_penalty);
-  e << YAML::Key << "soft_quadratic_penalty" << YAML::Value << Num(l.soft_quadratic_penalty);
-  e << YAML::Key << "solver" << YAML::Value << l.solver;
-  e << YAML::Key << "qp" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "max_iterations" << YAML::Value << l.qp_max_iterations;
-  e << YAML::Key << "tolerance" << YAML::Value << Num(l.qp_tolerance);
-  e << YAML::Key << "fallback" << YAML::Value << control::ToString(l.fallback);
-  e << YAML::EndMap;
-  e << YAML::Key << "hildreth" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "max_sweeps" << YAML::Value << l.hildreth_max_sweeps;
-  e << YAML::Key << "tolerance" << YAML::Value << Num(l.hildreth_tolerance);
-  e << YAML::EndMap;
-  e << YAML::Key << "state" << YAML::Value << l.state;
-  if (l.state == "observer") {
-    e << YAML::Key << "observer" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "process_noise" << YAML::Value;
-    EmitSquare(e, l.process_noise);
-    e << YAML::Key << "measurement_noise" << YAML::Value;
-    EmitSquare(e, l.measurement_noise);
-    e << YAML::Key << "discretisation" << YAML::Value << l.discretisation;
-    e << YAML::EndMap;
-  }
-  e << YAML::Key << "quadrature_intervals" << YAML::Value << l.quadrature_intervals;
-  e << YAML::EndMap;
-}
-
 }  // namespace
 
 std::string ToYaml(const Scenario& s) {
@@ -333,16 +242,14 @@ std::string ToYaml(const Scenario& s) {
   e << YAML::Key << "max_step" << YAML::Value << Num(is.max_step_size);
   e << YAML::EndMap << YAML::EndMap;
 
-  if (s.controller.type == "laguerre")
-    EmitLaguerre(e, s);
-  else if (s.controller.type == "lqr" || s.controller.type == "rhlq")
-    detail::EmitLq(e, s);
-  else if (s.controller.type == "pid")
-    detail::EmitPid(e, s);
-  else if (s.controller.type == "mpc")
-    detail::EmitMpc(e, s);
-  else
-    EmitDmc(e, s);
+  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  std::visit(
+      [&](const auto& spec) {
+        e << YAML::Key << "type" << YAML::Value << spec.kType;
+        detail::EmitController(e, spec, s);  // controllers/<type>.cpp
+      },
+      s.controller);
+  e << YAML::EndMap;
   detail::EmitEstimator(e, s);  // emit_lq.cpp
 
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;

@@ -6,13 +6,6 @@
 #include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
-namespace {
-std::string Num(double v) {
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  return fmt::format("{}", v);
-}
-}  // namespace
-
 void EmitMission(YAML::Emitter& e, const Scenario& s) {
   const auto& m = s.mission;
   e << YAML::Key << "seed" << YAML::Value << m.seed;

@@ -10,10 +10,10 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <variant>
 
 #include <fmt/format.h>
 
-#include "control/laguerre/laguerre_design.hpp"
 #include "core/error.hpp"
 #include "models/continuous_lti.hpp"
 #include "scenario/build.hpp"
@@ -231,25 +231,9 @@ signals::Signal ParseSignal(const Node& n) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Per-signal values (scalar for all, or a map by name of scalar or horizon list)
-template <typename Parse>
-void PerSignal(const Node& n, const std::vector<std::string>& names, Parse parse) {
-  if (!n.defined()) return;
-  if (n.is_scalar() || n.is_sequence()) {
-    for (const auto& name : names) parse(name, n);
-    return;
-  }
-  for (const auto& key : n.keys()) {
-    const Node v = n[key];
-    if (std::find(names.begin(), names.end(), key) == names.end()) v.Fail("unknown signal" + Suggest(key, names));
-  }
-  for (const auto& name : names) {
-    const Node v = n[name];
-    if (v.defined()) parse(name, v);
-  }
-}
+}  // namespace
 
-HorizonValues ParseHorizon(const Node& n, bool allow_inf) {
+HorizonValues detail::ParseHorizon(const Node& n, bool allow_inf) {
   HorizonValues v = n.AsDoubleList();
   if (v.empty()) n.Fail("must have at least one entry");
   for (double x : v)
@@ -257,9 +241,14 @@ HorizonValues ParseHorizon(const Node& n, bool allow_inf) {
   return v;
 }
 
+namespace {
+
 // ---------------------------------------------------------------------------------------------
 /// controller.qp: {max_iterations ≥ 1, tolerance > 0, fallback: hold | clip}; absent keys keep the defaults.
-void ParseQp(const Node& qp, int& max_iterations, double& tolerance, control::QpFallback& fallback) {
+void ParseQp(const Node& qp, QpSpec& spec) {
+  int& max_iterations = spec.max_iterations;
+  double& tolerance = spec.tolerance;
+  control::QpFallback& fallback = spec.fallback;
   qp.CheckKeys({"max_iterations", "tolerance", "fallback"});
   if (!qp.defined()) return;
   const Node it = qp["max_iterations"];
@@ -288,7 +277,7 @@ void ParseQp(const Node& qp, int& max_iterations, double& tolerance, control::Qp
 void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
                  bool per_horizon, bool rate_bounds, std::map<std::string, SignalLimits>& limits) {
   auto value = [per_horizon](const Node& v) {
-    return per_horizon ? ParseHorizon(v, true) : HorizonValues{v.AsDouble()};
+    return per_horizon ? detail::ParseHorizon(v, true) : HorizonValues{v.AsDouble()};
   };
   for (const auto& n : all) limits[n] = SignalLimits{};
   cons.RequireMap();
@@ -326,101 +315,16 @@ void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const st
 
 /// soft_output_limits (default false), soft_penalty and soft_quadratic_penalty (> 0; the
 /// incoming values are the defaults).
-void ParseSoft(const Node& c, bool& soft, double& linear_penalty, double& quadratic_penalty) {
-  soft = c.Bool("soft_output_limits", false);
+void ParseSoft(const Node& c, SoftLimitsSpec& spec) {
+  double& linear_penalty = spec.soft_penalty;
+  double& quadratic_penalty = spec.soft_quadratic_penalty;
+  spec.soft_output_limits = c.Bool("soft_output_limits", false);
   const Node sp = c["soft_penalty"];
   if (sp.defined()) linear_penalty = sp.AsFinite();
   if (!(linear_penalty > 0)) sp.FailGot("must be > 0");
   const Node sq = c["soft_quadratic_penalty"];
   if (sq.defined()) quadratic_penalty = sq.AsFinite();
   if (!(quadratic_penalty > 0)) sq.FailGot("must be > 0");
-}
-
-void ParseDmc(const Node& c, Scenario& s) {
-  auto& d = s.controller.dmc;
-  c.CheckKeys({"type", "model_horizon", "prediction_horizon", "control_horizon", "output_weight", "move_weight",
-               "constraints", "soft_output_limits", "soft_penalty", "soft_quadratic_penalty", "estimator",
-               "integrating_outputs", "preview", "model", "qp"});
-  std::vector<std::string> outs, ins, all;
-  for (const auto& o : s.plant.outputs) outs.push_back(o.name);
-  for (const auto& i : s.plant.inputs) ins.push_back(i.name);
-  all = ins;
-  all.insert(all.end(), outs.begin(), outs.end());
-
-  const Node N = c.Required("model_horizon");
-  d.model_horizon = N.AsInt();
-  if (d.model_horizon < 1) N.FailGot("must be >= 1");
-  const Node P = c["prediction_horizon"];
-  d.prediction_horizon = P.defined() ? P.AsInt() : 10;
-  if (d.prediction_horizon < 1) P.FailGot("must be >= 1");
-  const Node M = c["control_horizon"];
-  d.control_horizon = M.defined() ? M.AsIntList() : std::vector<int>{2};
-  if (d.control_horizon.empty()) M.Fail("must be a number or a non-empty list of block lengths");
-  if (d.control_horizon.size() == 1) {
-    if (d.control_horizon[0] < 1) M.FailGot("must be >= 1");
-    if (d.control_horizon[0] > d.prediction_horizon)
-      M.Fail("must not exceed the prediction horizon " + std::to_string(d.prediction_horizon) + " (got " +
-             std::to_string(d.control_horizon[0]) + ")");
-  } else {
-    for (int b : d.control_horizon)
-      if (b < 1) M.FailGot("block lengths must be >= 1");
-  }
-
-  for (const auto& o : outs) d.output_weight[o] = {1.0};
-  PerSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
-    d.output_weight[name] = ParseHorizon(v, false);
-    for (double w : d.output_weight[name])
-      if (w < 0) v.FailGot("output weights must be >= 0");
-  });
-  bool any_positive = false;
-  for (const auto& [name, w] : d.output_weight)
-    for (double x : w) any_positive = any_positive || x > 0;
-  if (!any_positive) c["output_weight"].FailGot("at least one output weight must be > 0");
-  for (const auto& i : ins) d.move_weight[i] = {0.1};
-  PerSignal(c["move_weight"], ins, [&](const std::string& name, const Node& v) {
-    d.move_weight[name] = ParseHorizon(v, false);
-    for (double w : d.move_weight[name])
-      if (!(w > 0)) v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
-  });
-
-  ParseLimits(c["constraints"], ins, all, true, false, d.constraints);
-  ParseSoft(c, d.soft_output_limits, d.soft_penalty, d.soft_quadratic_penalty);
-
-  const Node est = c["estimator"];
-  est.CheckKeys({"noise_filter_time_constant", "disturbance_time_constant"});
-  for (const auto& o : outs) d.noise_filter_time_constant[o] = 0.0, d.disturbance_time_constant[o] = 0.0;
-  if (est.defined()) {
-    PerSignal(est["noise_filter_time_constant"], outs, [&](const std::string& name, const Node& v) {
-      d.noise_filter_time_constant[name] = v.AsFinite();
-      if (d.noise_filter_time_constant[name] < 0) v.FailGot("must be >= 0 s");
-    });
-    PerSignal(est["disturbance_time_constant"], outs, [&](const std::string& name, const Node& v) {
-      d.disturbance_time_constant[name] = v.AsFinite();
-      if (d.disturbance_time_constant[name] < 0) v.FailGot("must be >= 0 s");
-    });
-  }
-  const Node integ = c["integrating_outputs"];
-  if (integ.defined()) {
-    integ.RequireSequence();
-    for (std::size_t i = 0; i < integ.size(); ++i) {
-      const std::string name = integ.at(i).AsString();
-      if (std::find(outs.begin(), outs.end(), name) == outs.end())
-        integ.at(i).Fail("unknown output '" + name + "'" + Suggest(name, outs));
-      d.integrating_outputs.push_back(name);
-    }
-    if (d.model_horizon < 2) N.Fail("must be >= 2 when an output is integrating");
-  }
-  d.preview = c.Bool("preview", true);
-  const Node model = c["model"];
-  if (model.defined()) {
-    model.CheckKeys({"transfer_function", "state_space"});
-    d.model = ParseModel(model, "controller.model");
-    if (ModelInputs(*d.model) != static_cast<Index>(ins.size()) ||
-        ModelOutputs(*d.model) != static_cast<Index>(outs.size()))
-      model.Fail("must have the plant's " + std::to_string(ins.size()) + " inputs and " + std::to_string(outs.size()) +
-                 " outputs");
-  }
-  ParseQp(c["qp"], d.qp_max_iterations, d.qp_tolerance, d.fallback);
 }
 
 /// A weight-like matrix: a number (times I), a list (the diagonal) or a list of rows; finite,
@@ -447,133 +351,30 @@ Matrix ParseSquare(const Node& n, Index size, const char* what) {
   return M;
 }
 
-void ParseLaguerre(const Node& c, Scenario& s, const Node& root) {
-  auto& l = s.controller.laguerre;
-  c.CheckKeys({"type",          "pole",
-               "terms",         "horizon",
-               "output_weight", "state_weight",
-               "rate_weight",   "alpha",
-               "beta",          "constraints",
-               "lead_times",    "soft_output_limits",
-               "soft_penalty",  "soft_quadratic_penalty",
-               "solver",        "qp",
-               "hildreth",      "state",
-               "observer",      "quadrature_intervals"});
-  std::vector<std::string> outs, ins, all;
-  for (const auto& o : s.plant.outputs) outs.push_back(o.name);
-  for (const auto& i : s.plant.inputs) ins.push_back(i.name);
-  all = ins;
-  all.insert(all.end(), outs.begin(), outs.end());
-  const auto& pm = s.plant.model;
-  if (pm.kind == ModelSpec::Kind::kTransferFunction
-          ? pm.tf.dead_time > 0
-          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
-    root["plant"].Fail("the Laguerre controller does not support plant dead time (use type: dmc)");
-  for (std::size_t i = 0; i < s.disturbances.size(); ++i)
-    if (s.disturbances[i].measured)
-      root["disturbances"].at(i)["measured"].Fail(
-          "the Laguerre controller has no feed-forward: measured must be false");
-
-  const Node pole = c.Required("pole");
-  PerSignal(pole, ins, [&](const std::string& name, const Node& v) {
-    l.pole[name] = v.AsFinite();
-    if (!(l.pole[name] > 0)) v.FailGot("the Laguerre pole p must be > 0 [1/s]");
-  });
-  for (const auto& i : ins)
-    if (!l.pole.count(i)) pole.Fail("needs a value for input '" + i + "'");
-  const Node terms = c.Required("terms");
-  PerSignal(terms, ins, [&](const std::string& name, const Node& v) {
-    l.terms[name] = v.AsInt();
-    if (l.terms[name] < 1 || l.terms[name] > 100) v.FailGot("the number of Laguerre terms N must be between 1 and 100");
-  });
-  for (const auto& i : ins)
-    if (!l.terms.count(i)) terms.Fail("needs a value for input '" + i + "'");
-  const Node tp = c.Required("horizon");
-  l.horizon = tp.AsFinite();
-  if (!(l.horizon > 0)) tp.FailGot("the prediction horizon Tp must be > 0 s");
-  for (const auto& o : outs) l.output_weight[o] = 1.0;
-  PerSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
-    l.output_weight[name] = v.AsFinite();
-    if (l.output_weight[name] < 0) v.FailGot("output weights must be >= 0");
-  });
-  const auto lti = ToLti(pm).model;
-  const Index n = lti.num_states() + lti.num_outputs();
-  const Node sw = c["state_weight"];
-  if (sw.defined()) l.state_weight = ParseSquare(sw, n, "state_weight (n = plant states + outputs)");
-  for (const auto& i : ins) l.rate_weight[i] = 0.1;
-  PerSignal(c["rate_weight"], ins, [&](const std::string& name, const Node& v) {
-    l.rate_weight[name] = v.AsFinite();
-    if (!(l.rate_weight[name] > 0)) v.FailGot("input-rate weights must be > 0 (R = 0 makes Omega singular)");
-  });
-  const Node alpha = c["alpha"], beta = c["beta"];
-  if (alpha.defined()) l.alpha = alpha.AsFinite();
-  if (l.alpha < 0) alpha.FailGot("must be >= 0 [1/s]");
-  for (const auto& [name, p] : l.pole)
-    if (l.alpha > 0 && !(l.alpha < p))
-      alpha.Fail(fmt::format("must be smaller than every Laguerre pole (got {} >= pole {} of {})", l.alpha, p, name));
-  if (beta.defined()) l.beta = beta.AsFinite();
-  if (l.beta < 0) beta.FailGot("must be >= 0 [1/s]");
-
-  ParseLimits(c["constraints"], ins, all, false, true, l.constraints);
-  const double dt = s.simulation.sample_time;
-  const Node lead = c["lead_times"];
-  if (lead.defined()) {
-    l.lead_times = lead.AsDoubleList();
-    for (double t : l.lead_times)
-      if (!(t >= 0 && t <= l.horizon)) lead.FailGot(fmt::format("lead times must lie in [0, Tp = {}] s", l.horizon));
+/// The controller block by its type: the registry's alternatives (controller_spec.hpp) in order.
+template <std::size_t I>
+bool ParseControllerOfType(const std::string& type, const Node& ctrl, Scenario& s, const Node& root) {
+  if constexpr (I < std::variant_size_v<ControllerSpec>) {
+    using Spec = std::variant_alternative_t<I, ControllerSpec>;
+    if (type != Spec::kType) return ParseControllerOfType<I + 1>(type, ctrl, s, root);
+    Spec spec;
+    detail::ParseController(ctrl, spec, s, root);  // controllers/<type>.cpp
+    s.controller = std::move(spec);
+    return true;
   } else {
-    for (int k : {0, 1, 2, 3, 5, 10})
-      if (k * dt <= l.horizon) l.lead_times.push_back(k * dt);
+    return false;
   }
-  ParseSoft(c, l.soft_output_limits, l.soft_penalty, l.soft_quadratic_penalty);
-  const Node solver = c["solver"];
-  if (solver.defined()) {
-    l.solver = solver.AsString();
-    if (l.solver != "active_set" && l.solver != "hildreth") solver.FailGot("must be 'active_set' or 'hildreth'");
-  }
-  ParseQp(c["qp"], l.qp_max_iterations, l.qp_tolerance, l.fallback);
-  const Node hild = c["hildreth"];
-  hild.CheckKeys({"max_sweeps", "tolerance"});
-  if (hild.defined()) {
-    const Node ms = hild["max_sweeps"], tol = hild["tolerance"];
-    if (ms.defined()) l.hildreth_max_sweeps = ms.AsInt();
-    if (l.hildreth_max_sweeps < 1) ms.FailGot("must be >= 1");
-    if (tol.defined()) l.hildreth_tolerance = tol.AsFinite();
-    if (!(l.hildreth_tolerance > 0)) tol.FailGot("must be > 0");
-  }
-  const Node state = c["state"];
-  if (state.defined()) {
-    l.state = state.AsString();
-    if (l.state != "measured" && l.state != "observer") state.FailGot("must be 'measured' or 'observer'");
-  }
-  const Node obs = c["observer"];
-  obs.CheckKeys({"process_noise", "measurement_noise", "discretisation"});
-  const Index q = lti.num_outputs();
-  if (l.state == "observer") {
-    const Node w = obs.Required("process_noise"), v = obs.Required("measurement_noise");
-    l.process_noise = ParseSquare(w, n, "process_noise W (n = plant states + outputs)");
-    l.measurement_noise = ParseSquare(v, q, "measurement_noise V");
-    if (Eigen::LLT<Matrix>(l.measurement_noise).info() != Eigen::Success)
-      v.Fail("measurement_noise V must be positive definite");
-    const Node disc = obs["discretisation"];
-    if (disc.defined()) {
-      l.discretisation = disc.AsString();
-      if (l.discretisation != "exact" && l.discretisation != "euler") disc.FailGot("must be 'exact' or 'euler'");
-    }
-  } else if (obs.defined()) {
-    obs.Fail("is only used with state: observer");
-  }
-  const Node quad = c["quadrature_intervals"];
-  if (quad.defined()) l.quadrature_intervals = quad.AsInt();
-  if (l.quadrature_intervals < 0) quad.FailGot("must be >= 0 (0: automatic)");
+}
 
-  // −p_k ∈ eig(A − αI) makes the Sylvester equation of the prediction singular.
-  const auto aug = control::laguerre::Augment(lti);
-  std::vector<double> poles;
-  for (const auto& i : ins) poles.push_back(l.pole.at(i));
-  if (control::laguerre::SylvesterSeparation(aug, poles, l.alpha) < 1e-9)
-    pole.Fail(
-        "−p is an eigenvalue of the augmented model A − αI: the Sylvester equation is singular; choose another pole");
+/// "dmc, laguerre, …": every controller type, in the registry's order.
+template <std::size_t I>
+std::string ControllerTypeList() {
+  if constexpr (I < std::variant_size_v<ControllerSpec>) {
+    const std::string rest = ControllerTypeList<I + 1>();
+    return std::string(std::variant_alternative_t<I, ControllerSpec>::kType) + (rest.empty() ? "" : ", " + rest);
+  } else {
+    return "";
+  }
 }
 
 void Validate(const Scenario& s, const Node& root) {
@@ -760,19 +561,8 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node ctrl = root.Required("controller");
   if (!ctrl.is_map()) ctrl.FailGot("must be a map");
   const Node type = ctrl.Required("type");
-  s.controller.type = type.AsString();
-  if (s.controller.type == "dmc")
-    ParseDmc(ctrl, s);
-  else if (s.controller.type == "laguerre")
-    ParseLaguerre(ctrl, s, root);
-  else if (s.controller.type == "lqr" || s.controller.type == "rhlq")
-    detail::ParseLq(ctrl, s, root);
-  else if (s.controller.type == "pid")
-    detail::ParsePid(ctrl, s, root);
-  else if (s.controller.type == "mpc")
-    detail::ParseMpc(ctrl, s, root);
-  else
-    type.FailGot("unknown controller type; available: dmc, laguerre, mpc, lqr, rhlq, pid");
+  if (!ParseControllerOfType<0>(type.AsString(), ctrl, s, root))
+    type.FailGot("unknown controller type; available: " + ControllerTypeList<0>());
   detail::ParseEstimator(root["estimator"], s, root);  // top-level estimator: (loader_lq.cpp)
 
   // Output options.
@@ -938,17 +728,50 @@ Scenario LoadFromText(const std::string& text, const std::string& source, const 
 }  // namespace
 
 namespace detail {  // the shared helpers for the schema files (loader_detail.hpp; SuggestName above)
+std::vector<std::string> Names(const std::vector<SignalInfo>& signals) {
+  std::vector<std::string> out;
+  for (const auto& x : signals) out.push_back(x.name);
+  return out;
+}
+ModelSpec ParseModelSpec(const Node& parent, const char* what) { return ParseModel(parent, what); }
+Index ModelInputs(const ModelSpec& m) { return scenario::ModelInputs(m); }
+Index ModelOutputs(const ModelSpec& m) { return scenario::ModelOutputs(m); }
+void RejectDeadTimeAndFeedForward(const Scenario& s, const Node& root, const char* who) {
+  const auto& pm = s.plant.model;
+  if (pm.kind == ModelSpec::Kind::kTransferFunction
+          ? pm.tf.dead_time > 0
+          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
+    root["plant"].Fail(fmt::format("the {} controller does not support plant dead time (use type: dmc)", who));
+  for (std::size_t i = 0; i < s.disturbances.size(); ++i)
+    if (s.disturbances[i].measured)
+      root["disturbances"].at(i)["measured"].Fail(
+          fmt::format("the {} controller has no feed-forward: measured must be false", who));
+}
+
+/// constraints: {<input>: {min, max}} (inputs only).
+void ParseInputLimits(const Node& cons, const std::vector<std::string>& ins, std::map<std::string, double>& lo,
+                      std::map<std::string, double>& hi) {
+  for (const auto& i : ins) lo[i] = -kInf, hi[i] = kInf;
+  cons.RequireMap();
+  for (const auto& key : cons.keys()) {
+    const Node v = cons[key];
+    if (std::find(ins.begin(), ins.end(), key) == ins.end())
+      v.Fail("unknown input (these controllers limit inputs only)" + SuggestName(key, ins));
+    v.CheckKeys({"min", "max"});
+    if (v["min"].defined()) lo[key] = v["min"].AsDouble();
+    if (v["max"].defined()) hi[key] = v["max"].AsDouble();
+    if (lo[key] > hi[key]) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lo[key], hi[key]));
+    if (lo[key] == kInf || hi[key] == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
+  }
+}
+
 Matrix ParseSquareMatrix(const Node& n, Index size, const char* what) { return ParseSquare(n, size, what); }
-void ParseQpBlock(const Node& qp, int& max_iterations, double& tolerance, control::QpFallback& fallback) {
-  ParseQp(qp, max_iterations, tolerance, fallback);
-}
+void ParseQpBlock(const Node& qp, QpSpec& spec) { ParseQp(qp, spec); }
 void ParseSignalLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
-                       bool per_horizon, std::map<std::string, SignalLimits>& limits) {
-  ParseLimits(cons, ins, all, per_horizon, false, limits);
+                       bool per_horizon, bool rate_bounds, SignalLimitsMap& limits) {
+  ParseLimits(cons, ins, all, per_horizon, rate_bounds, limits);
 }
-void ParseSoftLimits(const Node& c, bool& soft, double& linear_penalty, double& quadratic_penalty) {
-  ParseSoft(c, soft, linear_penalty, quadratic_penalty);
-}
+void ParseSoftLimits(const Node& c, SoftLimitsSpec& soft) { ParseSoft(c, soft); }
 }  // namespace detail
 
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,

@@ -1,9 +1,8 @@
 #pragma once
 /// Internal to lib/scenario (never installed, never included outside it): what the schema files
-/// share. loader.cpp holds the top level, the plant, `dmc` and `laguerre`; each further part of
-/// the schema lives in its own files and is declared here:
-///   loader_mpc.cpp                         controller type mpc
-///   loader_lq.cpp, emit_lq.cpp             controller types lqr, rhlq, pid; the top-level estimator
+/// share. loader.cpp holds the top level and the plant; each controller type's row lives in
+/// controllers/<type>.cpp; the further parts of the schema in their own files, declared here:
+///   loader_lq.cpp, emit_lq.cpp             the top-level estimator
 ///   loader_signals.cpp, loader_mission.cpp signal types beyond constant/step/sequence; seed,
 ///   emit_mission.cpp, build_mission.cpp    actuators, sensors, turbulence (issue 5)
 #include <yaml-cpp/yaml.h>
@@ -23,19 +22,27 @@ namespace uavmpc::scenario::detail {
 
 /// "; did you mean 'x'?" or "; known: a b c" (loader.cpp's Suggest).
 std::string SuggestName(const std::string& name, const std::vector<std::string>& candidates);
+std::vector<std::string> Names(const std::vector<SignalInfo>& signals);
+/// `transfer_function` or `state_space` below parent (exactly one); `what` names it in errors.
+ModelSpec ParseModelSpec(const Node& parent, const char* what);
+Index ModelInputs(const ModelSpec& m);
+Index ModelOutputs(const ModelSpec& m);
 /// A weight-like n×n matrix: a number (times I), a list (the diagonal) or a list of rows; finite,
 /// symmetric, positive semidefinite (loader.cpp's ParseSquare). `what` names it in errors.
 Matrix ParseSquareMatrix(const Node& n, Index size, const char* what);
-/// controller.qp: {max_iterations, tolerance, fallback} (loader.cpp's ParseQp).
-void ParseQpBlock(const Node& qp, int& max_iterations, double& tolerance, control::QpFallback& fallback);
-/// controller.constraints: {<input>: {min, max, move_max}, <output>: {min, max}}; every name of
-/// `all` present afterwards. per_horizon: values may vary over the horizon (`dmc`), otherwise one
-/// number each (`mpc`). loader.cpp's ParseLimits.
+/// controller.qp: {max_iterations, tolerance, fallback}; absent keys keep the incoming values.
+void ParseQpBlock(const Node& qp, QpSpec& spec);
+/// controller.constraints: {<input>: {min, max, <rate keys>}, <output>: {min, max}}; every name of
+/// `all` present afterwards. The rate keys of an input are move_max (|Δu| per sample) or, with
+/// rate_bounds, rate_min / rate_max (u̇ [unit/s]). per_horizon: values may vary over the horizon
+/// (`dmc`), otherwise one number each.
 void ParseSignalLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
-                       bool per_horizon, std::map<std::string, SignalLimits>& limits);
+                       bool per_horizon, bool rate_bounds, SignalLimitsMap& limits);
 /// soft_output_limits, soft_penalty, soft_quadratic_penalty (penalties > 0; the incoming values
-/// are the defaults). loader.cpp's ParseSoft.
-void ParseSoftLimits(const Node& c, bool& soft, double& linear_penalty, double& quadratic_penalty);
+/// are the defaults).
+void ParseSoftLimits(const Node& c, SoftLimitsSpec& soft);
+/// A number or a list over the horizon, at least one entry; finite unless allow_inf.
+HorizonValues ParseHorizon(const Node& n, bool allow_inf);
 
 /// A per-signal value: one scalar for every name, or a map name → value (unknown names are errors).
 template <typename Parse>
@@ -53,23 +60,86 @@ void ForEachSignal(const Node& n, const std::vector<std::string>& names, Parse p
     if (n[name].defined()) parse(name, n[name]);
 }
 
-// ---- controller type mpc (loader_mpc.cpp) ----
+/// A per-signal value that may be a list over the horizon: a scalar or a list for every name, or a
+/// map name → scalar or list (unknown names are errors).
+template <typename Parse>
+void PerSignal(const Node& n, const std::vector<std::string>& names, Parse parse) {
+  if (!n.defined()) return;
+  if (n.is_scalar() || n.is_sequence()) {
+    for (const auto& name : names) parse(name, n);
+    return;
+  }
+  for (const auto& key : n.keys()) {
+    const Node v = n[key];
+    if (std::find(names.begin(), names.end(), key) == names.end()) v.Fail("unknown signal" + SuggestName(key, names));
+  }
+  for (const auto& name : names) {
+    const Node v = n[name];
+    if (v.defined()) parse(name, v);
+  }
+}
 
-/// Parse into s.controller.mpc, emit it for --print-config.
-void ParseMpc(const Node& controller, Scenario& s, const Node& root);
-void EmitMpc(YAML::Emitter& e, const Scenario& s);
+// ---- shared emission helpers (defined in emit.cpp) ----
 
-// ---- controller types lqr, rhlq, pid and the top-level estimator (loader_lq.cpp, emit_lq.cpp) ----
+std::string Num(double v);  ///< shortest round-trip text; ±inf as .inf / -.inf
+void EmitList(YAML::Emitter& e, const std::vector<double>& v);
+void EmitHorizon(YAML::Emitter& e, const std::vector<double>& v);  ///< one value as a scalar
+void EmitMatrix(YAML::Emitter& e, const Matrix& m);
+void EmitSquare(YAML::Emitter& e, const Matrix& m);  ///< a diagonal matrix as its diagonal
+void EmitModel(YAML::Emitter& e, const ModelSpec& m);
+void EmitQp(YAML::Emitter& e, const QpSpec& qp);  ///< the qp: key and its block
+void EmitSoft(YAML::Emitter& e, const SoftLimitsSpec& soft);
+/// key: {name: value, …} in flow style.
+template <typename Map>
+void EmitPerName(YAML::Emitter& e, const char* key, const Map& map) {
+  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (const auto& [k, v] : map) e << YAML::Key << k << YAML::Value << Num(static_cast<double>(v));
+  e << YAML::EndMap;
+}
 
-/// controller.type lqr | rhlq (s.plant parsed, state space or transfer function, no dead time).
-void ParseLq(const Node& c, Scenario& s, const Node& root);
-/// controller.type pid.
-void ParsePid(const Node& c, Scenario& s, const Node& root);
+// ---- the controller rows' parse and emit (controllers/<type>.cpp) ----
+
+/// Parses controller block c (its `type` already read) into spec; s holds everything parsed
+/// before the controller (plant, disturbances, references, simulation).
+void ParseController(const Node& c, DmcSpec& spec, const Scenario& s, const Node& root);
+void ParseController(const Node& c, LaguerreSpec& spec, const Scenario& s, const Node& root);
+void ParseController(const Node& c, MpcSpec& spec, const Scenario& s, const Node& root);
+void ParseController(const Node& c, LqrSpec& spec, const Scenario& s, const Node& root);
+void ParseController(const Node& c, RhlqSpec& spec, const Scenario& s, const Node& root);
+void ParseController(const Node& c, PidSpec& spec, const Scenario& s, const Node& root);
+/// The keys after `type` of the controller block.
+void EmitController(YAML::Emitter& e, const DmcSpec& spec, const Scenario& s);
+void EmitController(YAML::Emitter& e, const LaguerreSpec& spec, const Scenario& s);
+void EmitController(YAML::Emitter& e, const MpcSpec& spec, const Scenario& s);
+void EmitController(YAML::Emitter& e, const LqrSpec& spec, const Scenario& s);
+void EmitController(YAML::Emitter& e, const RhlqSpec& spec, const Scenario& s);
+void EmitController(YAML::Emitter& e, const PidSpec& spec, const Scenario& s);
+
+/// The filter of disturbance d as an ny-output model, its output placed at the output it enters
+/// (build.cpp).
+models::ContinuousLti PlacedDisturbanceFilter(const Scenario& s, const DisturbanceSpec& d);
+
+/// The index of name in signals; throws InvalidArgument if absent (build.cpp).
+int SignalIndex(const std::vector<SignalInfo>& signals, const std::string& name);
+/// Per-input limit maps → vectors in input order, ∓inf where absent (build.cpp).
+void InputLimitVectors(const Scenario& s, const std::map<std::string, double>& lo,
+                       const std::map<std::string, double>& hi, Vector& u_min, Vector& u_max);
+
+/// The lqr, rhlq and pid controllers need a plant without dead time and no measured disturbance
+/// (`who` names the controller in the message; loader.cpp).
+void RejectDeadTimeAndFeedForward(const Scenario& s, const Node& root, const char* who);
+/// controller.constraints of lqr, rhlq, pid: {<input>: {min, max}} (inputs only; loader.cpp).
+void ParseInputLimits(const Node& cons, const std::vector<std::string>& ins, std::map<std::string, double>& lo,
+                      std::map<std::string, double>& hi);
+void EmitNames(YAML::Emitter& e, const char* key, const std::vector<std::string>& v);  ///< flow list
+/// constraints: {<input>: {min, max}} (emit.cpp).
+void EmitInputLimits(YAML::Emitter& e, const std::map<std::string, double>& lo,
+                     const std::map<std::string, double>& hi);
+
+// ---- the top-level estimator (loader_lq.cpp, emit_lq.cpp) ----
+
 /// root["estimator"] (may be undefined: no estimator).
 void ParseEstimator(const Node& e, Scenario& s, const Node& root);
-
-void EmitLq(YAML::Emitter& e, const Scenario& s);
-void EmitPid(YAML::Emitter& e, const Scenario& s);
 void EmitEstimator(YAML::Emitter& e, const Scenario& s);  ///< nothing without an estimator
 
 // ---- realistic-mission blocks (loader_signals.cpp, loader_mission.cpp, build_mission.cpp, emit_mission.cpp) ----

@@ -63,16 +63,20 @@ void Node::RequireSequence() const {
 }
 
 void Node::CheckKeys(std::initializer_list<const char*> allowed) const {
+  CheckKeys(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void Node::CheckKeys(const std::vector<std::string>& allowed) const {
   RequireMap();
   if (!is_map()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
     bool ok = false;
-    for (const char* a : allowed) ok = ok || key == a;
+    for (const auto& a : allowed) ok = ok || key == a;
     if (ok) continue;
     std::string best;
     int best_d = 1 << 30;
-    for (const char* a : allowed) {
+    for (const auto& a : allowed) {
       const int d = EditDistance(key, a);
       if (d < best_d) best_d = d, best = a;
     }
@@ -84,7 +88,7 @@ void Node::CheckKeys(std::initializer_list<const char*> allowed) const {
       msg += "; did you mean '" + best + "'?";
     else {
       msg += "; expected one of:";
-      for (const char* a : allowed) msg += std::string(" ") + a;
+      for (const auto& a : allowed) msg += " " + a;
     }
     key_node.Fail(msg);
   }

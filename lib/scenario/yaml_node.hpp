@@ -38,6 +38,7 @@ class Node {
   [[noreturn]] void FailGot(const std::string& message) const { Fail(message + " (got " + Got() + ")"); }
   /// Unknown keys are errors with a did-you-mean. Requires a map (or an undefined node).
   void CheckKeys(std::initializer_list<const char*> allowed) const;
+  void CheckKeys(const std::vector<std::string>& allowed) const;
   void RequireMap() const;
   void RequireSequence() const;
 

@@ -129,7 +129,7 @@ TEST_CASE("A sweep runs every point, marks failures, streams summary.csv in inde
   const auto p3 = tmp.path / "points" / "0003";
   CHECK(fs::exists(p3 / "trace.csv"));
   const auto s = scenario::LoadScenarioFile((p3 / "scenario.yaml").string());
-  CHECK(s.controller.dmc.prediction_horizon == 10);
+  CHECK(std::get<scenario::DmcSpec>(s.controller).prediction_horizon == 10);
   CHECK(fs::exists(tmp.path / "points" / "0000" / "exit_code"));
   CHECK_FALSE(fs::exists(tmp.path / "points" / "0000" / "summary.json"));
   CHECK_FALSE(fs::exists(tmp.path / "summary.csv.partial"));

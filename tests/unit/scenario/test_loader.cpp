@@ -37,12 +37,12 @@ std::string ErrorOf(const std::string& text, const std::vector<std::string>& ove
 TEST_CASE("Defaults are filled in", "[scenario]") {
   const Scenario s = LoadScenarioText(kMinimal, "minimal.yaml");
   CHECK(s.name == "minimal");
-  CHECK(s.controller.dmc.prediction_horizon == 10);
-  CHECK(s.controller.dmc.control_horizon == std::vector<int>{2});
-  CHECK(s.controller.dmc.output_weight.at("p") == HorizonValues{1.0});
-  CHECK(s.controller.dmc.move_weight.at("delta_a") == HorizonValues{0.1});
+  CHECK(std::get<DmcSpec>(s.controller).prediction_horizon == 10);
+  CHECK(std::get<DmcSpec>(s.controller).control_horizon == std::vector<int>{2});
+  CHECK(std::get<DmcSpec>(s.controller).output_weight.at("p") == HorizonValues{1.0});
+  CHECK(std::get<DmcSpec>(s.controller).move_weight.at("delta_a") == HorizonValues{0.1});
   CHECK(s.simulation.integrator.relative_tolerance == 1e-11);
-  CHECK(s.controller.dmc.preview);
+  CHECK(std::get<DmcSpec>(s.controller).preview);
   CHECK(s.references.at("p").Evaluate(0.0) == 5.0);
   REQUIRE(s.disturbances.size() == 1);
   CHECK(s.disturbances[0].signal.Evaluate(2.9) == 0.0);
@@ -59,7 +59,7 @@ TEST_CASE("The effective configuration round-trips", "[scenario]") {
 TEST_CASE("Overrides are validated like the file and located at --set", "[scenario]") {
   const Scenario s =
       LoadScenarioText(kMinimal, "s.yaml", {"controller.prediction_horizon=30", "simulation.integrator.method=adams"});
-  CHECK(s.controller.dmc.prediction_horizon == 30);
+  CHECK(std::get<DmcSpec>(s.controller).prediction_horizon == 30);
   CHECK(s.simulation.integrator.method == ode::Method::kAdams);
   CHECK(ErrorOf(kMinimal, {"controller.prediction_horizon=0"}) ==
         "--set controller.prediction_horizon=0: controller.prediction_horizon: must be >= 1 (got '0')");
@@ -98,4 +98,23 @@ TEST_CASE("ScalarAtKeyPath reads a scalar at a --set key path and nothing elsewh
   CHECK_FALSE(ScalarAtKeyPath(text, "a.b.c"));  // below a scalar
   CHECK_FALSE(ScalarAtKeyPath(text, ""));
   CHECK_FALSE(ScalarAtKeyPath("a: [", "a"));  // not YAML
+}
+
+TEST_CASE("The effective configuration writes a diagonal weight matrix by its diagonal", "[scenario]") {
+  // A diagonal state_weight and observer noise of a laguerre controller (earlier versions wrote
+  // the first column instead of the diagonal, so the printed scenario ran a different design).
+  std::string laguerre = kMinimal;
+  laguerre.replace(laguerre.find("controller: {type: dmc, model_horizon: 60}"),
+                   std::string("controller: {type: dmc, model_horizon: 60}").size(),
+                   "controller: {type: laguerre, pole: 10, terms: 3, horizon: 0.5, state_weight: [1, 2], "
+                   "state: observer, observer: {process_noise: [1, 3], measurement_noise: 0.01}}");
+  const Scenario s = LoadScenarioText(laguerre, "l.yaml");
+  const std::string once = ToYaml(s);
+  CHECK(once.find("state_weight: [1, 2]") != std::string::npos);
+  CHECK(once.find("process_noise: [1, 3]") != std::string::npos);
+  const Scenario again = LoadScenarioText(once, "l.yaml");
+  const auto& l = std::get<LaguerreSpec>(again.controller);
+  CHECK(l.state_weight(1, 1) == 2.0);
+  CHECK(l.process_noise(1, 1) == 3.0);
+  CHECK(ToYaml(again) == once);
 }

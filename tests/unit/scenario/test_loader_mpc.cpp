@@ -1,4 +1,4 @@
-// Scenario schema of `controller.type: mpc` (lib/scenario/loader_mpc.cpp): defaults, per-signal
+// Scenario schema of `controller.type: mpc` (lib/scenario/controllers/mpc.cpp): defaults, per-signal
 // values, the settings handed to the controller, and the --print-config round trip.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -29,7 +29,7 @@ controller:
 
 TEST_CASE("MPC scenario: defaults and the controller settings", "[scenario]") {
   const auto s = LoadScenarioText(kLateral, "lateral.yaml");
-  const auto& m = s.controller.mpc;
+  const auto& m = std::get<MpcSpec>(s.controller);
   CHECK(m.prediction_horizon == 10);
   CHECK(m.control_horizon == 3);
   CHECK(m.laguerre_pole.empty());
@@ -62,7 +62,7 @@ TEST_CASE("MPC scenario: Laguerre moves, weights and limits per signal round-tri
       "controller.soft_output_limits=true",
       "controller.preview=false"};
   const auto s = LoadScenarioText(kLateral, "lateral.yaml", set);
-  const auto& m = s.controller.mpc;
+  const auto& m = std::get<MpcSpec>(s.controller);
   CHECK(m.laguerre_pole.at("delta_r") == 0.7);
   CHECK(m.terms.at("delta_a") == 4);
   CHECK(m.constraints.at("phi").max[0] == 0.7);
@@ -95,12 +95,12 @@ TEST_CASE("MPC scenario: errors are located at the key", "[scenario]") {
 
 TEST_CASE("MPC scenario: control_horizon as blocks, and a one-element list read as Nc as for dmc", "[scenario]") {
   const auto one = LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[4]"});
-  CHECK(one.controller.mpc.control_horizon == 4);
-  CHECK(one.controller.mpc.move_blocks.empty());
+  CHECK(std::get<MpcSpec>(one.controller).control_horizon == 4);
+  CHECK(std::get<MpcSpec>(one.controller).move_blocks.empty());
   const auto blocks = LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[1, 2, 4]"});
-  CHECK(blocks.controller.mpc.move_blocks == std::vector<int>{1, 2, 4});
+  CHECK(std::get<MpcSpec>(blocks.controller).move_blocks == std::vector<int>{1, 2, 4});
   const auto again = LoadScenarioText(ToYaml(blocks), "again.yaml");  // --print-config round trip
-  CHECK(again.controller.mpc.move_blocks == std::vector<int>{1, 2, 4});
+  CHECK(std::get<MpcSpec>(again.controller).move_blocks == std::vector<int>{1, 2, 4});
   CHECK(BuildDiscreteMpcSettings(again).design.move_blocks == std::vector<int>{1, 2, 4});
   CHECK_THROWS_WITH(
       LoadScenarioText(kLateral, "lateral.yaml", {"controller.control_horizon=[11]"}),

@@ -55,7 +55,7 @@ TEST_CASE("LQ, PID and estimator scenarios: --print-config loads back to the sam
     // an older convention outside this test's scope).
     const auto tail = [](const std::string& t) { return t.substr(t.find("\ncontroller:")); };
     CHECK(tail(scenario::ToYaml(again)) == tail(text));
-    CHECK(again.controller.type == s.controller.type);
+    CHECK(scenario::ControllerType(again.controller) == scenario::ControllerType(s.controller));
     CHECK(again.estimator.enabled == s.estimator.enabled);
   }
 }

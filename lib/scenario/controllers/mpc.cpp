@@ -1,23 +1,20 @@
-// `controller.type: mpc` (discrete state-space MPC, Wang 2009 ch. 1–4): schema, --print-config and
-// the controller settings. See README "controller (type: mpc)".
+// The row of `controller.type: mpc` (controllers/mpc.hpp; discrete state-space MPC, Wang 2009
+// ch. 1–4): its keys, checks, emission and design.
+#include "scenario/controllers/mpc.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
 #include <limits>
 
+#include "control/mpc/discrete_mpc_controller.hpp"
+#include "core/error.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Num(double v) {
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  return fmt::format("{}", v);
-}
-
 int PositiveInt(const Node& n, int fallback, int min, const char* what) {
   if (!n.defined()) return fallback;
   const int v = n.AsInt();
@@ -26,8 +23,7 @@ int PositiveInt(const Node& n, int fallback, int min, const char* what) {
 }
 }  // namespace
 
-void ParseMpc(const Node& c, Scenario& s, const Node& root) {
-  auto& m = s.controller.mpc;
+void ParseController(const Node& c, MpcSpec& m, const Scenario& s, const Node& root) {
   c.CheckKeys({"type", "prediction_horizon", "control_horizon", "laguerre_pole", "terms", "output_weight",
                "move_weight", "exponential_weight", "exponential_weighting", "constraints", "constraint_horizon",
                "soft_output_limits", "soft_penalty", "soft_quadratic_penalty", "preview", "qp"});
@@ -108,26 +104,19 @@ void ParseMpc(const Node& c, Scenario& s, const Node& root) {
       mode.FailGot("must be 'stable' (Wang's modified weights: the DLQR limit is kept) or 'plain'");
   }
 
-  ParseSignalLimits(c["constraints"], ins, all, false, m.constraints);
+  ParseSignalLimits(c["constraints"], ins, all, false, false, m.constraints);
   const Node ncon = c["constraint_horizon"];
   m.constraint_horizon = PositiveInt(ncon, 0, 0, "the constraint horizon");
   if (m.constraint_horizon > m.prediction_horizon)
     ncon.Fail(
         fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.constraint_horizon));
-  ParseSoftLimits(c, m.soft_output_limits, m.soft_penalty, m.soft_quadratic_penalty);
+  ParseSoftLimits(c, m.soft);
   m.preview = c.Bool("preview", true);
-  ParseQpBlock(c["qp"], m.qp_max_iterations, m.qp_tolerance, m.fallback);
+  ParseQpBlock(c["qp"], m.qp);
 }
 
-void EmitMpc(YAML::Emitter& e, const Scenario& s) {
-  const auto& m = s.controller.mpc;
-  auto per = [&](const char* key, const auto& map) {
-    e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
-    for (const auto& [k, v] : map) e << YAML::Key << k << YAML::Value << Num(static_cast<double>(v));
-    e << YAML::EndMap;
-  };
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "type" << YAML::Value << "mpc";
+void EmitController(YAML::Emitter& e, const MpcSpec& m, const Scenario&) {
+  auto per = [&](const char* key, const auto& map) { EmitPerName(e, key, map); };
   e << YAML::Key << "prediction_horizon" << YAML::Value << m.prediction_horizon;
   if (m.laguerre_pole.empty()) {
     e << YAML::Key << "control_horizon" << YAML::Value;
@@ -156,21 +145,17 @@ void EmitMpc(YAML::Emitter& e, const Scenario& s) {
   }
   e << YAML::EndMap;
   e << YAML::Key << "constraint_horizon" << YAML::Value << m.constraint_horizon;
-  e << YAML::Key << "soft_output_limits" << YAML::Value << m.soft_output_limits;
-  e << YAML::Key << "soft_penalty" << YAML::Value << Num(m.soft_penalty);
-  e << YAML::Key << "soft_quadratic_penalty" << YAML::Value << Num(m.soft_quadratic_penalty);
+  EmitSoft(e, m.soft);
   e << YAML::Key << "preview" << YAML::Value << m.preview;
-  e << YAML::Key << "qp" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "max_iterations" << YAML::Value << m.qp_max_iterations;
-  e << YAML::Key << "tolerance" << YAML::Value << Num(m.qp_tolerance);
-  e << YAML::Key << "fallback" << YAML::Value << control::ToString(m.fallback);
-  e << YAML::EndMap << YAML::EndMap;
+  EmitQp(e, m.qp);
 }
 
 }  // namespace detail
 
 control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
-  const auto& m = s.controller.mpc;
+  const auto* spec = std::get_if<MpcSpec>(&s.controller);
+  if (!spec) throw InvalidArgument("the scenario's controller is not of type mpc");
+  const auto& m = *spec;
   const auto& ins = s.plant.inputs;
   const auto& outs = s.plant.outputs;
   const Index nu = static_cast<Index>(ins.size()), ny = static_cast<Index>(outs.size());
@@ -211,15 +196,24 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
     c.y_max(o) = lim.max[0];
   }
   c.constraint_horizon = m.constraint_horizon;
-  c.soft_output_limits = m.soft_output_limits;
-  c.soft_linear_penalty = m.soft_penalty;
-  c.soft_quadratic_penalty = m.soft_quadratic_penalty;
+  c.soft_output_limits = m.soft.soft_output_limits;
+  c.soft_linear_penalty = m.soft.soft_penalty;
+  c.soft_quadratic_penalty = m.soft.soft_quadratic_penalty;
   c.preview = m.preview;
-  c.qp.max_iterations = m.qp_max_iterations;
-  c.qp.primal_tolerance = m.qp_tolerance;
-  c.fallback = m.fallback;
+  c.qp.max_iterations = m.qp.max_iterations;
+  c.qp.primal_tolerance = m.qp.tolerance;
+  c.fallback = m.qp.fallback;
   c.initial_input = s.plant.initial_input;
   return c;
 }
+
+BuiltController BuildController(const MpcSpec&, const Scenario& s) {
+  return {std::make_unique<control::DiscreteMpcController>(ToLti(s.plant.model).model, BuildDiscreteMpcSettings(s)),
+          {}};
+}
+
+const SignalLimitsMap* EnforcedLimits(const MpcSpec& spec) { return &spec.constraints; }
+control::QpFallback FallbackPolicy(const MpcSpec& spec) { return spec.qp.fallback; }
+std::vector<std::string> DesignSummary(const MpcSpec&, const control::Controller&) { return {}; }
 
 }  // namespace uavmpc::scenario

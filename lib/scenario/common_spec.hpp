@@ -1,0 +1,54 @@
+#pragma once
+/// Scenario structs shared by several blocks: signal names, linear models, per-signal limits and the
+/// QP and soft-limit settings of the predictive controllers.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "control/dmc/dmc_controller.hpp"
+#include "core/types.hpp"
+#include "models/transfer_function.hpp"
+
+namespace uavmpc::scenario {
+
+struct SignalInfo {
+  std::string name;
+  std::string unit;
+};
+
+/// A linear model given as a transfer function (SISO, with dead time) or as state space.
+struct ModelSpec {
+  enum class Kind { kTransferFunction, kStateSpace };
+  Kind kind = Kind::kTransferFunction;
+  models::TransferFunction tf;
+  Matrix A, B, C, D;
+  std::vector<double> input_delays;  ///< state space: per input [s]
+};
+
+/// Horizon-varying weight or limit for one signal: values[i] applies to prediction step / move i,
+/// the last repeats.
+using HorizonValues = std::vector<double>;
+
+struct SignalLimits {
+  HorizonValues min{-std::numeric_limits<double>::infinity()};
+  HorizonValues max{std::numeric_limits<double>::infinity()};
+  HorizonValues move_max{std::numeric_limits<double>::infinity()};  ///< inputs only, |Δu| per sample
+  double rate_min = -std::numeric_limits<double>::infinity();       ///< Laguerre: u̇ limits [unit/s]
+  double rate_max = std::numeric_limits<double>::infinity();
+};
+
+/// `qp:` of the predictive controllers: the active-set solver's limits and the fallback policy.
+struct QpSpec {
+  int max_iterations = 200;
+  double tolerance = 1e-9;  ///< primal feasibility
+  control::QpFallback fallback = control::QpFallback::kHold;
+};
+
+/// Output limits softened by one slack ε ≥ 0 with cost ρ ε + ½σ ε².
+struct SoftLimitsSpec {
+  bool soft_output_limits = false;
+  double soft_penalty = 1e5;          ///< ρ
+  double soft_quadratic_penalty = 1;  ///< σ
+};
+
+}  // namespace uavmpc::scenario

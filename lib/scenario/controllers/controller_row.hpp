@@ -1,0 +1,34 @@
+#pragma once
+/// The row of a controller type in the registry (scenario/controller_spec.hpp). A type `Foo` is a
+/// plain struct `FooSpec` with `static constexpr const char* kType` (its `controller.type` name)
+/// and its keys; its file lib/scenario/controllers/foo.cpp defines its schema and these overloads:
+///
+///   BuiltController BuildController(const FooSpec&, const Scenario&);      // design-time work
+///   const SignalLimitsMap* EnforcedLimits(const FooSpec&);                 // summary: limits checked
+///   control::QpFallback FallbackPolicy(const FooSpec&);                    // summary: fallback policy
+///   std::vector<std::string> DesignSummary(const FooSpec&, const control::Controller&);  // validate
+///
+/// Every dispatch on the controller is a std::visit over the variant, so a type without one of
+/// them does not compile; nothing falls through to a default type.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/controller.hpp"
+#include "scenario/common_spec.hpp"
+
+namespace uavmpc::scenario {
+
+struct Scenario;
+
+using SignalLimitsMap = std::map<std::string, SignalLimits>;
+
+/// What BuildController returns: the controller and the design review's warnings (located, one
+/// sentence each).
+struct BuiltController {
+  std::unique_ptr<control::Controller> controller;
+  std::vector<std::string> warnings;
+};
+
+}  // namespace uavmpc::scenario

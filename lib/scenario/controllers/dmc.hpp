@@ -1,0 +1,35 @@
+#pragma once
+/// `controller.type: dmc`: the step-response (DMC) controller of the legacy cmpc toolbox
+/// (lib/control/dmc). Keys, units and defaults: docs/scenario-reference.md.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scenario/controllers/controller_row.hpp"
+
+namespace uavmpc::scenario {
+
+struct DmcSpec {
+  static constexpr const char* kType = "dmc";
+  int model_horizon = 0;
+  int prediction_horizon = 10;
+  std::vector<int> control_horizon{2};                 ///< one entry: M; several: block lengths
+  std::map<std::string, HorizonValues> output_weight;  ///< per output name
+  std::map<std::string, HorizonValues> move_weight;    ///< per input name
+  SignalLimitsMap constraints;                         ///< per input or output name (all present after loading)
+  SoftLimitsSpec soft;
+  std::map<std::string, double> noise_filter_time_constant;  ///< per output [s]
+  std::map<std::string, double> disturbance_time_constant;   ///< per output [s]
+  std::vector<std::string> integrating_outputs;
+  bool preview = true;
+  std::optional<ModelSpec> model;  ///< controller's model; empty: the plant's (no mismatch)
+  QpSpec qp;
+};
+
+BuiltController BuildController(const DmcSpec& spec, const Scenario& s);
+const SignalLimitsMap* EnforcedLimits(const DmcSpec& spec);
+control::QpFallback FallbackPolicy(const DmcSpec& spec);
+std::vector<std::string> DesignSummary(const DmcSpec& spec, const control::Controller& controller);
+
+}  // namespace uavmpc::scenario
