@@ -6,6 +6,7 @@
 
 #include "scenario/loader.hpp"
 #include "scenario/loader_detail.hpp"
+#include "scenario/schema_blocks.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {
@@ -64,17 +65,15 @@ void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
 }
 
 void EmitQp(YAML::Emitter& e, const QpSpec& qp) {
-  e << YAML::Key << "qp" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "max_iterations" << YAML::Value << qp.max_iterations;
-  e << YAML::Key << "tolerance" << YAML::Value << Num(qp.tolerance);
-  e << YAML::Key << "fallback" << YAML::Value << control::ToString(qp.fallback);
-  e << YAML::EndMap;
+  auto& spec = const_cast<QpSpec&>(qp);
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
+    a.Visit(schema::Map("qp", [&](schema::Archive& b) { schema::Serialize(b, spec); }));
+  });
 }
 
 void EmitSoft(YAML::Emitter& e, const SoftLimitsSpec& soft) {
-  e << YAML::Key << "soft_output_limits" << YAML::Value << soft.soft_output_limits;
-  e << YAML::Key << "soft_penalty" << YAML::Value << Num(soft.soft_penalty);
-  e << YAML::Key << "soft_quadratic_penalty" << YAML::Value << Num(soft.soft_quadratic_penalty);
+  auto& spec = const_cast<SoftLimitsSpec&>(soft);
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { schema::Serialize(a, spec); });
 }
 
 void EmitNames(YAML::Emitter& e, const char* key, const std::vector<std::string>& v) {
@@ -230,18 +229,11 @@ std::string ToYaml(const Scenario& s) {
   }
   e << YAML::EndMap;
 
-  const auto& is = s.simulation.integrator;
-  e << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "duration" << YAML::Value << Num(s.simulation.duration);
-  e << YAML::Key << "sample_time" << YAML::Value << Num(s.simulation.sample_time);
-  e << YAML::Key << "integrator" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "method" << YAML::Value << ode::ToString(is.method);
-  e << YAML::Key << "rtol" << YAML::Value << Num(is.relative_tolerance);
-  e << YAML::Key << "atol" << YAML::Value << Num(is.absolute_tolerance);
-  e << YAML::Key << "max_steps" << YAML::Value << is.max_steps;
-  e << YAML::Key << "max_step" << YAML::Value << Num(is.max_step_size);
-  e << YAML::EndMap << YAML::EndMap;
-
+  auto& spec = const_cast<Scenario&>(s);  // the archives visit mutable fields; emitting only reads them
+  const auto output_names = detail::Names(s.plant.outputs);
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
+    a.Visit(schema::Map("simulation", [&](schema::Archive& b) { schema::Serialize(b, spec.simulation); }));
+  });
   e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
   std::visit(
       [&](const auto& spec) {
@@ -252,27 +244,12 @@ std::string ToYaml(const Scenario& s) {
   e << YAML::EndMap;
   detail::EmitEstimator(e, s);  // emit_lq.cpp
 
-  e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "settling_band" << YAML::Value << Num(s.output.settling_band);
-  e << YAML::Key << "rise_limits" << YAML::Value;
-  EmitList(e, {s.output.rise_low, s.output.rise_high});
-  e << YAML::Key << "dense_subdivisions" << YAML::Value << s.output.dense_subdivisions;
-  for (const auto* values : {&s.output.initial_value, &s.output.final_value}) {
-    if (values->empty()) continue;
-    e << YAML::Key << (values == &s.output.initial_value ? "initial_value" : "final_value") << YAML::Value
-      << YAML::BeginMap;
-    for (const auto& [name, v] : *values) e << YAML::Key << name << YAML::Value << Num(v);
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap;
-  if (s.analysis.flying_qualities) {
-    e << YAML::Key << "analysis" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "flying_qualities" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "category" << YAML::Value << s.analysis.category;
-    e << YAML::Key << "states" << YAML::Value << YAML::BeginMap;
-    for (const auto& [role, name] : s.analysis.lateral_states) e << YAML::Key << role << YAML::Value << name;
-    e << YAML::EndMap << YAML::EndMap << YAML::EndMap;
-  }
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
+    a.Visit(schema::Map("output", [&](schema::Archive& b) { schema::Serialize(b, spec.output, output_names); }));
+    a.Visit(schema::Map("analysis", [&](schema::Archive& b) {
+              schema::Serialize(b, spec.analysis, spec.plant.states);
+            }).EmitIf(s.analysis.flying_qualities));
+  });
   detail::EmitMission(e, s);  // seed, actuators, sensors, turbulence: emit_mission.cpp
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <limits>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <variant>
@@ -18,6 +17,7 @@
 #include "models/continuous_lti.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader_detail.hpp"
+#include "scenario/schema_blocks.hpp"
 #include "scenario/yaml_node.hpp"
 
 namespace uavmpc::scenario {
@@ -141,13 +141,20 @@ ModelSpec ParseModel(const Node& parent, const char* what) {
   return m;
 }
 
+/// [A-Za-z_][A-Za-z0-9_]*, by a loop (std::regex recurses per character and overflows the stack on
+/// a long name).
+bool IsIdentifier(const std::string& s) {
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  if (s.empty() || !letter(s[0])) return false;
+  return std::all_of(s.begin() + 1, s.end(), [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
+}
+
 Index ModelInputs(const ModelSpec& m) { return m.kind == ModelSpec::Kind::kTransferFunction ? 1 : m.B.cols(); }
 Index ModelOutputs(const ModelSpec& m) { return m.kind == ModelSpec::Kind::kTransferFunction ? 1 : m.C.rows(); }
 
 std::vector<SignalInfo> ParseSignals(const Node& list, bool require_unit) {
   list.RequireSequence();
   std::vector<SignalInfo> out;
-  static const std::regex kIdent("[A-Za-z_][A-Za-z0-9_]*");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const Node s = list.at(i);
     s.RequireMap();
@@ -156,7 +163,7 @@ std::vector<SignalInfo> ParseSignals(const Node& list, bool require_unit) {
     SignalInfo info;
     const Node name = s.Required("name");
     info.name = name.AsString();
-    if (!std::regex_match(info.name, kIdent)) name.FailGot("must be an identifier (letters, digits, _)");
+    if (!IsIdentifier(info.name)) name.FailGot("must be an identifier (letters, digits, _)");
     const Node unit = s["unit"];
     if (require_unit && !unit.defined())
       unit.Fail("is required: state the unit of every signal (e.g. deg, rad, deg/s)");
@@ -244,31 +251,6 @@ HorizonValues detail::ParseHorizon(const Node& n, bool allow_inf) {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-/// controller.qp: {max_iterations ≥ 1, tolerance > 0, fallback: hold | clip}; absent keys keep the defaults.
-void ParseQp(const Node& qp, QpSpec& spec) {
-  int& max_iterations = spec.max_iterations;
-  double& tolerance = spec.tolerance;
-  control::QpFallback& fallback = spec.fallback;
-  qp.CheckKeys({"max_iterations", "tolerance", "fallback"});
-  if (!qp.defined()) return;
-  const Node it = qp["max_iterations"];
-  if (it.defined()) max_iterations = it.AsInt();
-  if (max_iterations < 1) it.FailGot("must be >= 1");
-  const Node tol = qp["tolerance"];
-  if (tol.defined()) tolerance = tol.AsFinite();
-  if (!(tolerance > 0)) tol.FailGot("must be > 0");
-  const Node fb = qp["fallback"];
-  if (fb.defined()) {
-    const std::string f = fb.AsString();
-    if (f == "hold")
-      fallback = control::QpFallback::kHold;
-    else if (f == "clip")
-      fallback = control::QpFallback::kClip;
-    else
-      fb.FailGot("must be 'hold' or 'clip'");
-  }
-}
-
 /// controller.constraints: {<input>: {min, max, <rate keys>}, <output>: {min, max}} into limits,
 /// every name of `all` present afterwards (unlimited by default). The rate keys of an input are
 /// move_max (|Δu| per sample; `dmc`, `mpc`) or, with rate_bounds, rate_min / rate_max (u̇ [unit/s],
@@ -311,20 +293,6 @@ void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const st
       if (lo == kInf || hi == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
     }
   }
-}
-
-/// soft_output_limits (default false), soft_penalty and soft_quadratic_penalty (> 0; the
-/// incoming values are the defaults).
-void ParseSoft(const Node& c, SoftLimitsSpec& spec) {
-  double& linear_penalty = spec.soft_penalty;
-  double& quadratic_penalty = spec.soft_quadratic_penalty;
-  spec.soft_output_limits = c.Bool("soft_output_limits", false);
-  const Node sp = c["soft_penalty"];
-  if (sp.defined()) linear_penalty = sp.AsFinite();
-  if (!(linear_penalty > 0)) sp.FailGot("must be > 0");
-  const Node sq = c["soft_quadratic_penalty"];
-  if (sq.defined()) quadratic_penalty = sq.AsFinite();
-  if (!(quadratic_penalty > 0)) sq.FailGot("must be > 0");
 }
 
 /// A weight-like matrix: a number (times I), a list (the diagonal) or a list of rows; finite,
@@ -479,8 +447,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
       DisturbanceSpec d;
       const Node name = dn.Required("name");
       d.name = name.AsString();
-      static const std::regex kIdent("[A-Za-z_][A-Za-z0-9_]*");
-      if (!std::regex_match(d.name, kIdent)) name.FailGot("must be an identifier (letters, digits, _)");
+      if (!IsIdentifier(d.name)) name.FailGot("must be an identifier (letters, digits, _)");
       if (std::find(names.begin(), names.end(), d.name) != names.end())
         name.FailGot("names must be unique across inputs, outputs and disturbances");
       names.push_back(d.name);
@@ -521,41 +488,8 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   }
 
   // Simulation.
-  const Node sim = root.Required("simulation");
-  sim.CheckKeys({"duration", "sample_time", "integrator"});
-  const Node dur = sim.Required("duration");
-  s.simulation.duration = dur.AsFinite();
-  if (!(s.simulation.duration > 0)) dur.FailGot("must be > 0 s");
-  const Node ts = sim.Required("sample_time");
-  s.simulation.sample_time = ts.AsFinite();
-  if (!(s.simulation.sample_time > 0)) ts.FailGot("must be > 0 s");
-  if (s.simulation.sample_time > s.simulation.duration)
-    ts.Fail(fmt::format("must not exceed the duration {} s (got {})", s.simulation.duration, s.simulation.sample_time));
-  if (s.simulation.duration / s.simulation.sample_time > 1e7) ts.Fail("gives more than 10^7 samples");
-  const Node integ = sim["integrator"];
-  integ.CheckKeys({"method", "rtol", "atol", "max_steps", "max_step"});
-  if (integ.defined()) {
-    auto& is = s.simulation.integrator;
-    const Node method = integ["method"];
-    if (method.defined()) {
-      const std::string mth = method.AsString();
-      if (mth == "bdf")
-        is.method = ode::Method::kBdf;
-      else if (mth == "adams")
-        is.method = ode::Method::kAdams;
-      else
-        method.FailGot("must be 'bdf' or 'adams'");
-    }
-    const Node rtol = integ["rtol"], atol = integ["atol"], ms = integ["max_steps"], mx = integ["max_step"];
-    if (rtol.defined()) is.relative_tolerance = rtol.AsFinite();
-    if (!(is.relative_tolerance > 0)) rtol.FailGot("must be > 0");
-    if (atol.defined()) is.absolute_tolerance = atol.AsFinite();
-    if (!(is.absolute_tolerance > 0)) atol.FailGot("must be > 0");
-    if (ms.defined()) is.max_steps = ms.AsInt();
-    if (is.max_steps < 1) ms.FailGot("must be >= 1");
-    if (mx.defined()) is.max_step_size = mx.AsFinite();
-    if (is.max_step_size < 0) mx.FailGot("must be >= 0 s (0: no limit)");
-  }
+  schema::Key(schema::Map("simulation", [&](schema::Archive& a) { schema::Serialize(a, s.simulation); }).Required())
+      .parse(root["simulation"]);
 
   // Controller.
   const Node ctrl = root.Required("controller");
@@ -565,78 +499,14 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
     type.FailGot("unknown controller type; available: " + ControllerTypeList<0>());
   detail::ParseEstimator(root["estimator"], s, root);  // top-level estimator: (loader_lq.cpp)
 
-  // Output options.
-  const Node out = root["output"];
-  out.CheckKeys({"settling_band", "rise_limits", "dense_subdivisions", "initial_value", "final_value"});
-  if (out.defined()) {
-    const Node dense = out["dense_subdivisions"];
-    if (dense.defined()) {
-      s.output.dense_subdivisions = dense.AsInt();
-      if (s.output.dense_subdivisions < 1 || s.output.dense_subdivisions > 1000)
-        dense.FailGot("must be between 1 and 1000 (1: controller samples only)");
-    }
-    std::vector<std::string> output_names;
-    for (const auto& o : s.plant.outputs) output_names.push_back(o.name);
-    for (const char* key : {"initial_value", "final_value"}) {
-      const Node values = out[key];
-      if (!values.defined()) continue;
-      if (!values.is_map()) values.FailGot("must be a map output -> number");
-      auto& target = std::string(key) == "initial_value" ? s.output.initial_value : s.output.final_value;
-      for (const auto& name : values.keys()) {
-        const Node v = values[name];
-        if (std::find(output_names.begin(), output_names.end(), name) == output_names.end())
-          v.Fail("unknown output" + Suggest(name, output_names));
-        target[name] = v.AsFinite();
-      }
-    }
-    const Node band = out["settling_band"];
-    if (band.defined()) {
-      s.output.settling_band = band.AsFinite();
-      if (!(s.output.settling_band > 0 && s.output.settling_band < 1)) band.FailGot("must be between 0 and 1");
-    }
-    const Node rise = out["rise_limits"];
-    if (rise.defined()) {
-      const auto v = rise.AsDoubleList();
-      if (v.size() != 2 || !(v[0] >= 0 && v[0] < v[1] && v[1] <= 1))
-        rise.FailGot("must be [low, high] with 0 <= low < high <= 1");
-      s.output.rise_low = v[0];
-      s.output.rise_high = v[1];
-    }
-  }
-
-  // Analysis options (uavmpc analyze): flying qualities of a lateral model.
-  const Node an = root["analysis"];
-  an.CheckKeys({"flying_qualities"});
-  if (an.defined()) {
-    an.RequireMap();
-    const Node fq = an["flying_qualities"];
-    fq.CheckKeys({"category", "states"});
-    if (fq.defined()) {
-      fq.RequireMap();
-      s.analysis.flying_qualities = true;
-      const Node cat = fq["category"];
-      if (cat.defined()) {
-        s.analysis.category = cat.AsString();
-        if (s.analysis.category != "A" && s.analysis.category != "B" && s.analysis.category != "C")
-          cat.FailGot("must be A, B or C (MIL-F-8785C flight-phase category)");
-      }
-      const Node st = fq.Required("states");
-      st.CheckKeys({"v", "p", "r", "phi"});
-      st.RequireMap();
-      std::vector<std::string> state_names;
-      for (const auto& x : s.plant.states) state_names.push_back(x.name);
-      for (const char* role : {"v", "p", "r", "phi"}) {
-        const Node v = st.Required(role);
-        const std::string name = v.AsString();
-        const auto it = std::find(state_names.begin(), state_names.end(), name);
-        if (it == state_names.end()) v.Fail("unknown plant state '" + name + "'" + Suggest(name, state_names));
-        const auto& unit = s.plant.states[static_cast<std::size_t>(it - state_names.begin())].unit;
-        if (std::string(role) == "phi" && unit != "rad" && unit != "deg")
-          v.Fail("the bank-angle state needs the unit rad or deg (got '" + unit + "')");
-        s.analysis.lateral_states[role] = name;
-      }
-    }
-  }
+  // Output and analysis options.
+  const auto output_names = detail::Names(s.plant.outputs);
+  schema::Key(schema::Map("output", [&](schema::Archive& a) {
+    schema::Serialize(a, s.output, output_names);
+  })).parse(root["output"]);
+  schema::Key(schema::Map("analysis", [&](schema::Archive& a) {
+    schema::Serialize(a, s.analysis, s.plant.states);
+  })).parse(root["analysis"]);
   detail::ParseMission(root, s);  // seed, actuators, sensors, turbulence: loader_mission.cpp
   return s;
 }
@@ -766,12 +636,16 @@ void ParseInputLimits(const Node& cons, const std::vector<std::string>& ins, std
 }
 
 Matrix ParseSquareMatrix(const Node& n, Index size, const char* what) { return ParseSquare(n, size, what); }
-void ParseQpBlock(const Node& qp, QpSpec& spec) { ParseQp(qp, spec); }
+void ParseQpBlock(const Node& qp, QpSpec& spec) {
+  schema::Key(schema::Map("qp", [&](schema::Archive& a) { schema::Serialize(a, spec); })).parse(qp);
+}
 void ParseSignalLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
                        bool per_horizon, bool rate_bounds, SignalLimitsMap& limits) {
   ParseLimits(cons, ins, all, per_horizon, rate_bounds, limits);
 }
-void ParseSoftLimits(const Node& c, SoftLimitsSpec& soft) { ParseSoft(c, soft); }
+void ParseSoftLimits(const Node& c, SoftLimitsSpec& soft) {
+  schema::ParseArchive::ParseKeys(c, [&](schema::Archive& a) { schema::Serialize(a, soft); });
+}
 }  // namespace detail
 
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,

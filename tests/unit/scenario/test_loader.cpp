@@ -118,3 +118,18 @@ TEST_CASE("The effective configuration writes a diagonal weight matrix by its di
   CHECK(l.process_noise(1, 1) == 3.0);
   CHECK(ToYaml(again) == once);
 }
+
+TEST_CASE("Signal names are checked by a loop, not a recursive regex", "[scenario]") {
+  // A 100 000-character name: std::regex recursed once per character and overflowed the stack.
+  std::string text = kMinimal;
+  const std::string huge(100000, 'a');
+  text.replace(text.find("name: delta_a"), 13, "name: " + huge);
+  const Scenario s = LoadScenarioText(text, "s.yaml");
+  CHECK(s.plant.inputs.at(0).name == huge);
+  std::string bad = kMinimal;
+  bad.replace(bad.find("name: delta_a"), 13, "name: " + huge + "-");
+  CHECK(ErrorOf(bad).find("plant.inputs[0].name: must be an identifier (letters, digits, _) (got '" + huge + "-')") !=
+        std::string::npos);
+  CHECK(ErrorOf(kMinimal, {"plant.outputs[0].name=9p"}) ==
+        "--set plant.outputs[0].name=9p: plant.outputs[0].name: must be an identifier (letters, digits, _) (got '9p')");
+}

@@ -1,0 +1,247 @@
+// The scenario schema's archives and non-template keys (schema.hpp).
+#include "scenario/schema.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "scenario/loader.hpp"
+#include "scenario/loader_detail.hpp"
+
+namespace uavmpc::scenario::schema {
+
+std::string Num(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  return fmt::format("{}", v);
+}
+
+std::string Suggest(const std::string& name, const std::vector<std::string>& candidates) {
+  return detail::SuggestName(name, candidates);
+}
+
+bool impl::Contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+Node Archive::node() const {
+  static const detail::Context none;
+  return Node(YAML::Node(YAML::NodeType::Undefined), "", &none, YAML::Mark());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Archives
+
+void ParseArchive::Parse(const Node& node, const Keys& keys) {
+  KeyCollector names;
+  keys(names);
+  node.CheckKeys(names.names);
+  ParseArchive archive(node);
+  keys(archive);
+}
+
+void ParseArchive::ParseKeys(const Node& node, const Keys& keys) {
+  ParseArchive archive(node);
+  keys(archive);
+}
+
+namespace {
+/// Records the keys' names and emission flags without calling their closures.
+class EmitOrder : public Archive {
+ public:
+  void Visit(const Key& key) override {
+    if (key.emitted && key.emit) keys.push_back({key.name, key.emit_after});
+  }
+  std::vector<std::pair<std::string, std::string>> keys;  ///< name, emit_after
+};
+}  // namespace
+
+void EmitArchive::EmitKeys(YAML::Emitter& e, const Keys& keys, bool sorted) {
+  EmitOrder order;
+  keys(order);
+  auto& k = order.keys;
+  const bool reorder = sorted || std::any_of(k.begin(), k.end(), [](const auto& x) { return !x.second.empty(); });
+  if (!reorder) {
+    EmitArchive archive(e);
+    keys(archive);
+    return;
+  }
+  if (sorted) std::stable_sort(k.begin(), k.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < k.size(); ++i) {  // EmitAfter: move each such key behind its anchor
+    if (k[i].second.empty()) continue;
+    auto moved = k[i];
+    const std::string anchor = moved.second;
+    moved.second.clear();
+    k.erase(k.begin() + static_cast<std::ptrdiff_t>(i));
+    const auto at = std::find_if(k.begin(), k.end(), [&](const auto& x) { return x.first == anchor; });
+    k.insert(at == k.end() ? k.end() : at + 1, moved);
+    i = static_cast<std::size_t>(-1);  // rescan: the keys moved
+  }
+  for (const auto& [name, after] : k) {
+    EmitArchive archive(e, &name);
+    keys(archive);
+  }
+}
+
+void EmitArchive::Visit(const Key& key) {
+  if (!key.emitted || !key.emit || (only_ && key.name != *only_)) return;
+  e_ << YAML::Key << key.name << YAML::Value;
+  key.emit(e_);
+}
+
+void EmitArchive::EmitMap(YAML::Emitter& e, const Keys& keys, bool flow, bool sorted) {
+  if (flow) e << YAML::Flow;
+  e << YAML::BeginMap;
+  EmitKeys(e, keys, sorted);
+  e << YAML::EndMap;
+}
+
+void DocArchive::Visit(const Key& key) {
+  if (!key.documented) return;
+  const std::string name = prefix_ + (key.doc_name.empty() ? key.name : key.doc_name);
+  if (key.children && key.meaning.empty()) {
+    DocArchive child(name + ".");
+    key.children(child);
+    rows_.insert(rows_.end(), child.rows_.begin(), child.rows_.end());
+    return;
+  }
+  rows_.push_back({name, key.meaning, key.required ? "(required)" : key.default_text ? key.default_text() : ""});
+}
+
+std::string DocArchive::Markdown() const {
+  std::string out = "| key | meaning | default |\n|---|---|---|\n";
+  for (const auto& r : rows_) out += "| `" + r.key + "` | " + r.meaning + " | " + r.default_text + " |\n";
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Keys
+
+DoubleList::DoubleList(const char* name, std::vector<double>* field) : field_(field) { key_.name = name; }
+
+DoubleList::operator Key() const {
+  Key k = key_;
+  auto* field = field_;
+  const auto check = check_;
+  const bool required = k.required;
+  k.parse = [=](const Node& n) {
+    if (!n.defined()) {
+      if (required) n.Fail("is required but missing");
+      return;
+    }
+    *field = n.AsDoubleList();
+    if (check) check(n, *field);
+  };
+  k.emit = [field](YAML::Emitter& e) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (double x : *field) e << Num(x);
+    e << YAML::EndSeq;
+  };
+  return k;
+}
+
+FixedVector::FixedVector(const char* name, Vector* field, Index size, std::string what)
+    : field_(field), size_(size), what_(std::move(what)) {
+  key_.name = name;
+}
+
+FixedVector::operator Key() const {
+  Key k = key_;
+  auto* field = field_;
+  const Index size = size_;
+  const std::string what = what_;
+  k.parse = [=](const Node& n) {
+    if (!n.defined()) return void(*field = Vector::Zero(size));
+    const auto v = n.AsDoubleList();
+    if (static_cast<Index>(v.size()) != size)
+      n.Fail(fmt::format("must have one entry per {} ({}, got {})", what, size, v.size()));
+    *field = Eigen::Map<const Vector>(v.data(), size);
+    if (!field->allFinite()) n.FailGot("must be finite");
+  };
+  k.emit = [field](YAML::Emitter& e) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (Index i = 0; i < field->size(); ++i) e << Num((*field)(i));
+    e << YAML::EndSeq;
+  };
+  if (!k.default_text) k.default_text = [] { return "zeros"; };
+  return k;
+}
+
+SquareMatrix::SquareMatrix(const char* name, Matrix* field, Index size, std::string what)
+    : field_(field), size_(size), what_(std::move(what)) {
+  key_.name = name;
+}
+
+SquareMatrix::operator Key() const {
+  Key k = key_;
+  auto* field = field_;
+  const Index size = size_;
+  const std::string what = what_;
+  const auto check = check_;
+  const bool required = k.required;
+  k.parse = [=](const Node& n) {
+    if (!n.defined()) {
+      if (required) n.Fail("is required but missing");
+      return;
+    }
+    *field = detail::ParseSquareMatrix(n, size, what.c_str());
+    if (check) check(n, *field);
+  };
+  k.emitted = k.emitted && field_->size() > 0;
+  k.emit = [field](YAML::Emitter& e) { detail::EmitSquare(e, *field); };
+  return k;
+}
+
+NameList::NameList(const char* name, std::vector<std::string>* field, std::vector<std::string> known, std::string what)
+    : field_(field), known_(std::move(known)), what_(std::move(what)) {
+  key_.name = name;
+}
+
+NameList::operator Key() const {
+  Key k = key_;
+  auto* field = field_;
+  const auto known = known_;
+  const auto what = what_;
+  const bool unique = unique_;
+  const auto check = check_;
+  k.parse = [=](const Node& n) {
+    if (!n.defined()) return;
+    n.RequireSequence();
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string name = n.at(i).AsString();
+      if (!impl::Contains(known, name)) n.at(i).Fail("unknown " + what + " '" + name + "'" + Suggest(name, known));
+      if (unique && impl::Contains(*field, name)) n.at(i).FailGot("is listed twice");
+      field->push_back(name);
+    }
+    if (check) check(n, *field);
+  };
+  k.emit = [field](YAML::Emitter& e) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (const auto& x : *field) e << x;
+    e << YAML::EndSeq;
+  };
+  return k;
+}
+
+Map::operator Key() const {
+  Key k = key_;
+  const auto keys = keys_;
+  bool* given = given_;
+  const auto not_map = not_map_;
+  const bool required = k.required;
+  k.parse = [=](const Node& n) {
+    if (given) {
+      *given = n.defined();
+      if (!*given) return;
+    }
+    if (required && !n.defined()) n.Fail("is required but missing");
+    if (!not_map.empty() && n.defined() && !n.is_map()) n.FailGot(not_map);
+    ParseArchive::Parse(n, keys);
+  };
+  if (given_ && !*given_) k.emitted = false;
+  const bool flow = flow_, sorted = sorted_;
+  k.emit = [keys, flow, sorted](YAML::Emitter& e) { EmitArchive::EmitMap(e, keys, flow, sorted); };
+  k.children = keys;
+  return k;
+}
+
+}  // namespace uavmpc::scenario::schema

@@ -1,0 +1,145 @@
+// The schema of the shared blocks (qp, soft limits) and of `simulation`, `output`, `analysis`.
+#include "scenario/schema_blocks.hpp"
+
+#include <fmt/format.h>
+
+namespace uavmpc::scenario::schema {
+
+void Serialize(Archive& a, QpSpec& qp) {
+  a.Visit(Int("max_iterations", &qp.max_iterations).AtLeast(1, "must be >= 1").Doc("active-set iterations per solve"));
+  a.Visit(Double("tolerance", &qp.tolerance).Positive("must be > 0").Doc("primal feasibility tolerance"));
+  a.Visit(Choice<control::QpFallback>("fallback", &qp.fallback,
+                                      {{"hold", control::QpFallback::kHold}, {"clip", control::QpFallback::kClip}},
+                                      "must be 'hold' or 'clip'")
+              .Doc("on an infeasible QP or the iteration limit: `hold` (no move) or `clip` (the unconstrained move "
+                   "clipped to the limits)"));
+}
+
+void Serialize(Archive& a, SoftLimitsSpec& soft) {
+  a.Visit(Bool("soft_output_limits", &soft.soft_output_limits)
+              .Doc("output limits softened by one slack ε ≥ 0 with cost ρ ε + ½σ ε²"));
+  a.Visit(Double("soft_penalty", &soft.soft_penalty).Positive("must be > 0").Doc("ρ (exact penalty) > 0"));
+  a.Visit(Double("soft_quadratic_penalty", &soft.soft_quadratic_penalty).Positive("must be > 0").Doc("σ > 0"));
+}
+
+namespace {
+void Serialize(Archive& a, ode::IntegratorSettings& is) {
+  a.Visit(Choice<ode::Method>("method", &is.method, {{"bdf", ode::Method::kBdf}, {"adams", ode::Method::kAdams}},
+                              "must be 'bdf' or 'adams'")
+              .Doc("CVODE's linear multistep method, `bdf` or `adams`"));
+  a.Visit(Double("rtol", &is.relative_tolerance).Positive("must be > 0").Doc("CVODE's relative tolerance"));
+  a.Visit(Double("atol", &is.absolute_tolerance).Positive("must be > 0").Doc("CVODE's absolute tolerance"));
+  a.Visit(Scalar<long>("max_steps", &is.max_steps)
+              .AtLeast(1, "must be >= 1")
+              .Doc("internal steps per integration interval"));
+  a.Visit(Double("max_step", &is.max_step_size)
+              .AtLeast(0.0, "must be >= 0 s (0: no limit)")
+              .Doc("largest internal step [s]; 0: no limit"));
+}
+}  // namespace
+
+void Serialize(Archive& a, SimulationSpec& sim) {
+  a.Visit(Double("duration", &sim.duration).Required().Positive("must be > 0 s").Doc("T [s] > 0"));
+  a.Visit(Double("sample_time", &sim.sample_time)
+              .Required()
+              .Positive("must be > 0 s")
+              .Check([&sim](const Node& n, const double& dt) {
+                if (dt > sim.duration)
+                  n.Fail(fmt::format("must not exceed the duration {} s (got {})", sim.duration, dt));
+                if (sim.duration / dt > 1e7) n.Fail("gives more than 10^7 samples");
+              })
+              .Doc("Δt [s] > 0, ≤ T: the controller's sample period"));
+  a.Visit(Map("integrator", [&](Archive& b) { Serialize(b, sim.integrator); }));
+}
+
+namespace {
+/// initial_value / final_value: a map output → number.
+Key OutputValues(const char* name, std::map<std::string, double>* field, const std::vector<std::string>& outputs,
+                 const char* meaning) {
+  return Custom(
+             name,
+             [field, outputs](const Node& values) {
+               if (!values.defined()) return;
+               if (!values.is_map()) values.FailGot("must be a map output -> number");
+               for (const auto& key : values.keys()) {
+                 const Node v = values[key];
+                 if (std::find(outputs.begin(), outputs.end(), key) == outputs.end())
+                   v.Fail("unknown output" + Suggest(key, outputs));
+                 (*field)[key] = v.AsFinite();
+               }
+             },
+             [field](YAML::Emitter& e) {
+               e << YAML::BeginMap;
+               for (const auto& [k, v] : *field) e << YAML::Key << k << YAML::Value << Num(v);
+               e << YAML::EndMap;
+             })
+      .EmitIf(!field->empty())
+      .Doc(meaning);
+}
+}  // namespace
+
+void Serialize(Archive& a, OutputSpec& out, const std::vector<std::string>& outputs) {
+  a.Visit(Double("settling_band", &out.settling_band)
+              .Check([](const double& v) { return v > 0 && v < 1; }, "must be between 0 and 1")
+              .Doc("settling band, fraction of the step"));
+  a.Visit(Custom(
+              "rise_limits",
+              [&out](const Node& rise) {
+                if (!rise.defined()) return;
+                const auto v = rise.AsDoubleList();
+                if (v.size() != 2 || !(v[0] >= 0 && v[0] < v[1] && v[1] <= 1))
+                  rise.FailGot("must be [low, high] with 0 <= low < high <= 1");
+                out.rise_low = v[0];
+                out.rise_high = v[1];
+              },
+              [&out](YAML::Emitter& e) {
+                e << YAML::Flow << YAML::BeginSeq << Num(out.rise_low) << Num(out.rise_high) << YAML::EndSeq;
+              })
+              .Doc("`[low, high]` fractions for the rise time")
+              .DefaultText(fmt::format("`[{}, {}]`", Num(out.rise_low), Num(out.rise_high))));
+  a.Visit(Int("dense_subdivisions", &out.dense_subdivisions)
+              .Check([](const int& v) { return v >= 1 && v <= 1000; },
+                     "must be between 1 and 1000 (1: controller samples only)")
+              .Doc("dense output: each sample interval is split into this many equal parts (1–1000) at which the "
+                   "plant is recorded from CVODE's interpolating polynomial (no stop, no re-initialisation: the "
+                   "steps and the sample states are those of a run without dense output); the time-domain indices "
+                   "use that record (1: the samples only)"));
+  a.Visit(
+      OutputValues("initial_value", &out.initial_value, outputs, "map output → explicit y_init of the step indices"));
+  a.Visit(OutputValues("final_value", &out.final_value, outputs, "map output → explicit y_final of the step indices"));
+}
+
+void Serialize(Archive& a, AnalysisSpec& an, const std::vector<SignalInfo>& states) {
+  std::vector<std::string> names;
+  for (const auto& x : states) names.push_back(x.name);
+  a.Visit(Map("flying_qualities", [&](Archive& fq) {
+            fq.Visit(String("category", &an.category)
+                         .OneOf({"A", "B", "C"}, "must be A, B or C (MIL-F-8785C flight-phase category)")
+                         .Doc("MIL-F-8785C flight-phase category `A` (rapid manoeuvring), `B` (cruise, climb, "
+                              "loiter), `C` (take-off, approach, landing); Class I"));
+            fq.Visit(Map("states",
+                         [&](Archive& st) {
+                           for (const char* role : {"v", "p", "r", "phi"}) {
+                             const std::string r = role;
+                             st.Visit(
+                                 String(role, &an.lateral_states[role])
+                                     .Required()
+                                     .Check([names, states, r](const Node& v, const std::string& name) {
+                                       const auto it = std::find(names.begin(), names.end(), name);
+                                       if (it == names.end())
+                                         v.Fail("unknown plant state '" + name + "'" + Suggest(name, names));
+                                       const auto& unit = states[static_cast<std::size_t>(it - names.begin())].unit;
+                                       if (r == "phi" && unit != "rad" && unit != "deg")
+                                         v.Fail("the bank-angle state needs the unit rad or deg (got '" + unit + "')");
+                                     }));
+                           }
+                         })
+                         .Required()
+                         .EmitSorted()
+                         .Doc("map of the lateral roles `v`, `p`, `r`, `phi` (all four) to plant state names "
+                              "(`plant.states`); `phi`'s unit must be `rad` or `deg`")
+                         .DefaultText("(required)"));
+          }).Optional(&an.flying_qualities));
+}
+
+}  // namespace uavmpc::scenario::schema

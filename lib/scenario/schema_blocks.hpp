@@ -1,0 +1,24 @@
+#pragma once
+/// Internal to lib/scenario: the schema of every block (schema.hpp), one Serialize per spec
+/// struct. This list is the scenario's schema; docs/scenario-reference.md's key tables are
+/// generated from it (scenario/reference.hpp).
+#include <string>
+#include <vector>
+
+#include "scenario/scenario.hpp"
+#include "scenario/schema.hpp"
+
+namespace uavmpc::scenario::schema {
+
+// Shared blocks (schema_blocks.cpp).
+void Serialize(Archive& a, QpSpec& qp);
+void Serialize(Archive& a, SoftLimitsSpec& soft);  ///< its keys sit in the enclosing block
+
+// Top-level blocks (schema_blocks.cpp).
+void Serialize(Archive& a, SimulationSpec& sim);
+/// outputs: the plant's output names (initial_value, final_value).
+void Serialize(Archive& a, OutputSpec& out, const std::vector<std::string>& outputs);
+/// states: the plant's states (flying_qualities.states).
+void Serialize(Archive& a, AnalysisSpec& an, const std::vector<SignalInfo>& states);
+
+}  // namespace uavmpc::scenario::schema
