@@ -32,3 +32,6 @@ endif()
 find_program(UAVMPC_CLANG_FORMAT NAMES clang-format-14 clang-format)
 add_test(NAME "format: clang-format-14 finds nothing to change"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh "${UAVMPC_CLANG_FORMAT}" ${PROJECT_SOURCE_DIR})
+# The generated key tables of docs/scenario-reference.md are those of the schema (lib/scenario).
+add_test(NAME "docs: scenario-reference.md matches the schema"
+         COMMAND scenario_reference --check ${PROJECT_SOURCE_DIR}/docs/scenario-reference.md)

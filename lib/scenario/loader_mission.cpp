@@ -1,5 +1,5 @@
-// The top-level blocks of realistic missions (issue 5): seed, actuators, sensors (README
-// "Scenario reference"). Plant saturation (actuators:) is separate from the controller's limits.
+// The top-level blocks of realistic missions (issue 5): seed, actuators, sensors
+// (docs/scenario-reference.md). Plant saturation (actuators:) is separate from the controller's limits.
 #include <fmt/format.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// Signal types of issue 5 (see signals/signal.hpp for their closed forms and README "Scenario
-// reference" for the keys): ramp, exponential, doublet, segments, table.
+// Signal types of issue 5 (see signals/signal.hpp for their closed forms and
+// docs/scenario-reference.md for the keys): ramp, exponential, doublet, segments, table.
 #include <fmt/format.h>
 
 #include <cmath>

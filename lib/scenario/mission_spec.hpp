@@ -1,5 +1,5 @@
 #pragma once
-/// Scenario blocks of realistic missions (issue 5; README "Scenario reference"): `seed`,
+/// Scenario blocks of realistic missions (issue 5; docs/scenario-reference.md): `seed`,
 /// `actuators:` (per input), `sensors:` (per output) and `turbulence:`.
 #include <cstdint>
 #include <limits>

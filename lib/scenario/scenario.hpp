@@ -1,5 +1,5 @@
 #pragma once
-/// The scenario: plain, validated structs read from a YAML file (see README "Scenario reference").
+/// The scenario: plain, validated structs read from a YAML file (docs/scenario-reference.md).
 /// Every field has its default filled in after loading; `uavmpc run --print-config` prints them.
 #include <map>
 #include <optional>

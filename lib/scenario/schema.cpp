@@ -108,8 +108,13 @@ void DocArchive::Visit(const Key& key) {
 }
 
 std::string DocArchive::Markdown() const {
+  auto cell = [](const std::string& text) {  // a | inside a cell would end it
+    std::string out;
+    for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+  };
   std::string out = "| key | meaning | default |\n|---|---|---|\n";
-  for (const auto& r : rows_) out += "| `" + r.key + "` | " + r.meaning + " | " + r.default_text + " |\n";
+  for (const auto& r : rows_) out += "| `" + r.key + "` | " + cell(r.meaning) + " | " + cell(r.default_text) + " |\n";
   return out;
 }
 

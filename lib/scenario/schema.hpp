@@ -49,6 +49,7 @@ struct Key {
   Keys children;                              ///< a nested block: its keys, for the reference table
   std::string meaning;                        ///< the reference table's meaning column (with units)
   std::string doc_name;                       ///< its name in the reference table (default: name)
+  std::function<void(const Node&)> then;      ///< after the parse: checks on the stored value
   std::string emit_after;                     ///< --print-config writes it right after this key of its block
   bool required = false;
   bool emitted = true;     ///< false: --print-config leaves it out
@@ -86,6 +87,8 @@ class KeyBuilder {
   /// --print-config writes it right after `key` (the reference table keeps the declared order).
   Self& EmitAfter(std::string key) { return key_.emit_after = std::move(key), self(); }
   Self& Undocumented() { return key_.documented = false, self(); }
+  /// Runs after the key is parsed (given or not), with its node: a check on the stored value.
+  Self& Then(std::function<void(const Node&)> check) { return key_.then = std::move(check), self(); }
 
  protected:
   Self& self() { return static_cast<Self&>(*this); }
@@ -382,7 +385,11 @@ class ParseArchive : public Archive {
   /// Parses the keys `keys` declares without the unknown-key check (keys of a block whose other
   /// keys are read elsewhere).
   static void ParseKeys(const Node& node, const Keys& keys);
-  void Visit(const Key& key) override { key.parse(node_[key.name]); }
+  void Visit(const Key& key) override {
+    const Node n = node_[key.name];
+    key.parse(n);
+    if (key.then) key.then(n);
+  }
   Node node() const override { return node_; }
   bool parsing() const override { return true; }
 

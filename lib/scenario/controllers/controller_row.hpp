@@ -1,8 +1,9 @@
 #pragma once
 /// The row of a controller type in the registry (scenario/controller_spec.hpp). A type `Foo` is a
 /// plain struct `FooSpec` with `static constexpr const char* kType` (its `controller.type` name)
-/// and its keys; its file lib/scenario/controllers/foo.cpp defines its schema and these overloads:
+/// and its keys; its file lib/scenario/controllers/foo.cpp defines these overloads:
 ///
+///   void Serialize(schema::Archive&, FooSpec&, const ControllerContext&);  // its keys: the schema
 ///   BuiltController BuildController(const FooSpec&, const Scenario&);      // design-time work
 ///   const SignalLimitsMap* EnforcedLimits(const FooSpec&);                 // summary: limits checked
 ///   control::QpFallback FallbackPolicy(const FooSpec&);                    // summary: fallback policy
@@ -21,6 +22,12 @@
 namespace uavmpc::scenario {
 
 struct Scenario;
+namespace schema {
+class Archive;  // lib/scenario's schema (internal)
+}
+/// What a controller's keys depend on: the plant, disturbances and simulation parsed before it
+/// (internal to lib/scenario: controllers/context.hpp).
+struct ControllerContext;
 
 using SignalLimitsMap = std::map<std::string, SignalLimits>;
 

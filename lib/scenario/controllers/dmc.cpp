@@ -8,151 +8,126 @@
 
 #include "core/error.hpp"
 #include "scenario/build.hpp"
+#include "scenario/controllers/context.hpp"
 #include "scenario/loader_detail.hpp"
+#include "scenario/schema_blocks.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {
-
-void ParseController(const Node& c, DmcSpec& d, const Scenario& s, const Node&) {
-  c.CheckKeys({"type", "model_horizon", "prediction_horizon", "control_horizon", "output_weight", "move_weight",
-               "constraints", "soft_output_limits", "soft_penalty", "soft_quadratic_penalty", "estimator",
-               "integrating_outputs", "preview", "model", "qp"});
-  const auto outs = Names(s.plant.outputs), ins = Names(s.plant.inputs);
-  auto all = ins;
-  all.insert(all.end(), outs.begin(), outs.end());
-
-  const Node N = c.Required("model_horizon");
-  d.model_horizon = N.AsInt();
-  if (d.model_horizon < 1) N.FailGot("must be >= 1");
-  const Node P = c["prediction_horizon"];
-  if (P.defined()) d.prediction_horizon = P.AsInt();
-  if (d.prediction_horizon < 1) P.FailGot("must be >= 1");
-  const Node M = c["control_horizon"];
-  if (M.defined()) d.control_horizon = M.AsIntList();
-  if (d.control_horizon.empty()) M.Fail("must be a number or a non-empty list of block lengths");
-  if (d.control_horizon.size() == 1) {
-    if (d.control_horizon[0] < 1) M.FailGot("must be >= 1");
-    if (d.control_horizon[0] > d.prediction_horizon)
-      M.Fail("must not exceed the prediction horizon " + std::to_string(d.prediction_horizon) + " (got " +
-             std::to_string(d.control_horizon[0]) + ")");
-  } else {
-    for (int b : d.control_horizon)
-      if (b < 1) M.FailGot("block lengths must be >= 1");
-  }
-
-  for (const auto& o : outs) d.output_weight[o] = {1.0};
-  PerSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
-    d.output_weight[name] = ParseHorizon(v, false);
-    for (double w : d.output_weight[name])
-      if (w < 0) v.FailGot("output weights must be >= 0");
-  });
-  bool any_positive = false;
-  for (const auto& [name, w] : d.output_weight)
-    for (double x : w) any_positive = any_positive || x > 0;
-  if (!any_positive) c["output_weight"].FailGot("at least one output weight must be > 0");
-  for (const auto& i : ins) d.move_weight[i] = {0.1};
-  PerSignal(c["move_weight"], ins, [&](const std::string& name, const Node& v) {
-    d.move_weight[name] = ParseHorizon(v, false);
-    for (double w : d.move_weight[name])
-      if (!(w > 0)) v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
-  });
-
-  ParseSignalLimits(c["constraints"], ins, all, true, false, d.constraints);
-  ParseSoftLimits(c, d.soft);
-
-  const Node est = c["estimator"];
-  est.CheckKeys({"noise_filter_time_constant", "disturbance_time_constant"});
-  for (const auto& o : outs) d.noise_filter_time_constant[o] = 0.0, d.disturbance_time_constant[o] = 0.0;
-  if (est.defined()) {
-    PerSignal(est["noise_filter_time_constant"], outs, [&](const std::string& name, const Node& v) {
-      d.noise_filter_time_constant[name] = v.AsFinite();
-      if (d.noise_filter_time_constant[name] < 0) v.FailGot("must be >= 0 s");
-    });
-    PerSignal(est["disturbance_time_constant"], outs, [&](const std::string& name, const Node& v) {
-      d.disturbance_time_constant[name] = v.AsFinite();
-      if (d.disturbance_time_constant[name] < 0) v.FailGot("must be >= 0 s");
-    });
-  }
-  const Node integ = c["integrating_outputs"];
-  if (integ.defined()) {
-    integ.RequireSequence();
-    for (std::size_t i = 0; i < integ.size(); ++i) {
-      const std::string name = integ.at(i).AsString();
-      if (std::find(outs.begin(), outs.end(), name) == outs.end())
-        integ.at(i).Fail("unknown output '" + name + "'" + SuggestName(name, outs));
-      d.integrating_outputs.push_back(name);
-    }
-    if (d.model_horizon < 2) N.Fail("must be >= 2 when an output is integrating");
-  }
-  d.preview = c.Bool("preview", true);
-  const Node model = c["model"];
-  if (model.defined()) {
-    model.CheckKeys({"transfer_function", "state_space"});
-    d.model = ParseModelSpec(model, "controller.model");
-    if (ModelInputs(*d.model) != static_cast<Index>(ins.size()) ||
-        ModelOutputs(*d.model) != static_cast<Index>(outs.size()))
-      model.Fail("must have the plant's " + std::to_string(ins.size()) + " inputs and " + std::to_string(outs.size()) +
-                 " outputs");
-  }
-  ParseQpBlock(c["qp"], d.qp);
+void ParseController(const Node& c, DmcSpec& spec, const Scenario& s, const Node& root) {
+  schema::ParseController(c, spec, s, root);
 }
-
-void EmitController(YAML::Emitter& e, const DmcSpec& d, const Scenario&) {
-  e << YAML::Key << "model_horizon" << YAML::Value << d.model_horizon;
-  e << YAML::Key << "prediction_horizon" << YAML::Value << d.prediction_horizon;
-  e << YAML::Key << "control_horizon" << YAML::Value;
-  if (d.control_horizon.size() == 1) {
-    e << d.control_horizon[0];
-  } else {
-    e << YAML::Flow << YAML::BeginSeq;
-    for (int b : d.control_horizon) e << b;
-    e << YAML::EndSeq;
-  }
-  e << YAML::Key << "output_weight" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : d.output_weight) {
-    e << YAML::Key << k << YAML::Value;
-    EmitHorizon(e, v);
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "move_weight" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : d.move_weight) {
-    e << YAML::Key << k << YAML::Value;
-    EmitHorizon(e, v);
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, lim] : d.constraints) {
-    const bool is_input = d.move_weight.count(k) > 0;
-    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginMap;
-    e << YAML::Key << "min" << YAML::Value;
-    EmitHorizon(e, lim.min);
-    e << YAML::Key << "max" << YAML::Value;
-    EmitHorizon(e, lim.max);
-    if (is_input) {
-      e << YAML::Key << "move_max" << YAML::Value;
-      EmitHorizon(e, lim.move_max);
-    }
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap;
-  EmitSoft(e, d.soft);
-  e << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
-  EmitPerName(e, "noise_filter_time_constant", d.noise_filter_time_constant);
-  EmitPerName(e, "disturbance_time_constant", d.disturbance_time_constant);
-  e << YAML::EndMap;
-  e << YAML::Key << "integrating_outputs" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (const auto& o : d.integrating_outputs) e << o;
-  e << YAML::EndSeq;
-  e << YAML::Key << "preview" << YAML::Value << d.preview;
-  if (d.model) {
-    e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
-    EmitModel(e, *d.model);
-    e << YAML::EndMap;
-  }
-  EmitQp(e, d.qp);
-}
-
+void EmitController(YAML::Emitter& e, const DmcSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
 }  // namespace detail
+
+void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
+  using namespace schema;
+  const Node block = a.node();
+  a.Visit(Int("model_horizon", &d.model_horizon)
+              .Required()
+              .AtLeast(1, "must be >= 1")
+              .Doc("N: step-response coefficients S_1…S_N of the model, ZOH at Δt"));
+  a.Visit(Int("prediction_horizon", &d.prediction_horizon).AtLeast(1, "must be >= 1").Doc("P ≥ 1"));
+  a.Visit(Custom(
+              "control_horizon",
+              [&d](const Node& M) {
+                if (M.defined()) d.control_horizon = M.AsIntList();
+                if (d.control_horizon.empty()) M.Fail("must be a number or a non-empty list of block lengths");
+                if (d.control_horizon.size() == 1) {
+                  if (d.control_horizon[0] < 1) M.FailGot("must be >= 1");
+                  if (d.control_horizon[0] > d.prediction_horizon)
+                    M.Fail("must not exceed the prediction horizon " + std::to_string(d.prediction_horizon) + " (got " +
+                           std::to_string(d.control_horizon[0]) + ")");
+                } else {
+                  for (int b : d.control_horizon)
+                    if (b < 1) M.FailGot("block lengths must be >= 1");
+                }
+              },
+              [&d](YAML::Emitter& e) {
+                if (d.control_horizon.size() == 1) return void(e << d.control_horizon[0]);
+                e << YAML::Flow << YAML::BeginSeq;
+                for (int b : d.control_horizon) e << b;
+                e << YAML::EndSeq;
+              })
+              .Doc("M (1 ≤ M ≤ P: free moves at the first M samples), or a list of block lengths (extended or "
+                   "truncated to P)")
+              .DefaultText("`2`"));
+  a.Visit(PerSignal<HorizonValues>("output_weight", &d.output_weight, c.outs,
+                                   [](const Node& v) {
+                                     auto w = detail::ParseHorizon(v, false);
+                                     for (double x : w)
+                                       if (x < 0) v.FailGot("output weights must be >= 0");
+                                     return w;
+                                   })
+              .Form(PerSignalForm::kNumberOrList)
+              .Initial({1.0})
+              .Block()
+              .Then([&d](const Node& n) {
+                bool any_positive = false;
+                for (const auto& [name, w] : d.output_weight)
+                  for (double x : w) any_positive = any_positive || x > 0;
+                if (!any_positive) n.FailGot("at least one output weight must be > 0");
+              })
+              .Doc("ywt ≥ 0 (square-root weight, squared in the cost): a number for every output, or a map output → "
+                   "number or list over the prediction steps (the last repeats)"));
+  a.Visit(PerSignal<HorizonValues>("move_weight", &d.move_weight, c.ins,
+                                   [](const Node& v) {
+                                     auto w = detail::ParseHorizon(v, false);
+                                     for (double x : w)
+                                       if (!(x > 0))
+                                         v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
+                                     return w;
+                                   })
+              .Form(PerSignalForm::kNumberOrList)
+              .Initial({0.1})
+              .Block()
+              .Doc("uwt > 0, the same forms, a list over the moves"));
+  a.Visit(SignalConstraints(&d.constraints, c, true, false));
+  Serialize(a, d.soft);
+  auto time_constant = [](const Node& v) {
+    const double tau = v.AsFinite();
+    if (tau < 0) v.FailGot("must be >= 0 s");
+    return tau;
+  };
+  a.Visit(Map("estimator", [&](Archive& est) {
+    est.Visit(PerSignal<double>("noise_filter_time_constant", &d.noise_filter_time_constant, c.outs, time_constant)
+                  .Form(PerSignalForm::kNumberOrList)
+                  .Initial(0.0)
+                  .Doc("τf [s] ≥ 0 per output (number or map); 0: no filter"));
+    est.Visit(PerSignal<double>("disturbance_time_constant", &d.disturbance_time_constant, c.outs, time_constant)
+                  .Form(PerSignalForm::kNumberOrList)
+                  .Initial(0.0)
+                  .Doc("τd [s] ≥ 0 per output; 0: a step disturbance"));
+  }));
+  a.Visit(NameList("integrating_outputs", &d.integrating_outputs, c.outs, "output")
+              .Then([&d, block](const Node& n) {
+                if (n.defined() && d.model_horizon < 2)
+                  block["model_horizon"].Fail("must be >= 2 when an output is integrating");
+              })
+              .Doc("outputs whose step response is extrapolated linearly beyond N")
+              .DefaultText("none"));
+  a.Visit(Bool("preview", &d.preview).Doc("use future reference samples r(k+j) over the horizon; otherwise r(k)"));
+  a.Visit(Custom(
+              "model",
+              [&d, &c](const Node& model) {
+                if (!model.defined()) return;
+                model.CheckKeys({"transfer_function", "state_space"});
+                d.model = detail::ParseModelSpec(model, "controller.model");
+                if (detail::ModelInputs(*d.model) != static_cast<Index>(c.ins.size()) ||
+                    detail::ModelOutputs(*d.model) != static_cast<Index>(c.outs.size()))
+                  model.Fail("must have the plant's " + std::to_string(c.ins.size()) + " inputs and " +
+                             std::to_string(c.outs.size()) + " outputs");
+              },
+              [&d](YAML::Emitter& e) {
+                e << YAML::BeginMap;
+                detail::EmitModel(e, *d.model);
+                e << YAML::EndMap;
+              })
+              .EmitIf(d.model.has_value())
+              .Doc("the controller's model (`transfer_function` or `state_space`) if it differs from the plant")
+              .DefaultText("the plant's model"));
+  a.Visit(Map("qp", [&](Archive& b) { Serialize(b, d.qp); }));
+}
 
 namespace {
 /// Per-signal horizon values → rows × signals matrix (the last value of each list repeats).

@@ -27,6 +27,7 @@ struct DmcSpec {
   QpSpec qp;
 };
 
+void Serialize(schema::Archive& a, DmcSpec& spec, const ControllerContext& c);
 BuiltController BuildController(const DmcSpec& spec, const Scenario& s);
 const SignalLimitsMap* EnforcedLimits(const DmcSpec& spec);
 control::QpFallback FallbackPolicy(const DmcSpec& spec);

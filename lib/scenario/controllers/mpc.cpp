@@ -10,147 +10,176 @@
 #include "control/mpc/discrete_mpc_controller.hpp"
 #include "core/error.hpp"
 #include "scenario/build.hpp"
-#include "scenario/loader_detail.hpp"
+#include "scenario/controllers/context.hpp"
+#include "scenario/schema_blocks.hpp"
 
 namespace uavmpc::scenario {
-namespace detail {
 namespace {
+using schema::Archive;
+using schema::Node;
+
+/// --print-config of control_horizon: Nc, or the list of block lengths.
+void EmitControlHorizon(YAML::Emitter& e, const MpcSpec& m) {
+  if (m.move_blocks.empty()) return void(e << m.control_horizon);
+  e << YAML::Flow << YAML::BeginSeq;
+  for (const int b : m.move_blocks) e << b;
+  e << YAML::EndSeq;
+}
+
 int PositiveInt(const Node& n, int fallback, int min, const char* what) {
   if (!n.defined()) return fallback;
   const int v = n.AsInt();
   if (v < min) n.FailGot(fmt::format("{} must be >= {}", what, min));
   return v;
 }
-}  // namespace
 
-void ParseController(const Node& c, MpcSpec& m, const Scenario& s, const Node& root) {
-  c.CheckKeys({"type", "prediction_horizon", "control_horizon", "laguerre_pole", "terms", "output_weight",
-               "move_weight", "exponential_weight", "exponential_weighting", "constraints", "constraint_horizon",
-               "soft_output_limits", "soft_penalty", "soft_quadratic_penalty", "preview", "qp"});
-  std::vector<std::string> outs, ins, all;
-  for (const auto& o : s.plant.outputs) outs.push_back(o.name);
-  for (const auto& i : s.plant.inputs) ins.push_back(i.name);
-  all = ins;
-  all.insert(all.end(), outs.begin(), outs.end());
-
-  // What the augmented [Δx; y] model needs: no direct feedthrough, no dead time, no feed-forward.
+/// What the augmented [Δx; y] model needs: no direct feedthrough, no dead time, no feed-forward.
+void CheckPlant(const ControllerContext& c) {
+  const auto& s = c.s;
   const auto& pm = s.plant.model;
   const auto lti = ToLti(pm).model;
   if (!lti.D().isZero(0.0))
-    root["plant"].Fail("the discrete state-space MPC (type: mpc) needs a strictly proper plant (D = 0)");
+    c.root["plant"].Fail("the discrete state-space MPC (type: mpc) needs a strictly proper plant (D = 0)");
   if (pm.kind == ModelSpec::Kind::kTransferFunction
           ? pm.tf.dead_time > 0
           : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
-    root["plant"].Fail("the discrete state-space MPC (type: mpc) does not support plant dead time (use type: dmc)");
+    c.root["plant"].Fail("the discrete state-space MPC (type: mpc) does not support plant dead time (use type: dmc)");
   for (std::size_t i = 0; i < s.disturbances.size(); ++i)
     if (s.disturbances[i].measured)
-      root["disturbances"].at(i)["measured"].Fail(
+      c.root["disturbances"].at(i)["measured"].Fail(
           "the discrete state-space MPC has no feed-forward: measured must be false");
-
-  const Node np = c["prediction_horizon"];
-  m.prediction_horizon = PositiveInt(np, 10, 1, "the prediction horizon Np");
-  if (m.prediction_horizon > 5000) np.FailGot("the prediction horizon Np must be <= 5000 samples");
-  const Node pole = c["laguerre_pole"], terms = c["terms"], nc = c["control_horizon"];
-  if (pole.defined() != terms.defined())
-    (pole.defined() ? pole : terms).Fail("laguerre_pole and terms go together (discrete Laguerre moves, Wang ch. 3)");
-  if (pole.defined()) {
-    if (nc.defined()) nc.Fail("is not used with Laguerre moves (laguerre_pole, terms); remove it");
-    ForEachSignal(pole, ins, [&](const std::string& name, const Node& v) {
-      m.laguerre_pole[name] = v.AsFinite();
-      if (!(m.laguerre_pole[name] >= 0 && m.laguerre_pole[name] < 1))
-        v.FailGot("the discrete Laguerre pole a must lie in [0, 1)");
-    });
-    ForEachSignal(terms, ins, [&](const std::string& name, const Node& v) {
-      m.terms[name] = v.AsInt();
-      if (m.terms[name] < 1 || m.terms[name] > m.prediction_horizon)
-        v.FailGot(fmt::format("the number of Laguerre terms N must lie in [1, Np = {}]", m.prediction_horizon));
-    });
-    for (const auto& i : ins) {
-      if (!m.laguerre_pole.count(i)) pole.Fail("needs a value for input '" + i + "'");
-      if (!m.terms.count(i)) terms.Fail("needs a value for input '" + i + "'");
-    }
-  } else if (nc.is_sequence() && nc.size() != 1) {  // move blocking: block lengths, as dmc's list form
-    m.move_blocks = nc.AsIntList();
-    if (m.move_blocks.empty()) nc.Fail("must be a number Nc or a non-empty list of block lengths");
-    for (std::size_t b = 0; b < m.move_blocks.size(); ++b)
-      if (m.move_blocks[b] < 1) nc.at(b).FailGot("block lengths must be >= 1");
-  } else {  // a number, or a one-element list [Nc] read as Nc (as for dmc)
-    m.control_horizon = PositiveInt(nc.is_sequence() ? nc.at(0) : nc, 3, 1, "the control horizon Nc");
-    if (m.control_horizon > m.prediction_horizon)
-      nc.Fail(
-          fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.control_horizon));
-  }
-  for (const auto& o : outs) m.output_weight[o] = 1.0;
-  ForEachSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
-    m.output_weight[name] = v.AsFinite();
-    if (m.output_weight[name] < 0) v.FailGot("output weights must be >= 0");
-  });
-  bool any_positive = false;
-  for (const auto& [name, w] : m.output_weight) any_positive = any_positive || w > 0;
-  if (!any_positive) c["output_weight"].FailGot("at least one output weight must be > 0");
-  for (const auto& i : ins) m.move_weight[i] = 0.1;
-  ForEachSignal(c["move_weight"], ins, [&](const std::string& name, const Node& v) {
-    m.move_weight[name] = v.AsFinite();
-    if (!(m.move_weight[name] > 0)) v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
-  });
-  const Node alpha = c["exponential_weight"];
-  if (alpha.defined()) m.exponential_weight = alpha.AsFinite();
-  if (!(m.exponential_weight >= 1 && m.exponential_weight <= 10))
-    alpha.FailGot("the exponential weight alpha must lie in [1, 10]");
-  const Node mode = c["exponential_weighting"];
-  if (mode.defined()) {
-    m.exponential_weighting = mode.AsString();
-    if (m.exponential_weighting != "stable" && m.exponential_weighting != "plain")
-      mode.FailGot("must be 'stable' (Wang's modified weights: the DLQR limit is kept) or 'plain'");
-  }
-
-  ParseSignalLimits(c["constraints"], ins, all, false, false, m.constraints);
-  const Node ncon = c["constraint_horizon"];
-  m.constraint_horizon = PositiveInt(ncon, 0, 0, "the constraint horizon");
-  if (m.constraint_horizon > m.prediction_horizon)
-    ncon.Fail(
-        fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon, m.constraint_horizon));
-  ParseSoftLimits(c, m.soft);
-  m.preview = c.Bool("preview", true);
-  ParseQpBlock(c["qp"], m.qp);
 }
+}  // namespace
 
-void EmitController(YAML::Emitter& e, const MpcSpec& m, const Scenario&) {
-  auto per = [&](const char* key, const auto& map) { EmitPerName(e, key, map); };
-  e << YAML::Key << "prediction_horizon" << YAML::Value << m.prediction_horizon;
-  if (m.laguerre_pole.empty()) {
-    e << YAML::Key << "control_horizon" << YAML::Value;
-    if (m.move_blocks.empty()) {
-      e << m.control_horizon;
-    } else {
-      e << YAML::Flow << YAML::BeginSeq;
-      for (const int b : m.move_blocks) e << b;
-      e << YAML::EndSeq;
-    }
-  } else {
-    per("laguerre_pole", m.laguerre_pole);
-    per("terms", m.terms);
-  }
-  per("output_weight", m.output_weight);
-  per("move_weight", m.move_weight);
-  e << YAML::Key << "exponential_weight" << YAML::Value << Num(m.exponential_weight);
-  e << YAML::Key << "exponential_weighting" << YAML::Value << m.exponential_weighting;
-  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, lim] : m.constraints) {
-    const bool is_input = m.move_weight.count(k) > 0;
-    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginMap;
-    e << YAML::Key << "min" << YAML::Value << Num(lim.min[0]) << YAML::Key << "max" << YAML::Value << Num(lim.max[0]);
-    if (is_input) e << YAML::Key << "move_max" << YAML::Value << Num(lim.move_max[0]);
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "constraint_horizon" << YAML::Value << m.constraint_horizon;
-  EmitSoft(e, m.soft);
-  e << YAML::Key << "preview" << YAML::Value << m.preview;
-  EmitQp(e, m.qp);
+namespace detail {
+void ParseController(const Node& c, MpcSpec& spec, const Scenario& s, const Node& root) {
+  schema::ParseController(c, spec, s, root);
 }
-
+void EmitController(YAML::Emitter& e, const MpcSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
 }  // namespace detail
+
+void Serialize(Archive& a, MpcSpec& m, const ControllerContext& c) {
+  using namespace schema;
+  if (a.parsing()) CheckPlant(c);
+  const Node block = a.node();
+  a.Visit(Custom(
+              "prediction_horizon",
+              [&m](const Node& np) {
+                m.prediction_horizon = PositiveInt(np, m.prediction_horizon, 1, "the prediction horizon Np");
+                if (m.prediction_horizon > 5000) np.FailGot("the prediction horizon Np must be <= 5000 samples");
+              },
+              [&m](YAML::Emitter& e) { e << m.prediction_horizon; })
+              .Doc("Np [samples], 1–5000")
+              .DefaultText("`10`"));
+  // Classical (control_horizon: Nc or block lengths) or discrete Laguerre moves (laguerre_pole,
+  // terms); which one is decided here, before either is read.
+  a.Visit(Custom(
+              "control_horizon",
+              [&m, block](const Node& nc) {
+                const Node pole = block["laguerre_pole"], terms = block["terms"];
+                if (pole.defined() != terms.defined())
+                  (pole.defined() ? pole : terms)
+                      .Fail("laguerre_pole and terms go together (discrete Laguerre moves, Wang ch. 3)");
+                if (pole.defined()) {
+                  if (nc.defined()) nc.Fail("is not used with Laguerre moves (laguerre_pole, terms); remove it");
+                } else if (nc.is_sequence() && nc.size() != 1) {  // move blocking: block lengths, as dmc's list form
+                  m.move_blocks = nc.AsIntList();
+                  if (m.move_blocks.empty()) nc.Fail("must be a number Nc or a non-empty list of block lengths");
+                  for (std::size_t b = 0; b < m.move_blocks.size(); ++b)
+                    if (m.move_blocks[b] < 1) nc.at(b).FailGot("block lengths must be >= 1");
+                } else {  // a number, or a one-element list [Nc] read as Nc (as for dmc)
+                  m.control_horizon =
+                      PositiveInt(nc.is_sequence() ? nc.at(0) : nc, m.control_horizon, 1, "the control horizon Nc");
+                  if (m.control_horizon > m.prediction_horizon)
+                    nc.Fail(fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon,
+                                        m.control_horizon));
+                }
+              },
+              [&m](YAML::Emitter& e) { EmitControlHorizon(e, m); })
+              .EmitIf(m.laguerre_pole.empty())
+              .Doc("Nc [samples], 1 ≤ Nc ≤ Np: free moves Δu(k) … Δu(k+Nc−1), later moves zero (Wang ch. 1); or a "
+                   "list of block lengths [b₁, b₂, …] (integers ≥ 1, move blocking as for `dmc`): the input is held "
+                   "inside each block, blocks starting at or beyond Np are dropped and the last kept block extends "
+                   "(or is truncated) to Np; a one-element list [Nc] means Nc. Not with Laguerre moves")
+              .DefaultText("`3`"));
+  a.Visit(PerSignal<double>("laguerre_pole", &m.laguerre_pole, c.ins,
+                            [](const Node& v) {
+                              const double p = v.AsFinite();
+                              if (!(p >= 0 && p < 1)) v.FailGot("the discrete Laguerre pole a must lie in [0, 1)");
+                              return p;
+                            })
+              .EmitIf(!m.laguerre_pole.empty())
+              .Doc("discrete Laguerre moves (Wang ch. 3, §3.2): pole a ∈ [0, 1), a number for every input or a map "
+                   "input → number; Δu_i(k+m) = L_i(m)ᵀη_i over the whole horizon")
+              .DefaultText("none (classical)"));
+  a.Visit(PerSignal<int>("terms", &m.terms, c.ins,
+                         [&m](const Node& v) {
+                           const int n = v.AsInt();
+                           if (n < 1 || n > m.prediction_horizon)
+                             v.FailGot(fmt::format("the number of Laguerre terms N must lie in [1, Np = {}]",
+                                                   m.prediction_horizon));
+                           return n;
+                         })
+              .EmitIf(!m.laguerre_pole.empty())
+              .Then([&m, block, ins = c.ins](const Node& terms) {
+                if (!block["laguerre_pole"].defined()) return;
+                for (const auto& i : ins) {
+                  if (!m.laguerre_pole.count(i)) block["laguerre_pole"].Fail("needs a value for input '" + i + "'");
+                  if (!m.terms.count(i)) terms.Fail("needs a value for input '" + i + "'");
+                }
+              })
+              .Doc("N ∈ [1, Np] Laguerre terms per input (with `laguerre_pole`)")
+              .DefaultText("none"));
+  a.Visit(PerSignal<double>("output_weight", &m.output_weight, c.outs,
+                            [](const Node& v) {
+                              const double w = v.AsFinite();
+                              if (w < 0) v.FailGot("output weights must be >= 0");
+                              return w;
+                            })
+              .Initial(1.0)
+              .Then([&m](const Node& n) {
+                bool any_positive = false;
+                for (const auto& [name, w] : m.output_weight) any_positive = any_positive || w > 0;
+                if (!any_positive) n.FailGot("at least one output weight must be > 0");
+              })
+              .Doc("q ≥ 0 per output (number or map); Q = Cᵀ diag(q) C on [Δx_m; y]"));
+  a.Visit(PerSignal<double>("move_weight", &m.move_weight, c.ins,
+                            [](const Node& v) {
+                              const double w = v.AsFinite();
+                              if (!(w > 0)) v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
+                              return w;
+                            })
+              .Initial(0.1)
+              .Doc("r > 0 per input [1/unit²]: Σ r Δu² (classical), r ηᵀη (Laguerre, Wang's R_L = r I_N)"));
+  a.Visit(
+      Double("exponential_weight", &m.exponential_weight)
+          .Check([](const double& v) { return v >= 1 && v <= 10; }, "the exponential weight alpha must lie in [1, 10]")
+          .Doc("α ∈ [1, 10]: the cost on α^{−j}-scaled variables (Wang ch. 4, §4.4), designed on A/α, B/α "
+               "(bounded predictions for long horizons); 1: none"));
+  a.Visit(
+      String("exponential_weighting", &m.exponential_weighting)
+          .OneOf({"stable", "plain"}, "must be 'stable' (Wang's modified weights: the DLQR limit is kept) or 'plain'")
+          .Doc("`stable`: Q_α = α^{−2}Q + (1 − α^{−2})P_∞, R_α = α^{−2}R with P_∞ the DARE solution of (A, B, "
+               "Q, R) (Wang §4.4): the same DLQR limit and closed loop as α = 1; `plain`: Q, R unchanged (a "
+               "different, possibly unstable, loop)"));
+  a.Visit(SignalConstraints(&m.constraints, c, false, false));
+  a.Visit(Custom(
+              "constraint_horizon",
+              [&m](const Node& ncon) {
+                m.constraint_horizon = PositiveInt(ncon, m.constraint_horizon, 0, "the constraint horizon");
+                if (m.constraint_horizon > m.prediction_horizon)
+                  ncon.Fail(fmt::format("must not exceed the prediction horizon {} (got {})", m.prediction_horizon,
+                                        m.constraint_horizon));
+              },
+              [&m](YAML::Emitter& e) { e << m.constraint_horizon; })
+              .Doc("N_con: limits imposed on Δu(k+j), u(k+j), j < N_con, and y(k+j), 1 ≤ j ≤ N_con (Wang ch. 2, "
+                   "§2.3); 0: Np")
+              .DefaultText("`0`"));
+  Serialize(a, m.soft);
+  a.Visit(
+      Bool("preview", &m.preview).Doc("use the future references r(k+1) … r(k+Np); otherwise r(k) over the horizon"));
+  a.Visit(Map("qp", [&](Archive& b) { Serialize(b, m.qp); }));
+}
 
 control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
   const auto* spec = std::get_if<MpcSpec>(&s.controller);

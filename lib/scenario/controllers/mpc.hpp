@@ -28,6 +28,7 @@ struct MpcSpec {
   QpSpec qp;
 };
 
+void Serialize(schema::Archive& a, MpcSpec& spec, const ControllerContext& c);
 BuiltController BuildController(const MpcSpec& spec, const Scenario& s);
 const SignalLimitsMap* EnforcedLimits(const MpcSpec& spec);
 control::QpFallback FallbackPolicy(const MpcSpec& spec);

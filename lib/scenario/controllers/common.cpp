@@ -1,0 +1,92 @@
+// What the controllers' schemas share: the context and the predictive controllers' constraints.
+#include <fmt/format.h>
+
+#include <limits>
+
+#include "scenario/controllers/context.hpp"
+#include "scenario/loader_detail.hpp"
+
+namespace uavmpc::scenario {
+
+ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root) {
+  ControllerContext c{s, root, detail::Names(s.plant.inputs), detail::Names(s.plant.outputs), {}};
+  c.all = c.ins;
+  c.all.insert(c.all.end(), c.outs.begin(), c.outs.end());
+  return c;
+}
+
+namespace schema {
+const detail::Context* root_context() {
+  static const detail::Context none;
+  return &none;
+}
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// min, max or move_max: a number, or (per_horizon) a list over the horizon.
+Key Limit(const char* name, HorizonValues* field, bool per_horizon, std::function<void(const Node&)> check,
+          std::string meaning, const char* default_text) {
+  return Custom(
+             name,
+             [=](const Node& n) {
+               if (!n.defined()) return;
+               *field = per_horizon ? detail::ParseHorizon(n, true) : HorizonValues{n.AsDouble()};
+               if (check) check(n);
+             },
+             [field](YAML::Emitter& e) { detail::EmitHorizon(e, *field); })
+      .Doc(std::move(meaning))
+      .DefaultText(default_text);
+}
+
+void Serialize(Archive& a, SignalLimits& lim, bool is_input, bool per_horizon, bool rate_bounds) {
+  const char* over = per_horizon ? (is_input ? "; a number or a list over the moves"
+                                             : "; a number or a list over the prediction steps")
+                                 : "";
+  a.Visit(Limit("min", &lim.min, per_horizon, {},
+                std::string(is_input ? "lower limit on u [unit]" : "lower limit on the predicted y") + over,
+                "`-.inf`"));
+  a.Visit(Limit("max", &lim.max, per_horizon, {},
+                std::string(is_input ? "upper limit on u [unit]" : "upper limit on the predicted y") + over, "`.inf`"));
+  if (!is_input) return;
+  if (rate_bounds) {
+    a.Visit(Double("rate_min", &lim.rate_min).AllowInf().Doc("lower limit on u̇ [unit/s]"));
+    a.Visit(Double("rate_max", &lim.rate_max).AllowInf().Doc("upper limit on u̇ [unit/s]"));
+  } else {
+    a.Visit(Limit(
+        "move_max", &lim.move_max, per_horizon,
+        [&lim](const Node& n) {
+          for (double x : lim.move_max)
+            if (!(x > 0)) n.FailGot("must be > 0 (|Δu| per sample; omit it for no limit)");
+        },
+        std::string("|Δu| per sample, > 0") + over, "`.inf`"));
+  }
+}
+}  // namespace
+
+Key SignalConstraints(SignalLimitsMap* limits, const ControllerContext& c, bool per_horizon, bool rate_bounds) {
+  const auto ins = c.ins;
+  return NamedMaps<SignalLimits>(
+             "constraints", limits, c.all,
+             [ins, per_horizon, rate_bounds](Archive& a, SignalLimits& lim, const std::string& name) {
+               const bool is_input = std::find(ins.begin(), ins.end(), name) != ins.end() || name == "<input>";
+               Serialize(a, lim, is_input, per_horizon, rate_bounds);
+             })
+      .Unknown("unknown signal (constraints are keyed by input or output name)")
+      .EveryName()
+      .Check([](const Node& v, SignalLimits& lim, const std::string&) {
+        if (lim.rate_min > lim.rate_max)
+          v.Fail(fmt::format("rate_min must not exceed rate_max (got {} > {})", lim.rate_min, lim.rate_max));
+        const std::size_t rows = std::max(lim.min.size(), lim.max.size());
+        for (std::size_t r = 0; r < rows; ++r) {
+          const double lo = lim.min[std::min(r, lim.min.size() - 1)], hi = lim.max[std::min(r, lim.max.size() - 1)];
+          if (lo > hi) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lo, hi));
+          if (lo == kInf || hi == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
+        }
+      })
+      .DocEntries({{"<input>", "<input>"}, {"<output>", "<output>"}})
+      .DefaultText("none");
+}
+
+}  // namespace schema
+}  // namespace uavmpc::scenario

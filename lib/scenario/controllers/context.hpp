@@ -1,0 +1,59 @@
+#pragma once
+/// Internal to lib/scenario: what a controller's schema (its Serialize) knows of the scenario.
+#include <string>
+#include <vector>
+
+#include "scenario/scenario.hpp"
+#include "scenario/schema.hpp"
+
+namespace uavmpc::scenario {
+
+struct ControllerContext {
+  const Scenario& s;             ///< plant, disturbances, references, simulation (parsed before)
+  detail::Node root;             ///< the scenario's root node while parsing (undefined otherwise)
+  std::vector<std::string> ins;  ///< the plant's input names
+  std::vector<std::string> outs;
+  std::vector<std::string> all;  ///< inputs, then outputs
+  bool parsing() const { return root.defined(); }
+};
+
+/// The context of s (root: undefined for emitting and documenting).
+ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root);
+
+namespace schema {
+/// A context for nodes made outside a parse (always empty).
+const detail::Context* root_context();
+
+/// controller.constraints of dmc, laguerre, mpc: {<input>: {min, max, <rate keys>}, <output>:
+/// {min, max}}, every signal present afterwards. The rate keys of an input are move_max (|Δu| per
+/// sample) or, with rate_bounds, rate_min / rate_max (u̇ [unit/s]). per_horizon: min, max and
+/// move_max may vary over the horizon (a number or a list, `dmc`); otherwise one number each.
+Key SignalConstraints(SignalLimitsMap* limits, const ControllerContext& c, bool per_horizon, bool rate_bounds);
+
+/// The `type` key of the controller block (read by the registry before the block; written by the
+/// emitter before the spec's keys).
+inline Key ControllerTypeKey(const char* type) {
+  return Custom("type", [](const Node&) {}, {}).Doc("`" + std::string(type) + "`").DefaultText("(required)");
+}
+
+/// The controller block c (its type already read) by the spec's schema: unknown keys, then
+/// Serialize's keys.
+template <typename Spec>
+void ParseController(const Node& c, Spec& spec, const Scenario& s, const Node& root) {
+  const auto context = MakeControllerContext(s, root);
+  ParseArchive::Parse(c, [&](Archive& a) {
+    a.Visit(ControllerTypeKey(Spec::kType));
+    Serialize(a, spec, context);
+  });
+}
+
+/// The controller block's keys after `type`.
+template <typename Spec>
+void EmitController(YAML::Emitter& e, const Spec& spec, const Scenario& s) {
+  const auto context = MakeControllerContext(s, Node(YAML::Node(), "", root_context(), YAML::Mark()));
+  auto& mutable_spec = const_cast<Spec&>(spec);  // the archives visit mutable fields; emitting only reads
+  EmitArchive::EmitKeys(e, [&](Archive& a) { Serialize(a, mutable_spec, context); });
+}
+}  // namespace schema
+
+}  // namespace uavmpc::scenario
