@@ -1,7 +1,13 @@
 # The only user of yaml-cpp.
-add_library(uavmpc_scenario loader.cpp yaml_node.cpp emit.cpp build.cpp loader_signals.cpp loader_mission.cpp build_mission.cpp emit_mission.cpp
-            loader_lq.cpp emit_lq.cpp build_lq.cpp schema.cpp schema_blocks.cpp reference.cpp
-            controllers/common.cpp controllers/dmc.cpp controllers/laguerre.cpp controllers/mpc.cpp controllers/lq.cpp controllers/pid.cpp)
+# Public headers: lib/scenario/*.hpp, controllers/*.hpp (no yaml-cpp type in them). Sources and the
+# private headers (yaml_node.hpp, loader_detail.hpp, the schema) are in src/, on the target's
+# private include path only.
+add_library(uavmpc_scenario src/loader.cpp src/yaml_node.cpp src/emit.cpp src/build.cpp src/loader_signals.cpp
+            src/loader_mission.cpp src/build_mission.cpp src/emit_mission.cpp src/loader_lq.cpp src/emit_lq.cpp
+            src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/reference.cpp src/controllers/common.cpp
+            src/controllers/dmc.cpp src/controllers/laguerre.cpp src/controllers/mpc.cpp src/controllers/lq.cpp
+            src/controllers/pid.cpp)
+target_include_directories(uavmpc_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavmpc_scenario PUBLIC uavmpc_core uavmpc_models uavmpc_control uavmpc_sim uavmpc_signals
                       uavmpc_ode PRIVATE uavmpc_dep_yaml uavmpc_dep_fmt)
 

@@ -32,13 +32,13 @@ control::DmcModel BuildDmcModel(const Scenario& s);
 control::DmcSettings BuildDmcSettings(const Scenario& s);
 /// The Laguerre settings of a "laguerre" controller.
 control::LaguerreSettings BuildLaguerreSettings(const Scenario& s);
-/// The design of an "lqr" or "rhlq" controller (controllers/lq.cpp); throws InvalidArgument/NumericalError.
+/// The design of an "lqr" or "rhlq" controller (src/controllers/lq.cpp); throws InvalidArgument/NumericalError.
 control::LqSettings BuildLqSettings(const Scenario& s);
-/// The settings of a "pid" controller (controllers/pid.cpp).
+/// The settings of a "pid" controller (src/controllers/pid.cpp).
 control::PidSettings BuildPidSettings(const Scenario& s);
-/// The Kalman filter of the top-level `estimator:` (build_lq.cpp); nullptr without one.
+/// The Kalman filter of the top-level `estimator:` (src/build_lq.cpp); nullptr without one.
 std::shared_ptr<estimation::KalmanFilter> BuildEstimator(const Scenario& s);
-/// The settings of an "mpc" controller (discrete state-space MPC; controllers/mpc.cpp).
+/// The settings of an "mpc" controller (discrete state-space MPC; src/controllers/mpc.cpp).
 control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s);
 
 struct RunSetup {

@@ -1,9 +1,9 @@
 #pragma once
 /// The controller registry: `ControllerSpec` is the scenario's controller, one alternative per
 /// `controller.type`. This list is the registry's only table; each alternative's row (its keys,
-/// checks, emission, design, summary extras) lives in lib/scenario/controllers/<type>.{hpp,cpp}
-/// (see controllers/controller_row.hpp and docs/scenario-schema.md "Adding a controller type").
-/// The order is the order of "available: …" in the unknown-type message.
+/// checks, emission, design, summary extras) lives in lib/scenario/controllers/<type>.hpp and
+/// src/controllers/<type>.cpp (see controllers/controller_row.hpp and docs/scenario-schema.md "Adding a controller
+/// type"). The order is the order of "available: …" in the unknown-type message.
 #include <string_view>
 #include <variant>
 

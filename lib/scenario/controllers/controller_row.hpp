@@ -1,7 +1,7 @@
 #pragma once
 /// The row of a controller type in the registry (scenario/controller_spec.hpp). A type `Foo` is a
 /// plain struct `FooSpec` with `static constexpr const char* kType` (its `controller.type` name)
-/// and its keys; its file lib/scenario/controllers/foo.cpp defines these overloads:
+/// and its keys; its file lib/scenario/src/controllers/foo.cpp defines these overloads:
 ///
 ///   void Serialize(schema::Archive&, FooSpec&, const ControllerContext&);  // its keys: the schema
 ///   BuiltController BuildController(const FooSpec&, const Scenario&);      // design-time work
@@ -26,7 +26,7 @@ namespace schema {
 class Archive;  // lib/scenario's schema (internal)
 }
 /// What a controller's keys depend on: the plant, disturbances and simulation parsed before it
-/// (internal to lib/scenario: controllers/context.hpp).
+/// (internal to lib/scenario: src/controllers/context.hpp).
 struct ControllerContext;
 
 using SignalLimitsMap = std::map<std::string, SignalLimits>;

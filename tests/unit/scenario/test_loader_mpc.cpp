@@ -1,4 +1,4 @@
-// Scenario schema of `controller.type: mpc` (lib/scenario/controllers/mpc.cpp): defaults, per-signal
+// Scenario schema of `controller.type: mpc` (lib/scenario/src/controllers/mpc.cpp): defaults, per-signal
 // values, the settings handed to the controller, and the --print-config round trip.
 #include <catch2/catch.hpp>
 #include <cmath>

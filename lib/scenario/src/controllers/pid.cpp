@@ -5,8 +5,8 @@
 
 #include "control/pid/pid_controller.hpp"
 #include "core/error.hpp"
+#include "loader_detail.hpp"
 #include "scenario/build.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {

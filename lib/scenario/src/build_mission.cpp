@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "scenario/loader_detail.hpp"
+#include "loader_detail.hpp"
 #include "signals/turbulence.hpp"
 
 namespace uavmpc::scenario::detail {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "scenario/loader_detail.hpp"
+#include "loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "loader_detail.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {

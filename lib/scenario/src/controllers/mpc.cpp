@@ -8,10 +8,10 @@
 #include <limits>
 
 #include "control/mpc/discrete_mpc_controller.hpp"
+#include "controllers/context.hpp"
 #include "core/error.hpp"
 #include "scenario/build.hpp"
-#include "scenario/controllers/context.hpp"
-#include "scenario/schema_blocks.hpp"
+#include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
 namespace {

@@ -3,9 +3,9 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "loader_detail.hpp"
 #include "models/discretize.hpp"
 #include "scenario/build.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
 

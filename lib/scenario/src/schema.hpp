@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "scenario/yaml_node.hpp"
+#include "yaml_node.hpp"
 
 namespace uavmpc::scenario::schema {
 
@@ -446,4 +446,4 @@ std::string Suggest(const std::string& name, const std::vector<std::string>& can
 
 }  // namespace uavmpc::scenario::schema
 
-#include "scenario/schema_impl.hpp"  // the templates' definitions
+#include "schema_impl.hpp"  // the templates' definitions

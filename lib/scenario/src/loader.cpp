@@ -14,11 +14,11 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "loader_detail.hpp"
 #include "models/continuous_lti.hpp"
 #include "scenario/build.hpp"
-#include "scenario/loader_detail.hpp"
-#include "scenario/schema_blocks.hpp"
-#include "scenario/yaml_node.hpp"
+#include "schema_blocks.hpp"
+#include "yaml_node.hpp"
 
 namespace uavmpc::scenario {
 using detail::Context;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include "loader_detail.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "scenario/scenario.hpp"
-#include "scenario/schema.hpp"
+#include "schema.hpp"
 
 namespace uavmpc::scenario::schema {
 

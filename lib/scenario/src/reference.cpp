@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "scenario/controllers/context.hpp"
-#include "scenario/schema_blocks.hpp"
+#include "controllers/context.hpp"
+#include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
 namespace {

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "loader_detail.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {

@@ -1,4 +1,4 @@
-#include "scenario/yaml_node.hpp"
+#include "yaml_node.hpp"
 
 #include <cerrno>
 #include <cmath>

@@ -14,7 +14,7 @@
 
 #include "scenario/build.hpp"
 #include "scenario/scenario.hpp"
-#include "scenario/yaml_node.hpp"
+#include "yaml_node.hpp"
 
 namespace uavmpc::scenario::detail {
 

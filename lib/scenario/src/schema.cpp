@@ -1,12 +1,12 @@
 // The scenario schema's archives and non-template keys (schema.hpp).
-#include "scenario/schema.hpp"
+#include "schema.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
+#include "loader_detail.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::schema {
 

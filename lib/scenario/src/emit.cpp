@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "loader_detail.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_detail.hpp"
-#include "scenario/schema_blocks.hpp"
+#include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {

@@ -9,8 +9,8 @@
 #include "control/laguerre/laguerre_controller.hpp"
 #include "control/laguerre/laguerre_design.hpp"
 #include "core/error.hpp"
+#include "loader_detail.hpp"
 #include "scenario/build.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {

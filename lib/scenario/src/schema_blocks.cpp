@@ -1,5 +1,5 @@
 // The schema of the shared blocks (qp, soft limits) and of `simulation`, `output`, `analysis`.
-#include "scenario/schema_blocks.hpp"
+#include "schema_blocks.hpp"
 
 #include <fmt/format.h>
 

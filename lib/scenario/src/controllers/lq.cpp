@@ -8,8 +8,8 @@
 
 #include "control/lq/lq_controller.hpp"
 #include "core/error.hpp"
+#include "loader_detail.hpp"
 #include "scenario/build.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {

@@ -8,9 +8,9 @@
 #include <variant>
 
 #include "core/error.hpp"
+#include "loader_detail.hpp"
 #include "models/transfer_function.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario {
 namespace {

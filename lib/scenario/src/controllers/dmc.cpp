@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controllers/context.hpp"
 #include "core/error.hpp"
+#include "loader_detail.hpp"
 #include "scenario/build.hpp"
-#include "scenario/controllers/context.hpp"
-#include "scenario/loader_detail.hpp"
-#include "scenario/schema_blocks.hpp"
+#include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
 namespace detail {

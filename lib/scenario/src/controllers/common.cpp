@@ -3,8 +3,8 @@
 
 #include <limits>
 
-#include "scenario/controllers/context.hpp"
-#include "scenario/loader_detail.hpp"
+#include "controllers/context.hpp"
+#include "loader_detail.hpp"
 
 namespace uavmpc::scenario {
 
