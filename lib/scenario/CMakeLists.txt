@@ -1,10 +1,18 @@
 # The only user of yaml-cpp.
-add_library(uavmpc_scenario loader.cpp yaml_node.cpp emit.cpp build.cpp loader_signals.cpp loader_mission.cpp build_mission.cpp emit_mission.cpp
-            loader_lq.cpp emit_lq.cpp build_lq.cpp loader_mpc.cpp)
+# Public headers: lib/scenario/*.hpp, controllers/*.hpp (no yaml-cpp type in them). Sources and the
+# private headers (yaml_node.hpp, loader_detail.hpp, the schema) are in src/, on the target's
+# private include path only.
+add_library(uavmpc_scenario src/loader.cpp src/yaml_node.cpp src/emit.cpp src/build.cpp src/loader_signals.cpp
+            src/loader_mission.cpp src/build_mission.cpp src/emit_mission.cpp src/loader_lq.cpp src/emit_lq.cpp
+            src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/reference.cpp src/controllers/common.cpp
+            src/controllers/dmc.cpp src/controllers/laguerre.cpp src/controllers/mpc.cpp src/controllers/lq.cpp
+            src/controllers/pid.cpp)
+target_include_directories(uavmpc_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavmpc_scenario PUBLIC uavmpc_core uavmpc_models uavmpc_control uavmpc_sim uavmpc_signals
                       uavmpc_ode PRIVATE uavmpc_dep_yaml uavmpc_dep_fmt)
-if(UAVMPC_SANITIZE)
-  # GCC 12 at -O1 with the sanitizers reports -Wmaybe-uninitialized inside libstdc++'s std::regex
-  # (std_function.h), a known false positive of the instrumented code; the Release build is clean.
-  set_source_files_properties(loader.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-endif()
+
+# The generated key tables of docs/scenario-reference.md (docs/scenario-schema.md).
+add_executable(scenario_reference tools/scenario_reference.cpp)
+target_link_libraries(scenario_reference PRIVATE uavmpc_scenario)
+set_target_properties(scenario_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Its sync test ("docs: scenario-reference.md matches the schema") is in tests/CMakeLists.txt.

@@ -1,12 +1,12 @@
-// The top-level blocks of realistic missions (issue 5): seed, actuators, sensors (README
-// "Scenario reference"). Plant saturation (actuators:) is separate from the controller's limits.
+// The top-level blocks of realistic missions (issue 5): seed, actuators, sensors
+// (docs/scenario-reference.md). Plant saturation (actuators:) is separate from the controller's limits.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "loader_detail.hpp"
 #include "scenario/loader.hpp"
-#include "scenario/loader_detail.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {

@@ -1,0 +1,41 @@
+#pragma once
+/// The row of a controller type in the registry (scenario/controller_spec.hpp). A type `Foo` is a
+/// plain struct `FooSpec` with `static constexpr const char* kType` (its `controller.type` name)
+/// and its keys; its file lib/scenario/src/controllers/foo.cpp defines these overloads:
+///
+///   void Serialize(schema::Archive&, FooSpec&, const ControllerContext&);  // its keys: the schema
+///   BuiltController BuildController(const FooSpec&, const Scenario&);      // design-time work
+///   const SignalLimitsMap* EnforcedLimits(const FooSpec&);                 // summary: limits checked
+///   control::QpFallback FallbackPolicy(const FooSpec&);                    // summary: fallback policy
+///   std::vector<std::string> DesignSummary(const FooSpec&, const control::Controller&);  // validate
+///
+/// Every dispatch on the controller is a std::visit over the variant, so a type without one of
+/// them does not compile; nothing falls through to a default type.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/controller.hpp"
+#include "scenario/common_spec.hpp"
+
+namespace uavmpc::scenario {
+
+struct Scenario;
+namespace schema {
+class Archive;  // lib/scenario's schema (internal)
+}
+/// What a controller's keys depend on: the plant, disturbances and simulation parsed before it
+/// (internal to lib/scenario: src/controllers/context.hpp).
+struct ControllerContext;
+
+using SignalLimitsMap = std::map<std::string, SignalLimits>;
+
+/// What BuildController returns: the controller and the design review's warnings (located, one
+/// sentence each).
+struct BuiltController {
+  std::unique_ptr<control::Controller> controller;
+  std::vector<std::string> warnings;
+};
+
+}  // namespace uavmpc::scenario

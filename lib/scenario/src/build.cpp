@@ -1,0 +1,143 @@
+#include "scenario/build.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <variant>
+
+#include "core/error.hpp"
+#include "loader_detail.hpp"
+#include "models/transfer_function.hpp"
+#include "scenario/loader.hpp"
+
+namespace uavmpc::scenario {
+namespace {
+
+Index OutputIndex(const Scenario& s, const std::string& name) {
+  for (std::size_t i = 0; i < s.plant.outputs.size(); ++i)
+    if (s.plant.outputs[i].name == name) return static_cast<Index>(i);
+  throw InvalidArgument("unknown output " + name);
+}
+
+models::ContinuousLti FilterModel(const DisturbanceSpec& d) {
+  if (!d.has_filter) return models::ContinuousLti(Matrix(0, 0), Matrix(0, 1), Matrix(1, 0), Matrix::Ones(1, 1));
+  return ToLti(d.filter).model;
+}
+
+}  // namespace
+
+models::ContinuousLti detail::PlacedDisturbanceFilter(const Scenario& s, const DisturbanceSpec& d) {
+  const auto f = FilterModel(d);
+  const Index ny = static_cast<Index>(s.plant.outputs.size());
+  Matrix E = Matrix::Zero(ny, 1);
+  E(OutputIndex(s, d.output), 0) = 1.0;
+  return models::ContinuousLti(f.A(), f.B(), E * f.C(), E * f.D());
+}
+
+int detail::SignalIndex(const std::vector<SignalInfo>& signals, const std::string& name) {
+  for (std::size_t i = 0; i < signals.size(); ++i)
+    if (signals[i].name == name) return static_cast<int>(i);
+  throw InvalidArgument("unknown signal " + name);
+}
+
+void detail::InputLimitVectors(const Scenario& s, const std::map<std::string, double>& lo,
+                               const std::map<std::string, double>& hi, Vector& u_min, Vector& u_max) {
+  const Index m = static_cast<Index>(s.plant.inputs.size());
+  u_min.resize(m);
+  u_max.resize(m);
+  for (Index i = 0; i < m; ++i) {
+    const auto& name = s.plant.inputs[static_cast<std::size_t>(i)].name;
+    u_min(i) = lo.count(name) ? lo.at(name) : -std::numeric_limits<double>::infinity();
+    u_max(i) = hi.count(name) ? hi.at(name) : std::numeric_limits<double>::infinity();
+  }
+}
+
+LtiWithDelays ToLti(const ModelSpec& spec) {
+  if (spec.kind == ModelSpec::Kind::kTransferFunction) return {models::ToStateSpace(spec.tf), {spec.tf.dead_time}};
+  return {models::ContinuousLti(spec.A, spec.B, spec.C, spec.D), spec.input_delays};
+}
+
+sim::PlantModel BuildPlant(const Scenario& s) {
+  const auto base = ToLti(s.plant.model);
+  models::ContinuousLti big = base.model;
+  std::vector<double> delays = base.input_delays;
+  for (const auto& d : s.disturbances) {
+    const auto placed = detail::PlacedDisturbanceFilter(s, d);
+    // Append the filter as extra states and one extra input; its output adds to y.
+    const auto appended = models::Append(big, placed);
+    const Index ny = big.num_outputs();
+    Matrix T(ny, 2 * ny);
+    T << Matrix::Identity(ny, ny), Matrix::Identity(ny, ny);
+    big = models::ContinuousLti(appended.A(), appended.B(), T * appended.C(), T * appended.D());
+    delays.push_back(d.has_filter && d.filter.kind == ModelSpec::Kind::kTransferFunction ? d.filter.tf.dead_time
+                     : d.has_filter                                                      ? d.filter.input_delays.front()
+                                                                                         : 0.0);
+  }
+  sim::PlantModel p{
+      big, static_cast<Index>(s.plant.inputs.size()), base.model.num_states(), delays, Vector(), s.plant.initial_input,
+      {}};
+  p.initial_state = Vector::Zero(big.num_states());
+  p.initial_state.head(s.plant.initial_state.size()) = s.plant.initial_state;
+  detail::ApplyActuators(s, p);  // build_mission.cpp
+  return p;
+}
+
+RunSetup BuildRun(const Scenario& s) {
+  RunSetup r;
+  try {
+    r.plant = BuildPlant(s);
+    auto built = std::visit([&](const auto& spec) { return BuildController(spec, s); }, s.controller);
+    r.controller = std::move(built.controller);
+    r.warnings = std::move(built.warnings);
+  } catch (const InvalidArgument& e) {
+    throw ScenarioError(s.source, "controller", std::string("the design failed: ") + e.what());
+  } catch (const NumericalError& e) {
+    throw ScenarioError(s.source, "controller", std::string("the design failed: ") + e.what());
+  }
+  for (const auto& o : s.plant.outputs) {
+    r.references.push_back(s.references.at(o.name));
+    r.names.outputs.push_back(o.name);
+  }
+  for (const auto& i : s.plant.inputs) r.names.inputs.push_back(i.name);
+  for (std::size_t j = 0; j < s.disturbances.size(); ++j) {
+    r.disturbances.push_back(s.disturbances[j].signal);
+    r.names.disturbances.push_back(s.disturbances[j].name);
+    if (s.disturbances[j].measured) r.measured.push_back(static_cast<int>(j));
+  }
+  r.settings.duration = s.simulation.duration;
+  r.settings.sample_period = s.simulation.sample_time;
+  r.settings.integrator = s.simulation.integrator;
+  r.settings.dense_subdivisions = s.output.dense_subdivisions;  // indices on the continuous output
+  detail::ApplyMission(s, r);  // sensors, seed, trace columns, turbulence: build_mission.cpp
+  if (s.estimator.enabled) {   // top-level estimator: (build_lq.cpp)
+    try {
+      r.settings.estimator = BuildEstimator(s);
+    } catch (const std::exception& e) {
+      throw ScenarioError(s.source, "estimator", std::string("the Kalman filter design failed: ") + e.what());
+    }
+    for (const auto& x : s.plant.states) r.settings.estimated_states.push_back(x.name);
+  }
+  return r;
+}
+
+std::string_view ControllerType(const ControllerSpec& spec) {
+  return std::visit([](const auto& c) -> std::string_view { return c.kType; }, spec);
+}
+
+const SignalLimitsMap& ControllerLimits(const ControllerSpec& spec) {
+  static const SignalLimitsMap none;
+  const SignalLimitsMap* limits = std::visit([](const auto& c) { return EnforcedLimits(c); }, spec);
+  return limits ? *limits : none;
+}
+
+control::QpFallback ControllerFallback(const ControllerSpec& spec) {
+  return std::visit([](const auto& c) { return FallbackPolicy(c); }, spec);
+}
+
+std::vector<std::string> ControllerDesignSummary(const ControllerSpec& spec, const control::Controller& controller) {
+  return std::visit([&](const auto& c) { return DesignSummary(c, controller); }, spec);
+}
+
+}  // namespace uavmpc::scenario
