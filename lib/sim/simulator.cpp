@@ -6,35 +6,38 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "sim/lti_plant.hpp"
 
 namespace uavmpc::sim {
 namespace {
 
-/// ż = f(z) with z = [x; a]: ẋ = A x + B w_eff, w_eff = w with each actuated control channel
-/// replaced by its actuator state a_i (or by its clipped command when the actuator has no state);
-/// ȧ_i = 0 (hold), s_i (rate-limited slope) or (ū_i − a_i)/τ_i (lag), set per integration piece
-/// (sim/mission.hpp). Without actuators this is ẋ = A x + B w.
+/// ż = f(t, z) with z = [x; a] (x: the plant's nx states, a: one state per actuator with a state):
+///   ẋ = f_plant(t, x, w_eff),   w_eff = w with each actuated control channel replaced by its
+///   actuator state a_i (or by its clipped command ū_c when the actuator has no state);
+///   ȧ_i = 0 (hold), s_i (rate-limited slope) or (ū_i − a_i)/τ_i (lag), set per integration piece
+/// (sim/mission.hpp). Without actuators this is ẋ = f_plant(t, x, w). Jacobian (when the plant
+/// gives ∂f/∂x and ∂f/∂w): [∂f/∂x, ∂f/∂w_c(i) …; 0, diag(0 | −1/τ_i)], else CVODE's difference quotients.
 class PlantOde final : public ode::OdeSystem {
  public:
   enum class Mode { kHold, kSlope, kLag };
-  PlantOde(const models::ContinuousLti& m, std::vector<Index> channels, std::vector<double> taus)
-      : m_(m),
-        nx_(m.num_states()),
+  PlantOde(const Plant& plant, const std::vector<ActuatorModel>& actuators, std::vector<Index> channels)
+      : plant_(plant),
+        nx_(plant.num_states()),
         channels_(std::move(channels)),
-        taus_(std::move(taus)),
-        w_(Vector::Zero(m.num_inputs())),
-        weff_(Vector::Zero(m.num_inputs())),
+        w_(Vector::Zero(plant.num_inputs())),
+        weff_(Vector::Zero(plant.num_inputs())),
+        dfdw_(Matrix::Zero(plant.num_states(), plant.num_inputs())),
         mode_(channels_.size(), Mode::kHold),
         slope_(channels_.size(), 0.0),
-        target_(channels_.size(), 0.0) {}
+        target_(channels_.size(), 0.0) {
+    for (Index c : channels_) taus_.push_back(actuators[static_cast<std::size_t>(c)].time_constant);
+  }
   int dimension() const override { return static_cast<int>(nx_ + static_cast<Index>(channels_.size())); }
-  void Derivative(double, const double* z, double* zdot) override {
-    Eigen::Map<const Vector> xs(z, nx_);
+  void Derivative(double t, const double* z, double* zdot) override {
+    const Eigen::Map<const Vector> xs(z, nx_);
     Eigen::Map<Vector> dx(zdot, nx_);
-    weff_ = w_;
-    for (std::size_t i = 0; i < channels_.size(); ++i) weff_(channels_[i]) = z[nx_ + static_cast<Index>(i)];
-    dx.noalias() = m_.A() * xs;
-    dx.noalias() += m_.B() * weff_;
+    Effective(z);
+    plant_.Derivative(t, xs, weff_, dx);
     for (std::size_t i = 0; i < channels_.size(); ++i) {
       const double a = z[nx_ + static_cast<Index>(i)];
       zdot[nx_ + static_cast<Index>(i)] = mode_[i] == Mode::kHold    ? 0.0
@@ -42,14 +45,17 @@ class PlantOde final : public ode::OdeSystem {
                                                                      : (target_[i] - a) / taus_[i];
     }
   }
-  bool has_jacobian() const override { return true; }
-  void Jacobian(double, const double*, double* J) override {
+  bool has_jacobian() const override { return plant_.has_jacobian(); }
+  void Jacobian(double t, const double* z, double* J) override {
     const Index n = dimension();
-    Eigen::Map<Matrix> jac(J, n, n);
-    jac.topLeftCorner(nx_, nx_) = m_.A();
+    Eigen::Map<Matrix> jac(J, n, n);  // arrives zeroed
+    const Eigen::Map<const Vector> xs(z, nx_);
+    Effective(z);
+    dfdw_.setZero();
+    plant_.Jacobian(t, xs, weff_, jac.topLeftCorner(nx_, nx_), dfdw_);
     for (std::size_t i = 0; i < channels_.size(); ++i) {
       const Index col = nx_ + static_cast<Index>(i);
-      jac.block(0, col, nx_, 1) = m_.B().col(channels_[i]);
+      jac.block(0, col, nx_, 1) = dfdw_.col(channels_[i]);
       if (mode_[i] == Mode::kLag) jac(col, col) = -1.0 / taus_[i];
     }
   }
@@ -61,11 +67,18 @@ class PlantOde final : public ode::OdeSystem {
   }
 
  private:
-  const models::ContinuousLti& m_;
+  /// weff_ = w_ with the actuated channels that have a state replaced by it.
+  void Effective(const double* z) {
+    weff_ = w_;
+    for (std::size_t i = 0; i < channels_.size(); ++i) weff_(channels_[i]) = z[nx_ + static_cast<Index>(i)];
+  }
+
+  const Plant& plant_;
   Index nx_;
-  std::vector<Index> channels_;  ///< model input column of each actuator state
+  std::vector<Index> channels_;  ///< plant input column of each actuator state
   std::vector<double> taus_;
   Vector w_, weff_;
+  Matrix dfdw_;  ///< nx × (nu + nd)
   std::vector<Mode> mode_;
   std::vector<double> slope_, target_;
 };
@@ -85,32 +98,37 @@ Index NumSamples(double duration, double sample_period) {
 }
 
 std::vector<std::string> TraceColumns(const SignalNames& names, const std::vector<std::string>& estimated_states) {
-  std::vector<std::string> c{"t"};
-  for (const auto& y : names.outputs) c.push_back("r_" + y);
-  for (const auto& y : names.outputs) c.push_back("y_" + y);
-  for (const auto& u : names.inputs) c.push_back("u_" + u);
-  for (const auto& u : names.inputs) c.push_back("du_" + u);
-  for (const auto& d : names.disturbances) c.push_back("d_" + d);
-  c.insert(c.end(), {"qp_status", "qp_iterations", "qp_active"});
-  if (names.measured_outputs)
-    for (const auto& y : names.outputs) c.push_back("ym_" + y);
-  if (names.applied_inputs)
-    for (const auto& u : names.inputs) c.push_back("ua_" + u);
-  for (const auto& x : estimated_states) c.push_back("x_" + x);
-  for (const auto& x : estimated_states) c.push_back("xhat_" + x);
-  return c;
+  return TraceLayout(names, estimated_states).columns;
 }
 
 SimulationResult Simulate(const PlantModel& plant, control::Controller& controller,
                           const std::vector<signals::Signal>& references,
                           const std::vector<signals::Signal>& disturbances, const std::vector<int>& measured,
                           const SignalNames& names, const SimulationSettings& settings) {
-  const auto& m = plant.model;
   const Index nu = plant.num_control_inputs;
-  const Index nw = m.num_inputs();
-  const Index nd = nw - nu;
-  const Index ny = m.num_outputs();
-  const Index nx = m.num_states();
+  UAVMPC_DEMAND(nu >= 1 && nu <= plant.model.num_inputs(), "the plant needs at least one control input");
+  PlantSetup setup;
+  setup.plant = std::make_shared<LtiPlant>(plant.model, nu);
+  setup.num_model_states = plant.num_model_states;
+  setup.input_delays = plant.input_delays;
+  setup.initial_state = plant.initial_state;
+  setup.initial_input = plant.initial_input;
+  setup.actuators = plant.actuators;
+  return Simulate(setup, controller, references, disturbances, measured, names, settings);
+}
+
+SimulationResult Simulate(const PlantSetup& setup, control::Controller& controller,
+                          const std::vector<signals::Signal>& references,
+                          const std::vector<signals::Signal>& disturbances, const std::vector<int>& measured,
+                          const SignalNames& names, const SimulationSettings& settings) {
+  UAVMPC_DEMAND(setup.plant != nullptr, "a plant is needed");
+  const Plant& model = *setup.plant;
+  const PlantSetup& plant = setup;
+  const Index nu = model.num_control_inputs();
+  const Index nd = model.num_disturbance_inputs();
+  const Index nw = nu + nd;
+  const Index ny = model.num_outputs();
+  const Index nx = model.num_states();
   UAVMPC_DEMAND(nu >= 1 && nd >= 0, "the plant needs at least one control input");
   UAVMPC_DEMAND(controller.num_inputs() == nu && controller.num_outputs() == ny,
                 "the controller's inputs and outputs must match the plant's");
@@ -151,20 +169,30 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
     }
 
   SimulationResult result;
-  result.trace = Trace(TraceColumns(names, settings.estimated_states), K);
+  // Trace: the simulator's columns, then the plant's recorded signals, then each hook's columns.
+  std::vector<std::vector<std::string>> hook_columns;
+  std::vector<Vector> hook_out;
+  for (const auto& hook : settings.hooks) {
+    UAVMPC_DEMAND(hook != nullptr, "a sample hook is null");
+    hook_columns.push_back(hook->columns());
+    hook_out.push_back(Vector::Zero(static_cast<Index>(hook_columns.back().size())));
+  }
+  const TraceLayout layout(names, settings.estimated_states, model.recorded_names(), hook_columns);
+  const Index col_rec = layout.recorded;
+  const Index n_rec = static_cast<Index>(model.recorded_names().size());
+  const std::vector<Index>& col_hook = layout.hooks;
+  result.trace = Trace(layout.columns, K);
   Trace& trace = result.trace;
   auto& stats = result.stats;
   stats.step_time_us.resize(static_cast<std::size_t>(K));
 
   // Actuators: the channels with a state, their models, and the position clip of every channel.
   std::vector<Index> act_channel;
-  std::vector<double> act_tau;
   std::vector<int> act_index(static_cast<std::size_t>(nu), -1);  // control channel → actuator state
   for (Index c = 0; c < static_cast<Index>(plant.actuators.size()); ++c) {
     if (!plant.actuators[static_cast<std::size_t>(c)].has_state()) continue;
     act_index[static_cast<std::size_t>(c)] = static_cast<int>(act_channel.size());
     act_channel.push_back(c);
-    act_tau.push_back(plant.actuators[static_cast<std::size_t>(c)].time_constant);
   }
   const Index na = static_cast<Index>(act_channel.size());
   auto clip = [&](Index c, double v) {
@@ -173,7 +201,7 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
     return std::min(std::max(v, a.min), a.max);
   };
 
-  PlantOde ode_system(m, act_channel, act_tau);
+  PlantOde ode_system(model, plant.actuators, act_channel);
   ode::CvodeIntegrator integrator(ode_system, settings.integrator);
   Vector x = plant.initial_state.size() ? plant.initial_state : Vector::Zero(nx);
   UAVMPC_DEMAND(x.size() == nx, "initial_state must have one entry per plant state");
@@ -207,7 +235,7 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
   std::vector<double> events;
   events.reserve(static_cast<std::size_t>(nw) * 4 + static_cast<std::size_t>(msub) + 2);
 
-  Vector y(ny), ym(ny), w_now(nw), weff(nw), meas_d(static_cast<Index>(measured.size()));
+  Vector y(ny), ym(ny), w_now(nw), weff(nw), meas_d(static_cast<Index>(measured.size())), rec(n_rec);
   const Index col_r = 1, col_y = 1 + ny, col_u = 1 + 2 * ny, col_du = col_u + nu, col_d = col_du + nu,
               col_status = col_d + nd, col_ym = col_status + 3, col_ua = col_ym + (names.measured_outputs ? ny : 0);
   const bool wants_state = controller.wants_plant_state();
@@ -220,6 +248,7 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
                     (estimator != nullptr && n_est == model_states && estimator->num_states() == model_states),
                 "an estimator needs one state name per plant model state");
   if (estimator) estimator->Reset();
+  for (const auto& hook : settings.hooks) hook->Reset();
   const Index col_x = col_ua + (names.applied_inputs ? nu : 0), col_xhat = col_x + n_est;
   // Dense output on the fine grid (see DenseRecord).
   UAVMPC_DEMAND(settings.dense_subdivisions >= 1, "dense_subdivisions must be >= 1");
@@ -305,8 +334,7 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
     for (Index c = 0; c < nu; ++c) w_now(c) = applied(c, tk - 1e-12 * dt, k - 1);
     for (Index c = nu; c < nw; ++c) w_now(c) = Dist(c - nu, k * msub);
     effective(w_now, z, weff);
-    y.noalias() = m.C() * z.head(nx);
-    y.noalias() += m.D() * weff;
+    model.Output(tk, z.head(nx), weff, y);
     for (std::size_t i = 0; i < measured.size(); ++i) meas_d(static_cast<Index>(i)) = Dist(measured[i], k * msub);
     ym = y;
     for (Index o = 0; o < static_cast<Index>(settings.sensors.size()); ++o) {
@@ -318,6 +346,15 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
     }
 
     record(tk, y, z, weff);
+    if (n_rec > 0) {
+      model.Record(tk, z.head(nx), weff, rec);
+      for (Index i = 0; i < n_rec; ++i) trace.at(k, col_rec + i) = rec(i);
+    }
+    for (std::size_t h = 0; h < settings.hooks.size(); ++h) {  // the outer loop: may rewrite the reference window
+      Vector& out = hook_out[h];
+      settings.hooks[h]->OnSample(k, tk, z.head(nx), R.middleCols(k, preview + 1), out);
+      for (Index i = 0; i < out.size(); ++i) trace.at(k, col_hook[h] + i) = out(i);
+    }
     if (estimator) {  // x̂(k|k) from the measurement the controller sees, ym(t_k), and u(t_{k−1})
       const Vector& xhat = estimator->Update(ym, u_prev);
       if (wants_state) controller.ObservePlantState(xhat);
@@ -419,8 +456,7 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
           const double tp = dense_time(sub);
           const Vector& zp = Before(tstart, tp) ? integrator.Interpolate(std::min(tp, tend), tend) : z;
           effective(w, zp, weff);
-          y_dense.noalias() = m.C() * zp.head(nx);
-          y_dense.noalias() += m.D() * weff;
+          model.Output(tp, zp.head(nx), weff, y_dense);
           record(tp, y_dense, zp, weff);
         }
         z = integrator.AdvanceTo(tend);

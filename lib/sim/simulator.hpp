@@ -1,17 +1,21 @@
 #pragma once
-/// The closed-loop simulator: at each sample t_k = kΔt, k = 0 … K (K = round-down of T/Δt):
-///   measure y(t_k) → controller u(t_k) → hold u over [t_k, t_{k+1}) → integrate the plant (CVODE).
+/// The closed-loop simulator (docs/simulator.md): at each sample t_k = kΔt, k = 0 … K − 1
+/// (K = fix(T/Δt) + 1):
+///   measure y(t_k) → sample hooks → estimate x̂(k|k) → controller u(t_k) → record the trace row →
+///   hold u over [t_k, t_{k+1}) and integrate the plant to t_{k+1} (CVODE).
 ///
-/// The plant is one continuous LTI ODE whose inputs are w = [u; d] (nu control inputs, nd
-/// disturbance inputs; disturbance filters such as the paper's Y_d(s) are states of this ODE):
-///   ẋ = A x + B w,  y = C x + D w.
+/// The plant is any sim::Plant (sim/plant.hpp) with inputs w = [u; d] (nu control inputs, nd
+/// disturbance inputs): ẋ = f(t, x, w), y = g(t, x, w); sim::LtiPlant is ẋ = A x + B w,
+/// y = C x + D w, its disturbance filters such as the paper's Y_d(s) being states of A. The
+/// simulator appends one ODE state per actuator with a state (sim/mission.hpp).
 /// Input dead times θ_c delay channel c of w: the plant sees w_c(t − θ_c), still piecewise
 /// constant, so the integrator also stops exactly at every delayed switching instant.
 ///
-/// Measurement convention (legacy cmpc): row k of the trace is t = kΔt; y(t_k) = C x(t_k) +
-/// D_u u_applied(t_k⁻) + D_d d(t_k) — exogenous disturbances act at the sample instant, the control
-/// input computed from y(t_k) cannot; u is the value held over [kΔt, (k+1)Δt); d(t) is sampled at
-/// t_k and held over the sample.
+/// Measurement convention (legacy cmpc): row k of the trace is t = kΔt; y(t_k) = g(t_k, x(t_k),
+/// [u_applied(t_k⁻); d(t_k)]), for the LTI plant C x(t_k) + D_u u_applied(t_k⁻) + D_d d(t_k) —
+/// exogenous disturbances act at the sample instant, the control input computed from y(t_k)
+/// cannot; u_applied is the input after the dead times and the actuators; u is the command held
+/// over [kΔt, (k+1)Δt); d(t) is sampled at t_k and held over the sample.
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,7 +26,9 @@
 #include "ode/cvode_integrator.hpp"
 #include "signals/signal.hpp"
 #include "sim/mission.hpp"
+#include "sim/plant.hpp"
 #include "sim/trace.hpp"
+#include "sim/trace_layout.hpp"
 
 namespace uavmpc::sim {
 
@@ -38,10 +44,15 @@ struct PlantModel {
   std::vector<ActuatorModel> actuators;
 };
 
-struct SignalNames {
-  std::vector<std::string> outputs, inputs, disturbances;
-  bool applied_inputs = false;    ///< add ua_<u> columns (the applied input, after the actuator)
-  bool measured_outputs = false;  ///< add ym_<y> columns (the measurement the controller sees)
+/// Any plant (sim/plant.hpp) with the simulator's input chain: dead times, actuators, x(0), u(0⁻).
+struct PlantSetup {
+  std::shared_ptr<const Plant> plant;  ///< inputs [u (nu); d (nd)], outputs y (ny)
+  Index num_model_states = -1;         ///< the first states are the plant model's (−1: all)
+  std::vector<double> input_delays;    ///< per plant input, [s] (empty: none)
+  Vector initial_state;                ///< x(0) (empty: zero)
+  Vector initial_input;                ///< u before t = 0 (empty: zero)
+  /// Per control input (empty: ideal actuators); one ODE state per actuator with a state.
+  std::vector<ActuatorModel> actuators;
 };
 
 struct SimulationSettings {
@@ -64,14 +75,18 @@ struct SimulationSettings {
   /// With an estimator: the plant model's state names; the trace then carries x_<s> (truth) and
   /// xhat_<s> (the estimate x̂(k|k)) after the qp columns.
   std::vector<std::string> estimated_states;
+  /// Called at every sample after the measurement and before the controller (sim/plant.hpp), in
+  /// this order; Reset at the start of every simulation. Their columns() come last in the trace.
+  std::vector<std::shared_ptr<SampleHook>> hooks;
 };
 
 /// The plant recorded on the fine grid t = t_k + jΔt/n, j = 0 … n−1 (and the last sample):
-/// P = (K−1)·n + 1 points. The integrator stops exactly at every point (CVODE stop time, no
-/// re-initialisation: the input is constant between switching instants), so these are integrated
-/// values, not interpolated ones. At a sample instant the row equals the trace's (y(t_k) with the
-/// measurement convention); at an interior point y(t) = C x(t) + D w(t) with the input w applied
-/// at t (held command, dead times included).
+/// P = (K−1)·n + 1 points. The interior points are read from CVODE's interpolating polynomial
+/// (CvodeIntegrator::Interpolate: no stop and no re-initialisation there, so the steps and the
+/// sample states are those of a run without dense output); the integrator still stops at the
+/// switching instants of the input and of the actuators. At a sample instant the row equals the
+/// trace's (y(t_k) with the measurement convention); at an interior point y(t) = g(t, x(t), w(t))
+/// with the input w applied at t (held command, dead times and actuators included).
 struct DenseRecord {
   int subdivisions = 1;  ///< n
   Vector t;              ///< P
@@ -109,11 +124,16 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
                           const std::vector<signals::Signal>& references,
                           const std::vector<signals::Signal>& disturbances, const std::vector<int>& measured,
                           const SignalNames& names, const SimulationSettings& settings);
+/// The same closed loop for any plant (the PlantModel overload runs an LtiPlant through it). The
+/// trace has TraceColumns(names, settings.estimated_states), then plant->recorded_names(), then
+/// each hook's columns().
+SimulationResult Simulate(const PlantSetup& plant, control::Controller& controller,
+                          const std::vector<signals::Signal>& references,
+                          const std::vector<signals::Signal>& disturbances, const std::vector<int>& measured,
+                          const SignalNames& names, const SimulationSettings& settings);
 
-/// Column names of the trace: t, r_<y>, y_<y>, u_<u>, du_<u>, d_<d>, qp_status, qp_iterations, qp_active,
-/// then ym_<y> (names.measured_outputs) and ua_<u> (names.applied_inputs), then with an estimator
-/// x_<s>… and xhat_<s>…. u is the command, ua the input applied at t_k⁺ (after saturation, with the
-/// actuator state a(t_k) where there is one).
+/// Column names of the trace without plant-recorded or hook columns: TraceLayout(names,
+/// estimated_states).columns (sim/trace_layout.hpp).
 std::vector<std::string> TraceColumns(const SignalNames& names, const std::vector<std::string>& estimated_states = {});
 
 }  // namespace uavmpc::sim
