@@ -13,7 +13,7 @@
 
 #include "app.hpp"
 #include "exit_codes.hpp"
-#include "io/analyze.hpp"
+#include "io/src/report_json.hpp"
 #include "scenario/loader.hpp"
 
 namespace uavmpc::app {
@@ -146,7 +146,7 @@ void RegisterAnalyze(CLI::App& app, Context& ctx) {
     ctx.action = [opt, &ctx] {
       const scenario::Scenario s = scenario::LoadScenarioFile(opt->scenario, opt->overrides);
       std::vector<std::string> warnings;
-      const json report = io::AnalyzeScenario(s, ctx.command_line, opt->loop_matrices, &warnings);
+      const json report = io::AnalyzeScenarioJson(s, ctx.command_line, opt->loop_matrices, &warnings);
       for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
       if (opt->json_output)
         Emit("-", report.dump(2) + "\n");

@@ -14,7 +14,7 @@
 #include "app.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
-#include "io/summary.hpp"
+#include "io/src/report_json.hpp"
 
 namespace uavmpc::app {
 namespace {
@@ -83,7 +83,7 @@ int Metrics(const Options& o) {
   opt.settling_threshold = o.settling_band;
   opt.rise_low = o.rise_limits[0];
   opt.rise_high = o.rise_limits[1];
-  json out = io::StepIndices(t, r, y, y_init, y_final, opt);
+  json out = io::StepIndicesJson(t, r, y, y_init, y_final, opt);
   out["file"] = o.path;
   out["column"] = ycol;
   out["rows"] = t.size();

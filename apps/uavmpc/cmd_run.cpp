@@ -1,6 +1,8 @@
 // uavmpc run SCENARIO [-o trace.csv] [--summary summary.json] [--set k=v]... [--print-config] [-v]
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <memory>
 
@@ -20,8 +22,7 @@ struct RunOptions {
   bool print_config = false, verbose = false, json_lines = false;
 };
 
-void PrintReport(const scenario::Scenario& s, const io::RunOutput& out) {
-  const auto& json = out.summary;
+void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nlohmann::json& json) {
   const auto& trace = out.result.trace;
   fmt::print(
       stderr, "{}: {} samples of {} s, QP solved {} / infeasible {} / fallbacks {}, controller step mean {:.3g} us\n",
@@ -48,10 +49,11 @@ int Run(const RunOptions& o, const Context& ctx) {
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
   // Format everything first, then write: no partial output on error.
   const std::string csv = o.trace_path.empty() ? "" : io::FormatTraceCsv(out.result.trace);
-  const std::string summary = o.summary_path.empty() ? "" : out.summary.dump(o.json_lines ? -1 : 2) + "\n";
+  const nlohmann::json summary_doc = nlohmann::json::parse(out.summary_json);
+  const std::string summary = o.summary_path.empty() ? "" : summary_doc.dump(o.json_lines ? -1 : 2) + "\n";
   if (!o.trace_path.empty()) Emit(o.trace_path, csv);
   if (!o.summary_path.empty()) Emit(o.summary_path, summary);
-  if (o.verbose) PrintReport(s, out);
+  if (o.verbose) PrintReport(s, out, summary_doc);
   return kOk;
 }
 

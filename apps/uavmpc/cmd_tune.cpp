@@ -4,6 +4,7 @@
 // Controller design by time- and frequency-domain indices (lib/batch/tune.hpp has the specs and
 // the metrics, lib/batch/optimize.hpp the algorithms and their references).
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <memory>
@@ -50,12 +51,13 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
   const batch::TuneResult r = batch::RunTune(o);
 
   // Outputs: every file formatted in memory, each written atomically.
-  if (!c.report.empty()) Emit(c.report, r.report.dump(2) + "\n");
+  const nlohmann::json report = nlohmann::json::parse(r.report_json);
+  if (!c.report.empty()) Emit(c.report, report.dump(2) + "\n");
   if (!c.history.empty()) Emit(c.history, r.history_csv);
   if (!c.output.empty() && !r.tuned_yaml.empty()) Emit(c.output, r.tuned_yaml);
 
   if (!c.quiet) {
-    const auto& j = r.report;
+    const auto& j = report;
     fmt::print("tune {}: {} ({}), {} evaluation(s), {}\n", c.scenario, j["algorithm"]["name"].get<std::string>(),
                j["algorithm"]["nlopt"].get<std::string>(), j["evaluations"].get<long>(),
                j["nlopt_result"]["name"].get<std::string>());

@@ -2,7 +2,7 @@
 /// JSON helpers shared by the subcommands' reports.
 #include <nlohmann/json.hpp>
 
-#include "io/analyze.hpp"
+#include "io/src/report_json.hpp"
 
 namespace uavmpc::app {
 

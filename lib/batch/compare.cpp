@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -209,7 +211,7 @@ CompareResult RunCompare(const CompareOptions& o) {
     try {
       const io::RunOutput out = io::RunScenario(scenarios[i], o.command_line);
       e.status = "ok";
-      e.kpis = FlattenSummary(out.summary);
+      e.kpis = FlattenSummary(out.summary_json);
       if (!o.dir.empty()) {
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -217,7 +219,7 @@ CompareResult RunCompare(const CompareOptions& o) {
         io::WriteFileAtomic((dir / "scenario.yaml").string(), out.effective_yaml);
         e.trace_path = (dir / "trace.csv").string();
         io::WriteFileAtomic(e.trace_path, io::FormatTraceCsv(out.result.trace));
-        io::WriteFileAtomic((dir / "summary.json").string(), out.summary.dump(2) + "\n");
+        io::WriteFileAtomic((dir / "summary.json").string(), nlohmann::json::parse(out.summary_json).dump(2) + "\n");
       }
     } catch (const IoError&) {
       throw;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 #include <unordered_map>
@@ -289,11 +290,12 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
       for (const auto& x : out.warnings) w += "warning: " + x + "\n";
       io::WriteFileAtomic((dir / "warnings.txt").string(), w);
     }
-    io::WriteFileAtomic((dir / "summary.json").string(), out.summary.dump(2) + "\n");  // last: "finished"
+    io::WriteFileAtomic((dir / "summary.json").string(),
+                        nlohmann::json::parse(out.summary_json).dump(2) + "\n");  // last: "finished"
     st.status = "ok";
     st.exit_code = kPointOk;
     st.warnings = static_cast<int>(out.warnings.size());
-    st.kpis = FlattenSummary(out.summary);
+    st.kpis = FlattenSummary(out.summary_json);
     return st;
   } catch (...) {
     auto [code, msg] = Classify(std::current_exception());
@@ -335,12 +337,11 @@ PointStatus ReadPointStatus(const std::string& point_dir) {
   }
   if (fs::exists(dir / "summary.json", ec)) {
     try {
-      const auto j = nlohmann::json::parse(ReadText((dir / "summary.json").string()));
+      st.kpis = FlattenSummary(ReadText((dir / "summary.json").string()));
       st.status = "ok";
       st.exit_code = kPointOk;
-      st.kpis = FlattenSummary(j);
       return st;
-    } catch (const nlohmann::json::exception&) {
+    } catch (const InvalidArgument&) {
       // a truncated file (an external job killed while writing): treat as not finished
     }
   }

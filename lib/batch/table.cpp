@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace uavmpc::batch {
 namespace {
@@ -28,9 +31,18 @@ void Walk(const nlohmann::json& node, const std::string& path, Kpis& out) {
 
 bool IsMetadata(const std::string& key) { return key == "scenario" || key == "provenance"; }
 
+nlohmann::json ParseSummary(const std::string& text) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidArgument(std::string("the run summary is not valid JSON: ") + e.what());
+  }
+}
+
 }  // namespace
 
-Kpis FlattenSummary(const nlohmann::json& summary) {
+Kpis FlattenSummary(const std::string& summary_json) {
+  const nlohmann::json summary = ParseSummary(summary_json);
   Kpis out;
   if (!summary.is_object()) return out;
   auto signals = [&](const char* group) {
@@ -55,7 +67,8 @@ Kpis FlattenSummary(const nlohmann::json& summary) {
   return out;
 }
 
-std::string KpiName(const nlohmann::json& summary, const std::string& full_path) {
+std::string KpiName(const std::string& summary_json, const std::string& full_path) {
+  const nlohmann::json summary = ParseSummary(summary_json);
   for (const char* group : {"outputs.", "inputs."}) {
     const std::string g(group);
     if (full_path.rfind(g, 0) != 0) continue;

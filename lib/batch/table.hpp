@@ -1,6 +1,6 @@
 #pragma once
-/// KPI tables: the summary JSON of a run flattened to named numbers, and the CSV cells of the
-/// sweep and comparison tables.
+/// KPI tables: the summary JSON (text, io::RunOutput::summary_json) of a run flattened to named numbers, and the CSV
+/// cells of the sweep and comparison tables.
 ///
 /// Flattening (FlattenSummary), generic so that new summary keys appear without code changes:
 ///  * every top-level object of the summary except `scenario` and `provenance` (metadata) is walked;
@@ -16,7 +16,6 @@
 /// CSV (RFC 4180): cells with a comma, quote, CR or LF are quoted, quotes doubled. Numbers are
 /// written in the shortest form that reads back to the same double; NaN (undefined, JSON null, or
 /// a KPI the row does not have) is an EMPTY cell.
-#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,11 +24,12 @@ namespace uavmpc::batch {
 
 using Kpis = std::vector<std::pair<std::string, double>>;
 
-Kpis FlattenSummary(const nlohmann::json& summary);
+/// Throws InvalidArgument if summary_json is not JSON (e.g. a file truncated while written).
+Kpis FlattenSummary(const std::string& summary_json);
 
 /// `outputs.p.rise_time` → `p.rise_time` for a summary whose outputs include p (what FlattenSummary
 /// would name it); other names unchanged.
-std::string KpiName(const nlohmann::json& summary, const std::string& full_path);
+std::string KpiName(const std::string& summary_json, const std::string& full_path);
 
 std::string CsvCell(const std::string& text);
 std::string CsvNumber(double v);

@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "io/analyze.hpp"
 #include "io/runner.hpp"
+#include "io/src/report_json.hpp"
 #include "io/summary.hpp"
 #include "scenario/loader.hpp"
 #include "uavmpc_version.hpp"
@@ -150,10 +151,10 @@ Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source
                      const std::vector<std::string>& overrides, bool with_margins) {
   const scenario::Scenario s = scenario::LoadScenarioText(scenario_text, source, overrides);
   const io::RunOutput run = io::RunScenario(s, "");
-  Kpis metrics = FlattenSummary(run.summary);
+  Kpis metrics = FlattenSummary(run.summary_json);
   if (with_margins) {
     std::vector<std::string> warnings;
-    const json report = io::AnalyzeScenario(s, "", false, &warnings);
+    const json report = io::AnalyzeScenarioJson(s, "", false, &warnings);
     for (auto& m : MarginMetrics(report["linear"])) metrics.push_back(std::move(m));
   }
   return metrics;
@@ -308,7 +309,7 @@ TuneResult RunTune(const TuneOptions& o) {
   // --- the results ---
   TuneResult out;
   out.feasible = res.best_feasible;
-  json& j = out.report;
+  json j;
   j["format"] = "uavmpc-tune-1";
   j["scenario"] = {{"name", base.name}, {"file", o.scenario_path}, {"hash_fnv1a64", io::Fnv1a64(base_yaml)}};
   j["provenance"] = {{"tool", "uavmpc"},
@@ -391,6 +392,7 @@ TuneResult RunTune(const TuneOptions& o) {
       bo.push_back(out.best_overrides[i]);
     j["best_overrides"] = bo;
   }
+  out.report_json = j.dump();
   return out;
 }
 

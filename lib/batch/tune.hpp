@@ -25,7 +25,6 @@
 /// A point is infeasible when its run fails (ScenarioError, NumericalError) or the objective or a
 /// requirement's metric is undefined (NaN, e.g. a settling time of a run that never settles) or the
 /// objective is infinite; NLopt then sees a large finite penalty (OptimizeOptions::penalty).
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,7 +81,7 @@ Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source
 bool IsMarginMetric(const std::string& name);
 
 struct TuneResult {
-  nlohmann::json report;    ///< the --report JSON
+  std::string report_json;  ///< the --report JSON (compact text)
   std::string tuned_yaml;   ///< the best point's effective scenario (empty if no point ran)
   std::string history_csv;  ///< the --history CSV
   bool feasible = false;    ///< the best point meets every requirement

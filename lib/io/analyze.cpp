@@ -1,6 +1,8 @@
 // The `uavmpc analyze` report (io/analyze.hpp); moved verbatim from apps/uavmpc/cmd_analyze.cpp.
 #include "io/analyze.hpp"
 
+#include "io/src/report_json.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -68,8 +70,8 @@ json ModeJson(const analysis::Mode& m) {
 
 }  // namespace
 
-json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_line, bool loop_matrices,
-                     std::vector<std::string>* warnings) {
+json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command_line, bool loop_matrices,
+                         std::vector<std::string>* warnings) {
   json report;
   report["scenario"] = {{"name", s.name}, {"file", s.source}};
   report["provenance"] = {{"tool", "uavmpc"},
@@ -265,6 +267,11 @@ json AnalyzeScenario(const scenario::Scenario& s, const std::string& command_lin
     report["flying_qualities"] = fq;
   }
   return report;
+}
+
+std::string AnalyzeScenario(const scenario::Scenario& s, const std::string& command_line, bool loop_matrices,
+                            std::vector<std::string>* warnings) {
+  return AnalyzeScenarioJson(s, command_line, loop_matrices, warnings).dump();
 }
 
 }  // namespace uavmpc::io

@@ -15,7 +15,7 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
   out.result = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances, setup.measured,
                              setup.names, setup.settings);
   const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
-  out.summary = BuildSummary(s, out.result, prov);
+  out.summary_json = BuildSummary(s, out.result, prov);
   return out;
 }
 

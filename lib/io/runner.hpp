@@ -1,7 +1,6 @@
 #pragma once
 /// One run of a scenario in process: build, simulate, summarise. Thread-safe (no shared state),
 /// so batch tools may call it from several threads.
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -13,7 +12,7 @@ namespace uavmpc::io {
 struct RunOutput {
   std::string effective_yaml;         ///< the scenario as run (scenario::ToYaml)
   sim::SimulationResult result;       ///< trace and statistics
-  nlohmann::json summary;             ///< BuildSummary(...)
+  std::string summary_json;           ///< BuildSummary(...): the run summary as compact JSON text
   std::vector<std::string> warnings;  ///< design review warnings (located)
 };
 

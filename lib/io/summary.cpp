@@ -1,5 +1,7 @@
 #include "io/summary.hpp"
 
+#include "io/src/report_json.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -33,8 +35,8 @@ nlohmann::json Violation(const Vector& t, const Vector& y, double limit, bool up
 }
 }  // namespace
 
-nlohmann::json StepIndices(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
-                           const analysis::StepInfoOptions& opt) {
+nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
+                               const analysis::StepInfoOptions& opt) {
   nlohmann::json out;
   const auto si = analysis::ComputeStepInfo(t, y, y_init, y_final, opt);
   out["rise_time"] = Num(si.rise_time);
@@ -96,7 +98,7 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::Simulat
     out["initial_value_source"] = iv != s.output.initial_value.end() ? "scenario" : "y(0)";
     out["final_value_source"] = fv != s.output.final_value.end() ? "scenario" : "reference";
     if (t.size() >= 2) {
-      const json idx = StepIndices(td, rd, yd, y_init, y_final, opt);
+      const json idx = StepIndicesJson(td, rd, yd, y_init, y_final, opt);
       for (auto it = idx.begin(); it != idx.end(); ++it) out[it.key()] = it.value();
       if (use_dense) out["at_samples"] = StepIndices(t, r, y, y_init, y_final, opt);
       json lim = json::object();
@@ -145,8 +147,8 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::Simulat
   return j;
 }
 
-nlohmann::json BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,
-                            const Provenance& provenance) {
+nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
+                                const Provenance& provenance) {
   using nlohmann::json;
   const auto& trace = result.trace;
   const auto& stats = result.stats;
@@ -207,6 +209,16 @@ nlohmann::json BuildSummary(const scenario::Scenario& s, const sim::SimulationRe
                      {"error_test_failures", is.error_test_failures},
                      {"reinitialisations", is.reinitialisations}};
   return j;
+}
+
+std::string StepIndices(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
+                        const analysis::StepInfoOptions& opt) {
+  return StepIndicesJson(t, r, y, y_init, y_final, opt).dump();
+}
+
+std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,
+                         const Provenance& provenance) {
+  return BuildSummaryJson(s, result, provenance).dump();
 }
 
 }  // namespace uavmpc::io

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "batch/compare.hpp"
@@ -56,7 +57,7 @@ TEST_CASE("Summary flattening is generic: new keys appear, null is NaN, metadata
     "qp": {"solved": 12, "fallback_policy": "hold"},
     "margins": {"gain_db": 12.5, "stable": true, "crossings": [1.5, 2.5]}
   })");
-  const Kpis k = FlattenSummary(j);
+  const Kpis k = FlattenSummary(j.dump());
   CHECK(Get(k, "p.settling_time") == 0.35);
   CHECK(std::isnan(Get(k, "p.rise_time")));
   CHECK(Get(k, "delta_a.control_effort") == 103.5);
@@ -73,9 +74,9 @@ TEST_CASE("Summary flattening is generic: new keys appear, null is NaN, metadata
   CHECK(k.back().first.rfind("margins.", 0) == 0);
   // a signal named like a top-level key keeps its full path
   const auto clash = nlohmann::json::parse(R"({"outputs": {"qp": {"iae": 1}}, "qp": {"solved": 2}})");
-  CHECK(Get(FlattenSummary(clash), "outputs.qp.iae") == 1);
-  CHECK(KpiName(clash, "outputs.qp.iae") == "outputs.qp.iae");
-  CHECK(KpiName(j, "outputs.p.iae") == "p.iae");
+  CHECK(Get(FlattenSummary(clash.dump()), "outputs.qp.iae") == 1);
+  CHECK(KpiName(clash.dump(), "outputs.qp.iae") == "outputs.qp.iae");
+  CHECK(KpiName(j.dump(), "outputs.p.iae") == "p.iae");
 }
 
 TEST_CASE("CSV cells are quoted per RFC 4180 and read back", "[batch]") {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "batch/grid.hpp"
@@ -214,7 +215,7 @@ TEST_CASE("Tune on paper Fig. 4 matches a dense sweep of the log-scaled move wei
   o.max_evals = 40;
   const TuneResult t = RunTune(o);
   REQUIRE(t.feasible);
-  const auto& j = t.report;
+  const auto j = nlohmann::json::parse(t.report_json);
   CHECK(j["parameters"][0]["scale"] == "log10");
   CHECK(j["parameters"][0]["start"].get<double>() == 1.0);  // the scenario's value
   CHECK(j["history"][0]["parameters"]["controller.move_weight"].get<double>() == 1.0);
@@ -276,8 +277,8 @@ TEST_CASE("Tune rejects unknown keys, non-numeric keys, unknown metrics and cons
   o = base();
   o.parameters = {ParseTuneParameter("controller.prediction_horizon=10:60")};
   const auto t = RunTune(o);
-  CHECK(t.report["parameters"][0]["integer"].get<bool>());
-  for (const auto& h : t.report["history"]) {
+  CHECK(nlohmann::json::parse(t.report_json)["parameters"][0]["integer"].get<bool>());
+  for (const auto& h : nlohmann::json::parse(t.report_json)["history"]) {
     const double p = h["parameters"]["controller.prediction_horizon"].get<double>();
     CHECK(p == std::round(p));
   }

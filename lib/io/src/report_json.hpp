@@ -1,0 +1,43 @@
+#pragma once
+/// The JSON documents of io (run summary, analyze report) as nlohmann::json values, for the
+/// implementation files of io, batch and the app. Not a public header: the public API (io/*.hpp,
+/// batch/*.hpp) carries these documents as JSON text so that no third-party type but Eigen appears
+/// in it (issue 12, item 6); a library user parses the text with any JSON reader.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/step_metrics.hpp"
+#include "core/types.hpp"
+#include "io/summary.hpp"
+#include "scenario/scenario.hpp"
+#include "sim/simulator.hpp"
+
+namespace uavmpc::io {
+
+/// A matrix as a JSON array of rows (r × c → [[…c…] × r]), as MATLAB/Octave jsondecode reads it.
+nlohmann::json MatrixRows(const Matrix& m);
+
+/// The report's number encoding: ±inf as the strings "inf" / "-inf" (a margin without crossing),
+/// NaN as null, finite values as numbers; ReportValue reads it back (booleans as 1/0, anything
+/// else NaN).
+nlohmann::json ReportNumber(double v);
+double ReportValue(const nlohmann::json& j);
+
+/// What io::StepIndices, io::BuildSummary and io::AnalyzeScenario return as text (same arguments).
+nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
+                               const analysis::StepInfoOptions& opt);
+nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
+                                const Provenance& provenance);
+nlohmann::json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command_line, bool loop_matrices,
+                                   std::vector<std::string>* warnings);
+
+/// The time-domain part of the summary (also `uavmpc analyze`'s): `metrics_computed_on`,
+/// `dense_output`, `outputs.<y>` (step and integral indices on the dense record when the run has
+/// one, else on the samples; `at_samples`: the same on the controller samples; `limits.min/max`:
+/// largest violation and its total duration for each output limit of the controller) and
+/// `inputs.<u>` (control effort ∫u² of the held input, Σ|Δu|, time in saturation, limit and
+/// move-limit violations). Undefined values are null.
+nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::SimulationResult& result);
+
+}  // namespace uavmpc::io
