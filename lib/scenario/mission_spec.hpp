@@ -26,8 +26,9 @@ struct SensorSpec {
   double quantization = 0.0;  ///< [output unit], 0: none
 };
 
-/// How one gust enters a state-space plant through the air-relative terms (uav_domain.md
-/// "Coupling"): B column −gain·A[:, state], the rows of the `exclude` states (kinematic terms) zeroed.
+/// How one gust enters a state-space plant through the air-relative terms (docs/missions.md,
+/// "Gusts on a state-space plant"): B column −gain·A[:, state], the rows of the `exclude` states (kinematic terms)
+/// zeroed.
 struct GustCoupling {
   std::string state;
   std::vector<std::string> exclude;

@@ -32,10 +32,10 @@ void ApplyActuators(const Scenario& s, sim::PlantModel& plant) {
       if (a.computation_delay) plant.input_delays[i] += s.simulation.sample_time;
     }
   }
-  // Turbulence coupling into a state-space plant (uav_domain.md "Coupling"): the aerodynamic terms
-  // act on air-relative motion, x_s − g, so gust g adds the input column −gain·A[:, s] with the
-  // kinematic rows (exclude) zeroed; e.g. for eq. 48: v_g → −A[:, v], p_g → −A[:, p] without the
-  // φ row, r_g → −A[:, r] without the v (U₀ r) and φ rows.
+  // Turbulence coupling into a state-space plant (docs/missions.md, "Gusts on a state-space plant"): the aerodynamic
+  // terms act on air-relative motion, x_s − g, so gust g adds the input column −gain·A[:, s] with the kinematic rows
+  // (exclude) zeroed; e.g. for eq. 48: v_g → −A[:, v], p_g → −A[:, p] without the φ row, r_g → −A[:, r] without the v
+  // (U₀ r) and φ rows.
   if (s.mission.turbulence && !s.mission.turbulence->coupling.empty()) {
     const auto& big = plant.model;
     const Matrix& A0 = s.plant.model.A;

@@ -128,7 +128,7 @@ void ParseMission(const Node& root, Scenario& s) {
         tn.FailGot(fmt::format("must divide the sample time {} s into a whole number of periods", dt));
       t.noise_sample_time = dt / std::round(ratio);
     } else {
-      t.noise_sample_time = dt / std::ceil(dt / 0.01 - 1e-9);  // ≤ 0.01 s (uav_domain.md)
+      t.noise_sample_time = dt / std::ceil(dt / 0.01 - 1e-9);  // ≤ 0.01 s (docs/missions.md, "Exact discretisation")
     }
     if (tb["fade_in"].defined()) t.fade_in = NonNegative(tb["fade_in"], "s (0: none)");
     const Node cp = tb["coupling"];

@@ -1,5 +1,5 @@
-// MIL-F-8785C levels (uav_domain.md §3 tables) and mode identification on the open-loop eq. 48
-// lateral model of the Trainer-60 (modes listed in uav_domain.md §3).
+// MIL-F-8785C levels (docs/analysis.md, "Flying qualities") and mode identification on the open-loop eq. 48
+// lateral model of the Trainer-60 (modes listed in docs/analysis.md).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -37,7 +37,7 @@ TEST_CASE("Eq. 48 open-loop lateral modes: roll, spiral and Dutch roll identifie
   CHECK(m.dutch_roll_wn == Approx(38.29).margin(5e-3));
   CHECK(m.dutch_roll_zeta == Approx(0.0775).margin(5e-5));
   CHECK(m.dutch_roll_zeta_wn == Approx(2.969).margin(5e-4));
-  // uav_domain.md §3: Dutch roll Level 2, roll mode Level 1, spiral worse than Level 3 (cat. B).
+  // docs/analysis.md, "Flying qualities": Dutch roll Level 2, roll mode Level 1, spiral worse than Level 3 (cat. B).
   const auto fq = GradeFlyingQualities(FlightPhase::kB, m, std::nullopt);
   CHECK(fq.dutch_roll == 2);
   CHECK(fq.roll_mode == 1);
@@ -101,7 +101,8 @@ TEST_CASE("MIL-F-8785C tables: boundaries of every level", "[analysis][fq]") {
   CHECK(GradeTimeToBank(P::kC, 1.8) == 2);
   CHECK(GradeTimeToBank(P::kC, 2.6) == 3);
   CHECK(GradeTimeToBank(P::kC, std::nan("")) == 4);  // never reached
-  // uav_domain.md §3: aileron-step time to bank 1.17 s (30°, cat. C) and 1.50 s (60°, cat. B): Level 1.
+  // docs/analysis.md, "Flying qualities": aileron-step time to bank 1.17 s (30°, cat. C) and 1.50 s (60°, cat. B):
+  // Level 1.
   CHECK(GradeTimeToBank(P::kC, 1.17) == 1);
   CHECK(GradeTimeToBank(P::kB, 1.50) == 1);
   // MIL-F-9490D.

@@ -119,7 +119,7 @@ TEST_CASE("Paper Fig. 4 loop on the exact plant: no mismatch, monotone, u → r/
   }
   CHECK(run.y.back() == Approx(5.0).epsilon(1e-9));
   CHECK(run.u.back() == Approx(5.0 / K).epsilon(1e-9));
-  // Within 2 % of 5 deg/s after a few samples (step_response_mpc.md).
+  // Within 2 % of 5 deg/s after a few samples (docs/algorithms.md, DMC).
   CHECK(std::abs(run.y[4] - 5.0) < 0.1);
   // Plant = model and no disturbance: the prediction of y(k) is exact at every sample.
   DmcController c2(PaperModel(), PaperSettings());
