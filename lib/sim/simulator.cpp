@@ -3,87 +3,261 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 
+#include "actuator_bank.hpp"
 #include "core/error.hpp"
+#include "dense_recorder.hpp"
+#include "input_schedule.hpp"
+#include "plant_ode.hpp"
+#include "sensor_bank.hpp"
 #include "sim/lti_plant.hpp"
 
 namespace uavmpc::sim {
 namespace {
 
-/// ż = f(t, z) with z = [x; a] (x: the plant's nx states, a: one state per actuator with a state):
-///   ẋ = f_plant(t, x, w_eff),   w_eff = w with each actuated control channel replaced by its
-///   actuator state a_i (or by its clipped command ū_c when the actuator has no state);
-///   ȧ_i = 0 (hold), s_i (rate-limited slope) or (ū_i − a_i)/τ_i (lag), set per integration piece
-/// (sim/mission.hpp). Without actuators this is ẋ = f_plant(t, x, w). Jacobian (when the plant
-/// gives ∂f/∂x and ∂f/∂w): [∂f/∂x, ∂f/∂w_c(i) …; 0, diag(0 | −1/τ_i)], else CVODE's difference quotients.
-class PlantOde final : public ode::OdeSystem {
+using detail::Before;
+
+/// r(t_k) for k = 0 … columns − 1: ny × columns (the run and the controller's preview).
+Matrix ReferenceTable(const std::vector<signals::Signal>& references, Index columns, double dt) {
+  Matrix R(static_cast<Index>(references.size()), columns);
+  for (Index k = 0; k < R.cols(); ++k)
+    for (Index o = 0; o < R.rows(); ++o) R(o, k) = references[static_cast<std::size_t>(o)].Evaluate(SampleTime(k, dt));
+  return R;
+}
+
+void Count(const control::StepInfo& info, SimulationStats& stats) {
+  switch (info.status) {
+    case control::StepStatus::kUnconstrained:
+      ++stats.unconstrained;
+      break;
+    case control::StepStatus::kSolved:
+      ++stats.qp_solved;
+      break;
+    case control::StepStatus::kMaxIterations:
+      ++stats.qp_max_iterations;
+      break;
+    case control::StepStatus::kInfeasible:
+      ++stats.qp_infeasible;
+      break;
+  }
+  if (info.fallback) ++stats.fallbacks;
+  if (info.slack > 1e-9) ++stats.qp_soft_active;
+  stats.qp_iterations_total += info.iterations;
+  stats.qp_iterations_max = std::max(stats.qp_iterations_max, info.iterations);
+}
+
+std::vector<std::vector<std::string>> HookColumns(const std::vector<std::shared_ptr<SampleHook>>& hooks) {
+  std::vector<std::vector<std::string>> columns;
+  for (const auto& hook : hooks) columns.push_back(hook->columns());
+  return columns;
+}
+
+/// One closed-loop run (simulator.hpp): the loop's state between samples and its phases, called
+/// in this order at every sample t_k: Measure, RunHooks, Estimate, Control, Record, Integrate.
+/// Everything is sized in the constructor; the phases do not allocate.
+class ClosedLoop {
  public:
-  enum class Mode { kHold, kSlope, kLag };
-  PlantOde(const Plant& plant, const std::vector<ActuatorModel>& actuators, std::vector<Index> channels)
-      : plant_(plant),
-        nx_(plant.num_states()),
-        channels_(std::move(channels)),
-        w_(Vector::Zero(plant.num_inputs())),
-        weff_(Vector::Zero(plant.num_inputs())),
-        dfdw_(Matrix::Zero(plant.num_states(), plant.num_inputs())),
-        mode_(channels_.size(), Mode::kHold),
-        slope_(channels_.size(), 0.0),
-        target_(channels_.size(), 0.0) {
-    for (Index c : channels_) taus_.push_back(actuators[static_cast<std::size_t>(c)].time_constant);
+  ClosedLoop(const PlantSetup& setup, control::Controller& controller, const std::vector<signals::Signal>& references,
+             const std::vector<signals::Signal>& disturbances, const std::vector<int>& measured,
+             const SignalNames& names, const SimulationSettings& settings)
+      : plant_(*setup.plant),
+        controller_(controller),
+        settings_(settings),
+        measured_(measured),
+        nx_(plant_.num_states()),
+        nu_(plant_.num_control_inputs()),
+        ny_(plant_.num_outputs()),
+        model_states_(setup.num_model_states < 0 ? nx_ : setup.num_model_states),
+        dt_(settings.sample_period),
+        K_(NumSamples(settings.duration, dt_)),
+        preview_(controller.preview_length()),
+        R_(ReferenceTable(references, K_ + preview_, dt_)),
+        schedule_(nu_, setup.input_delays, dt_, settings.disturbance_substeps, K_,
+                  setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_), disturbances),
+        layout_(names, settings.estimated_states, plant_.recorded_names(), HookColumns(settings.hooks)),
+        actuators_(setup.actuators, nu_),
+        sensors_(settings.sensors, settings.seed),
+        ode_(plant_, actuators_),
+        integrator_(ode_, settings.integrator),
+        dense_(result_.dense, settings.dense_subdivisions, K_, model_states_, nu_, ny_),
+        z_(nx_ + actuators_.num_states()),
+        u_prev_(setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_)),
+        y_(ny_),
+        ym_(ny_),
+        w_(plant_.num_inputs()),
+        weff_(plant_.num_inputs()),
+        meas_d_(static_cast<Index>(measured.size())),
+        recorded_(static_cast<Index>(plant_.recorded_names().size())),
+        y_dense_(ny_) {
+    result_.trace = Trace(layout_.columns, K_);
+    result_.stats.step_time_us.resize(static_cast<std::size_t>(K_));
+    for (const auto& hook : settings.hooks)
+      hook_out_.push_back(Vector::Zero(static_cast<Index>(hook->columns().size())));
+    events_.reserve(schedule_.reserve_events());
+    z_.head(nx_) = setup.initial_state.size() ? setup.initial_state : Vector::Zero(nx_);
+    actuators_.Initialize(u_prev_, z_.tail(actuators_.num_states()));
+    if (settings.estimator) settings.estimator->Reset();
+    for (const auto& hook : settings.hooks) hook->Reset();
+    integrator_.Reset(0.0, z_);
   }
-  int dimension() const override { return static_cast<int>(nx_ + static_cast<Index>(channels_.size())); }
-  void Derivative(double t, const double* z, double* zdot) override {
-    const Eigen::Map<const Vector> xs(z, nx_);
-    Eigen::Map<Vector> dx(zdot, nx_);
-    Effective(z);
-    plant_.Derivative(t, xs, weff_, dx);
-    for (std::size_t i = 0; i < channels_.size(); ++i) {
-      const double a = z[nx_ + static_cast<Index>(i)];
-      zdot[nx_ + static_cast<Index>(i)] = mode_[i] == Mode::kHold    ? 0.0
-                                          : mode_[i] == Mode::kSlope ? slope_[i]
-                                                                     : (target_[i] - a) / taus_[i];
+
+  Index num_samples() const { return K_; }
+
+  /// y(t_k) = g(t_k, x(t_k), w_eff(t_k)) with the measurement convention (simulator.hpp): control
+  /// inputs applied just before t_k, disturbances d(t_k); then the sensors, the measured
+  /// disturbances, the dense row at t_k and the plant's recorded signals.
+  void Measure(Index k) {
+    tk_ = SampleTime(k, dt_);
+    schedule_.AtMeasurement(k, tk_, w_);
+    actuators_.Applied(w_, a(), weff_);
+    plant_.Output(tk_, x(), weff_, y_);
+    for (std::size_t i = 0; i < measured_.size(); ++i)
+      meas_d_(static_cast<Index>(i)) = schedule_.SampleDisturbance(measured_[i], k);
+    sensors_.Measure(y_, ym_);
+    dense_.Add(tk_, y_, z_, weff_);
+    if (recorded_.size() > 0) {
+      plant_.Record(tk_, x(), weff_, recorded_);
+      for (Index i = 0; i < recorded_.size(); ++i) result_.trace.at(k, layout_.recorded + i) = recorded_(i);
     }
   }
-  bool has_jacobian() const override { return plant_.has_jacobian(); }
-  void Jacobian(double t, const double* z, double* J) override {
-    const Index n = dimension();
-    Eigen::Map<Matrix> jac(J, n, n);  // arrives zeroed
-    const Eigen::Map<const Vector> xs(z, nx_);
-    Effective(z);
-    dfdw_.setZero();
-    plant_.Jacobian(t, xs, weff_, jac.topLeftCorner(nx_, nx_), dfdw_);
-    for (std::size_t i = 0; i < channels_.size(); ++i) {
-      const Index col = nx_ + static_cast<Index>(i);
-      jac.block(0, col, nx_, 1) = dfdw_.col(channels_[i]);
-      if (mode_[i] == Mode::kLag) jac(col, col) = -1.0 / taus_[i];
+
+  /// The outer loops (sim/plant.hpp): they see x(t_k) and may rewrite the reference window.
+  void RunHooks(Index k) {
+    for (std::size_t h = 0; h < settings_.hooks.size(); ++h) {
+      Vector& out = hook_out_[h];
+      settings_.hooks[h]->OnSample(k, tk_, x(), R_.middleCols(k, preview_ + 1), out);
+      for (Index i = 0; i < out.size(); ++i) result_.trace.at(k, layout_.hooks[h] + i) = out(i);
     }
   }
-  Vector& input() { return w_; }
-  void SetMode(std::size_t i, Mode mode, double slope, double target) {
-    mode_[i] = mode;
-    slope_[i] = slope;
-    target_[i] = target;
+
+  /// x̂(k|k) from the measurement the controller sees, y_m(t_k), and u(t_{k−1}); a full-state
+  /// controller receives it (or, without an estimator, the plant model's true states).
+  void Estimate() {
+    estimation::KalmanFilter* estimator = settings_.estimator.get();
+    const bool wants_state = controller_.wants_plant_state();
+    if (estimator) {
+      const Vector& xhat = estimator->Update(ym_, u_prev_);
+      if (wants_state) controller_.ObservePlantState(xhat);
+    } else if (wants_state) {
+      controller_.ObservePlantState(z_.head(model_states_));
+    }
+  }
+
+  /// u(t_k) from y_m(t_k), the reference window r(t_k … t_{k+P}) and the measured disturbances.
+  void Control(Index k) {
+    const auto start = std::chrono::steady_clock::now();
+    u_ = &controller_.Step(ym_, R_.middleCols(k, preview_ + 1), meas_d_);
+    const auto stop = std::chrono::steady_clock::now();
+    result_.stats.step_time_us[static_cast<std::size_t>(k)] =
+        std::chrono::duration<double, std::micro>(stop - start).count();
+    Count(controller_.last_step(), result_.stats);
+  }
+
+  /// Trace row k (trace_layout.hpp); then u(t_k) enters the input schedule.
+  void Record(Index k) {
+    Trace& trace = result_.trace;
+    const TraceLayout& c = layout_;
+    const Vector& u = *u_;
+    const auto& info = controller_.last_step();
+    trace.at(k, c.t) = tk_;
+    for (Index o = 0; o < ny_; ++o) {
+      trace.at(k, c.r + o) = R_(o, k);
+      trace.at(k, c.y + o) = y_(o);
+    }
+    for (Index i = 0; i < nu_; ++i) {
+      trace.at(k, c.u + i) = u(i);
+      trace.at(k, c.du + i) = u(i) - u_prev_(i);
+    }
+    for (Index j = 0; j < plant_.num_disturbance_inputs(); ++j)
+      trace.at(k, c.d + j) = schedule_.SampleDisturbance(j, k);
+    trace.at(k, c.qp_status) = static_cast<double>(static_cast<int>(info.status));
+    trace.at(k, c.qp_iterations) = info.iterations;
+    trace.at(k, c.qp_active) = info.active;
+    if (c.ym >= 0)
+      for (Index o = 0; o < ny_; ++o) trace.at(k, c.ym + o) = ym_(o);
+    if (c.x >= 0)
+      for (Index i = 0; i < model_states_; ++i) {
+        trace.at(k, c.x + i) = z_(i);
+        trace.at(k, c.xhat + i) = settings_.estimator->estimate()(i);
+      }
+    schedule_.Store(k, u);
+    u_prev_ = u;
+    if (c.ua >= 0) {  // applied at t_k⁺
+      schedule_.CommandsAfter(k, tk_, w_);
+      actuators_.Applied(w_, a(), weff_);
+      for (Index i = 0; i < nu_; ++i) trace.at(k, c.ua + i) = weff_(i);
+    }
+  }
+
+  /// z over [t_k, t_{k+1}]: one CVODE piece between consecutive switching instants of the input
+  /// and of the actuator modes (no re-initialisation inside a piece), the interior dense points
+  /// from CVODE's interpolant on the way.
+  void Integrate(Index k) {
+    const double tnext = SampleTime(k + 1, dt_);
+    schedule_.SwitchingInstants(tk_, tnext, events_);
+    Vector& w = ode_.input();
+    const Index na = actuators_.num_states();
+    double tstart = tk_;
+    int sub = 1;  // the next interior dense point is t_k + sub·Δt/n
+    for (double te : events_) {
+      if (!Before(tstart, te)) continue;
+      schedule_.Held(k, tstart, te, w);
+      while (Before(tstart, te)) {  // pieces on which every actuator's rate is linear
+        const double tend = na > 0 ? std::min(te, actuators_.SetModes(tstart, w, a())) : te;
+        if (!Before(tstart, tend)) {  // a switch within rounding of tstart: snap, decide again
+          actuators_.Snap(tend, w, a());
+          tstart = tend;
+          continue;
+        }
+        integrator_.Reset(tstart, z_);
+        for (; sub < dense_.subdivisions() && !Before(tend, dense_.Time(tk_, tnext, sub)); ++sub) {
+          const double tp = dense_.Time(tk_, tnext, sub);
+          const Vector& zp = Before(tstart, tp) ? integrator_.Interpolate(std::min(tp, tend), tend) : z_;
+          actuators_.Applied(w, zp.tail(na), weff_);
+          plant_.Output(tp, zp.head(nx_), weff_, y_dense_);
+          dense_.Add(tp, y_dense_, zp, weff_);
+        }
+        z_ = integrator_.AdvanceTo(tend);
+        if (na > 0) actuators_.Snap(tend, w, a());
+        tstart = Before(tend, te) ? tend : te;
+      }
+    }
+  }
+
+  SimulationResult Finish() {
+    UAVMPC_DEMAND(dense_.complete(), "internal: dense record size");
+    result_.stats.integrator = integrator_.stats();
+    return std::move(result_);
   }
 
  private:
-  /// weff_ = w_ with the actuated channels that have a state replaced by it.
-  void Effective(const double* z) {
-    weff_ = w_;
-    for (std::size_t i = 0; i < channels_.size(); ++i) weff_(channels_[i]) = z[nx_ + static_cast<Index>(i)];
-  }
+  Eigen::Ref<const Vector> x() const { return z_.head(nx_); }
+  Eigen::Ref<Vector> a() { return z_.tail(actuators_.num_states()); }
 
   const Plant& plant_;
-  Index nx_;
-  std::vector<Index> channels_;  ///< plant input column of each actuator state
-  std::vector<double> taus_;
-  Vector w_, weff_;
-  Matrix dfdw_;  ///< nx × (nu + nd)
-  std::vector<Mode> mode_;
-  std::vector<double> slope_, target_;
+  control::Controller& controller_;
+  const SimulationSettings& settings_;
+  const std::vector<int>& measured_;
+  const Index nx_, nu_, ny_, model_states_;
+  const double dt_;
+  const Index K_;
+  const int preview_;
+  Matrix R_;  ///< ny × (K + P): the reference over the run and the preview (hooks may rewrite it)
+  detail::InputSchedule schedule_;
+  const TraceLayout layout_;
+  detail::ActuatorBank actuators_;
+  detail::SensorBank sensors_;
+  detail::PlantOde ode_;
+  ode::CvodeIntegrator integrator_;
+  SimulationResult result_;
+  detail::DenseRecorder dense_;
+  Vector z_;  ///< [x; a]
+  Vector u_prev_, y_, ym_, w_, weff_, meas_d_, recorded_, y_dense_;
+  const Vector* u_ = nullptr;  ///< u(t_k), owned by the controller
+  std::vector<Vector> hook_out_;
+  std::vector<double> events_;
+  double tk_ = 0.0;
 };
-
-bool Before(double a, double b) { return a < b - 1e-12 * std::max(1.0, std::abs(b)); }
 
 }  // namespace
 
@@ -122,13 +296,12 @@ SimulationResult Simulate(const PlantSetup& setup, control::Controller& controll
                           const std::vector<signals::Signal>& disturbances, const std::vector<int>& measured,
                           const SignalNames& names, const SimulationSettings& settings) {
   UAVMPC_DEMAND(setup.plant != nullptr, "a plant is needed");
-  const Plant& model = *setup.plant;
-  const PlantSetup& plant = setup;
-  const Index nu = model.num_control_inputs();
-  const Index nd = model.num_disturbance_inputs();
+  const Plant& plant = *setup.plant;
+  const Index nu = plant.num_control_inputs();
+  const Index nd = plant.num_disturbance_inputs();
   const Index nw = nu + nd;
-  const Index ny = model.num_outputs();
-  const Index nx = model.num_states();
+  const Index ny = plant.num_outputs();
+  const Index nx = plant.num_states();
   UAVMPC_DEMAND(nu >= 1 && nd >= 0, "the plant needs at least one control input");
   UAVMPC_DEMAND(controller.num_inputs() == nu && controller.num_outputs() == ny,
                 "the controller's inputs and outputs must match the plant's");
@@ -139,335 +312,43 @@ SimulationResult Simulate(const PlantSetup& setup, control::Controller& controll
                 "one name per signal is needed");
   UAVMPC_DEMAND(std::abs(settings.sample_period - controller.sample_period()) <= 1e-12 * settings.sample_period,
                 "the simulation and controller sample periods differ");
-  UAVMPC_DEMAND(plant.input_delays.empty() || static_cast<Index>(plant.input_delays.size()) == nw,
+  UAVMPC_DEMAND(setup.input_delays.empty() || static_cast<Index>(setup.input_delays.size()) == nw,
                 "input_delays must have one entry per plant input");
-  UAVMPC_DEMAND(plant.actuators.empty() || static_cast<Index>(plant.actuators.size()) == nu,
+  UAVMPC_DEMAND(setup.actuators.empty() || static_cast<Index>(setup.actuators.size()) == nu,
                 "actuators must have one entry per control input");
   UAVMPC_DEMAND(settings.sensors.empty() || static_cast<Index>(settings.sensors.size()) == ny,
                 "sensors must have one entry per output");
   UAVMPC_DEMAND(settings.disturbance_substeps >= 1, "disturbance_substeps must be >= 1");
   for (int i : measured) UAVMPC_DEMAND(i >= 0 && i < nd, "measured disturbance index out of range");
-  for (const auto& a : plant.actuators)
+  for (const auto& a : setup.actuators)
     UAVMPC_DEMAND(a.min <= a.max && a.rate_max > 0 && a.time_constant >= 0, "invalid actuator model");
-
-  const double dt = settings.sample_period;
-  const Index K = NumSamples(settings.duration, dt);
-  const int preview = controller.preview_length();
-  const int msub = settings.disturbance_substeps;
-  const double dt_d = dt / msub;  // disturbance hold period
-
-  // Reference trajectory over the run plus the preview, computed once: ny × (K + preview).
-  Matrix R(ny, K + preview);
-  for (Index k = 0; k < R.cols(); ++k)
-    for (Index o = 0; o < ny; ++o) R(o, k) = references[static_cast<std::size_t>(o)].Evaluate(SampleTime(k, dt));
-  // Disturbances on their hold grid t_k + jΔt/m: nd × (K·m).
-  Matrix Dist(nd, K * msub);
-  for (Index k = 0; k < K; ++k)
-    for (int j = 0; j < msub; ++j) {
-      const double tj = msub == 1 ? SampleTime(k, dt) : SampleTime(k, dt) + j * dt_d;
-      for (Index c = 0; c < nd; ++c) Dist(c, k * msub + j) = disturbances[static_cast<std::size_t>(c)].Evaluate(tj);
-    }
-
-  SimulationResult result;
-  // Trace: the simulator's columns, then the plant's recorded signals, then each hook's columns.
-  std::vector<std::vector<std::string>> hook_columns;
-  std::vector<Vector> hook_out;
-  for (const auto& hook : settings.hooks) {
-    UAVMPC_DEMAND(hook != nullptr, "a sample hook is null");
-    hook_columns.push_back(hook->columns());
-    hook_out.push_back(Vector::Zero(static_cast<Index>(hook_columns.back().size())));
-  }
-  const TraceLayout layout(names, settings.estimated_states, model.recorded_names(), hook_columns);
-  const Index col_rec = layout.recorded;
-  const Index n_rec = static_cast<Index>(model.recorded_names().size());
-  const std::vector<Index>& col_hook = layout.hooks;
-  result.trace = Trace(layout.columns, K);
-  Trace& trace = result.trace;
-  auto& stats = result.stats;
-  stats.step_time_us.resize(static_cast<std::size_t>(K));
-
-  // Actuators: the channels with a state, their models, and the position clip of every channel.
-  std::vector<Index> act_channel;
-  std::vector<int> act_index(static_cast<std::size_t>(nu), -1);  // control channel → actuator state
-  for (Index c = 0; c < static_cast<Index>(plant.actuators.size()); ++c) {
-    if (!plant.actuators[static_cast<std::size_t>(c)].has_state()) continue;
-    act_index[static_cast<std::size_t>(c)] = static_cast<int>(act_channel.size());
-    act_channel.push_back(c);
-  }
-  const Index na = static_cast<Index>(act_channel.size());
-  auto clip = [&](Index c, double v) {
-    if (plant.actuators.empty()) return v;
-    const auto& a = plant.actuators[static_cast<std::size_t>(c)];
-    return std::min(std::max(v, a.min), a.max);
-  };
-
-  PlantOde ode_system(model, plant.actuators, act_channel);
-  ode::CvodeIntegrator integrator(ode_system, settings.integrator);
-  Vector x = plant.initial_state.size() ? plant.initial_state : Vector::Zero(nx);
-  UAVMPC_DEMAND(x.size() == nx, "initial_state must have one entry per plant state");
-  Vector u_prev = plant.initial_input.size() ? plant.initial_input : Vector::Zero(nu);
-  UAVMPC_DEMAND(u_prev.size() == nu, "initial_input must have one entry per control input");
-  Vector z(nx + na);  // [x; a]
-  z.head(nx) = x;
-  for (Index i = 0; i < na; ++i)
-    z(nx + i) = clip(act_channel[static_cast<std::size_t>(i)], u_prev(act_channel[static_cast<std::size_t>(i)]));
-
-  // Command history u(t_k) for delayed channels; u_prev0 before t = 0.
-  Matrix u_history(nu, K);
-  const Vector u_prev0 = u_prev;
-  const bool any_delay =
-      std::any_of(plant.input_delays.begin(), plant.input_delays.end(), [](double d) { return d > 0.0; });
-  auto delay_of = [&](Index c) {
-    return plant.input_delays.empty() ? 0.0 : plant.input_delays[static_cast<std::size_t>(c)];
-  };
-  // The input w_c at `time` (commands after dead times; disturbances on their hold grid).
-  auto applied = [&](Index c, double time, Index latest) {
-    const double theta = delay_of(c);
-    if (c < nu) {  // the latest command j ≤ latest with t_j + θ ≤ time
-      Index j = static_cast<Index>(std::floor((time - theta) / dt + 1e-9));
-      j = std::min(j, latest);
-      return j < 0 ? u_prev0(c) : u_history(c, j);
-    }
-    Index j = static_cast<Index>(std::floor((time - theta) / dt_d + 1e-9));
-    j = std::min(j, (latest + 1) * msub - 1);
-    return Dist(c - nu, std::max<Index>(j, 0));
-  };
-  std::vector<double> events;
-  events.reserve(static_cast<std::size_t>(nw) * 4 + static_cast<std::size_t>(msub) + 2);
-
-  Vector y(ny), ym(ny), w_now(nw), weff(nw), meas_d(static_cast<Index>(measured.size())), rec(n_rec);
-  const Index col_r = 1, col_y = 1 + ny, col_u = 1 + 2 * ny, col_du = col_u + nu, col_d = col_du + nu,
-              col_status = col_d + nd, col_ym = col_status + 3, col_ua = col_ym + (names.measured_outputs ? ny : 0);
-  const bool wants_state = controller.wants_plant_state();
-  const Index model_states = plant.num_model_states < 0 ? nx : plant.num_model_states;
+  NumSamples(settings.duration, settings.sample_period);
+  for (const auto& hook : settings.hooks) UAVMPC_DEMAND(hook != nullptr, "a sample hook is null");
+  ode::Validate(settings.integrator);
+  UAVMPC_DEMAND(setup.initial_state.size() == 0 || setup.initial_state.size() == nx,
+                "initial_state must have one entry per plant state");
+  UAVMPC_DEMAND(setup.initial_input.size() == 0 || setup.initial_input.size() == nu,
+                "initial_input must have one entry per control input");
+  const Index model_states = setup.num_model_states < 0 ? nx : setup.num_model_states;
   UAVMPC_DEMAND(model_states <= nx, "num_model_states exceeds the plant's states");
-  GaussianSource noise(settings.seed);
-  estimation::KalmanFilter* estimator = settings.estimator.get();
   const Index n_est = static_cast<Index>(settings.estimated_states.size());
-  UAVMPC_DEMAND((estimator == nullptr && n_est == 0) ||
-                    (estimator != nullptr && n_est == model_states && estimator->num_states() == model_states),
-                "an estimator needs one state name per plant model state");
-  if (estimator) estimator->Reset();
-  for (const auto& hook : settings.hooks) hook->Reset();
-  const Index col_x = col_ua + (names.applied_inputs ? nu : 0), col_xhat = col_x + n_est;
-  // Dense output on the fine grid (see DenseRecord).
+  UAVMPC_DEMAND(
+      (settings.estimator == nullptr && n_est == 0) ||
+          (settings.estimator != nullptr && n_est == model_states && settings.estimator->num_states() == model_states),
+      "an estimator needs one state name per plant model state");
   UAVMPC_DEMAND(settings.dense_subdivisions >= 1, "dense_subdivisions must be >= 1");
-  const int nsub = settings.dense_subdivisions;
-  auto& dense = result.dense;
-  dense.subdivisions = nsub;
-  const Index points = (K - 1) * nsub + 1;
-  dense.t.resize(points);
-  dense.y.resize(points, ny);
-  dense.x.resize(points, model_states);
-  dense.u.resize(points, nu);
-  Index point = 0;
-  Vector y_dense(ny);
-  auto record = [&](double time, const Vector& out, const Vector& state, const Vector& input) {
-    dense.t(point) = time;
-    dense.y.row(point) = out.transpose();
-    dense.x.row(point) = state.head(model_states).transpose();
-    dense.u.row(point) = input.head(nu).transpose();
-    ++point;
-  };
-  // The input the plant model sees: actuator states and clipped commands in the control channels.
-  auto effective = [&](const Vector& w, const Vector& zz, Vector& out) {
-    out = w;
-    if (plant.actuators.empty()) return;
-    for (Index c = 0; c < nu; ++c) {
-      const int i = act_index[static_cast<std::size_t>(c)];
-      out(c) = clip(c, i >= 0 ? zz(nx + i) : w(c));  // (a state stays within the limits up to rounding)
-    }
-  };
-  // Sets each actuator's mode on [t0, …) from its state and held command; returns the first
-  // instant at which a mode changes (+inf if none). States within rounding of a switch are snapped.
-  std::vector<double> switch_time(static_cast<std::size_t>(na));
-  auto set_modes = [&](double t0, const Vector& w) {
-    double first = std::numeric_limits<double>::infinity();
-    const double eps = 4e-12 * std::max(1.0, std::abs(t0));
-    for (Index i = 0; i < na; ++i) {
-      const Index c = act_channel[static_cast<std::size_t>(i)];
-      const auto& act = plant.actuators[static_cast<std::size_t>(c)];
-      const double target = clip(c, w(c));
-      double& a = z(nx + i);
-      const double gap = target - a, sign = gap >= 0 ? 1.0 : -1.0;
-      const double tau = act.time_constant, rate = act.rate_max;
-      double ts = std::numeric_limits<double>::infinity();
-      if (tau > 0.0) {
-        const double excess = std::abs(gap) - rate * tau;  // > 0: the rate limit binds first
-        if (std::isfinite(rate) && excess / rate > eps) {
-          ode_system.SetMode(static_cast<std::size_t>(i), PlantOde::Mode::kSlope, sign * rate, target);
-          ts = t0 + excess / rate;
-        } else {
-          if (std::isfinite(rate) && excess > 0) a = target - sign * rate * tau;
-          ode_system.SetMode(static_cast<std::size_t>(i), PlantOde::Mode::kLag, 0.0, target);
-        }
-      } else if (std::abs(gap) / rate > eps) {
-        ode_system.SetMode(static_cast<std::size_t>(i), PlantOde::Mode::kSlope, sign * rate, target);
-        ts = t0 + std::abs(gap) / rate;
-      } else {
-        a = target;
-        ode_system.SetMode(static_cast<std::size_t>(i), PlantOde::Mode::kHold, 0.0, target);
-      }
-      switch_time[static_cast<std::size_t>(i)] = ts;
-      first = std::min(first, ts);
-    }
-    return first;
-  };
-  // After reaching t1: snap the actuators whose rate-limited phase ended there.
-  auto snap = [&](double t1, const Vector& w) {
-    for (Index i = 0; i < na; ++i) {
-      const double ts = switch_time[static_cast<std::size_t>(i)];
-      if (!std::isfinite(ts) || Before(t1, ts)) continue;
-      const Index c = act_channel[static_cast<std::size_t>(i)];
-      const auto& act = plant.actuators[static_cast<std::size_t>(c)];
-      const double target = clip(c, w(c));
-      const double sign = target - z(nx + i) >= 0 ? 1.0 : -1.0;
-      z(nx + i) = act.time_constant > 0.0 ? target - sign * act.rate_max * act.time_constant : target;
-    }
-  };
 
-  integrator.Reset(0.0, z);
-  for (Index k = 0; k < K; ++k) {
-    const double tk = SampleTime(k, dt);
-    // Measurement: y = C x + D_u u_applied(t_k⁻) + D_d d(t_k).
-    Vector& w = ode_system.input();
-    for (Index c = 0; c < nu; ++c) w_now(c) = applied(c, tk - 1e-12 * dt, k - 1);
-    for (Index c = nu; c < nw; ++c) w_now(c) = Dist(c - nu, k * msub);
-    effective(w_now, z, weff);
-    model.Output(tk, z.head(nx), weff, y);
-    for (std::size_t i = 0; i < measured.size(); ++i) meas_d(static_cast<Index>(i)) = Dist(measured[i], k * msub);
-    ym = y;
-    for (Index o = 0; o < static_cast<Index>(settings.sensors.size()); ++o) {
-      const auto& sn = settings.sensors[static_cast<std::size_t>(o)];
-      double v = y(o) + sn.bias;
-      if (sn.noise_std > 0.0) v += sn.noise_std * noise.Next();
-      if (sn.quantization > 0.0) v = sn.quantization * std::round(v / sn.quantization);
-      ym(o) = v;
-    }
-
-    record(tk, y, z, weff);
-    if (n_rec > 0) {
-      model.Record(tk, z.head(nx), weff, rec);
-      for (Index i = 0; i < n_rec; ++i) trace.at(k, col_rec + i) = rec(i);
-    }
-    for (std::size_t h = 0; h < settings.hooks.size(); ++h) {  // the outer loop: may rewrite the reference window
-      Vector& out = hook_out[h];
-      settings.hooks[h]->OnSample(k, tk, z.head(nx), R.middleCols(k, preview + 1), out);
-      for (Index i = 0; i < out.size(); ++i) trace.at(k, col_hook[h] + i) = out(i);
-    }
-    if (estimator) {  // x̂(k|k) from the measurement the controller sees, ym(t_k), and u(t_{k−1})
-      const Vector& xhat = estimator->Update(ym, u_prev);
-      if (wants_state) controller.ObservePlantState(xhat);
-    } else if (wants_state) {
-      controller.ObservePlantState(z.head(model_states));
-    }
-    const auto start = std::chrono::steady_clock::now();
-    const Vector& u = controller.Step(ym, R.middleCols(k, preview + 1), meas_d);
-    const auto stop = std::chrono::steady_clock::now();
-    stats.step_time_us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(stop - start).count();
-    const auto& info = controller.last_step();
-    switch (info.status) {
-      case control::StepStatus::kUnconstrained:
-        ++stats.unconstrained;
-        break;
-      case control::StepStatus::kSolved:
-        ++stats.qp_solved;
-        break;
-      case control::StepStatus::kMaxIterations:
-        ++stats.qp_max_iterations;
-        break;
-      case control::StepStatus::kInfeasible:
-        ++stats.qp_infeasible;
-        break;
-    }
-    if (info.fallback) ++stats.fallbacks;
-    if (info.slack > 1e-9) ++stats.qp_soft_active;
-    stats.qp_iterations_total += info.iterations;
-    stats.qp_iterations_max = std::max(stats.qp_iterations_max, info.iterations);
-
-    trace.at(k, 0) = tk;
-    for (Index o = 0; o < ny; ++o) {
-      trace.at(k, col_r + o) = R(o, k);
-      trace.at(k, col_y + o) = y(o);
-    }
-    for (Index i = 0; i < nu; ++i) {
-      trace.at(k, col_u + i) = u(i);
-      trace.at(k, col_du + i) = u(i) - u_prev(i);
-    }
-    for (Index j = 0; j < nd; ++j) trace.at(k, col_d + j) = Dist(j, k * msub);
-    trace.at(k, col_status) = static_cast<double>(static_cast<int>(info.status));
-    trace.at(k, col_status + 1) = info.iterations;
-    trace.at(k, col_status + 2) = info.active;
-    if (names.measured_outputs)
-      for (Index o = 0; o < ny; ++o) trace.at(k, col_ym + o) = ym(o);
-    for (Index i = 0; i < n_est; ++i) {
-      trace.at(k, col_x + i) = z(i);
-      trace.at(k, col_xhat + i) = estimator->estimate()(i);
-    }
-
-    u_history.col(k) = u;
-    u_prev = u;
-    if (names.applied_inputs) {  // applied at t_k⁺
-      for (Index c = 0; c < nu; ++c) w_now(c) = applied(c, tk, k);
-      effective(w_now, z, weff);
-      for (Index c = 0; c < nu; ++c) trace.at(k, col_ua + c) = weff(c);
-    }
-    if (k + 1 == K) break;
-
-    // Integrate over [t_k, t_{k+1}], stopping at every (delayed) switching instant.
-    const double tnext = SampleTime(k + 1, dt);
-    events.clear();
-    if (any_delay) {
-      for (Index c = 0; c < nw; ++c) {
-        const double theta = delay_of(c);
-        if (theta <= 0.0) continue;
-        const double period = c < nu ? dt : dt_d;
-        const Index jmin = static_cast<Index>(std::floor((tk - theta) / period)) - 1;
-        const Index jmax = static_cast<Index>(std::floor((tnext - theta) / period)) + 1;
-        for (Index j = std::max<Index>(0, jmin); j <= jmax; ++j) {
-          const double te = (c < nu ? SampleTime(j, dt) : j * period) + theta;
-          if (Before(tk, te) && Before(te, tnext)) events.push_back(te);
-        }
-      }
-    }
-    if (msub > 1 && nd > 0)
-      for (int j = 1; j < msub; ++j) events.push_back(tk + j * dt_d);
-    std::sort(events.begin(), events.end());
-    events.push_back(tnext);
-    double tstart = tk;
-    int sub = 1;  // the next interior dense point is t_k + sub·Δt/n
-    auto dense_time = [&](int j) { return tk + (tnext - tk) * static_cast<double>(j) / nsub; };
-    for (double te : events) {
-      if (!Before(tstart, te)) continue;
-      const double tmid = 0.5 * (tstart + te);
-      for (Index c = 0; c < nw; ++c) w(c) = applied(c, tmid, k);
-      // Pieces on which every actuator's right-hand side is linear (sim/mission.hpp).
-      while (Before(tstart, te)) {
-        const double tend = na > 0 ? std::min(te, set_modes(tstart, w)) : te;
-        if (!Before(tstart, tend)) {  // a switch within rounding of tstart: snap, decide again
-          snap(tend, w);
-          tstart = tend;
-          continue;
-        }
-        integrator.Reset(tstart, z);
-        // Interior dense points in (tstart, tend]: CVODE's interpolant, its steps continuing to tend
-        // (no stop, no re-initialisation there).
-        for (; sub < nsub && !Before(tend, dense_time(sub)); ++sub) {
-          const double tp = dense_time(sub);
-          const Vector& zp = Before(tstart, tp) ? integrator.Interpolate(std::min(tp, tend), tend) : z;
-          effective(w, zp, weff);
-          model.Output(tp, zp.head(nx), weff, y_dense);
-          record(tp, y_dense, zp, weff);
-        }
-        z = integrator.AdvanceTo(tend);
-        if (na > 0) snap(tend, w);
-        tstart = Before(tend, te) ? tend : te;
-      }
-    }
+  // measure → estimate → control → record → integrate, at every sample t_k.
+  ClosedLoop loop(setup, controller, references, disturbances, measured, names, settings);
+  for (Index k = 0; k < loop.num_samples(); ++k) {
+    loop.Measure(k);
+    loop.RunHooks(k);
+    loop.Estimate();
+    loop.Control(k);
+    loop.Record(k);
+    if (k + 1 < loop.num_samples()) loop.Integrate(k);
   }
-  UAVMPC_DEMAND(point == points, "internal: dense record size");
-  stats.integrator = integrator.stats();
-  return result;
+  return loop.Finish();
 }
 
 }  // namespace uavmpc::sim

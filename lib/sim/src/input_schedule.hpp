@@ -1,0 +1,60 @@
+#pragma once
+/// The input w = [u; d] the plant sees (private to lib/sim), nu control and nd disturbance inputs:
+///
+///   w_c(t) = u_c(t_j),  j = max{ j ≤ latest : t_j + θ_c ≤ t }   (u(0⁻) while j < 0)
+///   w_c(t) = d_c(s_i),  s_i = t_k + iΔt/m on the disturbance hold grid, i = ⌊(t − θ_c)/(Δt/m)⌋
+///
+/// θ_c: the dead time of channel c; u(t_j): the command computed at sample j, held over the sample;
+/// d sampled at s_i and held over Δt/m (m = disturbance_substeps). Between switching instants w is
+/// constant, so the simulator stops the integrator at each of them (SwitchingInstants).
+/// Everything is preallocated at construction: no call allocates.
+#include <vector>
+
+#include "core/types.hpp"
+#include "signals/signal.hpp"
+
+namespace uavmpc::sim::detail {
+
+/// a < b beyond rounding (relative 1e-12): the simulator's comparison of instants.
+bool Before(double a, double b);
+
+class InputSchedule {
+ public:
+  /// delays: per input (empty: none); samples: K; u_before: u(0⁻) (nu); disturbances: nd signals,
+  /// evaluated here once on the whole hold grid (nd × K·m).
+  InputSchedule(Index nu, std::vector<double> delays, double sample_period, int substeps, Index samples,
+                const Vector& u_before, const std::vector<signals::Signal>& disturbances);
+
+  Index num_inputs() const { return nu_ + dist_.rows(); }
+  /// d_j(t_k), the disturbance sampled at the sample instant (the trace's d_<d>, the measured feed-forward).
+  double SampleDisturbance(Index j, Index k) const { return dist_(j, k * substeps_); }
+  /// w_c at `time` with the commands known up to sample `latest`.
+  double Applied(Index c, double time, Index latest) const;
+  /// The input at the measurement of sample k: commands applied just before t_k (u(t_k⁻)),
+  /// disturbances d(t_k) (w: nu + nd).
+  void AtMeasurement(Index k, double tk, Vector& w) const;
+  /// The commands applied just after t_k (u(t_k⁺), the new command included); disturbances untouched.
+  void CommandsAfter(Index k, double tk, Vector& w) const;
+  /// w on (t_start, t_end) within sample k (all channels, at the midpoint of the piece).
+  void Held(Index k, double t_start, double t_end, Vector& w) const;
+  /// Stores u(t_k) (nu) for the dead-time channels.
+  void Store(Index k, const Vector& u) { u_history_.col(k) = u; }
+  /// The instants in (t_k, t_{k+1}) at which w jumps (delayed command and disturbance switches,
+  /// the disturbance hold grid), sorted, then t_{k+1}. events: reserved by reserve_events().
+  void SwitchingInstants(double tk, double tnext, std::vector<double>& events) const;
+  std::size_t reserve_events() const;
+
+ private:
+  double delay(Index c) const { return delays_.empty() ? 0.0 : delays_[static_cast<std::size_t>(c)]; }
+
+  Index nu_;
+  std::vector<double> delays_;
+  bool any_delay_;
+  double dt_, dt_d_;  ///< Δt, Δt/m
+  int substeps_;      ///< m
+  Matrix dist_;       ///< nd × K·m
+  Matrix u_history_;  ///< nu × K
+  Vector u_before_;   ///< u(0⁻)
+};
+
+}  // namespace uavmpc::sim::detail
