@@ -15,6 +15,10 @@ ActuatorBank::ActuatorBank(std::vector<ActuatorModel> models, Index num_control_
     index_[static_cast<std::size_t>(c)] = static_cast<int>(channel_.size());
     channel_.push_back(c);
   }
+  for (Index c = 0; c < static_cast<Index>(models_.size()); ++c) {
+    const auto& m = models_[static_cast<std::size_t>(c)];
+    if (!m.has_state() && (std::isfinite(m.min) || std::isfinite(m.max))) clipped_.push_back(c);
+  }
   mode_.assign(channel_.size(), Mode::kHold);
   slope_.assign(channel_.size(), 0.0);
   target_.assign(channel_.size(), 0.0);
@@ -42,6 +46,7 @@ void ActuatorBank::Applied(const Vector& w, const Eigen::Ref<const Vector>& a, V
 
 void ActuatorBank::Substitute(const double* a, Vector& w) const {
   for (Index i = 0; i < num_states(); ++i) w(channel(i)) = a[i];
+  for (Index c : clipped_) w(c) = Clip(c, w(c));
 }
 
 double ActuatorBank::SetModes(double t0, const Vector& w, Eigen::Ref<Vector> a) {

@@ -33,7 +33,7 @@ class ActuatorBank {
   /// replaced by its clipped state, or by its clipped command when it has no state.
   void Applied(const Vector& w, const Eigen::Ref<const Vector>& a, Vector& out) const;
   /// In the ODE's right-hand side: w with each channel that has a state replaced by that state, as
-  /// integrated.
+  /// integrated, and each position-limited channel without a state clipped (ū_c).
   void Substitute(const double* a, Vector& w) const;
   /// Sets each state's mode on [t0, …) from a(t0) and the held command w; snaps a state within
   /// rounding of a switch onto it. Returns the first instant at which a mode changes (+inf: none).
@@ -50,6 +50,7 @@ class ActuatorBank {
   std::vector<ActuatorModel> models_;  ///< per control channel, or empty
   std::vector<Index> channel_;         ///< control channel of each state
   std::vector<int> index_;             ///< state of each control channel (−1: none)
+  std::vector<Index> clipped_;         ///< control channels with position limits and no state
   std::vector<Mode> mode_;
   std::vector<double> slope_, target_, switch_time_;
 };

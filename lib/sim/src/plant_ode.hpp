@@ -5,7 +5,8 @@
 ///   ẋ = f(t, x, w_eff),   ȧ = the actuator rates (actuator_bank.hpp),
 ///
 /// w_eff: the held input w (input_schedule.hpp) with every control channel that has an actuator
-/// state replaced by it. Jacobian (n = nx + na), when the plant gives ∂f/∂x and ∂f/∂w:
+/// state replaced by it, and every position-limited one without a state clipped. Jacobian (n = nx + na), when the plant
+/// gives ∂f/∂x and ∂f/∂w:
 ///
 ///   [ ∂f/∂x   ∂f/∂w_{c(1)} … ∂f/∂w_{c(na)} ]
 ///   [   0     diag(∂ȧ_i/∂a_i)              ]

@@ -256,3 +256,30 @@ TEST_CASE("LtiPlant: f, g and the Jacobian are those of the model", "[sim][plant
   CHECK(p.linear_model()->A() == A);
   CHECK(p.recorded_names().empty());
 }
+
+TEST_CASE("A position-limited actuator without a state clips the input the plant integrates", "[sim][plant]") {
+  // ẋ = −x + u, u = 5 held, ū = clip(u, −1, 1) = 1: x(t) = 1 − e^{−t}; the dense applied input is ū.
+  sim::ActuatorModel limit;
+  limit.min = -1.0;
+  limit.max = 1.0;
+  REQUIRE_FALSE(limit.has_state());
+  sim::PlantModel plant{models::ContinuousLti(-Matrix::Identity(1, 1), Matrix::Identity(1, 1), Matrix::Identity(1, 1),
+                                              Matrix::Zero(1, 1)),
+                        1,
+                        -1,
+                        {},
+                        Vector(),
+                        Vector(),
+                        {limit}};
+  Playback ctrl(0.1, 0, [](int) { return 5.0; });
+  sim::SimulationSettings s;
+  s.duration = 2.0;
+  s.sample_period = 0.1;
+  s.dense_subdivisions = 5;
+  const auto r = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, s);
+  for (Index k = 0; k < r.trace.num_rows(); ++k) {
+    const double t = r.trace.at(k, 0);
+    CHECK(std::abs(r.trace.at(k, r.trace.column("y_y")) - (1.0 - std::exp(-t))) <= 1e-9);
+  }
+  CHECK(r.dense.u.maxCoeff() == 1.0);
+}
