@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "control/conditioning.hpp"
 #include "core/error.hpp"
 #include "models/discretize.hpp"
 
@@ -168,10 +169,9 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   Matrix Hmove = d.G * d.Su;
   Hmove.diagonal() += wu;
   {
-    Eigen::JacobiSVD<Matrix> svd(Hmove);
-    const double smax = svd.singularValues()(0);
-    const double smin = svd.singularValues()(svd.singularValues().size() - 1);
-    d.hessian_condition = smin > 0 ? smax / smin : kInf;
+    const SymmetricSpectrum sv = SymmetricSingularValues(Hmove);  // Hmove is symmetric (semi-definite)
+    const double smax = sv.sigma_max, smin = sv.sigma_min;
+    d.hessian_condition = sv.condition();
     if (smin < 1e-6) {  // step_response_mpc.md: tiny regularisation of a near-singular Hessian
       Hmove.diagonal().array() += std::max(smax, 1.0) * 1e-8;
       d.hessian_regularised = true;

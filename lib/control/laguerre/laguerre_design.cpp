@@ -5,6 +5,7 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "control/conditioning.hpp"
 #include "core/error.hpp"
 #include "estimation/riccati.hpp"
 
@@ -218,8 +219,7 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   const Eigen::LLT<Matrix> llt(d.Omega);
   if (llt.info() != Eigen::Success) throw NumericalError("Ω is not positive definite");
   d.K = d.Lzero_t * llt.solve(d.Psi);
-  const Eigen::JacobiSVD<Matrix> svd(d.Omega);
-  d.omega_condition = svd.singularValues()(0) / svd.singularValues()(svd.singularValues().size() - 1);
+  d.omega_condition = SymmetricSingularValues(d.Omega).condition();  // Ω is symmetric positive definite
   return d;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "control/conditioning.hpp"
 #include "core/error.hpp"
 #include "estimation/riccati.hpp"
 
@@ -171,11 +172,7 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
   }
   d.H.diagonal() += d.Rz;
   d.H = 0.5 * (d.H + d.H.transpose()).eval();
-  {
-    Eigen::JacobiSVD<Matrix> svd(d.H);
-    const auto& sv = svd.singularValues();
-    d.hessian_condition = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
-  }
+  d.hessian_condition = SymmetricSingularValues(d.H).condition();  // H is symmetric (positive definite)
   Eigen::LLT<Matrix> llt(d.H);
   if (llt.info() != Eigen::Success) throw NumericalError("the MPC Hessian is not positive definite");
   const Matrix T0 = d.T.topRows(nu);
