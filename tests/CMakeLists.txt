@@ -8,7 +8,8 @@ target_compile_definitions(uavmpc_test_support INTERFACE UAVMPC_SOURCE_DIR="${PR
 
 # All unit tests (tests/unit mirrors lib/) form one Catch2 executable; each TEST_CASE is a ctest test.
 file(GLOB_RECURSE UAVMPC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(uavmpc_unit_tests ${UAVMPC_UNIT_TEST_SOURCES})
+# support/allocation_counter.cpp replaces the global allocation functions of this executable.
+add_executable(uavmpc_unit_tests ${UAVMPC_UNIT_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
 target_link_libraries(uavmpc_unit_tests PRIVATE uavmpc_all uavmpc_test_support Catch2::Catch2)
 if(UAVMPC_SANITIZE)
   # The Catch2 main instantiates std::regex: GCC 12's -Wmaybe-uninitialized false positive inside
