@@ -6,6 +6,7 @@
 #include <string>
 
 #include "control/conditioning.hpp"
+#include "control/constrained_step.hpp"
 #include "core/error.hpp"
 #include "models/discretize.hpp"
 
@@ -25,30 +26,6 @@ void CheckHorizonMatrix(const Matrix& m, Index cols, const char* name) {
                                                        std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
 }
 }  // namespace
-
-const char* ToString(StepStatus status) {
-  switch (status) {
-    case StepStatus::kUnconstrained:
-      return "unconstrained";
-    case StepStatus::kSolved:
-      return "solved";
-    case StepStatus::kMaxIterations:
-      return "max_iterations";
-    case StepStatus::kInfeasible:
-      return "infeasible";
-  }
-  return "?";
-}
-
-const char* ToString(QpFallback fallback) {
-  switch (fallback) {
-    case QpFallback::kHold:
-      return "hold";
-    case QpFallback::kClip:
-      return "clip";
-  }
-  return "?";
-}
 
 std::vector<int> BlocksFromControlHorizon(int control_horizon, int prediction_horizon) {
   UAVMPC_DEMAND(control_horizon >= 1, "the control horizon must be >= 1");
@@ -74,15 +51,11 @@ Vector DmcEstimatorGains(double dt, double tau_f, double tau_d, int N) {
   return K;
 }
 
-DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(std::move(settings)) {
-  auto& s = settings_;
-  auto& d = design_;
-  d.ny = static_cast<int>(model.plant.num_outputs());
-  d.nu = static_cast<int>(model.plant.num_inputs());
-  d.nd = static_cast<int>(model.measured.size());
-  d.N = s.model_horizon;
-  d.P = s.prediction_horizon;
-  const int ny = d.ny, nu = d.nu, N = d.N, P = d.P;
+namespace {
+/// Checks the settings against the model's sizes (ny outputs, nu inputs) and fills the defaults of
+/// the per-output vectors and the initial input and output.
+void CompleteSettings(DmcSettings& s, int ny, int nu) {
+  const int N = s.model_horizon, P = s.prediction_horizon;
   UAVMPC_DEMAND(ny >= 1 && nu >= 1, "the model needs at least one input and one output");
   UAVMPC_DEMAND(std::isfinite(s.sample_period) && s.sample_period > 0.0, "the sample period must be > 0");
   UAVMPC_DEMAND(N >= 1, "the model horizon must be >= 1");
@@ -112,6 +85,19 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   for (int o = 0; o < ny; ++o)
     UAVMPC_DEMAND(!s.integrating_outputs[static_cast<std::size_t>(o)] || N >= 2,
                   "an integrating output needs a model horizon >= 2");
+}
+}  // namespace
+
+DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
+  DmcSettings s = settings;
+  DmcDesign d;
+  d.ny = static_cast<int>(model.plant.num_outputs());
+  d.nu = static_cast<int>(model.plant.num_inputs());
+  d.nd = static_cast<int>(model.measured.size());
+  d.N = s.model_horizon;
+  d.P = s.prediction_horizon;
+  const int ny = d.ny, nu = d.nu, N = d.N, P = d.P;
+  CompleteSettings(s, ny, nu);
 
   // Move times from the blocks (extended or truncated to P).
   int t = 0;
@@ -222,6 +208,22 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   d.has_constraints = any_u || any_du || any_y;
   const bool use_slack = soft && any_y;
   d.nv = nmove + (use_slack ? 1 : 0);
+  if (d.has_constraints) {  // the QP's Hessian: [H_move 0; 0 σ] (σ: soft limits)
+    d.H = Matrix::Zero(d.nv, d.nv);
+    d.H.topLeftCorner(nmove, nmove) = Hmove;
+    if (use_slack) d.H(nmove, nmove) = s.soft_quadratic_penalty;
+  }
+  return d;
+}
+
+DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(std::move(settings)) {
+  auto& s = settings_;
+  CompleteSettings(s, static_cast<int>(model.plant.num_outputs()), static_cast<int>(model.plant.num_inputs()));
+  design_ = DesignDmc(model, s);
+  const auto& d = design_;
+  const int ny = d.ny, nu = d.nu, N = d.N, P = d.P;
+  const int nmove = nu * d.nb;
+  const bool use_slack = d.nv > nmove;
 
   Y_ = Vector::Zero(N * ny);
   for (int k = 0; k < N; ++k) Y_.segment(k * ny, ny) = s.initial_output;
@@ -236,8 +238,8 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
 
   if (!d.has_constraints) return;
 
-  d.H = Matrix::Zero(d.nv, d.nv);
-  d.H.topLeftCorner(nmove, nmove) = Hmove;
+  // Bounds on the moves; rows [u rows; y rows] (u: u_min ≤ u(k−1) + Σ_{bb≤b} Δu_bb ≤ u_max,
+  // y: y_min ≤ Y_f + S_u ΔU (± ε) ≤ y_max).
   Vector lb(d.nv), ub(d.nv);
   for (int b = 0; b < d.nb; ++b)
     for (int i = 0; i < nu; ++i) {
@@ -246,71 +248,72 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
       ub(b * nu + i) = m;
     }
   if (use_slack) {
-    d.H(nmove, nmove) = s.soft_quadratic_penalty;
     lb(nmove) = 0.0;
     ub(nmove) = kInf;
   }
   std::vector<RowVector> rows;
+  std::vector<double> lo, hi;
+  std::vector<int> row_input;
   for (int b = 0; b < d.nb; ++b)
     for (int i = 0; i < nu; ++i) {
-      const double lo = RowValue(s.u_min, b, i), hi = RowValue(s.u_max, b, i);
-      if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
+      const double l = RowValue(s.u_min, b, i), h = RowValue(s.u_max, b, i);
+      if (!std::isfinite(l) && !std::isfinite(h)) continue;
       RowVector r = RowVector::Zero(d.nv);
       for (int bb = 0; bb <= b; ++bb) r(bb * nu + i) = 1.0;
       rows.push_back(r);
-      u_row_var_.push_back(b * nu + i);
+      lo.push_back(l);
+      hi.push_back(h);
+      row_input.push_back(i);
     }
-  const int n_u_rows = static_cast<int>(rows.size());
+  n_u_rows_ = static_cast<int>(rows.size());
   for (int j = 1; j <= P; ++j)
     for (int o = 0; o < ny; ++o) {
       const int e = (j - 1) * ny + o;
-      const double lo = RowValue(s.y_min, j - 1, o), hi = RowValue(s.y_max, j - 1, o);
+      const double l = RowValue(s.y_min, j - 1, o), h = RowValue(s.y_max, j - 1, o);
       RowVector r = RowVector::Zero(d.nv);
       r.head(nmove) = d.Su.row(e);
-      if (!use_slack) {
-        if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
+      auto add = [&](double row_lo, double row_hi) {
         rows.push_back(r);
+        lo.push_back(row_lo);
+        hi.push_back(row_hi);
+        row_input.push_back(-1);
         y_row_index_.push_back(e);
-        y_row_is_upper_.push_back(2);
+      };
+      if (!use_slack) {
+        if (std::isfinite(l) || std::isfinite(h)) add(l, h);
         continue;
       }
-      if (std::isfinite(lo)) {  // Y_f + S_u ΔU + ε ≥ y_min
+      if (std::isfinite(l)) {  // Y_f + S_u ΔU + ε ≥ y_min
         r(nmove) = 1.0;
-        rows.push_back(r);
-        y_row_index_.push_back(e);
-        y_row_is_upper_.push_back(0);
+        add(l, kInf);
       }
-      if (std::isfinite(hi)) {  // Y_f + S_u ΔU − ε ≤ y_max
+      if (std::isfinite(h)) {  // Y_f + S_u ΔU − ε ≤ y_max
         r(nmove) = -1.0;
-        rows.push_back(r);
-        y_row_index_.push_back(e);
-        y_row_is_upper_.push_back(1);
+        add(-kInf, h);
       }
     }
   Matrix A(static_cast<Index>(rows.size()), d.nv);
   for (std::size_t r = 0; r < rows.size(); ++r) A.row(static_cast<Index>(r)) = rows[r];
-  u_row_min_.resize(n_u_rows);
-  u_row_max_.resize(n_u_rows);
-  for (int r = 0; r < n_u_rows; ++r) {
-    const int b = u_row_var_[static_cast<std::size_t>(r)] / nu, i = u_row_var_[static_cast<std::size_t>(r)] % nu;
-    u_row_min_(r) = RowValue(s.u_min, b, i);
-    u_row_max_(r) = RowValue(s.u_max, b, i);
+  FallbackPolicy fallback;
+  fallback.mode = s.fallback;
+  fallback.move_min.resize(nu);
+  fallback.move_max.resize(nu);
+  fallback.u_min.resize(nu);
+  fallback.u_max.resize(nu);
+  for (int i = 0; i < nu; ++i) {
+    fallback.move_min(i) = -RowValue(s.du_max, 0, i);
+    fallback.move_max(i) = RowValue(s.du_max, 0, i);
+    fallback.u_min(i) = RowValue(s.u_min, 0, i);
+    fallback.u_max(i) = RowValue(s.u_max, 0, i);
   }
-  const int n_y_rows = static_cast<int>(y_row_index_.size());
-  y_row_min_.resize(n_y_rows);
-  y_row_max_.resize(n_y_rows);
-  for (int r = 0; r < n_y_rows; ++r) {
-    const int e = y_row_index_[static_cast<std::size_t>(r)];
-    const int j = e / ny + 1, o = e % ny;
-    const char side = y_row_is_upper_[static_cast<std::size_t>(r)];
-    y_row_min_(r) = side == 1 ? -kInf : RowValue(s.y_min, j - 1, o);
-    y_row_max_(r) = side == 0 ? kInf : RowValue(s.y_max, j - 1, o);
-  }
+  fallback.keep_warm_start_after_hold = true;
   f_ = Vector::Zero(d.nv);
   if (use_slack) f_(nmove) = s.soft_linear_penalty;
-  lbA_ = Vector::Zero(A.rows());
-  ubA_ = Vector::Zero(A.rows());
-  solver_ = std::make_unique<qp::DualActiveSetSolver>(d.H, A, lb, ub, s.qp);
+  qp_ = std::make_unique<ConstrainedStep>(
+      d.H, A, lb, ub,
+      ShiftedRows(Eigen::Map<const Vector>(lo.data(), static_cast<Index>(lo.size())),
+                  Eigen::Map<const Vector>(hi.data(), static_cast<Index>(hi.size())), std::move(row_input)),
+      use_slack ? nmove : -1, std::move(fallback), s.qp);
 }
 
 DmcController::~DmcController() = default;
@@ -445,53 +448,14 @@ void DmcController::SolveConstrained() {
   const int nu = d.nu;
   const int nmove = nu * d.nb;
   f_.head(nmove).noalias() = -d.G * E_;
-  const int n_u_rows = static_cast<int>(u_row_var_.size());
-  for (int r = 0; r < n_u_rows; ++r) {
-    const double up = u_prev_(u_row_var_[static_cast<std::size_t>(r)] % nu);
-    lbA_(r) = u_row_min_(r) - up;
-    ubA_(r) = u_row_max_(r) - up;
-  }
-  const int n_y_rows = static_cast<int>(y_row_index_.size());
-  for (int r = 0; r < n_y_rows; ++r) {
-    const double yf = Yf_(y_row_index_[static_cast<std::size_t>(r)]);
-    lbA_(n_u_rows + r) = y_row_min_(r) - yf;
-    ubA_(n_u_rows + r) = y_row_max_(r) - yf;
-  }
-  const qp::QpStatus status = solver_->Solve(f_, lbA_, ubA_);
-  info_.iterations = solver_->iterations();
-  info_.active = solver_->num_active();
-  switch (status) {
-    case qp::QpStatus::kSolved:
-      info_.status = StepStatus::kSolved;
-      du_ = solver_->solution().head(nu);
-      if (d.nv > nmove) info_.slack = solver_->solution()(nmove);
-      return;
-    case qp::QpStatus::kMaxIterations:
-      info_.status = StepStatus::kMaxIterations;
-      break;
-    case qp::QpStatus::kInfeasible:
-      info_.status = StepStatus::kInfeasible;
-      break;
-  }
-  ApplyFallback();
-}
-
-void DmcController::ApplyFallback() {
-  const auto& d = design_;
-  const auto& s = settings_;
-  info_.fallback = true;
-  if (s.fallback == QpFallback::kHold) {
-    du_.setZero();
+  Vector& shift = qp_->rows().shift();  // the y rows: Y_f (the u rows' u(k−1) is set by Solve)
+  for (std::size_t r = 0; r < y_row_index_.size(); ++r) shift(n_u_rows_ + static_cast<Index>(r)) = Yf_(y_row_index_[r]);
+  if (qp_->Solve(f_, u_prev_, info_)) {
+    du_ = qp_->solution().head(nu);
     return;
   }
-  du_.noalias() = d.K_unconstrained * E_;
-  for (int i = 0; i < d.nu; ++i) {
-    const double m = RowValue(s.du_max, 0, i);
-    double v = std::clamp(du_(i), -m, m);
-    const double u = std::clamp(u_prev_(i) + v, RowValue(s.u_min, 0, i), RowValue(s.u_max, 0, i));
-    du_(i) = u - u_prev_(i);
-  }
-  solver_->ResetWarmStart();
+  if (settings_.fallback == QpFallback::kClip) du_.noalias() = d.K_unconstrained * E_;  // clipped next
+  qp_->ApplyFallback(u_prev_, du_);
 }
 
 }  // namespace uavmpc::control

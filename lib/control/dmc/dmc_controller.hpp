@@ -18,17 +18,12 @@
 #include <memory>
 #include <vector>
 
+#include "control/constrained_step.hpp"  // QpFallback
 #include "control/controller.hpp"
 #include "models/continuous_lti.hpp"
 #include "qp/dual_active_set.hpp"
 
 namespace uavmpc::control {
-
-enum class QpFallback {
-  kHold,  ///< Δu = 0: keep the previous input (always satisfies the move limits)
-  kClip,  ///< the unconstrained move, clipped to the move and input limits
-};
-const char* ToString(QpFallback fallback);
 
 /// The controller's internal model: step responses from u (with per-input dead times) and from
 /// the measured disturbances (fed forward).
@@ -90,6 +85,11 @@ struct DmcDesign {
   double hessian_condition = 0;  ///< σ_max/σ_min of the move Hessian
 };
 
+/// The design of the controller below (everything but the QP's constraint rows), from the model and
+/// the settings as DmcController takes them (per-output defaults filled the same way). Throws
+/// InvalidArgument for inconsistent settings, as the controller's constructor.
+DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings);
+
 class DmcController final : public Controller {
  public:
   DmcController(DmcModel model, DmcSettings settings);
@@ -120,18 +120,15 @@ class DmcController final : public Controller {
 
  private:
   void SolveConstrained();
-  void ApplyFallback();
 
   DmcSettings settings_;
   DmcDesign design_;
-  std::unique_ptr<qp::DualActiveSetSolver> solver_;
-  // Constraint row bookkeeping (design time): which rows of the QP's A are u rows and y rows.
-  std::vector<int> u_row_var_;        ///< per u row: input index i and move b encoded as b·nu + i
-  std::vector<int> y_row_index_;      ///< per y row: prediction element (j−1)·ny + o
-  std::vector<char> y_row_is_upper_;  ///< soft limits: per y row, 1 upper side, 0 lower side, 2 both (hard)
-  Vector u_row_min_, u_row_max_, y_row_min_, y_row_max_;
+  // The QP (constrained_step.hpp): rows [u rows (n_u_rows_); y rows], the y rows shifted by Y_f.
+  std::unique_ptr<ConstrainedStep> qp_;
+  int n_u_rows_ = 0;
+  std::vector<int> y_row_index_;  ///< per y row: prediction element (j−1)·ny + o
   // Per-step storage (allocation-free Step()).
-  Vector Y_, Yf_, E_, f_, lbA_, ubA_, du_, u_, u_prev_, d_prev_, shift_tmp_, e_;
+  Vector Y_, Yf_, E_, f_, du_, u_, u_prev_, d_prev_, shift_tmp_, e_;
   StepInfo info_;
 };
 

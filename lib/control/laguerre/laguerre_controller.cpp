@@ -124,10 +124,12 @@ LaguerreController::LaguerreController(const models::ContinuousLti& plant, Lague
   has_constraints_ = !rows.empty();
   M_.resize(static_cast<Index>(rows.size()), nv);
   for (std::size_t r = 0; r < rows.size(); ++r) M_.row(static_cast<Index>(r)) = rows[r];
-  row_lo_ = Eigen::Map<const Vector>(lo.data(), static_cast<Index>(lo.size()));
-  row_hi_ = Eigen::Map<const Vector>(hi.data(), static_cast<Index>(hi.size()));
-  lbA_ = row_lo_;
-  ubA_ = row_hi_;
+  const Vector row_lo = Eigen::Map<const Vector>(lo.data(), static_cast<Index>(lo.size()));
+  const Vector row_hi = Eigen::Map<const Vector>(hi.data(), static_cast<Index>(hi.size()));
+  std::vector<int> row_input(rows.size(), -1);  // the u rows shift by u(t_{i−1})
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (row_kind_[r] == 1) row_input[r] = row_index_[r];
+  ShiftedRows shifted(row_lo, row_hi, std::move(row_input));
   f_ = Vector::Zero(nv);
   if (use_slack_) f_(ne) = s.soft_linear_penalty;
   if (has_constraints_) {
@@ -139,16 +141,24 @@ LaguerreController::LaguerreController(const models::ContinuousLti& plant, Lague
         H(ne, ne) = s.soft_quadratic_penalty;
         lb(ne) = 0.0;
       }
-      active_set_ = std::make_unique<qp::DualActiveSetSolver>(H, M_, lb, ub, s.qp);
+      FallbackPolicy fallback;  // on the rate u̇: u = u(t_{i−1}) + Δt·u̇
+      fallback.mode = s.fallback;
+      fallback.move_min = s.du_min;
+      fallback.move_max = s.du_max;
+      fallback.u_min = s.u_min;
+      fallback.u_max = s.u_max;
+      fallback.scale = dt;
+      active_set_ = std::make_unique<ConstrainedStep>(H, M_, lb, ub, std::move(shifted), use_slack_ ? ne : -1,
+                                                      std::move(fallback), s.qp);
     } else {
       std::vector<RowVector> st;
       for (Index r = 0; r < M_.rows(); ++r) {
-        if (Finite(row_hi_(r))) {
+        if (Finite(row_hi(r))) {
           st.push_back(M_.row(r));
           stacked_row_.push_back(static_cast<int>(r));
           stacked_sign_.push_back(1);
         }
-        if (Finite(row_lo_(r))) {
+        if (Finite(row_lo(r))) {
           st.push_back(-M_.row(r));
           stacked_row_.push_back(static_cast<int>(r));
           stacked_sign_.push_back(-1);
@@ -158,6 +168,7 @@ LaguerreController::LaguerreController(const models::ContinuousLti& plant, Lague
       for (std::size_t r = 0; r < st.size(); ++r) M_stacked_.row(static_cast<Index>(r)) = st[r].head(ne);
       gamma_ = Vector::Zero(M_stacked_.rows());
       hildreth_ = std::make_unique<qp::HildrethSolver>(design_.Omega, M_stacked_, s.hildreth);
+      hildreth_rows_ = std::move(shifted);
     }
   }
   xm_ = Vector::Zero(model.nm);
@@ -218,23 +229,18 @@ void LaguerreController::SolveConstrained() {
   dx_ = x_ - xs_;
   F_.noalias() = design_.Psi * dx_;
   f_.head(ne) = F_;
-  for (Index r = 0; r < M_.rows(); ++r) {
-    const int kind = row_kind_[static_cast<std::size_t>(r)];
-    if (kind == 0) continue;
-    double shift;
-    if (kind == 1)
-      shift = u_prev_(row_index_[static_cast<std::size_t>(r)]);
-    else
-      shift = CeA_[static_cast<std::size_t>(row_tau_[static_cast<std::size_t>(r)])]
-                  .row(row_index_[static_cast<std::size_t>(r)])
-                  .dot(x_);
-    lbA_(r) = row_lo_(r) - shift;
-    ubA_(r) = row_hi_(r) - shift;
+  ShiftedRows& rows = active_set_ ? active_set_->rows() : hildreth_rows_;
+  for (Index r = 0; r < M_.rows(); ++r) {  // the y rows' shift C e^{Aτ_j} x(t_i)
+    if (row_kind_[static_cast<std::size_t>(r)] != 2) continue;
+    rows.shift()(r) = CeA_[static_cast<std::size_t>(row_tau_[static_cast<std::size_t>(r)])]
+                          .row(row_index_[static_cast<std::size_t>(r)])
+                          .dot(x_);
   }
   if (s.solver == LaguerreSolver::kHildreth) {
+    rows.Update(u_prev_);
     for (Index i = 0; i < M_stacked_.rows(); ++i) {
       const int r = stacked_row_[static_cast<std::size_t>(i)];
-      gamma_(i) = stacked_sign_[static_cast<std::size_t>(i)] > 0 ? ubA_(r) : -lbA_(r);
+      gamma_(i) = stacked_sign_[static_cast<std::size_t>(i)] > 0 ? rows.upper()(r) : -rows.lower()(r);
     }
     const bool ok = hildreth_->Solve(F_, gamma_);
     info_.iterations = hildreth_->sweeps();
@@ -243,29 +249,12 @@ void LaguerreController::SolveConstrained() {
     udot_.noalias() = design_.Lzero_t * hildreth_->solution();
     return;
   }
-  const auto status = active_set_->Solve(f_, lbA_, ubA_);
-  info_.iterations = active_set_->iterations();
-  info_.active = active_set_->num_active();
-  if (status == qp::QpStatus::kSolved) {
-    info_.status = StepStatus::kSolved;
+  if (active_set_->Solve(f_, u_prev_, info_)) {
     udot_.noalias() = design_.Lzero_t * active_set_->solution().head(ne);
-    if (use_slack_) info_.slack = active_set_->solution()(ne);
     return;
   }
-  info_.status = status == qp::QpStatus::kInfeasible ? StepStatus::kInfeasible : StepStatus::kMaxIterations;
-  info_.fallback = true;
-  if (s.fallback == QpFallback::kHold) {
-    udot_.setZero();
-  } else {  // the unconstrained rate, clipped to the rate and input limits at τ = 0
-    udot_.noalias() = -design_.K * dx_;
-    const double dt = s.sample_period;
-    for (int k = 0; k < design_.model.m; ++k) {
-      double v = std::clamp(udot_(k), s.du_min(k), s.du_max(k));
-      const double u = std::clamp(u_prev_(k) + v * dt, s.u_min(k), s.u_max(k));
-      udot_(k) = (u - u_prev_(k)) / dt;
-    }
-  }
-  active_set_->ResetWarmStart();
+  if (s.fallback == QpFallback::kClip) udot_.noalias() = -design_.K * dx_;  // the unconstrained rate, clipped next
+  active_set_->ApplyFallback(u_prev_, udot_);
 }
 
 std::optional<LinearControllerModel> LaguerreController::Linearize() const {

@@ -14,12 +14,14 @@
 ///   u̇_min ≤ blockdiag(e^{ατ_j} L_k(τ_j)ᵀ) η ≤ u̇_max
 ///   u_min ≤ u(t_{i−1}) + [blockdiag(∫_0^{τ_j} e^{αγ} L_kᵀ dγ) + Lzeroᵀ Δt] η ≤ u_max
 ///   y_min ≤ C e^{Aτ_j} x(t_i) + C e^{ατ_j} φ_α(τ_j)ᵀ η ≤ y_max
-/// solved by the dual active-set QP (default) or Hildreth's procedure (Wang's QPhild).
+/// solved by the dual active-set QP through the shared constrained step (constrained_step.hpp: status,
+/// `hold`/`clip` fallback with the rate scaled by Δt) or by Hildreth's procedure (Wang's QPhild) on
+/// the same shifted rows, whose non-convergence is kMaxIterations with its last iterate applied.
 #include <memory>
 #include <vector>
 
+#include "control/constrained_step.hpp"
 #include "control/controller.hpp"
-#include "control/dmc/dmc_controller.hpp"  // QpFallback
 #include "control/laguerre/laguerre_design.hpp"
 #include "qp/dual_active_set.hpp"
 #include "qp/hildreth.hpp"
@@ -79,20 +81,21 @@ class LaguerreController final : public Controller {
   laguerre::Design design_;
   models::ContinuousLti plant_;
   Matrix K_ob_, Phi_ob_, Gamma_u_ob_, Gamma_y_ob_;  // observer: x̂⁺ = Φ x̂ + Γ_u u̇ + Γ_y y
-  // Constraint rows: lbA ≤ M η ≤ ubA (M fixed; y rows' bounds move with x).
+  // Constraint rows: lo − s ≤ M η ≤ hi − s (M fixed; the u rows shift by u(t_{i−1}), the y rows by
+  // C e^{Aτ_j} x(t_i)).
   bool has_constraints_ = false, use_slack_ = false;
   Matrix M_;                    ///< rows × (nη [+1])
-  Vector row_lo_, row_hi_;      ///< fixed parts of the bounds
   std::vector<int> row_kind_;   ///< 0 u̇, 1 u (input index in row_index_), 2 y
   std::vector<int> row_index_;  ///< input or output index
   std::vector<int> row_tau_;    ///< lead-time index (y rows)
   std::vector<Matrix> CeA_;     ///< C e^{Aτ_j} (q×n) per lead time
   Matrix M_stacked_;            ///< Hildreth: [M; −M] finite sides only
   std::vector<int> stacked_row_, stacked_sign_;
-  std::unique_ptr<qp::DualActiveSetSolver> active_set_;
+  std::unique_ptr<ConstrainedStep> active_set_;
+  ShiftedRows hildreth_rows_;  ///< Hildreth: the rows' bounds (the active set keeps its own)
   std::unique_ptr<qp::HildrethSolver> hildreth_;
   // Per-step storage.
-  Vector xm_, x_, xs_, dx_, F_, f_, lbA_, ubA_, gamma_, eta_, udot_, u_, u_prev_, xhat_;
+  Vector xm_, x_, xs_, dx_, F_, f_, gamma_, eta_, udot_, u_, u_prev_, xhat_;
   bool xhat_initialised_ = false;
   StepInfo info_;
 };

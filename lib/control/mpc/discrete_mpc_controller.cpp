@@ -61,15 +61,17 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
   // classical/blocked moves are simple bounds on z).
   std::vector<RowVector> rows;
   std::vector<double> lo, hi;
+  std::vector<int> row_input;  // the input of each u row, −1 for the others
   std::vector<RowVector> yfree;
   Vector lb = Vector::Constant(nv_, -kInf), ub = Vector::Constant(nv_, kInf);
-  auto add = [&](const RowVector& r, double l, double h) {
+  auto add = [&](const RowVector& r, double l, double h, int input = -1) {
     RowVector full = RowVector::Zero(nv_);
     full.head(nz) = r.head(nz);
     if (r.size() > nz && nv_ > nz) full(nz) = r(nz);  // the slack column (y rows, soft limits only)
     rows.push_back(full);
     lo.push_back(l);
     hi.push_back(h);
+    row_input.push_back(input);
   };
   double aj = 1.0;  // α^j
   for (int j = 0; j < Nmove; ++j, aj *= d.alpha)
@@ -91,11 +93,9 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
         if (move_of[static_cast<std::size_t>(j)] < 0) continue;  // u(k+j) = u(k+s_b): the row at s_b covers it
         cum[static_cast<std::size_t>(i)] += aj * d.T.row(j * nu + i);
         if (!Finite(s.u_min(i)) && !Finite(s.u_max(i))) continue;
-        add(cum[static_cast<std::size_t>(i)], s.u_min(i), s.u_max(i));
-        u_row_input_.push_back(i);
+        add(cum[static_cast<std::size_t>(i)], s.u_min(i), s.u_max(i), i);
       }
   }
-  n_u_rows_ = static_cast<int>(u_row_input_.size());
   aj = 1.0;
   for (int j = 1; j <= Ncon && any_y; ++j) {
     aj *= d.alpha;
@@ -126,12 +126,8 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
   if (use_slack_) lb(nz) = 0.0;
   M_.resize(static_cast<Index>(rows.size()), nv_);
   for (std::size_t r = 0; r < rows.size(); ++r) M_.row(static_cast<Index>(r)) = rows[r];
-  row_lo_ = Eigen::Map<const Vector>(lo.data(), static_cast<Index>(lo.size()));
-  row_hi_ = Eigen::Map<const Vector>(hi.data(), static_cast<Index>(hi.size()));
   Yfree_.resize(static_cast<Index>(yfree.size()), n);
   for (std::size_t r = 0; r < yfree.size(); ++r) Yfree_.row(static_cast<Index>(r)) = yfree[r];
-  lbA_ = row_lo_;
-  ubA_ = row_hi_;
   yshift_ = Vector::Zero(Yfree_.rows());
   f_ = Vector::Zero(nv_);
   if (use_slack_) f_(nz) = s.soft_linear_penalty;
@@ -139,7 +135,17 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
     Matrix H = Matrix::Zero(nv_, nv_);
     H.topLeftCorner(nz, nz) = d.H;
     if (use_slack_) H(nz, nz) = s.soft_quadratic_penalty;
-    solver_ = std::make_unique<qp::DualActiveSetSolver>(H, M_, lb, ub, s.qp);
+    FallbackPolicy fallback;
+    fallback.mode = s.fallback;
+    fallback.move_min = -s.du_max;
+    fallback.move_max = s.du_max;
+    fallback.u_min = s.u_min;
+    fallback.u_max = s.u_max;
+    qp_ = std::make_unique<ConstrainedStep>(
+        H, M_, lb, ub,
+        ShiftedRows(Eigen::Map<const Vector>(lo.data(), static_cast<Index>(lo.size())),
+                    Eigen::Map<const Vector>(hi.data(), static_cast<Index>(hi.size())), std::move(row_input)),
+        use_slack_ ? nz : -1, std::move(fallback), s.qp);
   }
   Kxr_.resize(nu, n + ny);
   Kxr_ << -d.K_x, d.K_r0;
@@ -212,48 +218,25 @@ void DiscreteMpcController::SolveConstrained() {
     f_.head(nz).noalias() = d.Gx * x_;
     f_.head(nz).noalias() -= d.Gr * R_;
   }
-  const Index nrows = M_.rows();
-  const Index n_y = Yfree_.rows();
-  const Index first_u = nrows - n_y - n_u_rows_;
-  for (Index r = first_u; r < first_u + n_u_rows_; ++r) {
-    const double up = u_prev_(u_row_input_[static_cast<std::size_t>(r - first_u)]);
-    lbA_(r) = row_lo_(r) - up;
-    ubA_(r) = row_hi_(r) - up;
-  }
+  const Index n_y = Yfree_.rows();  // the y rows (last): shifted by C A^j x (u rows: by u(k−1), in Solve)
   if (n_y > 0) {
     yshift_.noalias() = Yfree_ * x_;
-    lbA_.tail(n_y) = row_lo_.tail(n_y) - yshift_;
-    ubA_.tail(n_y) = row_hi_.tail(n_y) - yshift_;
+    qp_->rows().shift().tail(n_y) = yshift_;
   }
-  const qp::QpStatus status = solver_->Solve(f_, lbA_, ubA_);
-  info_.iterations = solver_->iterations();
-  info_.active = solver_->num_active();
-  if (status == qp::QpStatus::kSolved) {
-    info_.status = StepStatus::kSolved;
-    z_ = solver_->solution().head(nz);
+  if (qp_->Solve(f_, u_prev_, info_)) {
+    z_ = qp_->solution().head(nz);
     du_.noalias() = d.T.topRows(d.model.nu) * z_;
-    if (use_slack_) info_.slack = solver_->solution()(nz);
     return;
   }
-  info_.status = status == qp::QpStatus::kInfeasible ? StepStatus::kInfeasible : StepStatus::kMaxIterations;
-  info_.fallback = true;
-  const auto& s = settings_;
-  if (s.fallback == QpFallback::kHold) {
-    du_.setZero();
-  } else {
+  if (settings_.fallback == QpFallback::kClip) {  // the unconstrained move, clipped next
     if (constant_reference_) {
       du_.noalias() = Kxr_ * xr_;
     } else {
       du_.noalias() = d.K_r * R_;
       du_.noalias() -= d.K_x * x_;
     }
-    for (int i = 0; i < d.model.nu; ++i) {
-      const double v = std::clamp(du_(i), -s.du_max(i), s.du_max(i));
-      const double u = std::clamp(u_prev_(i) + v, s.u_min(i), s.u_max(i));
-      du_(i) = u - u_prev_(i);
-    }
   }
-  solver_->ResetWarmStart();
+  qp_->ApplyFallback(u_prev_, du_);
 }
 
 std::optional<LinearControllerModel> DiscreteMpcController::Linearize() const {

@@ -13,16 +13,17 @@
 ///        (Wang ch. 2), soft output rows y ± ε with ε ≥ 0,
 ///      solved by the project's dual active-set solver; Δu(k) = T_0 z;
 ///   4. u(k) = u(k−1) + Δu(k).
-/// On an infeasible QP or the iteration limit the documented fallback is applied (StepInfo.fallback):
-/// `hold` Δu = 0, or `clip` the unconstrained Δu clipped to the first move's Δu and u limits.
+/// The QP, its status and, on an infeasible QP or the iteration limit, the documented fallback
+/// (StepInfo.fallback: `hold` Δu = 0, or `clip` the unconstrained Δu clipped to the first move's Δu
+/// and u limits) are the shared constrained step (constrained_step.hpp).
 /// x_m(−1) = Φ⁻¹(x_m(0) − Γ u(−1)): the state one sample earlier under the initial input, so that
 /// Δx_m(0) is the plant's own motion (0 at an equilibrium).
 /// Sizes: nm plant states, nu inputs, ny outputs, nz decision variables (+1 slack).
 #include <memory>
 #include <vector>
 
+#include "control/constrained_step.hpp"
 #include "control/controller.hpp"
-#include "control/dmc/dmc_controller.hpp"  // QpFallback
 #include "control/mpc/discrete_mpc_design.hpp"
 #include "qp/dual_active_set.hpp"
 
@@ -78,17 +79,14 @@ class DiscreteMpcController final : public Controller {
   mpc::Design design_;
   Matrix Phi_inv_;    // Φ⁻¹ for x_m(−1)
   Matrix Kxr_, Gxr_;  // [−K_x, K_r0] (nu × (n+ny)), [G_x, −G_r0] (nz × (n+ny)): one product for [x; r]
-  // Constraints: lbA ≤ M [z; ε] ≤ ubA, bounds lb ≤ [z; ε] ≤ ub.
+  // Constraints: rows [Δu rows (Laguerre); u rows; y rows] of M [z; ε], bounds lb ≤ [z; ε] ≤ ub.
   bool has_constraints_ = false, use_slack_ = false;
   int nv_ = 0;
   Matrix M_;
-  Vector row_lo_, row_hi_;
-  int n_u_rows_ = 0;
-  std::vector<int> u_row_input_;  ///< input of each u row
-  Matrix Yfree_;                  ///< (y rows) × n: C A^j, so that the y-row shift is Yfree x
-  std::unique_ptr<qp::DualActiveSetSolver> solver_;
+  Matrix Yfree_;  ///< (y rows) × n: C A^j, so that the y-row shift is Yfree x
+  std::unique_ptr<ConstrainedStep> qp_;
   // Per-step storage.
-  Vector xm_, xm_prev_, scratch_, xr_, x_, R_, f_, lbA_, ubA_, yshift_, du_, u_, u_prev_, z_;
+  Vector xm_, xm_prev_, scratch_, xr_, x_, R_, f_, yshift_, du_, u_, u_prev_, z_;
   bool first_ = true, constant_reference_ = true;
   StepInfo info_;
 };
