@@ -3,8 +3,7 @@
 # private headers (yaml_node.hpp, loader_detail.hpp, the schema) are in src/, on the target's
 # private include path only.
 add_library(uavmpc_scenario src/loader.cpp src/yaml_node.cpp src/emit.cpp src/build.cpp src/loader_signals.cpp
-            src/loader_mission.cpp src/build_mission.cpp src/emit_mission.cpp src/loader_lq.cpp src/emit_lq.cpp
-            src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/reference.cpp src/controllers/common.cpp
+            src/schema_mission.cpp src/build_mission.cpp src/schema_estimator.cpp src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/reference.cpp src/controllers/common.cpp
             src/controllers/dmc.cpp src/controllers/laguerre.cpp src/controllers/mpc.cpp src/controllers/lq.cpp
             src/controllers/pid.cpp)
 target_include_directories(uavmpc_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

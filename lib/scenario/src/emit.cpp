@@ -64,33 +64,6 @@ void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
   }
 }
 
-void EmitQp(YAML::Emitter& e, const QpSpec& qp) {
-  auto& spec = const_cast<QpSpec&>(qp);
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
-    a.Visit(schema::Map("qp", [&](schema::Archive& b) { schema::Serialize(b, spec); }));
-  });
-}
-
-void EmitSoft(YAML::Emitter& e, const SoftLimitsSpec& soft) {
-  auto& spec = const_cast<SoftLimitsSpec&>(soft);
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { schema::Serialize(a, spec); });
-}
-
-void EmitNames(YAML::Emitter& e, const char* key, const std::vector<std::string>& v) {
-  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (const auto& x : v) e << x;
-  e << YAML::EndSeq;
-}
-
-void EmitInputLimits(YAML::Emitter& e, const std::map<std::string, double>& lo,
-                     const std::map<std::string, double>& hi) {
-  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : lo)
-    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "min" << YAML::Value << Num(v)
-      << YAML::Key << "max" << YAML::Value << Num(hi.at(k)) << YAML::EndMap;
-  e << YAML::EndMap;
-}
-
 void EmitSquare(YAML::Emitter& e, const Matrix& m) {
   if (m.isDiagonal(0.0)) {
     e << YAML::Flow << YAML::BeginSeq;
@@ -242,7 +215,7 @@ std::string ToYaml(const Scenario& s) {
       },
       s.controller);
   e << YAML::EndMap;
-  detail::EmitEstimator(e, s);  // emit_lq.cpp
+  detail::EmitEstimator(e, s);  // schema_estimator.cpp
 
   schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
     a.Visit(schema::Map("output", [&](schema::Archive& b) { schema::Serialize(b, spec.output, output_names); }));
@@ -250,7 +223,7 @@ std::string ToYaml(const Scenario& s) {
               schema::Serialize(b, spec.analysis, spec.plant.states);
             }).EmitIf(s.analysis.flying_qualities));
   });
-  detail::EmitMission(e, s);  // seed, actuators, sensors, turbulence: emit_mission.cpp
+  detail::EmitMission(e, s);  // seed, actuators, sensors, turbulence: schema_mission.cpp
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -43,8 +43,6 @@ int EditDistance(const std::string& a, const std::string& b) {
 }
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 std::string Suggest(const std::string& name, const std::vector<std::string>& candidates) {
   std::string best;
   int best_d = 1 << 30;
@@ -250,51 +248,6 @@ HorizonValues detail::ParseHorizon(const Node& n, bool allow_inf) {
 
 namespace {
 
-// ---------------------------------------------------------------------------------------------
-/// controller.constraints: {<input>: {min, max, <rate keys>}, <output>: {min, max}} into limits,
-/// every name of `all` present afterwards (unlimited by default). The rate keys of an input are
-/// move_max (|Δu| per sample; `dmc`, `mpc`) or, with rate_bounds, rate_min / rate_max (u̇ [unit/s],
-/// `laguerre`). per_horizon: min, max and move_max may vary over the horizon (a number or a list,
-/// `dmc`); otherwise one number each.
-void ParseLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
-                 bool per_horizon, bool rate_bounds, std::map<std::string, SignalLimits>& limits) {
-  auto value = [per_horizon](const Node& v) {
-    return per_horizon ? detail::ParseHorizon(v, true) : HorizonValues{v.AsDouble()};
-  };
-  for (const auto& n : all) limits[n] = SignalLimits{};
-  cons.RequireMap();
-  for (const auto& key : cons.keys()) {
-    const Node v = cons[key];
-    if (std::find(all.begin(), all.end(), key) == all.end())
-      v.Fail("unknown signal (constraints are keyed by input or output name)" + Suggest(key, all));
-    const bool is_input = std::find(ins.begin(), ins.end(), key) != ins.end();
-    if (!is_input)
-      v.CheckKeys({"min", "max"});
-    else if (rate_bounds)
-      v.CheckKeys({"min", "max", "rate_min", "rate_max"});
-    else
-      v.CheckKeys({"min", "max", "move_max"});
-    auto& lim = limits[key];
-    if (v["min"].defined()) lim.min = value(v["min"]);
-    if (v["max"].defined()) lim.max = value(v["max"]);
-    if (v["move_max"].defined()) {
-      lim.move_max = value(v["move_max"]);
-      for (double x : lim.move_max)
-        if (!(x > 0)) v["move_max"].FailGot("must be > 0 (|Δu| per sample; omit it for no limit)");
-    }
-    if (v["rate_min"].defined()) lim.rate_min = v["rate_min"].AsDouble();
-    if (v["rate_max"].defined()) lim.rate_max = v["rate_max"].AsDouble();
-    if (lim.rate_min > lim.rate_max)
-      v.Fail(fmt::format("rate_min must not exceed rate_max (got {} > {})", lim.rate_min, lim.rate_max));
-    const std::size_t rows = std::max(lim.min.size(), lim.max.size());
-    for (std::size_t r = 0; r < rows; ++r) {
-      const double lo = lim.min[std::min(r, lim.min.size() - 1)], hi = lim.max[std::min(r, lim.max.size() - 1)];
-      if (lo > hi) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lo, hi));
-      if (lo == kInf || hi == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
-    }
-  }
-}
-
 /// A weight-like matrix: a number (times I), a list (the diagonal) or a list of rows; finite,
 /// symmetric, positive semidefinite.
 Matrix ParseSquare(const Node& n, Index size, const char* what) {
@@ -497,7 +450,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node type = ctrl.Required("type");
   if (!ParseControllerOfType<0>(type.AsString(), ctrl, s, root))
     type.FailGot("unknown controller type; available: " + ControllerTypeList<0>());
-  detail::ParseEstimator(root["estimator"], s, root);  // top-level estimator: (loader_lq.cpp)
+  detail::ParseEstimator(root["estimator"], s, root);  // top-level estimator: schema_estimator.cpp
 
   // Output and analysis options.
   const auto output_names = detail::Names(s.plant.outputs);
@@ -507,7 +460,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   schema::Key(schema::Map("analysis", [&](schema::Archive& a) {
     schema::Serialize(a, s.analysis, s.plant.states);
   })).parse(root["analysis"]);
-  detail::ParseMission(root, s);  // seed, actuators, sensors, turbulence: loader_mission.cpp
+  detail::ParseMission(root, s);  // seed, actuators, sensors, turbulence: schema_mission.cpp
   return s;
 }
 
@@ -618,34 +571,7 @@ void RejectDeadTimeAndFeedForward(const Scenario& s, const Node& root, const cha
           fmt::format("the {} controller has no feed-forward: measured must be false", who));
 }
 
-/// constraints: {<input>: {min, max}} (inputs only).
-void ParseInputLimits(const Node& cons, const std::vector<std::string>& ins, std::map<std::string, double>& lo,
-                      std::map<std::string, double>& hi) {
-  for (const auto& i : ins) lo[i] = -kInf, hi[i] = kInf;
-  cons.RequireMap();
-  for (const auto& key : cons.keys()) {
-    const Node v = cons[key];
-    if (std::find(ins.begin(), ins.end(), key) == ins.end())
-      v.Fail("unknown input (these controllers limit inputs only)" + SuggestName(key, ins));
-    v.CheckKeys({"min", "max"});
-    if (v["min"].defined()) lo[key] = v["min"].AsDouble();
-    if (v["max"].defined()) hi[key] = v["max"].AsDouble();
-    if (lo[key] > hi[key]) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", lo[key], hi[key]));
-    if (lo[key] == kInf || hi[key] == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
-  }
-}
-
 Matrix ParseSquareMatrix(const Node& n, Index size, const char* what) { return ParseSquare(n, size, what); }
-void ParseQpBlock(const Node& qp, QpSpec& spec) {
-  schema::Key(schema::Map("qp", [&](schema::Archive& a) { schema::Serialize(a, spec); })).parse(qp);
-}
-void ParseSignalLimits(const Node& cons, const std::vector<std::string>& ins, const std::vector<std::string>& all,
-                       bool per_horizon, bool rate_bounds, SignalLimitsMap& limits) {
-  ParseLimits(cons, ins, all, per_horizon, rate_bounds, limits);
-}
-void ParseSoftLimits(const Node& c, SoftLimitsSpec& soft) {
-  schema::ParseArchive::ParseKeys(c, [&](schema::Archive& a) { schema::Serialize(a, soft); });
-}
 }  // namespace detail
 
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,

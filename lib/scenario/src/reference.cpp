@@ -35,7 +35,34 @@ const std::vector<Block>& Blocks() {
          schema::Serialize(a, s);
        }},
       Controller<DmcSpec>(),
+      Controller<LaguerreSpec>(),
       Controller<MpcSpec>(),
+      Controller<LqrSpec>(),
+      Controller<RhlqSpec>(),
+      Controller<PidSpec>(),
+      {"estimator",
+       [](Archive& a) {
+         static const Scenario none;
+         EstimatorSpec est;
+         schema::Serialize(a, est, none);
+       }},
+      {"actuators",
+       [](Archive& a) {
+         static const Scenario none;
+         ActuatorSpec act;
+         schema::Serialize(a, act, "", none);
+       }},
+      {"sensors",
+       [](Archive& a) {
+         SensorSpec sn;
+         schema::Serialize(a, sn);
+       }},
+      {"turbulence",
+       [](Archive& a) {
+         static const Scenario none;
+         TurbulenceSpec t;
+         schema::Serialize(a, t, none);
+       }},
       {"output",
        [](Archive& a) {
          OutputSpec o;

@@ -31,17 +31,26 @@ Node Archive::node() const {
 // ---------------------------------------------------------------------------------------------
 // Archives
 
+void ParseArchive::Run(const Node& node, const Keys& keys, bool any_first) {
+  if (any_first) {
+    ParseArchive first(node, true);
+    keys(first);
+  }
+  ParseArchive archive(node, false);
+  keys(archive);
+}
+
 void ParseArchive::Parse(const Node& node, const Keys& keys) {
   KeyCollector names;
   keys(names);
   node.CheckKeys(names.names);
-  ParseArchive archive(node);
-  keys(archive);
+  Run(node, keys, names.any_parse_first);
 }
 
 void ParseArchive::ParseKeys(const Node& node, const Keys& keys) {
-  ParseArchive archive(node);
-  keys(archive);
+  KeyCollector names;
+  keys(names);
+  Run(node, keys, names.any_parse_first);
 }
 
 namespace {

@@ -49,11 +49,13 @@ struct Key {
   Keys children;                              ///< a nested block: its keys, for the reference table
   std::string meaning;                        ///< the reference table's meaning column (with units)
   std::string doc_name;                       ///< its name in the reference table (default: name)
+  std::function<void(const Node&)> before;    ///< before the parse: checks on other keys' values
   std::function<void(const Node&)> then;      ///< after the parse: checks on the stored value
   std::string emit_after;                     ///< --print-config writes it right after this key of its block
   bool required = false;
-  bool emitted = true;     ///< false: --print-config leaves it out
-  bool documented = true;  ///< false: no row in the reference table
+  bool parse_first = false;  ///< parsed in a first pass, before the block's other keys
+  bool emitted = true;       ///< false: --print-config leaves it out
+  bool documented = true;    ///< false: no row in the reference table
 };
 
 /// The visitor of a block's keys.
@@ -87,8 +89,14 @@ class KeyBuilder {
   /// --print-config writes it right after `key` (the reference table keeps the declared order).
   Self& EmitAfter(std::string key) { return key_.emit_after = std::move(key), self(); }
   Self& Undocumented() { return key_.documented = false, self(); }
+  /// Parsed before the block's other keys (a key whose value their checks need); its place in
+  /// the unknown-key list, --print-config and the reference stays where it is declared. The
+  /// block's Serialize then runs twice while parsing: the first pass parses only such keys.
+  Self& ParseFirst() { return key_.parse_first = true, self(); }
   /// Runs after the key is parsed (given or not), with its node: a check on the stored value.
   Self& Then(std::function<void(const Node&)> check) { return key_.then = std::move(check), self(); }
+  /// Runs before the key is parsed (given or not), with its node: e.g. "is only used with …".
+  Self& Before(std::function<void(const Node&)> check) { return key_.before = std::move(check), self(); }
 
  protected:
   Self& self() { return static_cast<Self&>(*this); }
@@ -386,7 +394,9 @@ class ParseArchive : public Archive {
   /// keys are read elsewhere).
   static void ParseKeys(const Node& node, const Keys& keys);
   void Visit(const Key& key) override {
+    if (key.parse_first != first_pass_) return;
     const Node n = node_[key.name];
+    if (key.before) key.before(n);
     key.parse(n);
     if (key.then) key.then(n);
   }
@@ -394,8 +404,10 @@ class ParseArchive : public Archive {
   bool parsing() const override { return true; }
 
  private:
-  explicit ParseArchive(Node node) : node_(std::move(node)) {}
+  ParseArchive(Node node, bool first_pass) : node_(std::move(node)), first_pass_(first_pass) {}
+  static void Run(const Node& node, const Keys& keys, bool any_first);
   Node node_;
+  bool first_pass_;  ///< parse only the ParseFirst keys (else only the others)
 };
 
 /// Writes a block for --print-config. Each key is written while its Serialize runs (the keys'
@@ -437,8 +449,12 @@ class DocArchive : public Archive {
 /// Collects the names of a block's keys (for ParseArchive's unknown-key check).
 class KeyCollector : public Archive {
  public:
-  void Visit(const Key& key) override { names.push_back(key.name); }
+  void Visit(const Key& key) override {
+    names.push_back(key.name);
+    any_parse_first = any_parse_first || key.parse_first;
+  }
   std::vector<std::string> names;
+  bool any_parse_first = false;
 };
 
 /// "; did you mean 'x'?" or "; known: a b c".

@@ -21,4 +21,14 @@ void Serialize(Archive& a, OutputSpec& out, const std::vector<std::string>& outp
 /// states: the plant's states (flying_qualities.states).
 void Serialize(Archive& a, AnalysisSpec& an, const std::vector<SignalInfo>& states);
 
+/// The top-level estimator (schema_estimator.cpp); s: the plant.
+void Serialize(Archive& a, EstimatorSpec& est, const Scenario& s);
+
+// The mission blocks (schema_mission.cpp): seed, actuators, sensors, turbulence (keys of the root).
+void Serialize(Archive& a, MissionSpec& m, const Scenario& s);
+/// actuators.<input>: input names the entry (its initial input is checked against the limits).
+void Serialize(Archive& a, ActuatorSpec& act, const std::string& input, const Scenario& s);
+void Serialize(Archive& a, SensorSpec& sn);  ///< sensors.<output>
+void Serialize(Archive& a, TurbulenceSpec& t, const Scenario& s);
+
 }  // namespace uavmpc::scenario::schema

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <limits>
+#include <memory>
 
 #include "controllers/context.hpp"
 #include "loader_detail.hpp"
@@ -86,6 +87,42 @@ Key SignalConstraints(SignalLimitsMap* limits, const ControllerContext& c, bool 
       })
       .DocEntries({{"<input>", "<input>"}, {"<output>", "<output>"}})
       .DefaultText("none");
+}
+
+namespace {
+/// One input's saturation limits (InputConstraints).
+struct InputRange {
+  double min = -kInf, max = kInf;
+};
+}  // namespace
+
+Key InputConstraints(std::map<std::string, double>* lo, std::map<std::string, double>* hi, const ControllerContext& c,
+                     std::string meaning) {
+  // The spec keeps two maps (lo, hi); the block is read into and written from one map of ranges.
+  auto ranges = std::make_shared<std::map<std::string, InputRange>>();
+  for (const auto& [name, v] : *lo) (*ranges)[name] = {v, hi->at(name)};
+  Key k = NamedMaps<InputRange>("constraints", ranges.get(), c.ins,
+                                [](Archive& a, InputRange& r, const std::string&) {
+                                  a.Visit(Double("min", &r.min).AllowInf().Doc("lower limit [unit of u]"));
+                                  a.Visit(Double("max", &r.max).AllowInf().Doc("upper limit [unit of u]"));
+                                })
+              .Unknown("unknown input (these controllers limit inputs only)")
+              .EveryName()
+              .Check([](const Node& v, InputRange& r, const std::string&) {
+                if (r.min > r.max) v.Fail(fmt::format("min must not exceed max (got min {} > max {})", r.min, r.max));
+                if (r.min == kInf || r.max == -kInf) v.Fail("min cannot be +inf and max cannot be -inf");
+              })
+              .DocAs("constraints.<input>")
+              .Doc(std::move(meaning))
+              .DefaultText("none");
+  const auto parse = k.parse;
+  k.parse = [parse, ranges, lo, hi](const Node& n) {
+    parse(n);
+    for (const auto& [name, r] : *ranges) (*lo)[name] = r.min, (*hi)[name] = r.max;
+  };
+  const auto emit = k.emit;
+  k.emit = [emit, ranges](YAML::Emitter& e) { emit(e); };  // keeps the ranges alive
+  return k;
 }
 
 }  // namespace schema

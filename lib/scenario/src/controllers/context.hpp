@@ -1,5 +1,6 @@
 #pragma once
 /// Internal to lib/scenario: what a controller's schema (its Serialize) knows of the scenario.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,12 @@ struct ControllerContext {
   bool parsing() const { return root.defined(); }
 };
 
+/// The schemas of the types not declared in their public headers (controllers/<type>.cpp).
+void Serialize(schema::Archive& a, LaguerreSpec& spec, const ControllerContext& c);
+void Serialize(schema::Archive& a, LqrSpec& spec, const ControllerContext& c);
+void Serialize(schema::Archive& a, RhlqSpec& spec, const ControllerContext& c);
+void Serialize(schema::Archive& a, PidSpec& spec, const ControllerContext& c);
+
 /// The context of s (root: undefined for emitting and documenting).
 ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root);
 
@@ -29,6 +36,11 @@ const detail::Context* root_context();
 /// sample) or, with rate_bounds, rate_min / rate_max (u̇ [unit/s]). per_horizon: min, max and
 /// move_max may vary over the horizon (a number or a list, `dmc`); otherwise one number each.
 Key SignalConstraints(SignalLimitsMap* limits, const ControllerContext& c, bool per_horizon, bool rate_bounds);
+
+/// controller.constraints of lqr, rhlq, pid: {<input>: {min, max}} (inputs only; a saturation of
+/// the computed input), every input present afterwards in lo and hi (∓inf by default).
+Key InputConstraints(std::map<std::string, double>* lo, std::map<std::string, double>* hi, const ControllerContext& c,
+                     std::string meaning);
 
 /// The `type` key of the controller block (read by the registry before the block; written by the
 /// emitter before the spec's keys).

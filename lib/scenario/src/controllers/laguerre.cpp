@@ -1,192 +1,183 @@
-// The row of `controller.type: laguerre` (controllers/laguerre.hpp): its keys, checks, emission and
-// design.
+// The row of `controller.type: laguerre` (controllers/laguerre.hpp): its keys (the schema), checks
+// and design.
 #include "scenario/controllers/laguerre.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "control/laguerre/laguerre_controller.hpp"
 #include "control/laguerre/laguerre_design.hpp"
+#include "controllers/context.hpp"
 #include "core/error.hpp"
 #include "loader_detail.hpp"
 #include "scenario/build.hpp"
+#include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
-namespace detail {
+namespace {
+using schema::Archive;
+using schema::Node;
 
-void ParseController(const Node& c, LaguerreSpec& l, const Scenario& s, const Node& root) {
-  c.CheckKeys({"type",          "pole",
-               "terms",         "horizon",
-               "output_weight", "state_weight",
-               "rate_weight",   "alpha",
-               "beta",          "constraints",
-               "lead_times",    "soft_output_limits",
-               "soft_penalty",  "soft_quadratic_penalty",
-               "solver",        "qp",
-               "hildreth",      "state",
-               "observer",      "quadrature_intervals"});
-  const auto outs = Names(s.plant.outputs), ins = Names(s.plant.inputs);
-  auto all = ins;
-  all.insert(all.end(), outs.begin(), outs.end());
+/// No plant dead time, no feed-forward.
+void CheckPlant(const ControllerContext& c) {
+  const auto& s = c.s;
   const auto& pm = s.plant.model;
   if (pm.kind == ModelSpec::Kind::kTransferFunction
           ? pm.tf.dead_time > 0
           : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
-    root["plant"].Fail("the Laguerre controller does not support plant dead time (use type: dmc)");
+    c.root["plant"].Fail("the Laguerre controller does not support plant dead time (use type: dmc)");
   for (std::size_t i = 0; i < s.disturbances.size(); ++i)
     if (s.disturbances[i].measured)
-      root["disturbances"].at(i)["measured"].Fail(
+      c.root["disturbances"].at(i)["measured"].Fail(
           "the Laguerre controller has no feed-forward: measured must be false");
+}
+}  // namespace
 
-  const Node pole = c.Required("pole");
-  PerSignal(pole, ins, [&](const std::string& name, const Node& v) {
-    l.pole[name] = v.AsFinite();
-    if (!(l.pole[name] > 0)) v.FailGot("the Laguerre pole p must be > 0 [1/s]");
-  });
-  for (const auto& i : ins)
-    if (!l.pole.count(i)) pole.Fail("needs a value for input '" + i + "'");
-  const Node terms = c.Required("terms");
-  PerSignal(terms, ins, [&](const std::string& name, const Node& v) {
-    l.terms[name] = v.AsInt();
-    if (l.terms[name] < 1 || l.terms[name] > 100) v.FailGot("the number of Laguerre terms N must be between 1 and 100");
-  });
-  for (const auto& i : ins)
-    if (!l.terms.count(i)) terms.Fail("needs a value for input '" + i + "'");
-  const Node tp = c.Required("horizon");
-  l.horizon = tp.AsFinite();
-  if (!(l.horizon > 0)) tp.FailGot("the prediction horizon Tp must be > 0 s");
-  for (const auto& o : outs) l.output_weight[o] = 1.0;
-  PerSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
-    l.output_weight[name] = v.AsFinite();
-    if (l.output_weight[name] < 0) v.FailGot("output weights must be >= 0");
-  });
-  const auto lti = ToLti(pm).model;
-  const Index n = lti.num_states() + lti.num_outputs();
-  const Node sw = c["state_weight"];
-  if (sw.defined()) l.state_weight = ParseSquareMatrix(sw, n, "state_weight (n = plant states + outputs)");
-  for (const auto& i : ins) l.rate_weight[i] = 0.1;
-  PerSignal(c["rate_weight"], ins, [&](const std::string& name, const Node& v) {
-    l.rate_weight[name] = v.AsFinite();
-    if (!(l.rate_weight[name] > 0)) v.FailGot("input-rate weights must be > 0 (R = 0 makes Omega singular)");
-  });
-  const Node alpha = c["alpha"], beta = c["beta"];
-  if (alpha.defined()) l.alpha = alpha.AsFinite();
-  if (l.alpha < 0) alpha.FailGot("must be >= 0 [1/s]");
-  for (const auto& [name, p] : l.pole)
-    if (l.alpha > 0 && !(l.alpha < p))
-      alpha.Fail(fmt::format("must be smaller than every Laguerre pole (got {} >= pole {} of {})", l.alpha, p, name));
-  if (beta.defined()) l.beta = beta.AsFinite();
-  if (l.beta < 0) beta.FailGot("must be >= 0 [1/s]");
+namespace detail {
+void ParseController(const Node& c, LaguerreSpec& spec, const Scenario& s, const Node& root) {
+  schema::ParseController(c, spec, s, root);
+}
+void EmitController(YAML::Emitter& e, const LaguerreSpec& spec, const Scenario& s) {
+  schema::EmitController(e, spec, s);
+}
+}  // namespace detail
 
-  ParseSignalLimits(c["constraints"], ins, all, false, true, l.constraints);
-  const double dt = s.simulation.sample_time;
-  const Node lead = c["lead_times"];
-  if (lead.defined()) {
-    l.lead_times = lead.AsDoubleList();
-    for (double t : l.lead_times)
-      if (!(t >= 0 && t <= l.horizon)) lead.FailGot(fmt::format("lead times must lie in [0, Tp = {}] s", l.horizon));
-  } else {
-    for (int k : {0, 1, 2, 3, 5, 10})
-      if (k * dt <= l.horizon) l.lead_times.push_back(k * dt);
+void Serialize(Archive& a, LaguerreSpec& l, const ControllerContext& c) {
+  using namespace schema;
+  if (a.parsing()) CheckPlant(c);
+  const Node block = a.node();
+  // The augmented model's sizes (parsing only: the plant is known then).
+  Index n = 0, q = 0;
+  std::optional<models::ContinuousLti> lti;
+  if (a.parsing()) {
+    lti = ToLti(c.s.plant.model).model;
+    n = lti->num_states() + lti->num_outputs();
+    q = lti->num_outputs();
   }
-  ParseSoftLimits(c, l.soft);
-  const Node solver = c["solver"];
-  if (solver.defined()) {
-    l.solver = solver.AsString();
-    if (l.solver != "active_set" && l.solver != "hildreth") solver.FailGot("must be 'active_set' or 'hildreth'");
-  }
-  ParseQpBlock(c["qp"], l.qp);
-  const Node hild = c["hildreth"];
-  hild.CheckKeys({"max_sweeps", "tolerance"});
-  if (hild.defined()) {
-    const Node ms = hild["max_sweeps"], tol = hild["tolerance"];
-    if (ms.defined()) l.hildreth_max_sweeps = ms.AsInt();
-    if (l.hildreth_max_sweeps < 1) ms.FailGot("must be >= 1");
-    if (tol.defined()) l.hildreth_tolerance = tol.AsFinite();
-    if (!(l.hildreth_tolerance > 0)) tol.FailGot("must be > 0");
-  }
-  const Node state = c["state"];
-  if (state.defined()) {
-    l.state = state.AsString();
-    if (l.state != "measured" && l.state != "observer") state.FailGot("must be 'measured' or 'observer'");
-  }
-  const Node obs = c["observer"];
-  obs.CheckKeys({"process_noise", "measurement_noise", "discretisation"});
-  const Index q = lti.num_outputs();
-  if (l.state == "observer") {
-    const Node w = obs.Required("process_noise"), v = obs.Required("measurement_noise");
-    l.process_noise = ParseSquareMatrix(w, n, "process_noise W (n = plant states + outputs)");
-    l.measurement_noise = ParseSquareMatrix(v, q, "measurement_noise V");
-    if (Eigen::LLT<Matrix>(l.measurement_noise).info() != Eigen::Success)
-      v.Fail("measurement_noise V must be positive definite");
-    const Node disc = obs["discretisation"];
-    if (disc.defined()) {
-      l.discretisation = disc.AsString();
-      if (l.discretisation != "exact" && l.discretisation != "euler") disc.FailGot("must be 'exact' or 'euler'");
-    }
-  } else if (obs.defined()) {
-    obs.Fail("is only used with state: observer");
-  }
-  const Node quad = c["quadrature_intervals"];
-  if (quad.defined()) l.quadrature_intervals = quad.AsInt();
-  if (l.quadrature_intervals < 0) quad.FailGot("must be >= 0 (0: automatic)");
-
+  a.Visit(PerSignal<double>("pole", &l.pole, c.ins,
+                            [](const Node& v) {
+                              const double p = v.AsFinite();
+                              if (!(p > 0)) v.FailGot("the Laguerre pole p must be > 0 [1/s]");
+                              return p;
+                            })
+              .Form(PerSignalForm::kNumberOrList)
+              .Required()
+              .Complete("input")
+              .Doc("Laguerre pole p_k > 0 [1/s]: a number for every input, or a map input → number"));
+  a.Visit(PerSignal<int>("terms", &l.terms, c.ins,
+                         [](const Node& v) {
+                           const int t = v.AsInt();
+                           if (t < 1 || t > 100) v.FailGot("the number of Laguerre terms N must be between 1 and 100");
+                           return t;
+                         })
+              .Form(PerSignalForm::kNumberOrList)
+              .Required()
+              .Complete("input")
+              .Doc("number of Laguerre terms N_k, 1–100, per input"));
+  a.Visit(Double("horizon", &l.horizon)
+              .Required()
+              .Positive("the prediction horizon Tp must be > 0 s")
+              .Doc("prediction horizon Tp [s]"));
+  a.Visit(PerSignal<double>("output_weight", &l.output_weight, c.outs,
+                            [](const Node& v) {
+                              const double w = v.AsFinite();
+                              if (w < 0) v.FailGot("output weights must be >= 0");
+                              return w;
+                            })
+              .Form(PerSignalForm::kNumberOrList)
+              .Initial(1.0)
+              .Doc("Q_y ≥ 0 per output; Q = Cᵀ diag(Q_y) C on the augmented state"));
+  a.Visit(SquareMatrix("state_weight", &l.state_weight, n, "state_weight (n = plant states + outputs)")
+              .Doc("the full Q (n×n, n = plant states + outputs): a number (·I), a diagonal list or a matrix; "
+                   "overrides `output_weight`")
+              .DefaultText("none"));
+  a.Visit(PerSignal<double>("rate_weight", &l.rate_weight, c.ins,
+                            [](const Node& v) {
+                              const double w = v.AsFinite();
+                              if (!(w > 0)) v.FailGot("input-rate weights must be > 0 (R = 0 makes Omega singular)");
+                              return w;
+                            })
+              .Form(PerSignalForm::kNumberOrList)
+              .Initial(0.1)
+              .Doc("r_k > 0 per input (R = diag(r_k), R_L = blockdiag(r_k I_{N_k}))"));
+  a.Visit(Double("alpha", &l.alpha)
+              .AtLeast(0.0, "must be >= 0 [1/s]")
+              .Check([&l](const Node& v, const double& alpha) {
+                for (const auto& [name, p] : l.pole)
+                  if (alpha > 0 && !(alpha < p))
+                    v.Fail(fmt::format("must be smaller than every Laguerre pole (got {} >= pole {} of {})", alpha, p,
+                                       name));
+              })
+              .Doc("exponential data weighting α ≥ 0 [1/s], < every pole; designed on A − αI with Q + 2αP∞ so the "
+                   "LQR limit is kept"));
+  a.Visit(Double("beta", &l.beta)
+              .AtLeast(0.0, "must be >= 0 [1/s]")
+              .Doc("prescribed degree of stability β ≥ 0 [1/s]: Q + 2(α+β)P_β, all nominal eigenvalues Re < −β (as "
+                   "N, Tp grow)"));
+  a.Visit(SignalConstraints(&l.constraints, c, false, true));
+  a.Visit(DoubleList("lead_times", &l.lead_times)
+              .Check([&l](const Node& lead, const std::vector<double>& times) {
+                for (double t : times)
+                  if (!(t >= 0 && t <= l.horizon))
+                    lead.FailGot(fmt::format("lead times must lie in [0, Tp = {}] s", l.horizon));
+              })
+              .Then([&l, &c](const Node& lead) {
+                if (lead.defined()) return;
+                const double dt = c.s.simulation.sample_time;
+                for (int k : {0, 1, 2, 3, 5, 10})
+                  if (k * dt <= l.horizon) l.lead_times.push_back(k * dt);
+              })
+              .Doc("τ_j [s] in [0, Tp] at which the constraints are imposed")
+              .DefaultText("0, 1, 2, 3, 5, 10 samples (within Tp)"));
+  Serialize(a, l.soft);
+  a.Visit(String("solver", &l.solver)
+              .OneOf({"active_set", "hildreth"}, "must be 'active_set' or 'hildreth'")
+              .Doc("`active_set` (the project's dual active-set QP) or `hildreth` (Wang's QPhild; a non-converged "
+                   "compromise is applied and counted as `max_iterations`)"));
+  a.Visit(Map("qp", [&](Archive& b) { Serialize(b, l.qp); }));
+  a.Visit(Map("hildreth", [&](Archive& b) {
+    b.Visit(Int("max_sweeps", &l.hildreth_max_sweeps).AtLeast(1, "must be >= 1").Doc("sweeps of QPhild (Wang's 38)"));
+    b.Visit(Double("tolerance", &l.hildreth_tolerance).Positive("must be > 0").Doc("on ‖Δλ‖² (Wang's 1e-7)"));
+  }));
+  a.Visit(String("state", &l.state)
+              .OneOf({"measured", "observer"}, "must be 'measured' or 'observer'")
+              .Doc("`measured` (the plant model's states, full-state feedback) or `observer`"));
+  a.Visit(Map("observer", [&](Archive& b) {
+            const bool observer = l.state == "observer";
+            if (b.parsing() && !observer) {
+              if (b.node().defined()) b.node().Fail("is only used with state: observer");
+              return;
+            }
+            auto w = SquareMatrix("process_noise", &l.process_noise, n, "process_noise W (n = plant states + outputs)");
+            auto v = SquareMatrix("measurement_noise", &l.measurement_noise, q, "measurement_noise V");
+            if (b.parsing()) w.Required(), v.Required();
+            b.Visit(w.Doc("W (n×n; number, diagonal or matrix) for the dual CARE of the observer gain (paper eq. "
+                          "20, 47)")
+                        .DefaultText("(required with `observer`)"));
+            b.Visit(v.Check([](const Node& node, const Matrix& V) {
+                       if (Eigen::LLT<Matrix>(V).info() != Eigen::Success)
+                         node.Fail("measurement_noise V must be positive definite");
+                     })
+                        .Doc("V (q×q) > 0")
+                        .DefaultText("(required with `observer`)"));
+            b.Visit(String("discretisation", &l.discretisation)
+                        .OneOf({"exact", "euler"}, "must be 'exact' or 'euler'")
+                        .Doc("`exact` (ZOH of the observer ODE over Δt) or `euler` (Wang's cssimuob)"));
+          }).EmitIf(l.state == "observer"));
+  a.Visit(Int("quadrature_intervals", &l.quadrature_intervals)
+              .AtLeast(0, "must be >= 0 (0: automatic)")
+              .Doc("Gauss–Legendre sub-intervals of [0, Tp] for Ω, Ψ; 0: automatic (h·max(ρ(A), p) ≤ 2)"));
+  if (!a.parsing()) return;
   // −p_k ∈ eig(A − αI) makes the Sylvester equation of the prediction singular.
-  const auto aug = control::laguerre::Augment(lti);
+  const auto aug = control::laguerre::Augment(*lti);
   std::vector<double> poles;
-  for (const auto& i : ins) poles.push_back(l.pole.at(i));
+  for (const auto& i : c.ins) poles.push_back(l.pole.at(i));
   if (control::laguerre::SylvesterSeparation(aug, poles, l.alpha) < 1e-9)
-    pole.Fail(
+    block["pole"].Fail(
         "−p is an eigenvalue of the augmented model A − αI: the Sylvester equation is singular; choose another pole");
 }
-
-void EmitController(YAML::Emitter& e, const LaguerreSpec& l, const Scenario&) {
-  EmitPerName(e, "pole", l.pole);
-  EmitPerName(e, "terms", l.terms);
-  e << YAML::Key << "horizon" << YAML::Value << Num(l.horizon);
-  EmitPerName(e, "output_weight", l.output_weight);
-  if (l.state_weight.size()) {
-    e << YAML::Key << "state_weight" << YAML::Value;
-    EmitSquare(e, l.state_weight);
-  }
-  EmitPerName(e, "rate_weight", l.rate_weight);
-  e << YAML::Key << "alpha" << YAML::Value << Num(l.alpha);
-  e << YAML::Key << "beta" << YAML::Value << Num(l.beta);
-  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, lim] : l.constraints) {
-    const bool is_input = l.rate_weight.count(k) > 0;
-    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginMap;
-    e << YAML::Key << "min" << YAML::Value << Num(lim.min[0]) << YAML::Key << "max" << YAML::Value << Num(lim.max[0]);
-    if (is_input)
-      e << YAML::Key << "rate_min" << YAML::Value << Num(lim.rate_min) << YAML::Key << "rate_max" << YAML::Value
-        << Num(lim.rate_max);
-    e << YAML::EndMap;
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "lead_times" << YAML::Value;
-  EmitList(e, l.lead_times);
-  EmitSoft(e, l.soft);
-  e << YAML::Key << "solver" << YAML::Value << l.solver;
-  EmitQp(e, l.qp);
-  e << YAML::Key << "hildreth" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "max_sweeps" << YAML::Value << l.hildreth_max_sweeps;
-  e << YAML::Key << "tolerance" << YAML::Value << Num(l.hildreth_tolerance);
-  e << YAML::EndMap;
-  e << YAML::Key << "state" << YAML::Value << l.state;
-  if (l.state == "observer") {
-    e << YAML::Key << "observer" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "process_noise" << YAML::Value;
-    EmitSquare(e, l.process_noise);
-    e << YAML::Key << "measurement_noise" << YAML::Value;
-    EmitSquare(e, l.measurement_noise);
-    e << YAML::Key << "discretisation" << YAML::Value << l.discretisation;
-    e << YAML::EndMap;
-  }
-  e << YAML::Key << "quadrature_intervals" << YAML::Value << l.quadrature_intervals;
-}
-
-}  // namespace detail
 
 control::LaguerreSettings BuildLaguerreSettings(const Scenario& s) {
   const auto* spec = std::get_if<LaguerreSpec>(&s.controller);

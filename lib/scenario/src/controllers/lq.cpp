@@ -1,5 +1,5 @@
-// The rows of `controller.type: lqr` and `rhlq` (controllers/lq.hpp): their keys, checks, emission
-// and design.
+// The rows of `controller.type: lqr` and `rhlq` (controllers/lq.hpp): their keys (the schema),
+// checks and design.
 #include "scenario/controllers/lq.hpp"
 
 #include <fmt/format.h>
@@ -7,122 +7,108 @@
 #include <algorithm>
 
 #include "control/lq/lq_controller.hpp"
+#include "controllers/context.hpp"
 #include "core/error.hpp"
 #include "loader_detail.hpp"
 #include "scenario/build.hpp"
 
 namespace uavmpc::scenario {
-namespace detail {
 namespace {
+using schema::Archive;
+using schema::Node;
 
-bool Contains(const std::vector<std::string>& v, const std::string& x) {
-  return std::find(v.begin(), v.end(), x) != v.end();
+/// The keys lqr and rhlq share (after lqr's `design`).
+void SerializeLq(Archive& a, LqSpec& l, const ControllerContext& c) {
+  using namespace schema;
+  a.Visit(NameList("tracked_outputs", &l.tracked_outputs, c.outs, "output")
+              .Unique()
+              .Then([&l, &c](const Node& n) {
+                if (!n.defined()) l.tracked_outputs = c.outs;
+              })
+              .Doc("outputs held at their references (integral action and feed-forward)")
+              .DefaultText("every output"));
+  a.Visit(Bool("integral_action", &l.integral_action).Doc("integrators on the tracked outputs"));
+  a.Visit(Bool("reference_feedforward", &l.reference_feedforward)
+              .Doc("the N_x, N_u feed-forward (an error if the tracked outputs admit no steady state)"));
+  const Index n = c.parsing() ? ToLti(c.s.plant.model).model.num_states() : 0;
+  a.Visit(SquareMatrix("state_weight", &l.state_weight, n, "state_weight (n = plant states)")
+              .Doc("Q_x on the plant states (n×n; number ·I, diagonal list or matrix, symmetric ≥ 0)")
+              .DefaultText("none (0)"));
+  a.Visit(PerSignal<double>("output_weight", &l.output_weight, c.outs,
+                            [](const Node& v) {
+                              const double w = v.AsFinite();
+                              if (w < 0) v.FailGot("output weights must be >= 0");
+                              return w;
+                            })
+              .Initial(1.0)
+              .Doc("q_y ≥ 0 per output, Q_x += Cᵀ diag(q_y) C (number or map output → number)"));
+  a.Visit(PerSignal<double>("integral_weight", &l.integral_weight, l.tracked_outputs,
+                            [](const Node& v) {
+                              const double w = v.AsFinite();
+                              if (w < 0) v.FailGot("integral weights must be >= 0");
+                              return w;
+                            })
+              .Initial(1.0)
+              .Doc("q_z ≥ 0 per tracked output (the diagonal of Q on z)"));
+  a.Visit(PerSignal<double>("input_weight", &l.input_weight, c.ins,
+                            [](const Node& v) {
+                              const double w = v.AsFinite();
+                              if (!(w > 0)) v.FailGot("input weights must be > 0 (R > 0)");
+                              return w;
+                            })
+              .Initial(1.0)
+              .Doc("r_u > 0 per input, R = diag(r_u)"));
+  a.Visit(InputConstraints(&l.u_min, &l.u_max, c,
+                           "`min`, `max` [unit of u]: the computed input is **clipped** (saturation, not "
+                           "optimisation); the integrators are frozen while an input is saturated and the error "
+                           "would push it further"));
 }
-
-/// The keys of lqr (rhlq false) or rhlq into l; the rhlq-only keys into r.
-void ParseLq(const Node& c, LqSpec& l, bool rhlq, LqrSpec* q, RhlqSpec* r, const Scenario& s, const Node& root) {
-  if (rhlq)
-    c.CheckKeys({"type", "tracked_outputs", "integral_action", "reference_feedforward", "state_weight", "output_weight",
-                 "integral_weight", "input_weight", "constraints", "horizon", "mode", "terminal_weight"});
-  else
-    c.CheckKeys({"type", "design", "tracked_outputs", "integral_action", "reference_feedforward", "state_weight",
-                 "output_weight", "integral_weight", "input_weight", "constraints"});
-  RejectDeadTimeAndFeedForward(s, root, rhlq ? "rhlq" : "lqr");
-  const auto outs = Names(s.plant.outputs), ins = Names(s.plant.inputs);
-  const Index n = ToLti(s.plant.model).model.num_states();
-  if (!rhlq) {
-    const Node d = c["design"];
-    if (d.defined()) {
-      q->design = d.AsString();
-      if (q->design != "discrete" && q->design != "continuous")
-        d.FailGot("must be 'discrete' (DARE) or 'continuous' (CARE)");
-    }
-  }
-  const Node tr = c["tracked_outputs"];
-  if (tr.defined()) {
-    tr.RequireSequence();
-    for (std::size_t i = 0; i < tr.size(); ++i) {
-      const std::string name = tr.at(i).AsString();
-      if (!Contains(outs, name)) tr.at(i).Fail("unknown output '" + name + "'" + SuggestName(name, outs));
-      if (Contains(l.tracked_outputs, name)) tr.at(i).FailGot("is listed twice");
-      l.tracked_outputs.push_back(name);
-    }
-  } else {
-    l.tracked_outputs = outs;
-  }
-  l.integral_action = c.Bool("integral_action", true);
-  l.reference_feedforward = c.Bool("reference_feedforward", true);
-  const Node sw = c["state_weight"];
-  if (sw.defined()) l.state_weight = ParseSquareMatrix(sw, n, "state_weight (n = plant states)");
-  for (const auto& o : outs) l.output_weight[o] = 1.0;
-  ForEachSignal(c["output_weight"], outs, [&](const std::string& name, const Node& v) {
-    l.output_weight[name] = v.AsFinite();
-    if (l.output_weight[name] < 0) v.FailGot("output weights must be >= 0");
-  });
-  for (const auto& o : l.tracked_outputs) l.integral_weight[o] = 1.0;
-  ForEachSignal(c["integral_weight"], l.tracked_outputs, [&](const std::string& name, const Node& v) {
-    l.integral_weight[name] = v.AsFinite();
-    if (l.integral_weight[name] < 0) v.FailGot("integral weights must be >= 0");
-  });
-  for (const auto& i : ins) l.input_weight[i] = 1.0;
-  ForEachSignal(c["input_weight"], ins, [&](const std::string& name, const Node& v) {
-    l.input_weight[name] = v.AsFinite();
-    if (!(l.input_weight[name] > 0)) v.FailGot("input weights must be > 0 (R > 0)");
-  });
-  ParseInputLimits(c["constraints"], ins, l.u_min, l.u_max);
-  if (rhlq) {
-    const Node tp = c.Required("horizon");
-    r->horizon = tp.AsFinite();
-    if (!(r->horizon > 0)) tp.FailGot("the horizon T_p must be > 0 s");
-    if (r->horizon / s.simulation.sample_time > 1e6) tp.FailGot("gives more than 10^6 samples per horizon");
-    const Node mode = c["mode"];
-    if (mode.defined()) {
-      r->mode = mode.AsString();
-      if (r->mode != "receding" && r->mode != "finite_horizon") mode.FailGot("must be 'receding' or 'finite_horizon'");
-    }
-    const Index na = n + (l.integral_action ? static_cast<Index>(l.tracked_outputs.size()) : 0);
-    const Node S = c["terminal_weight"];
-    if (S.defined())
-      r->terminal_weight = ParseSquareMatrix(S, na, "terminal_weight S (na = plant states + integrators)");
-  }
-}
-
-void EmitLq(YAML::Emitter& e, const LqSpec& l, const LqrSpec* q, const RhlqSpec* r) {
-  const bool rhlq = r != nullptr;
-  if (!rhlq) e << YAML::Key << "design" << YAML::Value << q->design;
-  EmitNames(e, "tracked_outputs", l.tracked_outputs);
-  e << YAML::Key << "integral_action" << YAML::Value << l.integral_action;
-  e << YAML::Key << "reference_feedforward" << YAML::Value << l.reference_feedforward;
-  if (l.state_weight.size()) {
-    e << YAML::Key << "state_weight" << YAML::Value;
-    EmitSquare(e, l.state_weight);
-  }
-  EmitPerName(e, "output_weight", l.output_weight);
-  EmitPerName(e, "integral_weight", l.integral_weight);
-  EmitPerName(e, "input_weight", l.input_weight);
-  EmitInputLimits(e, l.u_min, l.u_max);
-  if (rhlq) {
-    e << YAML::Key << "horizon" << YAML::Value << Num(r->horizon);
-    e << YAML::Key << "mode" << YAML::Value << r->mode;
-    if (r->terminal_weight.size()) {
-      e << YAML::Key << "terminal_weight" << YAML::Value;
-      EmitSquare(e, r->terminal_weight);
-    }
-  }
-}
-
 }  // namespace
 
+namespace detail {
 void ParseController(const Node& c, LqrSpec& spec, const Scenario& s, const Node& root) {
-  ParseLq(c, spec, false, &spec, nullptr, s, root);
+  schema::ParseController(c, spec, s, root);
 }
 void ParseController(const Node& c, RhlqSpec& spec, const Scenario& s, const Node& root) {
-  ParseLq(c, spec, true, nullptr, &spec, s, root);
+  schema::ParseController(c, spec, s, root);
 }
-void EmitController(YAML::Emitter& e, const LqrSpec& spec, const Scenario&) { EmitLq(e, spec, &spec, nullptr); }
-void EmitController(YAML::Emitter& e, const RhlqSpec& spec, const Scenario&) { EmitLq(e, spec, nullptr, &spec); }
-
+void EmitController(YAML::Emitter& e, const LqrSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
+void EmitController(YAML::Emitter& e, const RhlqSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
 }  // namespace detail
+
+void Serialize(Archive& a, LqrSpec& q, const ControllerContext& c) {
+  using namespace schema;
+  if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "lqr");
+  a.Visit(String("design", &q.design)
+              .OneOf({"discrete", "continuous"}, "must be 'discrete' (DARE) or 'continuous' (CARE)")
+              .Doc("`discrete` (DARE on the ZOH-sampled augmented model, the integrator as implemented: cost Σ "
+                   "ξᵀQξ + uᵀRu) or `continuous` (CARE, ∫ ξᵀQξ + uᵀRu, applied sampled)"));
+  SerializeLq(a, q, c);
+}
+
+void Serialize(Archive& a, RhlqSpec& r, const ControllerContext& c) {
+  using namespace schema;
+  if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "rhlq");
+  SerializeLq(a, r, c);
+  a.Visit(Double("horizon", &r.horizon)
+              .Required()
+              .Positive("the horizon T_p must be > 0 s")
+              .Check([&c](const Node& tp, const double& h) {
+                if (h / c.s.simulation.sample_time > 1e6) tp.FailGot("gives more than 10^6 samples per horizon");
+              })
+              .Doc("T_p [s] > 0"));
+  a.Visit(String("mode", &r.mode)
+              .OneOf({"receding", "finite_horizon"}, "must be 'receding' or 'finite_horizon'")
+              .Doc("`receding` (F(0; T_p) at every sample: constant for this LTI plant, computed once) or "
+                   "`finite_horizon` (the time-varying F(t_k) over one manoeuvre of length T_p, tabulated at the "
+                   "samples; the horizon restarts every T_p)"));
+  const Index na = c.parsing() ? ToLti(c.s.plant.model).model.num_states() +
+                                     (r.integral_action ? static_cast<Index>(r.tracked_outputs.size()) : 0)
+                               : 0;
+  a.Visit(SquareMatrix("terminal_weight", &r.terminal_weight, na, "terminal_weight S (na = plant states + integrators)")
+              .Doc("S = P(T_p) (na×na, symmetric ≥ 0)")
+              .DefaultText("0"));
+}
 
 control::LqSettings BuildLqSettings(const Scenario& s) {
   const auto* lqr = std::get_if<LqrSpec>(&s.controller);

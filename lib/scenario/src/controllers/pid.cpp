@@ -1,115 +1,125 @@
-// The row of `controller.type: pid` (controllers/pid.hpp): its keys, checks, emission and design.
+// The row of `controller.type: pid` (controllers/pid.hpp): its keys (the schema), checks and design.
 #include "scenario/controllers/pid.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/pid/pid_controller.hpp"
+#include "controllers/context.hpp"
 #include "core/error.hpp"
 #include "loader_detail.hpp"
 #include "scenario/build.hpp"
 
 namespace uavmpc::scenario {
-namespace detail {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-bool Contains(const std::vector<std::string>& v, const std::string& x) {
-  return std::find(v.begin(), v.end(), x) != v.end();
+using schema::Archive;
+using schema::Node;
+
+enum class LoopKind {
+  kOuter,      ///< output, kp, ki, kd, tf, limit
+  kInner,      ///< output, input, kp, ki, kd, tf
+  kYawDamper,  ///< output, input, kp, washout
+};
+
+/// The keys of one loop.
+void Serialize(Archive& a, PidLoopSpec& L, LoopKind kind, const PidSpec& p, const ControllerContext& c) {
+  using namespace schema;
+  const bool full = kind != LoopKind::kYawDamper, has_input = kind != LoopKind::kOuter;
+  const Node loop = a.node();
+  const auto outs = c.outs, ins = c.ins;
+  a.Visit(String("output", &L.output)
+              .Required()
+              .Check([outs](const Node& o, const std::string& v) {
+                if (std::find(outs.begin(), outs.end(), v) == outs.end())
+                  o.Fail("unknown output '" + v + "'" + Suggest(v, outs));
+              })
+              .Doc(kind == LoopKind::kOuter ? "the bank output" : "the measured output"));
+  if (has_input)
+    a.Visit(String("input", &L.input)
+                .Required()
+                .Check([ins](const Node& i, const std::string& v) {
+                  if (std::find(ins.begin(), ins.end(), v) == ins.end())
+                    i.Fail("unknown input '" + v + "'" + Suggest(v, ins));
+                })
+                .Doc("the input it drives"));
+  a.Visit(Double("kp", &L.kp)
+              .AllowInf()
+              .Check([](const double& v) { return std::isfinite(v); }, "must be finite")
+              .Doc("proportional gain (signed: a positive aileron rolls left in eq. 48, so the rate loop's gains "
+                   "are negative)"));
+  if (!full) {
+    a.Visit(Double("washout", &L.washout)
+                .AllowInf()
+                .Check([](const double& v) { return v >= 0 && std::isfinite(v); },
+                       "the washout time constant must be >= 0 s")
+                .Doc("τ_w [s]: input = kp·w, w = τ_w s/(τ_w s + 1) applied to −y (0: w = −y)"));
+    return;
+  }
+  a.Visit(Double("ki", &L.ki).AllowInf().Doc("integral gain"));
+  a.Visit(Double("kd", &L.kd).AllowInf().Doc("derivative gain, on y alone: −kd s/(tf s + 1)"));
+  a.Visit(Double("tf", &L.tf)
+              .AllowInf()
+              .Then([&L, &p, loop](const Node& tf) {
+                if (!std::isfinite(L.kp) || !std::isfinite(L.ki) || !std::isfinite(L.kd))
+                  loop.Fail("kp, ki, kd must be finite");
+                if (!(L.tf >= 0) || !std::isfinite(L.tf))
+                  tf.FailGot("the derivative filter time constant must be >= 0 s");
+                if (L.kd != 0 && L.tf == 0 && p.discretisation == "tustin")
+                  loop["kd"].Fail(
+                      "a derivative term needs a filter time constant tf > 0 with the Tustin discretisation");
+              })
+              .Doc("derivative filter time constant [s] ≥ 0 (> 0 for a derivative term with Tustin)"));
+  if (!has_input)
+    a.Visit(Double("limit", &L.limit)
+                .AllowInf()
+                .Positive("must be > 0 (|rate command|)")
+                .Doc("its output (the inner loop's set-point, a rate command) limited to ±limit [unit of the inner "
+                     "output]"));
 }
 }  // namespace
 
-void ParseController(const Node& c, PidSpec& p, const Scenario& s, const Node& root) {
-  c.CheckKeys(
-      {"type", "outer", "inner", "yaw_damper", "constraints", "anti_windup", "tracking_time", "discretisation"});
-  RejectDeadTimeAndFeedForward(s, root, "pid");
-  const auto outs = Names(s.plant.outputs), ins = Names(s.plant.inputs);
-  auto loop = [&](const Node& n, PidLoopSpec& L, bool has_input, bool full) {
-    if (!n.defined()) return;
-    n.RequireMap();
-    if (full && has_input)
-      n.CheckKeys({"output", "input", "kp", "ki", "kd", "tf"});
-    else if (full)
-      n.CheckKeys({"output", "kp", "ki", "kd", "tf", "limit"});
-    else
-      n.CheckKeys({"output", "input", "kp", "washout"});
-    L.enabled = true;
-    const Node o = n.Required("output");
-    L.output = o.AsString();
-    if (!Contains(outs, L.output)) o.Fail("unknown output '" + L.output + "'" + SuggestName(L.output, outs));
-    if (has_input) {
-      const Node i = n.Required("input");
-      L.input = i.AsString();
-      if (!Contains(ins, L.input)) i.Fail("unknown input '" + L.input + "'" + SuggestName(L.input, ins));
-    }
-    L.kp = n.Double("kp", 0.0);
-    if (!std::isfinite(L.kp)) n["kp"].FailGot("must be finite");
-    if (!full) {
-      L.washout = n.Double("washout", 0.0);
-      if (!(L.washout >= 0) || !std::isfinite(L.washout))
-        n["washout"].FailGot("the washout time constant must be >= 0 s");
-    }
-    if (full) {
-      L.ki = n.Double("ki", 0.0);
-      L.kd = n.Double("kd", 0.0);
-      L.tf = n.Double("tf", 0.0);
-      if (!std::isfinite(L.kp) || !std::isfinite(L.ki) || !std::isfinite(L.kd)) n.Fail("kp, ki, kd must be finite");
-      if (!(L.tf >= 0) || !std::isfinite(L.tf)) n["tf"].FailGot("the derivative filter time constant must be >= 0 s");
-      if (L.kd != 0 && L.tf == 0 && p.discretisation == "tustin")
-        n["kd"].Fail("a derivative term needs a filter time constant tf > 0 with the Tustin discretisation");
-      if (!has_input) {
-        L.limit = n.Double("limit", kInf);
-        if (!(L.limit > 0)) n["limit"].FailGot("must be > 0 (|rate command|)");
-      }
-    }
-  };
-  const Node disc = c["discretisation"];
-  if (disc.defined()) {
-    p.discretisation = disc.AsString();
-    if (p.discretisation != "tustin" && p.discretisation != "backward_euler")
-      disc.FailGot("must be 'tustin' or 'backward_euler'");
-  }
-  loop(c["outer"], p.outer, false, true);
-  loop(c.Required("inner"), p.inner, true, true);
-  loop(c["yaw_damper"], p.yaw_damper, true, false);
-  if (p.yaw_damper.enabled && p.yaw_damper.input == p.inner.input)
-    c["yaw_damper"]["input"].Fail("must differ from the inner loop's input '" + p.inner.input + "'");
-  ParseInputLimits(c["constraints"], ins, p.u_min, p.u_max);
-  const Node aw = c["anti_windup"];
-  if (aw.defined()) {
-    p.anti_windup = aw.AsString();
-    if (p.anti_windup != "clamping" && p.anti_windup != "back_calculation" && p.anti_windup != "none")
-      aw.FailGot("must be 'clamping', 'back_calculation' or 'none'");
-  }
-  const Node tt = c["tracking_time"];
-  if (tt.defined()) p.tracking_time = tt.AsFinite();
-  if (p.tracking_time < 0) tt.FailGot("must be >= 0 s (0: automatic)");
+namespace detail {
+void ParseController(const Node& c, PidSpec& spec, const Scenario& s, const Node& root) {
+  schema::ParseController(c, spec, s, root);
 }
-
-void EmitController(YAML::Emitter& e, const PidSpec& p, const Scenario&) {
-  auto loop = [&](const char* key, const PidLoopSpec& L, bool full, bool outer) {
-    if (!L.enabled) return;
-    e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
-    e << YAML::Key << "output" << YAML::Value << L.output;
-    if (!outer) e << YAML::Key << "input" << YAML::Value << L.input;
-    e << YAML::Key << "kp" << YAML::Value << Num(L.kp);
-    if (full) {
-      e << YAML::Key << "ki" << YAML::Value << Num(L.ki) << YAML::Key << "kd" << YAML::Value << Num(L.kd);
-      e << YAML::Key << "tf" << YAML::Value << Num(L.tf);
-      if (outer) e << YAML::Key << "limit" << YAML::Value << Num(L.limit);
-    } else {
-      e << YAML::Key << "washout" << YAML::Value << Num(L.washout);
-    }
-    e << YAML::EndMap;
-  };
-  loop("outer", p.outer, true, true);
-  loop("inner", p.inner, true, false);
-  loop("yaw_damper", p.yaw_damper, false, false);
-  EmitInputLimits(e, p.u_min, p.u_max);
-  e << YAML::Key << "anti_windup" << YAML::Value << p.anti_windup;
-  e << YAML::Key << "tracking_time" << YAML::Value << Num(p.tracking_time);
-  e << YAML::Key << "discretisation" << YAML::Value << p.discretisation;
-}
-
+void EmitController(YAML::Emitter& e, const PidSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
 }  // namespace detail
+
+void Serialize(Archive& a, PidSpec& p, const ControllerContext& c) {
+  using namespace schema;
+  if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "pid");  // (both passes: a pure check)
+  a.Visit(Map("outer", [&](Archive& b) { Serialize(b, p.outer, LoopKind::kOuter, p, c); })
+              .Optional(&p.outer.enabled)
+              .Flow());
+  a.Visit(Map("inner",
+              [&](Archive& b) {
+                if (b.parsing()) p.inner.enabled = true;
+                Serialize(b, p.inner, LoopKind::kInner, p, c);
+              })
+              .Required()
+              .Flow()
+              .EmitIf(p.inner.enabled));
+  a.Visit(Map("yaw_damper", [&](Archive& b) { Serialize(b, p.yaw_damper, LoopKind::kYawDamper, p, c); })
+              .Optional(&p.yaw_damper.enabled)
+              .Flow()
+              .Then([&p](const Node& yaw) {
+                if (p.yaw_damper.enabled && p.yaw_damper.input == p.inner.input)
+                  yaw["input"].Fail("must differ from the inner loop's input '" + p.inner.input + "'");
+              }));
+  a.Visit(InputConstraints(&p.u_min, &p.u_max, c, "`min`, `max` on the inputs (saturation)"));
+  a.Visit(String("anti_windup", &p.anti_windup)
+              .OneOf({"clamping", "back_calculation", "none"}, "must be 'clamping', 'back_calculation' or 'none'")
+              .Doc("`clamping` (conditional integration: the update is undone while the output is saturated and the "
+                   "error pushes further), `back_calculation` (I += (Δt/T_t)(u − v)) or `none`; applies to the input "
+                   "limits and the outer `limit`"));
+  a.Visit(Double("tracking_time", &p.tracking_time)
+              .AtLeast(0.0, "must be >= 0 s (0: automatic)")
+              .Doc("back-calculation T_t [s]; 0: |kp/ki| of the loop (Δt if either is 0)"));
+  a.Visit(String("discretisation", &p.discretisation)
+              .OneOf({"tustin", "backward_euler"}, "must be 'tustin' or 'backward_euler'")
+              .ParseFirst()  // the loops' derivative check depends on it
+              .Doc("`tustin` or `backward_euler`"));
+}
 
 control::PidSettings BuildPidSettings(const Scenario& s) {
   const auto* spec = std::get_if<PidSpec>(&s.controller);

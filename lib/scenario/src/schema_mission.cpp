@@ -1,0 +1,208 @@
+// The schema of the top-level blocks of realistic missions (issue 5): seed, actuators, sensors,
+// turbulence. Plant saturation (actuators:) is separate from the controller's limits.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "loader_detail.hpp"
+#include "schema_blocks.hpp"
+
+namespace uavmpc::scenario {
+namespace schema {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A finite number >= 0 ("must be >= 0 <unit>").
+Double NonNegative(const char* name, double* field, const std::string& unit) {
+  return std::move(Double(name, field).AtLeast(0.0, "must be >= 0 " + unit));
+}
+}  // namespace
+
+void Serialize(Archive& a, ActuatorSpec& act, const std::string& input, const Scenario& s) {
+  const Node entry = a.node();
+  a.Visit(Double("min", &act.min).AllowInf().Doc("position limit [input unit] (plant.initial_input must lie within)"));
+  a.Visit(Double("max", &act.max)
+              .AllowInf()
+              .Then([&act, entry](const Node&) {
+                if (act.min > act.max)
+                  entry.Fail(fmt::format("min must not exceed max (got min {} > max {})", act.min, act.max));
+                if (act.min == kInf || act.max == -kInf) entry.Fail("min cannot be +inf and max cannot be -inf");
+              })
+              .Doc("position limit [input unit]"));
+  a.Visit(Double("rate_max", &act.rate_max)
+              .AllowInf()
+              .Positive("must be > 0 (unit/s; omit it for no rate limit)")
+              .Doc("rate limit [input unit/s] > 0"));
+  a.Visit(NonNegative("time_constant", &act.time_constant, "s (0: no servo lag)")
+              .Doc("first-order servo lag τ [s] ≥ 0; 0: none"));
+  a.Visit(Bool("computation_delay", &act.computation_delay)
+              .Doc("the command computed at t_k is applied at t_{k+1} (an extra input dead time Δt, which the "
+                   "controller does not know)"));
+  if (!a.parsing()) return;
+  const auto ins = detail::Names(s.plant.inputs);
+  const auto& u0 = s.plant.initial_input;
+  const auto idx = static_cast<Index>(std::find(ins.begin(), ins.end(), input) - ins.begin());
+  if (u0(idx) < act.min || u0(idx) > act.max)
+    entry.Fail(fmt::format("plant.initial_input {} = {} lies outside the actuator limits [{}, {}]", input, u0(idx),
+                           act.min, act.max));
+}
+
+void Serialize(Archive& a, SensorSpec& sn) {
+  a.Visit(NonNegative("noise_std", &sn.noise_std, "(output unit)")
+              .Doc("σ of white Gaussian noise, one draw per sample [output unit]"));
+  a.Visit(Double("bias", &sn.bias).Doc("constant bias [output unit]"));
+  a.Visit(NonNegative("quantization", &sn.quantization, "(output unit; 0: none)")
+              .Doc("resolution q > 0: y_m = q·round(·/q) [output unit]; 0: none"));
+}
+
+namespace {
+void Serialize(Archive& a, GustCoupling& g, const std::vector<std::string>& states) {
+  a.Visit(String("state", &g.state)
+              .Required()
+              .Check([states](const Node& st, const std::string& v) {
+                if (std::find(states.begin(), states.end(), v) == states.end())
+                  st.Fail("unknown plant state '" + v + "'" + Suggest(v, states));
+              })
+              .Doc("the state whose A column the gust enters through (−gain·A[:, state])"));
+  a.Visit(NameList("exclude", &g.exclude, states, "plant state")
+              .Doc("states whose rows of that column are zeroed (kinematic terms)")
+              .DefaultText("none"));
+  a.Visit(Double("gain", &g.gain).Doc("plant unit per gust unit (m/s or rad/s)"));
+}
+}  // namespace
+
+void Serialize(Archive& a, TurbulenceSpec& t, const Scenario& s) {
+  using signals::Severity;
+  using signals::TurbulenceModel;
+  auto& c = t.conditions;
+  a.Visit(Choice<TurbulenceModel>("model", &c.model,
+                                  {{"dryden_8785c", TurbulenceModel::kDryden8785C},
+                                   {"dryden_1797", TurbulenceModel::kDryden1797},
+                                   {"von_karman", TurbulenceModel::kVonKarman}},
+                                  "must be dryden_8785c, dryden_1797 or von_karman")
+              .Doc("`dryden_8785c`, `dryden_1797` (the same spectra with the handbook's half scale lengths) or "
+                   "`von_karman` (rational approximation, 0.96–0.97 σ²)"));
+  a.Visit(
+      Choice<Severity>("severity", &c.severity,
+                       {{"light", Severity::kLight}, {"moderate", Severity::kModerate}, {"severe", Severity::kSevere}},
+                       "must be light, moderate or severe")
+          .Doc("`light`, `moderate`, `severe`: the high-altitude probability of exceedance (10⁻², 10⁻³, 10⁻⁵) "
+               "and the default wind at 6 m (15, 30, 45 kt)"));
+  a.Visit(NonNegative("wind_speed_6m", &c.wind_speed_6m, "m/s")
+              .EmitIf(c.wind_speed_6m >= 0)
+              .Doc("W20 [m/s]: low-altitude intensity σ_w = 0.1 W20")
+              .DefaultText("from `severity`"));
+  a.Visit(NonNegative("altitude", &c.altitude, "m")
+              .Required()
+              .Doc("h [m] above ground: < 1000 ft low-altitude model, > 2000 ft the POE table, linear blend between"));
+  a.Visit(Double("airspeed", &c.airspeed).Required().Positive("must be > 0 m/s").Doc("V [m/s] > 0"));
+  a.Visit(Double("wingspan", &c.wingspan).Required().Positive("must be > 0 m").Doc("b [m] > 0 (rotary gusts)"));
+  const double dt = s.simulation.sample_time;
+  a.Visit(Double("noise_sample_time", &t.noise_sample_time)
+              .Check([dt](const Node& tn, const double& v) {
+                const double ratio = dt / v;
+                if (!(v > 0) || ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio)
+                  tn.FailGot(fmt::format("must divide the sample time {} s into a whole number of periods", dt));
+              })
+              .Then([&t, dt](const Node& tn) {
+                if (tn.defined())
+                  t.noise_sample_time = dt / std::round(dt / t.noise_sample_time);
+                else
+                  t.noise_sample_time = dt / std::ceil(dt / 0.01 - 1e-9);  // ≤ 0.01 s (uav_domain.md)
+              })
+              .Doc("T_n [s]: Δt divided by a whole number; the gusts are exact samples of the continuous process "
+                   "every T_n, held in between")
+              .DefaultText("Δt / ceil(Δt / 0.01 s)"));
+  a.Visit(NonNegative("fade_in", &t.fade_in, "s (0: none)")
+              .Doc("[s]: gusts scaled by min(1, t/fade_in), so an aircraft trimmed in still air is not hit by a gust "
+                   "step at t = 0"));
+  const auto states = detail::Names(s.plant.states);
+  a.Visit(
+      NamedMaps<GustCoupling>("coupling", &t.coupling, {"u", "v", "w", "p", "r"},
+                              [states](Archive& b, GustCoupling& g, const std::string&) { Serialize(b, g, states); })
+          .Unknown("unknown gust")
+          .NotMap("must be a map gust name -> settings")
+          .EntryNotMap("must be a map of settings")
+          .OmitEmpty()
+          .Before([&s](const Node& cp) {
+            if (cp.defined() && s.plant.model.kind != ModelSpec::Kind::kStateSpace)
+              cp.Fail(
+                  "needs a state_space plant (for a transfer function, use a disturbance with signal {type: "
+                  "turbulence, gust: ...} and a filter)");
+          })
+          .DocEntries({{"<gust>", "u"}})
+          .DefaultText("none"));
+}
+
+void Serialize(Archive& a, MissionSpec& m, const Scenario& s) {
+  a.Visit(Custom(
+              "seed",
+              [&m](const Node& seed) {
+                if (!seed.defined()) return;
+                const double v = seed.AsFinite();
+                if (!(v >= 0 && v <= 9007199254740992.0 && std::floor(v) == v))
+                  seed.FailGot("must be an integer between 0 and 2^53");
+                m.seed = static_cast<std::uint64_t>(v);
+              },
+              [&m](YAML::Emitter& e) { e << m.seed; })
+              .Doc("integer 0 … 2^53 seeding the sensor noise and the turbulence (two separate streams; same seed → "
+                   "bit-identical trace)")
+              .DefaultText("`1`"));
+  a.Visit(NamedMaps<ActuatorSpec>(
+              "actuators", &m.actuators, detail::Names(s.plant.inputs),
+              [&s](Archive& b, ActuatorSpec& act, const std::string& input) { Serialize(b, act, input, s); })
+              .Unknown("unknown input")
+              .NotMap("must be a map input name -> settings")
+              .EntryNotMap("must be a map of settings")
+              .OmitEmpty()
+              .Doc("map input name → actuator model (plant saturation, rate limit, servo lag, computation delay)")
+              .DefaultText("ideal actuators"));
+  a.Visit(NamedMaps<SensorSpec>("sensors", &m.sensors, detail::Names(s.plant.outputs),
+                                [](Archive& b, SensorSpec& sn, const std::string&) { Serialize(b, sn); })
+              .Unknown("unknown output")
+              .NotMap("must be a map output name -> settings")
+              .EntryNotMap("must be a map of settings")
+              .OmitEmpty()
+              .Doc("map output name → sensor model (white noise, bias, quantisation)")
+              .DefaultText("ideal sensors"));
+  bool turbulence = m.turbulence.has_value();
+  TurbulenceSpec t = m.turbulence.value_or(TurbulenceSpec{});
+  a.Visit(Map("turbulence", [&](Archive& b) { Serialize(b, t, s); })
+              .Optional(&turbulence)
+              .NotMap("must be a map")
+              .Doc("Dryden / von Kármán turbulence field")
+              .DefaultText("none"));
+  if (a.parsing() && turbulence) m.turbulence = t;
+}
+
+}  // namespace schema
+
+namespace detail {
+
+void ParseMission(const Node& root, Scenario& s) {
+  schema::ParseArchive::ParseKeys(root, [&](schema::Archive& a) { schema::Serialize(a, s.mission, s); });
+  auto& m = s.mission;
+  // Turbulence gusts as disturbance signals need the block; references cannot be random gusts.
+  auto uses_turbulence = [](const signals::Signal& sig) {
+    for (const auto& c : sig.components())
+      if (c.kind == signals::SignalComponent::Kind::kHeld) return true;
+    return false;
+  };
+  for (const auto& d : s.disturbances)
+    if (uses_turbulence(d.signal) && !m.turbulence)
+      root["disturbances"].Fail("disturbance '" + d.name +
+                                "' uses a turbulence gust but the scenario has no "
+                                "'turbulence' block");
+  for (const auto& [name, sig] : s.references)
+    if (uses_turbulence(sig)) root["references"][name].Fail("a reference cannot be a turbulence gust");
+}
+
+void EmitMission(YAML::Emitter& e, const Scenario& s) {
+  auto& spec = const_cast<Scenario&>(s);  // the archives visit mutable fields; emitting only reads them
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { schema::Serialize(a, spec.mission, spec); });
+}
+
+}  // namespace detail
+}  // namespace uavmpc::scenario
