@@ -3,12 +3,11 @@
 #include <cmath>
 #include <limits>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::analysis {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Level from "larger is better" minima (L1, L2, L3).
 Level AtLeast(double x, double l1, double l2, double l3) {

@@ -6,15 +6,12 @@
 #include <limits>
 #include <string>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "models/discretize.hpp"
 
 namespace uavmpc::analysis {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kPi = 3.14159265358979323846;
 
 /// ZOH of the single-column model (A, b) over h: Φ(h) = e^{Ah}, Γ(h) = ∫_0^h e^{Aσ}dσ b.
 std::pair<Matrix, Vector> Zoh(const Matrix& A, const Vector& b, double h) {

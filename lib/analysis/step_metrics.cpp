@@ -5,12 +5,11 @@
 #include <limits>
 #include <string>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::analysis {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void DemandTimeVector(const Eigen::Ref<const Vector>& t, const char* caller) {
   const std::string who(caller);

@@ -5,11 +5,11 @@
 #include <limits>
 #include <string>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::analysis {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void Demand(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, const char* who) {
   const std::string w(who);

@@ -8,12 +8,11 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::batch {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void Walk(const nlohmann::json& node, const std::string& path, Kpis& out) {
   if (node.is_object()) {

@@ -24,14 +24,17 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "core/constants.hpp"
+
 namespace uavmpc::guidance {
+
+using uavmpc::kPi;  ///< (core/constants.hpp)
 
 /// A 2-D vector (north, east). The geometry is 2-D by nature, so guidance uses fixed-size Eigen types
 /// (allocation-free per step), unlike the run-time-sized state-space models of the other layers.
 using Vec2 = Eigen::Vector2d;
 
 inline constexpr double kStandardGravity = 9.80665;  ///< [m/s²]
-inline constexpr double kPi = 3.14159265358979323846;
 
 /// The angle wrapped into (−π, π].
 double WrapPi(double angle);

@@ -1,6 +1,7 @@
 // The `uavmpc analyze` report (io/analyze.hpp); moved verbatim from apps/uavmpc/cmd_analyze.cpp.
 #include "io/analyze.hpp"
 
+#include "core/constants.hpp"
 #include "io/src/report_json.hpp"
 
 #include <fmt/format.h>
@@ -49,7 +50,6 @@ double ReportValue(const json& j) {
 }
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json ModeJson(const analysis::Mode& m) {

@@ -26,13 +26,12 @@
 #include <limits>
 #include <string>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::qp {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Refactor the working-set LDLᵀ from scratch after this many updates (bounds round-off drift).
 constexpr int kRefactorAfterUpdates = 200;

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::signals {
 namespace {
 constexpr double kFt = 0.3048;       // m per ft
 constexpr double kKt = 0.514444444;  // m/s per kt
-constexpr double kPi = 3.14159265358979323846;
 
 // MIL-F-8785C Fig. 7 (JSBSim transcription), σ [ft/s] at these altitudes [ft].
 constexpr std::array<double, 9> kPoeAltitude{500, 1750, 3750, 7500, 15000, 25000, 35000, 45000, 55000};

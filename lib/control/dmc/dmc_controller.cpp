@@ -7,12 +7,12 @@
 
 #include "control/conditioning.hpp"
 #include "control/constrained_step.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "models/discretize.hpp"
 
 namespace uavmpc::control {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Row r of a horizon-varying matrix: the last row repeats.
 double RowValue(const Matrix& m, int row, int col) {
@@ -158,7 +158,7 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
     const SymmetricSpectrum sv = SymmetricSingularValues(Hmove);  // Hmove is symmetric (semi-definite)
     const double smax = sv.sigma_max, smin = sv.sigma_min;
     d.hessian_condition = sv.condition();
-    if (smin < 1e-6) {  // step_response_mpc.md: tiny regularisation of a near-singular Hessian
+    if (smin < 1e-6) {  // as the legacy cmpc: tiny regularisation of a near-singular Hessian
       Hmove.diagonal().array() += std::max(smax, 1.0) * 1e-8;
       d.hessian_regularised = true;
     }

@@ -1,7 +1,7 @@
 #pragma once
 /// Step-response (DMC) model predictive controller with the semantics of the legacy MATLAB MPC
 /// Toolbox `cmpc` (Morari & Ricker) used for the paper's section 7 / Fig. 4. See
-/// ../shared/design/step_response_mpc.md; equation numbers below refer to that note's sections.
+/// docs/algorithms.md ("DMC") and docs/paper.md (the two algorithms behind the name "cmpc").
 ///
 /// Sizes: ny outputs, nu inputs, nd measured disturbances, N model horizon, P prediction horizon,
 /// nb free moves per input (from the control horizon / blocking), nv = nu·nb (+1 with soft limits).
@@ -59,7 +59,7 @@ struct DmcSettings {
 /// Scalar control horizon M → blocks [1, …, 1, P−M+1] (free moves at the first M samples).
 std::vector<int> BlocksFromControlHorizon(int control_horizon, int prediction_horizon);
 
-/// Estimator gains K_1 … K_N for one output (step_response_mpc.md, "Prediction state and estimator"):
+/// Estimator gains K_1 … K_N for one output (docs/algorithms.md, DMC, the prediction state and estimator):
 ///   f_a = 1 − e^{−Δt/τf}, α = e^{−Δt/τd}, f_b = α f_a² / (1 + α − α f_a), K_j = f_a + f_b Σ_{l=0}^{j−2} α^l.
 /// τf = 0 → f_a = 1; τd = 0 → α = 0. K_j multiplies element j−1 of Y, i.e. ŷ(k+j−1|k).
 Vector DmcEstimatorGains(double sample_period, double noise_filter_tc, double disturbance_tc, int model_horizon);

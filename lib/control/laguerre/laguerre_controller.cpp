@@ -6,12 +6,12 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "estimation/riccati.hpp"
 
 namespace uavmpc::control {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 bool Finite(double v) { return std::isfinite(v); }
 Vector OrInf(const Vector& v, Index n, double inf) { return v.size() ? v : Vector::Constant(n, inf); }
 }  // namespace

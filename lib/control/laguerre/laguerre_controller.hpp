@@ -10,7 +10,7 @@
 /// Kalman gain of the dual CARE (paper eq. 20) for process/measurement noise intensities W, V;
 /// advanced over each sample by Euler (Wang) or exactly (ZOH of the observer ODE).
 ///
-/// Constraints at lead times τ_j (laguerre_mpc.md §2, with α-weighting §3, on unweighted signals):
+/// Constraints at lead times τ_j (docs/algorithms.md, with α-weighting, on unweighted signals):
 ///   u̇_min ≤ blockdiag(e^{ατ_j} L_k(τ_j)ᵀ) η ≤ u̇_max
 ///   u_min ≤ u(t_{i−1}) + [blockdiag(∫_0^{τ_j} e^{αγ} L_kᵀ dγ) + Lzeroᵀ Δt] η ≤ u_max
 ///   y_min ≤ C e^{Aτ_j} x(t_i) + C e^{ατ_j} φ_α(τ_j)ᵀ η ≤ y_max

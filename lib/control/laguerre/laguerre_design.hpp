@@ -1,6 +1,6 @@
 #pragma once
 /// Continuous-time Laguerre MPC design (Wang 2009, ch. 5–8; the paper's section 6, eqs. 10–47,
-/// corrected as in ../shared/design/laguerre_mpc.md). Everything here is computed once per run.
+/// corrected as in docs/paper.md, "Section 6", and docs/algorithms.md). Everything here is computed once per run.
 ///
 /// Sizes: nm plant states, m inputs, q outputs, n = nm + q augmented states, N_k Laguerre terms
 /// of input k, nη = Σ N_k.
@@ -22,12 +22,13 @@ struct LaguerreBasis {
 LaguerreBasis MakeBasis(double pole, int terms);
 /// L(τ) (N).
 Vector BasisAt(const LaguerreBasis& basis, double tau);
-/// ∫_0^τ e^{αγ} L(γ) dγ = (Ap + αI)⁻¹ (e^{(Ap+αI)τ} − I) L(0) (N); α ≠ p (laguerre_mpc.md §2–3).
+/// ∫_0^τ e^{αγ} L(γ) dγ = (Ap + αI)⁻¹ (e^{(Ap+αI)τ} − I) L(0) (N); α ≠ p (docs/algorithms.md, Laguerre constraints and
+/// α-weighting).
 Vector BasisIntegral(const LaguerreBasis& basis, double tau, double alpha = 0.0);
 
 /// Augmented model (Wang's convention), state x = [ẋm; y]:
 ///   ẋ = A x + B u̇,  y = C x,  A = [Am 0; Cm 0] (n×n),  B = [Bm; Dm] (n×m),  C = [0 I_q] (q×n).
-/// A direct feedthrough Dm enters the y-row of B (laguerre_mpc.md §1).
+/// A direct feedthrough Dm enters the y-row of B (docs/algorithms.md, the Laguerre prediction model).
 struct AugmentedModel {
   Matrix A, B, C;
   int nm = 0, m = 0, q = 0;

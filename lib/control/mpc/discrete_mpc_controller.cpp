@@ -5,11 +5,11 @@
 #include <limits>
 #include <string>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::control {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 Vector OrInf(const Vector& v, Index n, double inf) { return v.size() ? v : Vector::Constant(n, inf); }
 bool Finite(double v) { return std::isfinite(v); }
 }  // namespace

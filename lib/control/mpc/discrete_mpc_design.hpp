@@ -12,7 +12,7 @@
 /// Parameterisation of the moves ΔU = [Δu(k); …; Δu(k+Np−1)] = T z  (Np·nu × nz):
 ///   classical (Wang §1.3): z = [Δu(k); …; Δu(k+Nc−1)], moves beyond Nc are zero
 ///     (nz = Nc·nu);
-///   move blocking (the legacy cmpc/dmc blocking, ../shared/design/step_response_mpc.md; Wang §1.3
+///   move blocking (the legacy cmpc/dmc blocking, docs/algorithms.md "DMC"; Wang §1.3
 ///     with the free moves placed at block starts): block lengths b_0, b_1, … ≥ 1 give the move
 ///     samples s_0 = 0, s_{b+1} = s_b + b_b; blocks starting at or beyond Np are dropped and the last
 ///     kept one extends (or is truncated) to Np, as in dmc. The input is held inside a block, so

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 
 namespace uavmpc::control {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Term {
   double v = 0.0, I = 0.0, D = 0.0;

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <limits>
 
+#include "core/constants.hpp"
 #include "loader_detail.hpp"
 #include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
 namespace schema {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// A finite number >= 0 ("must be >= 0 <unit>").
 Double NonNegative(const char* name, double* field, const std::string& unit) {
@@ -110,7 +110,8 @@ void Serialize(Archive& a, TurbulenceSpec& t, const Scenario& s) {
                 if (tn.defined())
                   t.noise_sample_time = dt / std::round(dt / t.noise_sample_time);
                 else
-                  t.noise_sample_time = dt / std::ceil(dt / 0.01 - 1e-9);  // ≤ 0.01 s (docs/missions.md, "Exact discretisation")
+                  t.noise_sample_time =
+                      dt / std::ceil(dt / 0.01 - 1e-9);  // ≤ 0.01 s (docs/missions.md, "Exact discretisation")
               })
               .Doc("T_n [s]: Δt divided by a whole number; the gusts are exact samples of the continuous process "
                    "every T_n, held in between")

@@ -7,6 +7,7 @@
 
 #include "analysis/linear_loop.hpp"
 #include "control/dmc/dmc_controller.hpp"
+#include "core/constants.hpp"
 #include "models/discretize.hpp"
 #include "models/transfer_function.hpp"
 #include "scenario/build.hpp"
@@ -17,7 +18,6 @@ using namespace uavmpc::analysis;
 using Approx = Catch::Detail::Approx;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 /// u = K (r − y): a static output-feedback controller (no states).
 control::LinearControllerModel StaticGain(double K, double dt) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "analysis/linear_loop.hpp"
+#include "core/constants.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
 
@@ -23,8 +24,6 @@ using namespace uavmpc;
 using json = nlohmann::json;
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Number(const json& j) { return j.is_null() ? kInf : j.get<double>(); }  // Octave writes Inf as null
 

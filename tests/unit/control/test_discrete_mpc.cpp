@@ -9,6 +9,7 @@
 #include "control/mpc/discrete_mpc_controller.hpp"
 #include "control/mpc/discrete_mpc_design.hpp"
 #include "control/mpc/discrete_mpc_report.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "estimation/riccati.hpp"
 #include "models/discretize.hpp"
@@ -18,7 +19,6 @@ using namespace uavmpc::control;
 using namespace uavmpc::control::mpc;
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Eq. 48 (Trainer-60 lateral), outputs φ and v.
 models::ContinuousLti Lateral() {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "qp/dual_active_set.hpp"
 #include "qps_reader.hpp"
@@ -25,8 +26,6 @@ using uavmpc::qp::DualActiveSetSolver;
 using uavmpc::qp::QpSettings;
 using uavmpc::qp::QpStatus;
 using uavmpc::testing::AllocationCounter;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string DataPath(const std::string& name) { return std::string(UAVMPC_SOURCE_DIR) + "/data/qp/" + name; }
 

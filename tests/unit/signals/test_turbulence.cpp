@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/constants.hpp"
 #include "signals/turbulence.hpp"
 
 using namespace uavmpc;
@@ -12,7 +13,6 @@ using namespace uavmpc::signals;
 using Approx = Catch::Detail::Approx;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kFt = 0.3048;
 
 TurbulenceConditions Low(TurbulenceModel m = TurbulenceModel::kDryden8785C) {

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "controllers/context.hpp"
+#include "core/constants.hpp"
 #include "loader_detail.hpp"
 
 namespace uavmpc::scenario {
@@ -23,7 +24,6 @@ const detail::Context* root_context() {
 }
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// min, max or move_max: a number, or (per_horizon) a list over the horizon.
 Key Limit(const char* name, HorizonValues* field, bool per_horizon, std::function<void(const Node&)> check,
