@@ -20,7 +20,7 @@ namespace uavmpc::app {
 namespace {
 
 using nlohmann::json;
-json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json Num(double v) { return io::FiniteOrNull(v); }
 
 struct Options {
   std::string path, output, reference;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace uavmpc::guidance {
 
@@ -14,12 +15,7 @@ namespace {
 constexpr double kCoincident = 1e-6;  // [m]
 constexpr double kCollinear = 1e-9;   // |sin| of the turn at a vertex below this: collinear
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value); }
 std::string Vertex(int i) { return "keep-out polygon: vertex " + std::to_string(i) + ": "; }
 
 /// Nearest point of the segment [a, b] to p.

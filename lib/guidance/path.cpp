@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/text.hpp"
+
 namespace uavmpc::guidance {
 
 namespace {
@@ -15,12 +17,7 @@ constexpr double kStraight = 1e-9;           // [rad] |Δ| ≤ this: no turn, no
 constexpr double kMinimumLine = 1e-9;        // [m] shorter straight pieces are dropped
 constexpr double kRelativeTolerance = 1e-9;  // radius and fit checks
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value); }
 double Deg(double rad) { return rad * 180.0 / kPi; }
 
 bool IsFullCircle(const PathSegment& seg) {

@@ -51,7 +51,7 @@ double ReportValue(const json& j) {
 
 namespace {
 
-json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json Num(double v) { return FiniteOrNull(v); }
 json ModeJson(const analysis::Mode& m) {
   json j;
   j["z_real"] = m.z.real();

@@ -24,7 +24,7 @@ std::string Fnv1a64(const std::string& text) {
 }
 
 namespace {
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Num(double v) { return FiniteOrNull(v); }
 
 nlohmann::json Violation(const Vector& t, const Vector& y, double limit, bool upper, bool held) {
   const auto v = analysis::ComputeLimitViolation(t, y, limit, upper, held);

@@ -3,6 +3,7 @@
 /// implementation files of io, batch and the app. Not a public header: the public API (io/*.hpp,
 /// batch/*.hpp) carries these documents as JSON text so that no third-party type but Eigen appears
 /// in it (issue 12, item 6); a library user parses the text with any JSON reader.
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -17,6 +18,9 @@ namespace uavmpc::io {
 
 /// A matrix as a JSON array of rows (r × c → [[…c…] × r]), as MATLAB/Octave jsondecode reads it.
 nlohmann::json MatrixRows(const Matrix& m);
+
+/// A finite number, or null (an undefined index) — the summary's encoding.
+inline nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 /// The report's number encoding: ±inf as the strings "inf" / "-inf" (a margin without crossing),
 /// NaN as null, finite values as numbers; ReportValue reads it back (booleans as 1/0, anything

@@ -10,11 +10,6 @@
 
 namespace uavmpc::scenario::schema {
 
-std::string Num(double v) {
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  return fmt::format("{}", v);
-}
-
 std::string Suggest(const std::string& name, const std::vector<std::string>& candidates) {
   return detail::SuggestName(name, candidates);
 }

@@ -33,6 +33,10 @@
 #include "core/types.hpp"
 #include "yaml_node.hpp"
 
+namespace uavmpc::scenario::detail {
+std::string Num(double v);  // defined in emit.cpp, declared with its contract in loader_detail.hpp
+}  // namespace uavmpc::scenario::detail
+
 namespace uavmpc::scenario::schema {
 
 using detail::Node;
@@ -72,7 +76,7 @@ class Archive {
 // Typed keys. Each reads like the loader always has and fails with the message given (FailGot
 // appends "(got X)"); the checks run on given values only (the defaults are valid).
 
-std::string Num(double v);  ///< --print-config's number text: shortest round trip, ±inf as .inf
+using detail::Num;  ///< --print-config's number text: shortest round trip, ±inf as .inf (loader_detail.hpp)
 
 /// The common options of every builder.
 template <typename Self>
