@@ -1,5 +1,5 @@
 # One target per layer; each depends only on the layers beneath it:
-#   core <- models <- qp, ode, signals, estimation <- control <- sim <- analysis <- scenario <- io <- apps
+#   core <- models <- qp, ode, signals, estimation <- control <- sim <- mission, analysis <- scenario <- io <- apps
 add_subdirectory(core)
 add_subdirectory(models)
 add_subdirectory(qp)
@@ -9,6 +9,7 @@ add_subdirectory(guidance)
 add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(sim)
+add_subdirectory(mission)
 add_subdirectory(analysis)
 add_subdirectory(scenario)
 add_subdirectory(io)
@@ -17,4 +18,4 @@ add_subdirectory(batch)
 # Everything, for the app, the tests and the benchmarks.
 add_library(uavmpc_all INTERFACE)
 target_link_libraries(uavmpc_all INTERFACE uavmpc_core uavmpc_models uavmpc_qp uavmpc_ode uavmpc_signals uavmpc_guidance uavmpc_estimation
-                      uavmpc_control uavmpc_sim uavmpc_analysis uavmpc_scenario uavmpc_io uavmpc_batch)
+                      uavmpc_control uavmpc_sim uavmpc_mission uavmpc_analysis uavmpc_scenario uavmpc_io uavmpc_batch)
