@@ -49,7 +49,10 @@ int Run(const RunOptions& o, const Context& ctx) {
   // Format everything first, then write: no partial output on error.
   const std::string csv = o.trace_path.empty() ? "" : io::FormatTraceCsv(out.result.trace);
   const std::string summary = o.summary_path.empty() ? "" : out.summary.dump(o.json_lines ? -1 : 2) + "\n";
+  const std::string geometry =
+      out.geometry && !o.trace_path.empty() && o.trace_path != "-" ? io::GeometryJson(*out.geometry) : "";
   if (!o.trace_path.empty()) Emit(o.trace_path, csv);
+  if (!geometry.empty()) Emit(io::GeometrySidecarPath(o.trace_path), geometry);  // beside the trace
   if (!o.summary_path.empty()) Emit(o.summary_path, summary);
   if (o.verbose) PrintReport(s, out);
   return kOk;

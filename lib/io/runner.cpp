@@ -2,20 +2,35 @@
 
 #include "io/summary.hpp"
 #include "scenario/build.hpp"
+#include "scenario/flight_mission.hpp"
 #include "scenario/loader.hpp"
 #include "uavmpc_version.hpp"
 
 namespace uavmpc::io {
+
+MissionGeometry MissionGeometryOf(const scenario::Scenario& s, const sim::Trace& trace) {
+  MissionGeometry g;
+  g.path = PathGeometry(scenario::BuildFlightPath(s));
+  for (const auto& o : scenario::BuildObstacles(s)) g.obstacles.push_back(ObstacleGeometry(o.name, o.region));
+  const Vector t = trace.num_rows() > 0 ? trace.Column("t") : Vector();
+  const std::vector<double> times(t.data(), t.data() + t.size());
+  for (const auto& i : scenario::BuildIntruders(s))
+    g.intruders.push_back(IntruderGeometry(i.name, i.intruder, times, i.margin));
+  return g;
+}
 
 RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line) {
   RunOutput out;
   out.effective_yaml = scenario::ToYaml(s);
   auto setup = scenario::BuildRun(s);
   out.warnings = setup.warnings;
-  out.result = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances, setup.measured,
-                             setup.names, setup.settings);
+  out.result = setup.flight.plant ? sim::Simulate(setup.flight, *setup.controller, setup.references, setup.disturbances,
+                                                  setup.measured, setup.names, setup.settings)
+                                  : sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,
+                                                  setup.measured, setup.names, setup.settings);
   const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
   out.summary = BuildSummary(s, out.result, prov);
+  if (s.flight_mission.enabled) out.geometry = MissionGeometryOf(s, out.result.trace);
   return out;
 }
 

@@ -2,9 +2,11 @@
 /// One run of a scenario in process: build, simulate, summarise. Thread-safe (no shared state),
 /// so batch tools may call it from several threads.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "io/geometry.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 
@@ -15,8 +17,13 @@ struct RunOutput {
   sim::SimulationResult result;       ///< trace and statistics
   nlohmann::json summary;             ///< BuildSummary(...)
   std::vector<std::string> warnings;  ///< design review warnings (located)
+  /// A flight-path mission's geometry (path, obstacles, intruder tracks at the trace's times), for
+  /// the sidecar beside the trace (GeometrySidecarPath); empty without `mission:`.
+  std::optional<MissionGeometry> geometry;
 };
 
+/// The geometry sidecar's content for a scenario with `mission:` (intruder tracks at the trace's times).
+MissionGeometry MissionGeometryOf(const scenario::Scenario& s, const sim::Trace& trace);
 /// Throws ScenarioError (design failures), NumericalError (integrator failures).
 RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line);
 

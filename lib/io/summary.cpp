@@ -8,6 +8,7 @@
 
 #include "analysis/step_metrics.hpp"
 #include "analysis/time_domain.hpp"
+#include "io/mission_summary.hpp"
 #include "signals/turbulence.hpp"
 
 namespace uavmpc::io {
@@ -171,6 +172,7 @@ nlohmann::json BuildSummary(const scenario::Scenario& s, const sim::SimulationRe
   }
   const json td = TimeDomainSummary(s, result);
   for (const char* key : {"metrics_computed_on", "dense_output", "outputs", "inputs"}) j[key] = td[key];
+  if (s.flight_mission.enabled) j["mission"] = MissionSummary(s, trace);  // io/mission_summary.hpp
 
   const int steps = static_cast<int>(stats.step_time_us.size());
   j["qp"] = {{"unconstrained", stats.unconstrained},

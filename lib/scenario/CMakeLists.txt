@@ -6,9 +6,10 @@ add_library(uavmpc_scenario src/loader.cpp src/yaml_node.cpp src/emit.cpp src/bu
             src/loader_mission.cpp src/build_mission.cpp src/emit_mission.cpp src/loader_lq.cpp src/emit_lq.cpp
             src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/reference.cpp src/controllers/common.cpp
             src/controllers/dmc.cpp src/controllers/laguerre.cpp src/controllers/mpc.cpp src/controllers/lq.cpp
-            src/controllers/pid.cpp)
+            src/controllers/pid.cpp src/loader_flight_mission.cpp
+            src/build_flight_mission.cpp)
 target_include_directories(uavmpc_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(uavmpc_scenario PUBLIC uavmpc_core uavmpc_models uavmpc_control uavmpc_sim uavmpc_signals
+target_link_libraries(uavmpc_scenario PUBLIC uavmpc_core uavmpc_models uavmpc_control uavmpc_sim uavmpc_mission uavmpc_guidance uavmpc_signals
                       uavmpc_ode PRIVATE uavmpc_dep_yaml uavmpc_dep_fmt)
 
 # The generated key tables of docs/scenario-reference.md (docs/scenario-schema.md).

@@ -43,6 +43,10 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s);
 
 struct RunSetup {
   sim::PlantModel plant;
+  /// A flight-path mission (`mission:`): the mission plant wrapping `plant`'s model, with its delays,
+  /// actuators and initial state (scenario/flight_mission.hpp); the run integrates it instead of
+  /// `plant`, and settings.hooks holds its sample hooks. flight.plant is null otherwise.
+  sim::PlantSetup flight;
   std::unique_ptr<control::Controller> controller;
   std::vector<signals::Signal> references, disturbances;
   std::vector<int> measured;

@@ -10,6 +10,7 @@
 #include "ode/cvode_integrator.hpp"
 #include "scenario/common_spec.hpp"
 #include "scenario/controller_spec.hpp"
+#include "scenario/flight_mission_spec.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario_lq.hpp"
 #include "signals/signal.hpp"
@@ -70,6 +71,9 @@ struct Scenario {
   AnalysisSpec analysis;
   MissionSpec mission;      ///< seed, actuators, sensors, turbulence (scenario/mission_spec.hpp)
   EstimatorSpec estimator;  ///< top-level `estimator:` (scenario_lq.hpp)
+  /// Top-level `mission:` and `guidance:` (scenario/flight_mission_spec.hpp).
+  FlightMissionSpec flight_mission;
+  GuidanceSpec guidance;
 };
 
 }  // namespace uavmpc::scenario

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "loader_detail.hpp"
 #include "models/transfer_function.hpp"
+#include "scenario/flight_mission.hpp"
 #include "scenario/loader.hpp"
 
 namespace uavmpc::scenario {
@@ -111,7 +112,8 @@ RunSetup BuildRun(const Scenario& s) {
   r.settings.integrator = s.simulation.integrator;
   r.settings.dense_subdivisions = s.output.dense_subdivisions;  // indices on the continuous output
   detail::ApplyMission(s, r);  // sensors, seed, trace columns, turbulence: build_mission.cpp
-  if (s.estimator.enabled) {   // top-level estimator: (build_lq.cpp)
+  if (s.flight_mission.enabled) ApplyFlightMission(s, r);  // build_flight_mission.cpp
+  if (s.estimator.enabled) {                               // top-level estimator: (build_lq.cpp)
     try {
       r.settings.estimator = BuildEstimator(s);
     } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "flight_mission_schema.hpp"
 #include "loader_detail.hpp"
 #include "scenario/loader.hpp"
 #include "schema_blocks.hpp"
@@ -251,6 +252,8 @@ std::string ToYaml(const Scenario& s) {
             }).EmitIf(s.analysis.flying_qualities));
   });
   detail::EmitMission(e, s);  // seed, actuators, sensors, turbulence: emit_mission.cpp
+  // mission, guidance: loader_flight_mission.cpp
+  detail::EmitFlightMission(e, s);
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "flight_mission_schema.hpp"
 #include "loader_detail.hpp"
 #include "models/continuous_lti.hpp"
 #include "scenario/build.hpp"
@@ -362,7 +363,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node root(yaml, "", &ctx, YAML::Mark());
   if (!root.is_map()) root.FailGot("the scenario must be a map of keys");
   root.CheckKeys({"name", "description", "plant", "disturbances", "references", "simulation", "controller", "output",
-                  "analysis", "seed", "actuators", "sensors", "turbulence", "estimator"});
+                  "analysis", "seed", "actuators", "sensors", "turbulence", "estimator", "mission", "guidance"});
   Scenario s;
   s.source = ctx.file;
   s.name = root.String("name", "");
@@ -508,6 +509,8 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
     schema::Serialize(a, s.analysis, s.plant.states);
   })).parse(root["analysis"]);
   detail::ParseMission(root, s);  // seed, actuators, sensors, turbulence: loader_mission.cpp
+  // mission, guidance: loader_flight_mission.cpp
+  detail::ParseFlightMission(root, s);
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "controllers/context.hpp"
+#include "flight_mission_schema.hpp"
 #include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
@@ -45,6 +46,16 @@ const std::vector<Block>& Blocks() {
        [](Archive& a) {
          AnalysisSpec an;
          schema::Serialize(a, an, {});
+       }},
+      {"mission",
+       [](Archive& a) {
+         FlightMissionSpec m;
+         schema::Serialize(a, m, {});
+       }},
+      {"guidance",
+       [](Archive& a) {
+         GuidanceSpec g;
+         schema::Serialize(a, g);
        }},
   };
   return blocks;

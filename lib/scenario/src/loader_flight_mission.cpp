@@ -1,0 +1,319 @@
+// The flight-path mission blocks (issue 11): `mission:` (airspeed, wind, initial state, the bank
+// output, the path, obstacles, intruders) and `guidance:` (L1) on the schema framework
+// (docs/scenario-schema.md), and their cross-checks: the path geometry (guidance::Path), the
+// orbit radius against the turn radius at the bank limit, obstacles and intruders against the
+// start point. Reference: docs/scenario-reference.md ("mission", "guidance"); docs/missions.md.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "flight_mission_schema.hpp"
+#include "guidance/keep_out.hpp"
+#include "guidance/path.hpp"
+#include "loader_detail.hpp"
+#include "scenario/flight_mission.hpp"
+
+namespace uavmpc::scenario::schema {
+namespace {
+
+NorthEastPair ReadPair(const Node& n, const char* what) {
+  if (!n.is_sequence() || n.size() != 2) n.FailGot(std::string("must be ") + what);
+  return {n.at(0).AsFinite(), n.at(1).AsFinite()};
+}
+
+void WritePair(YAML::Emitter& e, const NorthEastPair& p) {
+  e << YAML::Flow << YAML::BeginSeq << Num(p[0]) << Num(p[1]) << YAML::EndSeq;
+}
+
+/// A key holding (north, east) or (v_N, v_E).
+Custom Pair(const char* name, NorthEastPair* field, const char* what, bool required = false) {
+  return Custom(
+             name,
+             [field, what, required](const Node& n) {
+               if (n.defined())
+                 *field = ReadPair(n, what);
+               else if (required)
+                 n.Fail("is required but missing");
+             },
+             [field](YAML::Emitter& e) { WritePair(e, *field); })
+      .DefaultText(fmt::format("`[{}, {}]`", Num((*field)[0]), Num((*field)[1])));
+}
+
+/// A list of (north, east) pairs.
+Custom Pairs(const char* name, std::vector<NorthEastPair>* field, const char* what) {
+  return Custom(
+      name,
+      [field, what](const Node& n) {
+        if (!n.defined()) return;
+        if (!n.is_sequence()) n.FailGot(std::string("must be a list of ") + what);
+        field->clear();
+        for (std::size_t i = 0; i < n.size(); ++i) field->push_back(ReadPair(n.at(i), what));
+      },
+      [field](YAML::Emitter& e) {
+        e << YAML::Flow << YAML::BeginSeq;
+        for (const auto& p : *field) WritePair(e, p);
+        e << YAML::EndSeq;
+      });
+}
+
+bool IsIdentifier(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+Key NameKey(std::string* field) {
+  return String("name", field)
+      .Required()
+      .Check([](const std::string& v) { return IsIdentifier(v); }, "must be an identifier (letters, digits, _)")
+      .Doc("unique among obstacles and intruders; the trace column is `separation_<name>`")
+      .DefaultText("(required)");
+}
+
+/// Fails at `key` of `block` when it is given: "is only for <what>".
+void OnlyFor(const Node& block, const char* key, const char* what) {
+  if (block[key].defined()) block[key].Fail(std::string("is only for ") + what);
+}
+
+void Serialize(Archive& a, FlightPathSpec& p) {
+  using K = FlightPathSpec::Kind;
+  a.Visit(Choice<K>("type", &p.kind, {{"route", K::kRoute}, {"orbit", K::kOrbit}}, "must be 'route' or 'orbit'")
+              .Required()
+              .Doc("`route` (waypoints joined by straight legs) or `orbit` (a loiter circle)")
+              .DefaultText("(required)"));
+  const bool route = p.kind == K::kRoute;
+  a.Visit(Pairs("waypoints", &p.waypoints, "[north, east] pairs [m]")
+              .EmitIf(route)
+              .Doc("route: the waypoints `[[north, east], …]` [m], at least 2 (3 when closed)")
+              .DefaultText("(route: required)"));
+  a.Visit(Choice<FlightPathSpec::Turn>(
+              "turn", &p.turn, {{"fly-by", FlightPathSpec::Turn::kFlyBy}, {"fly-over", FlightPathSpec::Turn::kFlyOver}},
+              "must be 'fly-by' or 'fly-over'")
+              .EmitIf(route)
+              .Doc("route: the turn at each waypoint, `fly-by` (an arc tangent to both legs) or `fly-over` "
+                   "(over the waypoint, then the guidance law turns onto the next leg)"));
+  a.Visit(Double("turn_radius", &p.turn_radius)
+              .AtLeast(0.0, "must be >= 0 m (0: the minimum turn radius at the bank limit)")
+              .EmitIf(route)
+              .Doc("route, fly-by: the arc radius [m]; 0: R_min = V²/(g tan φ_max)"));
+  a.Visit(Bool("closed", &p.closed).EmitIf(route).Doc("route: the last waypoint connects back to the first"));
+  a.Visit(Pair("centre", &p.centre, "[north, east] [m]").EmitIf(!route).Doc("orbit: the centre `[north, east]` [m]"));
+  a.Visit(Double("radius", &p.radius)
+              .Positive("must be > 0 m")
+              .EmitIf(!route)
+              .Doc("orbit: the radius [m], at least V²/(g tan φ_max)")
+              .DefaultText("(orbit: required)"));
+  a.Visit(Choice<FlightPathSpec::Direction>("direction", &p.direction,
+                                            {{"clockwise", FlightPathSpec::Direction::kClockwise},
+                                             {"counter-clockwise", FlightPathSpec::Direction::kCounterClockwise}},
+                                            "must be 'clockwise' or 'counter-clockwise'")
+              .EmitIf(!route)
+              .Doc("orbit: `clockwise` (right turns, seen from above with north up) or `counter-clockwise`"));
+  if (a.parsing()) {
+    const Node n = a.node();
+    if (route) {
+      for (const char* k : {"centre", "radius", "direction"}) OnlyFor(n, k, "type orbit");
+      if (!n["waypoints"].defined()) n.Fail("a route needs 'waypoints'");
+    } else {
+      for (const char* k : {"waypoints", "turn", "turn_radius", "closed"}) OnlyFor(n, k, "type route");
+      if (!n["centre"].defined()) n.Fail("an orbit needs 'centre'");
+      if (!n["radius"].defined()) n.Fail("an orbit needs 'radius'");
+    }
+  }
+}
+
+void Serialize(Archive& a, ObstacleSpec& o) {
+  using K = ObstacleSpec::Kind;
+  a.Visit(NameKey(&o.name));
+  a.Visit(Choice<K>("type", &o.kind, {{"disc", K::kDisc}, {"polygon", K::kPolygon}}, "must be 'disc' or 'polygon'")
+              .Doc("`disc` (centre, radius) or `polygon` (convex, vertices)"));
+  const bool disc = o.kind == K::kDisc;
+  a.Visit(Pair("centre", &o.centre, "[north, east] [m]").EmitIf(disc).Doc("disc: the centre `[north, east]` [m]"));
+  a.Visit(Double("radius", &o.radius)
+              .Positive("must be > 0 m")
+              .EmitIf(disc)
+              .Doc("disc: the radius [m] > 0")
+              .DefaultText("(disc: required)"));
+  a.Visit(Pairs("vertices", &o.vertices, "[north, east] pairs [m]")
+              .EmitIf(!disc)
+              .Doc("polygon: the vertices `[[north, east], …]` [m], at least 3, convex, either order")
+              .DefaultText("(polygon: required)"));
+  a.Visit(Double("margin", &o.margin).AtLeast(0.0, "must be >= 0 m").Doc("the region inflated by this margin [m]"));
+  if (a.parsing()) {
+    const Node n = a.node();
+    if (disc) {
+      OnlyFor(n, "vertices", "type polygon");
+      if (!n["centre"].defined()) n.Fail("a disc needs 'centre'");
+      if (!n["radius"].defined()) n.Fail("a disc needs 'radius'");
+    } else {
+      for (const char* k : {"centre", "radius"}) OnlyFor(n, k, "type disc");
+      if (!n["vertices"].defined()) n.Fail("a polygon needs 'vertices'");
+    }
+  }
+}
+
+void Serialize(Archive& a, IntruderSpec& i) {
+  a.Visit(NameKey(&i.name));
+  a.Visit(Pair("start", &i.start, "[north, east] [m]", true)
+              .Doc("position `[north, east]` [m] at t = 0")
+              .DefaultText("(required)"));
+  a.Visit(Pair("velocity", &i.velocity, "[v_north, v_east] [m/s]", true)
+              .Doc("constant velocity `[v_north, v_east]` [m/s]")
+              .DefaultText("(required)"));
+  a.Visit(Double("radius", &i.radius)
+              .Positive("must be > 0 m")
+              .Required()
+              .Doc("protected-zone radius [m] > 0")
+              .DefaultText("(required)"));
+  a.Visit(Double("margin", &i.margin).AtLeast(0.0, "must be >= 0 m").Doc("added to the protected-zone radius [m]"));
+}
+
+}  // namespace
+
+void Serialize(Archive& a, GuidanceSpec& g) {
+  a.Visit(String("type", &g.type)
+              .Required()
+              .OneOf({"l1"}, "must be 'l1' (the only guidance law so far)")
+              .Doc("`l1`: L1 nonlinear guidance (Park, Deyst & How 2004) as ArduPilot flies it")
+              .DefaultText("(required)"));
+  a.Visit(Double("period", &g.period)
+              .Positive("must be > 0 s")
+              .Doc("P [s]: the undamped period of the tracking loop (NAVL1_PERIOD)"));
+  a.Visit(Double("damping", &g.damping)
+              .Check([](const double& v) { return v > 0 && v <= 2; }, "must be in (0, 2]")
+              .Doc("ζ: the damping ratio of the tracking loop (NAVL1_DAMPING)"));
+  a.Visit(Double("xtrack_i_gain", &g.xtrack_i_gain)
+              .AtLeast(0.0, "must be >= 0 1/s (0: no integrator)")
+              .Doc("k_i [1/s]: cross-track integrator gain (NAVL1_XTRACK_I); 0 disables it"));
+  a.Visit(Double("max_bank", &g.max_bank)
+              .Check([](const double& v) { return v > 0 && v <= 80; }, "must be in (0, 80] deg")
+              .Doc("φ_max [deg]: the bank-command limit (ArduPlane LIM_ROLL_CD); also sets R_min = V²/(g tan φ_max)"));
+}
+
+void Serialize(Archive& a, FlightMissionSpec& m, const std::vector<SignalInfo>& outputs) {
+  std::vector<std::string> names;
+  for (const auto& o : outputs) names.push_back(o.name);
+  a.Visit(Double("airspeed", &m.airspeed)
+              .Required()
+              .Positive("must be > 0 m/s")
+              .Doc("V [m/s] > 0: the true airspeed, constant")
+              .DefaultText("(required)"));
+  a.Visit(Pair("wind", &m.wind, "[north, east] [m/s]")
+              .Doc("mean wind `[w_north, w_east]` [m/s], the direction the air moves to")
+              .Then([&m](const Node& n) {
+                if (n.defined() && std::hypot(m.wind[0], m.wind[1]) >= m.airspeed)
+                  n.FailGot(fmt::format("must be slower than the airspeed {} m/s", Num(m.airspeed)));
+              }));
+  a.Visit(Map("initial", [&](Archive& b) {
+            b.Visit(Double("north", &m.initial_position[0]).Doc("n(0) [m]"));
+            b.Visit(Double("east", &m.initial_position[1]).Doc("e(0) [m]"));
+            b.Visit(Double("heading", &m.initial_heading).Doc("ψ(0) [deg], clockwise from north"));
+          }).Flow());
+  a.Visit(String("bank", &m.bank)
+              .Required()
+              .Check([names, outputs](const Node& n, const std::string& v) {
+                const auto it = std::find(names.begin(), names.end(), v);
+                if (it == names.end()) n.Fail("unknown plant output '" + v + "'" + Suggest(v, names));
+                const auto& unit = outputs[static_cast<std::size_t>(it - names.begin())].unit;
+                if (unit != "rad" && unit != "deg")
+                  n.Fail("the bank-angle output needs the unit rad or deg (got '" + unit + "')");
+              })
+              .Doc("the plant output that is the bank angle φ (unit rad or deg): the guidance writes its reference; "
+                   "the kinematics use the plant state of that name if there is one, else the output")
+              .DefaultText("(required)"));
+  a.Visit(Map("path", [&](Archive& b) { Serialize(b, m.path); }).Required().Doc("the path to fly (below)"));
+  a.Visit(ListOfMaps<ObstacleSpec>("obstacles", &m.obstacles, [](Archive& b, ObstacleSpec& o) { Serialize(b, o); })
+              .ItemFlow()
+              .EmitIf(!m.obstacles.empty())
+              .Doc("static keep-out regions: a list of `{name, type, centre, radius | vertices, margin}`"));
+  a.Visit(ListOfMaps<IntruderSpec>("intruders", &m.intruders, [](Archive& b, IntruderSpec& i) { Serialize(b, i); })
+              .ItemFlow()
+              .EmitIf(!m.intruders.empty())
+              .Doc("other aircraft at constant velocity: a list of `{name, start, velocity, radius, margin}`"));
+}
+
+}  // namespace uavmpc::scenario::schema
+
+namespace uavmpc::scenario::detail {
+
+void ParseFlightMission(const Node& root, Scenario& s) {
+  auto& g = s.guidance;
+  auto& m = s.flight_mission;
+  schema::Key(schema::Map("guidance", [&](schema::Archive& a) { schema::Serialize(a, g); }).Optional(&g.enabled))
+      .parse(root["guidance"]);
+  schema::Key(schema::Map("mission", [&](schema::Archive& a) { schema::Serialize(a, m, s.plant.outputs); })
+                  .Optional(&m.enabled))
+      .parse(root["mission"]);
+  if (g.enabled && !m.enabled) root["guidance"].Fail("needs a 'mission:' block (the path to guide along)");
+  if (!m.enabled) return;
+  const Node mission = root["mission"];
+  const Node path = mission["path"];
+
+  // The path geometry (guidance::Path validates it; a RouteError names the waypoint).
+  try {
+    (void)BuildFlightPath(s);
+  } catch (const guidance::RouteError& e) {
+    const Node wps = path["waypoints"];
+    const std::size_t i = static_cast<std::size_t>(std::max(0, e.waypoint()));
+    if (i < wps.size()) wps.at(i).Fail(e.what());
+    wps.Fail(e.what());
+  } catch (const InvalidArgument& e) {
+    if (m.path.kind == FlightPathSpec::Kind::kOrbit) path["radius"].Fail(e.what());
+    path["waypoints"].Fail(e.what());
+  }
+
+  // Obstacles and intruders: unique names, valid shapes, clear of the start point.
+  std::set<std::string> seen;
+  const guidance::Vec2 start(m.initial_position[0], m.initial_position[1]);
+  const Node obstacles = mission["obstacles"];
+  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
+    const auto& o = m.obstacles[i];
+    const Node n = obstacles.at(i);
+    if (!seen.insert(o.name).second) n["name"].FailGot("is used twice (obstacle and intruder names must be unique)");
+    guidance::KeepOutRegion region = guidance::KeepOutRegion::Disc(guidance::Vec2::Zero(), 1.0);
+    try {
+      if (o.kind == ObstacleSpec::Kind::kDisc) {
+        region = guidance::KeepOutRegion::Disc({o.centre[0], o.centre[1]}, o.radius, o.margin);
+      } else {
+        std::vector<guidance::Vec2> v;
+        for (const auto& p : o.vertices) v.emplace_back(p[0], p[1]);
+        region = guidance::KeepOutRegion::Polygon(v, o.margin);
+      }
+    } catch (const InvalidArgument& e) {
+      n[o.kind == ObstacleSpec::Kind::kDisc ? "radius" : "vertices"].Fail(e.what());
+    }
+    const double d = region.SignedDistance(start);
+    if (d <= 0)
+      n.Fail(
+          fmt::format("contains the start point [{}, {}] (mission.initial; {} m inside its boundary, margin "
+                      "included)",
+                      schema::Num(start.x()), schema::Num(start.y()), schema::Num(-d)));
+  }
+  const Node intruders = mission["intruders"];
+  for (std::size_t i = 0; i < m.intruders.size(); ++i) {
+    const auto& in = m.intruders[i];
+    const Node n = intruders.at(i);
+    if (!seen.insert(in.name).second) n["name"].FailGot("is used twice (obstacle and intruder names must be unique)");
+    const double d = (start - guidance::Vec2(in.start[0], in.start[1])).norm() - in.radius - in.margin;
+    if (d <= 0)
+      n.Fail(fmt::format("its protected zone contains the start point [{}, {}] at t = 0", schema::Num(start.x()),
+                         schema::Num(start.y())));
+  }
+}
+
+void EmitFlightMission(YAML::Emitter& e, const Scenario& s) {
+  auto& spec = const_cast<Scenario&>(s);  // the archives visit mutable fields; emitting only reads them
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
+    a.Visit(schema::Map("mission", [&](schema::Archive& b) {
+              schema::Serialize(b, spec.flight_mission, spec.plant.outputs);
+            }).Optional(&spec.flight_mission.enabled));
+    a.Visit(schema::Map("guidance", [&](schema::Archive& b) {
+              schema::Serialize(b, spec.guidance);
+            }).Optional(&spec.guidance.enabled));
+  });
+}
+
+}  // namespace uavmpc::scenario::detail
