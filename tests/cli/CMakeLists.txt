@@ -17,3 +17,5 @@ add_test(NAME "cli: tune" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_tests.sh
 # The top view of a mission (uavmpc plot --top-view, needs gnuplot): a hand-built mission and its
 # geometry sidecar, equal scales, errors, and an L1 demo flight written by the unit test [.topview-demo].
 add_test(NAME "cli: top view (plot --top-view)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/topview_tests.sh $<TARGET_FILE:uavmpc> $<TARGET_FILE:uavmpc_unit_tests> ${PROJECT_SOURCE_DIR})
+# Flight-path missions (issue 11): the L1 missions, their sidecars and metrics, loiter radius, 60 m capture.
+add_test(NAME "cli: flight-path missions (L1)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mission_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})

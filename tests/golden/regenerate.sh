@@ -13,5 +13,6 @@ for config in "${configs[@]}"; do
   [ -f "$config" ] || { echo "no such config: $config" >&2; exit 64; }
   name=$(basename "$config" .yaml)
   "$build/uavmpc" run "$config" -o "$root/tests/golden/$name.csv"
+  rm -f "$root/tests/golden/$name.geometry.json"  # a mission's sidecar: not a golden
   echo "regenerated tests/golden/$name.csv"
 done
