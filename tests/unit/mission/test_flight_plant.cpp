@@ -108,7 +108,7 @@ TEST_CASE("Mission plant: the analytic Jacobian equals central differences", "[m
   Vector x(7), w(3);
   x << 0.4, -0.1, 0.05, 0.9, 10.0, 20.0, 2.5;
   w << 0.02, -0.03, 0.7;
-  CHECK(plant.Bank(x, w) == Approx(0.9 + 0.5 * kDeg).epsilon(1e-14));
+  CHECK(plant.Bank(x, w) == Approx(0.9 + 0.35 * kDeg).epsilon(1e-14));  // y = 0.9 rad in deg + 0.5 * 0.7
   Matrix dfdx = Matrix::Zero(7, 7), dfdw = Matrix::Zero(7, 3);
   plant.Jacobian(0.0, x, w, dfdx, dfdw);
   const double h = 1e-6;
