@@ -224,15 +224,13 @@ void Serialize(Archive& a, FlightMissionSpec& m, const std::vector<SignalInfo>& 
               .Doc("the plant output that is the bank angle φ (unit rad or deg): the guidance writes its reference; "
                    "the kinematics use the plant state of that name if there is one, else the output")
               .DefaultText("(required)"));
-  a.Visit(Map("path", [&](Archive& b) { Serialize(b, m.path); }).Required().Doc("the path to fly (below)"));
+  a.Visit(Map("path", [&](Archive& b) { Serialize(b, m.path); }).Required());
   a.Visit(ListOfMaps<ObstacleSpec>("obstacles", &m.obstacles, [](Archive& b, ObstacleSpec& o) { Serialize(b, o); })
               .ItemFlow()
-              .EmitIf(!m.obstacles.empty())
-              .Doc("static keep-out regions: a list of `{name, type, centre, radius | vertices, margin}`"));
+              .EmitIf(!m.obstacles.empty()));
   a.Visit(ListOfMaps<IntruderSpec>("intruders", &m.intruders, [](Archive& b, IntruderSpec& i) { Serialize(b, i); })
               .ItemFlow()
-              .EmitIf(!m.intruders.empty())
-              .Doc("other aircraft at constant velocity: a list of `{name, start, velocity, radius, margin}`"));
+              .EmitIf(!m.intruders.empty()));
 }
 
 }  // namespace uavmpc::scenario::schema
