@@ -10,6 +10,7 @@
 
 #include "analysis/step_metrics.hpp"
 #include "analysis/time_domain.hpp"
+#include "io/src/mission_summary.hpp"
 #include "signals/turbulence.hpp"
 
 namespace uavmpc::io {
@@ -173,6 +174,7 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
   }
   const json td = TimeDomainSummary(s, result);
   for (const char* key : {"metrics_computed_on", "dense_output", "outputs", "inputs"}) j[key] = td[key];
+  if (s.flight_mission.enabled) j["mission"] = MissionSummary(s, trace);  // io/src/mission_summary.hpp
 
   const int steps = static_cast<int>(stats.step_time_us.size());
   j["qp"] = {{"unconstrained", stats.unconstrained},
