@@ -17,4 +17,4 @@ add_subdirectory(batch)
 # Everything, for the app, the tests and the benchmarks.
 add_library(uavmpc_all INTERFACE)
 target_link_libraries(uavmpc_all INTERFACE uavmpc_core uavmpc_models uavmpc_qp uavmpc_ode uavmpc_signals uavmpc_guidance uavmpc_estimation
-                      uavmpc_control uavmpc_sim uavmpc_analysis uavmpc_scenario uavmpc_io uavmpc_batch)
+                      uavmpc_control uavmpc_control_path uavmpc_sim uavmpc_analysis uavmpc_scenario uavmpc_io uavmpc_batch)
