@@ -441,12 +441,15 @@ void PathMpcController::KeepOutBounds(const Mode& m, Index first_row) {
     for (int q = 0; q < nJ; ++q) {
       const Index row = first_row + static_cast<Index>(r) * nJ + q;
       const guidance::Vec2 P = path_points_.col(q), nR = path_normals_.col(q);
-      const guidance::KeepOutRegion region =
-          r < n_static ? s.regions[static_cast<std::size_t>(r)]
-                       : guidance::KeepOutRegion::Disc(
-                             s.intruders[static_cast<std::size_t>(r - n_static)].PositionAt(
-                                 t + ko_samples_[static_cast<std::size_t>(q)] * s.sample_period),
-                             s.intruders[static_cast<std::size_t>(r - n_static)].radius(), s.intruder_margin);
+      // A static region by reference; an intruder's zone at t_k + jΔt in the scratch disc (no copy of
+      // a polygon's vertices, no allocation).
+      if (r >= n_static) {
+        const auto& intruder = s.intruders[static_cast<std::size_t>(r - n_static)];
+        zone_ = guidance::KeepOutRegion::Disc(
+            intruder.PositionAt(t + ko_samples_[static_cast<std::size_t>(q)] * s.sample_period), intruder.radius(),
+            s.intruder_margin);
+      }
+      const guidance::KeepOutRegion& region = r < n_static ? s.regions[static_cast<std::size_t>(r)] : zone_;
       const guidance::Vec2 c = region.centre();
       const double extent = extent_[static_cast<std::size_t>(r)];
       guidance::Vec2 pbar = P + ey_prev_(q) * nR;

@@ -146,6 +146,7 @@ class PathMpcController final : public Controller {
   std::vector<guidance::PassSide> side_;
   std::vector<char> latched_;
   std::vector<double> extent_;  // static regions: centre-to-boundary bound (+ margin)
+  guidance::KeepOutRegion zone_ = guidance::KeepOutRegion::Disc(guidance::Vec2::Zero(), 1.0);  // scratch
   // Per-step storage.
   Vector state_, xm_, xm_prev_, x_, f_, lbA_, ubA_, du_, u_, u_prev_, z_, dw_, ey_prev_, shift_;
   std::vector<int> dw_index_;
