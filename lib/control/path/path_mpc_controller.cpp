@@ -360,11 +360,15 @@ void PathMpcController::Preview(double s0, double ds) {
   double w_seg = std::atan(V * V * kappa_seg / g);
   double w_last = w_prev_;
   dw_count_ = 0;
-  for (int i = 0; i < Np_; ++i) {
+  // w is constant between segment boundaries: jump from one boundary crossing to the next sample
+  // past the following one (O(segments in the horizon), not O(Np)).
+  int i = 0;
+  while (i < Np_) {
     const double s = s0 + i * ds;
     double w = 0.0;
+    int next = Np_;
     if (!path.closed() && s < 0.0) {
-      w = 0.0;  // before the start: the first leg extended straight
+      next = static_cast<int>(std::ceil(-s0 / ds));  // before the start: the first leg extended straight
     } else {
       while (!beyond && s >= seg_end) {
         if (++seg == nseg) {
@@ -382,6 +386,7 @@ void PathMpcController::Preview(double s0, double ds) {
         w_seg = std::atan(V * V * kappa_seg / g);
       }
       w = beyond ? 0.0 : w_seg;
+      if (!beyond) next = static_cast<int>(std::min<double>(Np_, std::ceil((seg_end - s0) / ds)));
     }
     if (i == 0 && first_) w_last = w;
     if (i == 0) w_prev_next_ = w;
@@ -391,6 +396,7 @@ void PathMpcController::Preview(double s0, double ds) {
       dw_(dw_count_++) = delta;
     }
     w_last = w;
+    i = std::max(next, i + 1);
   }
   // The path at the keep-out samples.
   for (std::size_t q = 0; q < ko_samples_.size(); ++q) {
@@ -438,6 +444,21 @@ void PathMpcController::KeepOutBounds(const Mode& m, Index first_row) {
   for (int r = 0; r < n_regions_; ++r) {
     if (r >= n_static) side_[static_cast<std::size_t>(r)] = IntruderSide(r - n_static, t);
     const double sigma = Sigma(side_[static_cast<std::size_t>(r)]);
+    // A region out of reach over the horizon (closing at most at V + its own speed): no rows.
+    const guidance::Vec2 now(state_(nl_), state_(nl_ + 1));
+    const double horizon = Np_ * s.sample_period, extent = extent_[static_cast<std::size_t>(r)];
+    const bool far =
+        r < n_static
+            ? s.regions[static_cast<std::size_t>(r)].SignedDistance(now) > s.airspeed * horizon + 1.0
+            : (s.intruders[static_cast<std::size_t>(r - n_static)].PositionAt(t) - now).norm() - extent >
+                  (s.airspeed + s.intruders[static_cast<std::size_t>(r - n_static)].VelocityAt(t).norm()) * horizon +
+                      1.0;
+    if (far) {
+      const Index first = first_row + static_cast<Index>(r) * nJ;
+      lbA_.segment(first, nJ).setConstant(-kInf);
+      ubA_.segment(first, nJ).setConstant(kInf);
+      continue;
+    }
     for (int q = 0; q < nJ; ++q) {
       const Index row = first_row + static_cast<Index>(r) * nJ + q;
       const guidance::Vec2 P = path_points_.col(q), nR = path_normals_.col(q);
@@ -451,7 +472,6 @@ void PathMpcController::KeepOutBounds(const Mode& m, Index first_row) {
       }
       const guidance::KeepOutRegion& region = r < n_static ? s.regions[static_cast<std::size_t>(r)] : zone_;
       const guidance::Vec2 c = region.centre();
-      const double extent = extent_[static_cast<std::size_t>(r)];
       guidance::Vec2 pbar = P + ey_prev_(q) * nR;
       // The previous prediction outside the region: its tangent half-plane (SCP). Inside, or beside
       // the region (along-track overlap) on the wrong side: the half-plane supporting the region on
@@ -514,7 +534,7 @@ const Vector& PathMpcController::Step(const Eigen::Ref<const Vector>&, const Eig
   if (first_) ey_prev_.setConstant(xm_(nl));
   // Along-track progress over the horizon and the curvature preview.
   const double denom = std::max(1.0 - tp.curvature * xm_(nl), 0.1);
-  const double sdot = V * std::cos(xm_(nl + 1)) / denom;
+  const double sdot = std::max(V * std::cos(xm_(nl + 1)) / denom, 0.1 * V);  // ≥ 0.1 V: the preview runs forward
   Preview(tp.s, sdot * dt);
   // Linear term f = G_x x + G_w ΔW (+ the slack penalties, fixed).
   f_.head(nz).noalias() = d.Gx * x_;
