@@ -110,6 +110,28 @@ TEST_CASE("path mpc: a fly-by turn is flown within the bank limit", "[control][p
   CheckLimits(log, s);
 }
 
+TEST_CASE("path mpc: a loiter circle is held to 1 m after capture in calm air", "[control][path_mpc]") {
+  const auto lat = tp::Trainer60Lateral();
+  const PathMpcSettings s = tp::Eq48Settings();
+  // R = 80 m clockwise about (0, 300): steady bank atan(V²/(gR)) = 24.7°. Start 30 m outside the
+  // north point, heading east (along the circle there).
+  const guidance::Vec2 centre(0.0, 300.0);
+  const double R = 80.0;
+  PathMpcController mpc(lat, guidance::Path::Orbit(centre, R, guidance::TurnDirection::kClockwise), s);
+  REQUIRE(mpc.num_designs() == 2);
+  const auto log = tp::Fly(mpc, lat, kV, Start(R + 30.0, 300.0), 90.0);
+  double capture = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < log.t.size(); ++i) {
+    const double error = std::abs(std::hypot(log.north[i] - centre(0), log.east[i] - centre(1)) - R);
+    if (error > 1.0) capture = log.t[i] + s.sample_period;
+    if (log.t[i] >= 30.0) worst = std::max(worst, error);
+  }
+  INFO("capture to 1 m " << capture << " s, worst radius error from 30 s on " << worst << " m");
+  CHECK(capture < 10.0);
+  CHECK(worst <= 1.0);
+  CheckLimits(log, s);
+}
+
 TEST_CASE("path mpc: a static disc on the path is passed on the right, outside its radius", "[control][path_mpc]") {
   const auto lat = tp::Trainer60Lateral();
   PathMpcSettings s = tp::Eq48Settings();
