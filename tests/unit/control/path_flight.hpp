@@ -63,11 +63,13 @@ struct FlightLog {
   int max_iterations = 0;
 };
 
-/// Flies `duration` seconds from x0 = [x_l; n; e; ψ].
+/// Flies `duration` seconds from x0 = [x_l; n; e; ψ] (φ and p at the given indices of x_l).
 inline FlightLog Fly(control::PathMpcController& mpc, const models::ContinuousLti& lateral, double airspeed,
                      const Vector& x0, double duration, const std::vector<guidance::KeepOutRegion>& regions = {},
-                     const std::vector<guidance::Intruder>& intruders = {}) {
+                     const std::vector<guidance::Intruder>& intruders = {}, int bank_state = 3,
+                     int roll_rate_state = 1) {
   LateralFlight plant(lateral, airspeed);
+  plant.bank_state = bank_state;
   ode::IntegratorSettings is;
   is.relative_tolerance = 1e-8;
   is.absolute_tolerance = 1e-10;
@@ -88,8 +90,8 @@ inline FlightLog Fly(control::PathMpcController& mpc, const models::ContinuousLt
     log.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     log.t.push_back(t);
     log.cross_track.push_back(mpc.cross_track());
-    log.bank.push_back(x(3));
-    log.roll_rate.push_back(x(1));
+    log.bank.push_back(x(bank_state));
+    log.roll_rate.push_back(x(roll_rate_state));
     log.north.push_back(x(nl));
     log.east.push_back(x(nl + 1));
     log.inputs.push_back(u);

@@ -84,6 +84,41 @@ TEST_CASE("path mpc: captures a straight line from a 60 m offset within 7 s, ove
   CheckLimits(log, s);
 }
 
+TEST_CASE("path mpc: a roll-only model (p, phi; aileron) captures the line as well", "[control][path_mpc]") {
+  // The roll channel of eq. 48 alone, x_l = [p, φ], u = δa: ṗ = −19.9149 p − 23.8289 δa, φ̇ = p; no
+  // sideslip state (two outputs e_y, e_ψ).
+  Matrix A(2, 2), B(2, 1);
+  A << -19.9149, 0.0, 1.0, 0.0;
+  B << -23.8289, 0.0;
+  const uavmpc::models::ContinuousLti roll(A, B, Matrix::Zero(1, 2), Matrix::Zero(1, 1));
+  PathMpcSettings s = tp::Eq48Settings();
+  s.bank_state = 1;
+  s.roll_rate_state = 0;
+  s.sideslip_state = -1;
+  s.u_min = Vector::Constant(1, -0.436);
+  s.u_max = Vector::Constant(1, 0.436);
+  s.rate_max = Vector::Constant(1, 3.5);
+  PathMpcController mpc(roll, EastLine(), s);
+  REQUIRE(mpc.num_variables() == 9 + 2);
+  REQUIRE(mpc.design(0).model.ny == 2);
+  Vector x0 = Vector::Zero(5);
+  x0(2) = 60.0;
+  x0(4) = guidance::kPi / 2;
+  const auto log = tp::Fly(mpc, roll, kV, x0, 20.0, {}, {}, 1, 0);
+  double capture = 0.0, overshoot = 0.0;
+  for (std::size_t i = 0; i < log.t.size(); ++i) {
+    if (std::abs(log.cross_track[i]) >= 2.0) capture = log.t[i] + s.sample_period;
+    if (log.cross_track[i] > 0) overshoot = std::max(overshoot, log.cross_track[i]);
+  }
+  INFO("capture " << capture << " s, overshoot " << overshoot << " m");
+  CHECK(capture < 7.0);
+  CHECK(overshoot <= 2.0);
+  double bank = 0.0;
+  for (const double phi : log.bank) bank = std::max(bank, std::abs(phi));
+  CHECK(bank <= s.max_bank + 1e-6);
+  CHECK(log.fallbacks == 0);
+}
+
 TEST_CASE("path mpc: a fly-by turn is flown within the bank limit", "[control][path_mpc]") {
   const auto lat = tp::Trainer60Lateral();
   PathMpcSettings s = tp::Eq48Settings();
