@@ -111,6 +111,7 @@ PathMpcController::PathMpcController(const models::ContinuousLti& lateral, guida
   UAVMPC_DEMAND(s.intruder_margin >= 0, "the intruder margin must be >= 0");
   n_regions_ = static_cast<int>(s.regions.size() + s.intruders.size());
   if (n_regions_ == 0) ko_samples_.clear();
+  UAVMPC_DEMAND(n_regions_ == 0 || !ko_samples_.empty(), "keep-out regions need keep-out samples (Np >= 5 or a list)");
   for (const auto& region : s.regions) {
     side_.push_back(guidance::PassSideFor(tracker_.path(), region));
     double extent = region.radius();

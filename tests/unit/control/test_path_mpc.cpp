@@ -84,7 +84,7 @@ TEST_CASE("path mpc: captures a straight line from a 60 m offset within 7 s, ove
   CheckLimits(log, s);
 }
 
-TEST_CASE("path mpc: a roll-only model (p, phi; aileron) captures the line as well", "[control][path_mpc]") {
+TEST_CASE("path mpc: a roll-only model (p and phi, aileron only) captures the line as well", "[control][path_mpc]") {
   // The roll channel of eq. 48 alone, x_l = [p, φ], u = δa: ṗ = −19.9149 p − 23.8289 δa, φ̇ = p; no
   // sideslip state (two outputs e_y, e_ψ).
   Matrix A(2, 2), B(2, 1);
