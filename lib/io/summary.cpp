@@ -101,7 +101,7 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::Simulat
     if (t.size() >= 2) {
       const json idx = StepIndicesJson(td, rd, yd, y_init, y_final, opt);
       for (auto it = idx.begin(); it != idx.end(); ++it) out[it.key()] = it.value();
-      if (use_dense) out["at_samples"] = StepIndices(t, r, y, y_init, y_final, opt);
+      if (use_dense) out["at_samples"] = StepIndicesJson(t, r, y, y_init, y_final, opt);
       json lim = json::object();
       const auto l = limits.find(o.name);
       if (l != limits.end()) {
@@ -211,11 +211,6 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
                      {"error_test_failures", is.error_test_failures},
                      {"reinitialisations", is.reinitialisations}};
   return j;
-}
-
-std::string StepIndices(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
-                        const analysis::StepInfoOptions& opt) {
-  return StepIndicesJson(t, r, y, y_init, y_final, opt).dump();
 }
 
 std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,

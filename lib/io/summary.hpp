@@ -16,14 +16,6 @@ struct Provenance {
 /// FNV-1a 64-bit hash of text, as 16 hex digits (used for the scenario's effective configuration).
 std::string Fnv1a64(const std::string& text);
 
-/// Step indices (analysis::ComputeStepInfo: rise_time, transient_time, settling_time, settling_min,
-/// settling_max, overshoot_percent, undershoot_percent, peak, peak_time, steady_state_error) and
-/// integral indices (iae, ise, itae, itse against r) of one record t, r, y (sizes equal) with explicit
-/// initial and final values; undefined values are null. Shared by the summary and `uavmpc metrics`.
-/// Returns a JSON object as compact text.
-std::string StepIndices(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
-                        const analysis::StepInfoOptions& opt);
-
 /// The whole run summary as compact JSON text (the `--summary` file, docs/outputs.md).
 std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,
                          const Provenance& provenance);

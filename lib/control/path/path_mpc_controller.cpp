@@ -1,4 +1,5 @@
 #include "control/path/path_mpc_controller.hpp"
+#include "core/constants.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,6 @@
 
 namespace uavmpc::control {
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kCurvatureTolerance = 1e-9;  // [1/m]: segments whose |κ| differ less share a design
 double Sigma(guidance::PassSide side) { return side == guidance::PassSide::kRight ? 1.0 : -1.0; }
 }  // namespace

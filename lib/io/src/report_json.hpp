@@ -28,9 +28,14 @@ inline nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohman
 nlohmann::json ReportNumber(double v);
 double ReportValue(const nlohmann::json& j);
 
-/// What io::StepIndices, io::BuildSummary and io::AnalyzeScenario return as text (same arguments).
+/// Step indices (analysis::ComputeStepInfo: rise_time, transient_time, settling_time, settling_min,
+/// settling_max, overshoot_percent, undershoot_percent, peak, peak_time, steady_state_error) and
+/// integral indices (iae, ise, itae, itse against r) of one record t, r, y (sizes equal) with explicit
+/// initial and final values; undefined values are null. Shared by the summary and `uavmpc metrics`.
 nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
                                const analysis::StepInfoOptions& opt);
+
+/// What io::BuildSummary and io::AnalyzeScenario return as text (same arguments).
 nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
                                 const Provenance& provenance);
 nlohmann::json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command_line, bool loop_matrices,

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "mission/flight_plant.hpp"
 #include "ode/cvode_integrator.hpp"
@@ -15,7 +16,6 @@ using mission::FlightParameters;
 using mission::FlightPlant;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kG = mission::kGravity;
 

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/constants.hpp"
 #include "mission/flight_plant.hpp"
 #include "mission/hooks.hpp"
 #include "plant_ode.hpp"
@@ -12,7 +13,6 @@ using namespace uavmpc;
 using guidance::Vec2;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // phi_dot = (phi_cmd - phi)/tau: one state (phi), one input (the command), one output (phi).
 mission::FlightPlant LagPlant(double tau, double airspeed) {

@@ -20,6 +20,7 @@
 
 namespace {
 
+using uavmpc::kInf;
 using uavmpc::Matrix;
 using uavmpc::Vector;
 using uavmpc::qp::DualActiveSetSolver;
