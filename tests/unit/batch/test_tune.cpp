@@ -277,8 +277,9 @@ TEST_CASE("Tune rejects unknown keys, non-numeric keys, unknown metrics and cons
   o = base();
   o.parameters = {ParseTuneParameter("controller.prediction_horizon=10:60")};
   const auto t = RunTune(o);
-  CHECK(nlohmann::json::parse(t.report_json)["parameters"][0]["integer"].get<bool>());
-  for (const auto& h : nlohmann::json::parse(t.report_json)["history"]) {
+  const auto report = nlohmann::json::parse(t.report_json);
+  CHECK(report["parameters"][0]["integer"].get<bool>());
+  for (const auto& h : report["history"]) {
     const double p = h["parameters"]["controller.prediction_horizon"].get<double>();
     CHECK(p == std::round(p));
   }

@@ -111,7 +111,11 @@ bool HasLimits(const control::Controller& c) {
 TEST_CASE("control: no allocation in any Step() or Kalman Update() after the first sample", "[alloc][control]") {
   std::vector<std::string> configs;
   for (const auto& e : std::filesystem::directory_iterator(std::string(UAVMPC_SOURCE_DIR) + "/configs"))
-    if (e.path().extension() == ".yaml") configs.push_back(e.path().string());
+    // The flight-path missions need the flight plant and their guidance hooks (RunSetup::flight),
+    // which this test's plain LTI Simulate does not wire; their controllers are the LQR of
+    // trainer60_bank_lqr, covered here.
+    if (e.path().extension() == ".yaml" && e.path().filename().string().rfind("mission_", 0) != 0)
+      configs.push_back(e.path().string());
   std::sort(configs.begin(), configs.end());
   REQUIRE(configs.size() >= 30);
   std::set<std::string> covered;  // "<type> with limits" / "<type> without limits"
