@@ -5,6 +5,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 
 namespace uavmpc::analysis {
 namespace {
@@ -98,9 +99,8 @@ LateralModes IdentifyLateralModes(const Matrix& A, bool continuous, double dt, c
   for (Index i : {roles.v, roles.p, roles.r, roles.phi})
     UAVMPC_DEMAND(i >= 0 && i < n, "every lateral role (v, p, r, phi) needs a state index within the system");
   UAVMPC_DEMAND(continuous || dt > 0.0, "a discrete system needs a sample period > 0");
-  Eigen::EigenSolver<Matrix> es(A, true);
-  UAVMPC_DEMAND(es.info() == Eigen::Success, "the eigenvalue computation did not converge");
-  const Eigen::MatrixXcd V = es.eigenvectors();
+  const linalg::EigenDecomposition es = linalg::EigenDecompose(A);
+  const Eigen::MatrixXcd& V = es.vectors;
   const Eigen::MatrixXcd W = V.inverse();  // rows: left eigenvectors, W V = I
   LateralModes m;
   m.dutch_roll_s = m.roll_s = m.spiral_s = Complex(kNaN, kNaN);
@@ -117,7 +117,7 @@ LateralModes IdentifyLateralModes(const Matrix& A, bool continuous, double dt, c
     return std::abs(W(k, i) * V(i, k)) / total;  // normalised: Σ_i = 1 per mode
   };
   for (Index k = 0; k < n; ++k) {
-    const Complex z = es.eigenvalues()(k);
+    const Complex z = es.values(k);
     const auto kk = static_cast<std::size_t>(k);
     double nearest = kInf;
     for (Index j = 0; j < reliable.size(); ++j) nearest = std::min(nearest, std::abs(reliable(j) - z));
@@ -132,7 +132,7 @@ LateralModes IdentifyLateralModes(const Matrix& A, bool continuous, double dt, c
   auto oscillatory = [&](Index k) {
     // Continuous: Im s ≠ 0. Discrete: a complex z (a negative real z is a Nyquist-frequency
     // artefact of the sampling, not an aircraft oscillation).
-    const Complex z = es.eigenvalues()(k);
+    const Complex z = es.values(k);
     return std::abs(z.imag()) > 1e-9 * std::max(1.0, std::abs(z));
   };
   for (Index k = 0; k < n; ++k) {

@@ -8,6 +8,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "models/discretize.hpp"
 
 namespace uavmpc::analysis {
@@ -266,19 +267,19 @@ ComplexVector Eigenvalues(const Matrix& A, Index* zero_count) {
   Matrix B = A;
   Index zeros = 0;
   if (A.rows() > 0) {
-    const double tol = 1e-9 * std::max(1.0, Eigen::BDCSVD<Matrix>(A).singularValues()(0));
+    const double tol = 1e-9 * std::max(1.0, linalg::DivideAndConquerSvd(A, false).values(0));
     // Kublanovskaya's staircase for the eigenvalue 0: deflate the numerical null space by an
     // orthogonal similarity until the remaining block is nonsingular.
     while (B.rows() > 0) {
-      Eigen::BDCSVD<Matrix> svd(B, Eigen::ComputeFullV);
-      const Vector& sv = svd.singularValues();  // decreasing
+      const linalg::SingularDecomposition svd = linalg::DivideAndConquerSvd(B, true);
+      const Vector& sv = svd.values;  // decreasing
       Index r = 0;
       while (r < sv.size() && sv(sv.size() - 1 - r) <= tol) ++r;
       if (r == 0) break;
       const Index n = B.rows();
       Matrix Q(n, n);
-      Q.leftCols(r) = svd.matrixV().rightCols(r);
-      Q.rightCols(n - r) = svd.matrixV().leftCols(n - r);
+      Q.leftCols(r) = svd.V.rightCols(r);
+      Q.rightCols(n - r) = svd.V.leftCols(n - r);
       const Matrix T = Q.transpose() * B * Q;
       B = T.bottomRightCorner(n - r, n - r);
       zeros += r;
@@ -288,9 +289,7 @@ ComplexVector Eigenvalues(const Matrix& A, Index* zero_count) {
   ComplexVector out(A.rows());
   out.setZero();
   if (B.rows() > 0) {
-    Eigen::EigenSolver<Matrix> es(B, false);
-    UAVMPC_DEMAND(es.info() == Eigen::Success, "the eigenvalue computation did not converge");
-    out.head(B.rows()) = es.eigenvalues();
+    out.head(B.rows()) = linalg::Eigenvalues(B);
   }
   return out;
 }

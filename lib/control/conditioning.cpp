@@ -1,6 +1,7 @@
 #include "control/conditioning.hpp"
 
-#include <Eigen/Eigenvalues>
+#include "core/linalg.hpp"
+
 #include <limits>
 
 namespace uavmpc::control {
@@ -10,8 +11,7 @@ double SymmetricSpectrum::condition() const {
 }
 
 SymmetricSpectrum SymmetricSingularValues(const Matrix& H) {
-  const Eigen::SelfAdjointEigenSolver<Matrix> es(H, Eigen::EigenvaluesOnly);
-  const Vector a = es.eigenvalues().cwiseAbs();
+  const Vector a = linalg::SymmetricEigenvalues(H).cwiseAbs();
   return {a.maxCoeff(), a.minCoeff()};
 }
 

@@ -1,8 +1,7 @@
 #include "estimation/kalman_filter.hpp"
 
-#include <unsupported/Eigen/MatrixFunctions>
-
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 
 namespace uavmpc::estimation {
@@ -15,7 +14,7 @@ Matrix DiscretiseProcessNoise(const Matrix& A, const Matrix& W, double dt) {
   M.topLeftCorner(n, n) = -A * dt;
   M.topRightCorner(n, n) = W * dt;
   M.bottomRightCorner(n, n) = A.transpose() * dt;
-  const Matrix E = M.exp();
+  const Matrix E = linalg::Expm(M);
   const Matrix Qd = E.bottomRightCorner(n, n).transpose() * E.topRightCorner(n, n);
   return 0.5 * (Qd + Qd.transpose());
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 
 extern "C" {
 // SLICOT SB02MD (Fortran 77): solution of the continuous- or discrete-time algebraic Riccati
@@ -67,7 +68,7 @@ RiccatiResult SolveCare(const Matrix& A, const Matrix& B, const Matrix& Q, const
   RiccatiResult res;
   res.X = Solve('C', A, G, Q, res.rcond);
   res.K = Rinv_Bt * res.X;
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A - B * res.K, false).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::Eigenvalues(A - B * res.K);
   if (!(ev.real().maxCoeff() < 0))
     throw NumericalError("CARE: the solution found does not stabilise A − B K (max Re λ = " +
                          std::to_string(ev.real().maxCoeff()) + ")");
@@ -84,7 +85,7 @@ RiccatiResult SolveDare(const Matrix& A, const Matrix& B, const Matrix& Q, const
   res.X = Solve('D', A, G, Q, res.rcond);
   const Matrix S = R + B.transpose() * res.X * B;
   res.K = S.llt().solve(B.transpose() * res.X * A);
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A - B * res.K, false).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::Eigenvalues(A - B * res.K);
   if (!(ev.cwiseAbs().maxCoeff() < 1))
     throw NumericalError("DARE: the solution found does not stabilise A − B K (max |λ| = " +
                          std::to_string(ev.cwiseAbs().maxCoeff()) + ")");

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <string>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 
 namespace uavmpc::models {
 
@@ -23,7 +23,7 @@ DiscreteLti DiscretizeZoh(const ContinuousLti& model, double time_step) {
   Matrix M = Matrix::Zero(n + m, n + m);
   M.topLeftCorner(n, n) = model.A() * time_step;
   M.topRightCorner(n, m) = model.B() * time_step;
-  const Matrix E = M.exp();
+  const Matrix E = linalg::Expm(M);
   d.Phi = E.topLeftCorner(n, n);
   d.Gamma = E.topRightCorner(n, m);
   return d;

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 
 namespace uavmpc::signals {
 namespace {
@@ -75,9 +75,9 @@ Index Append(Matrix& A, Matrix& B, Matrix& C, const std::vector<double>& num_in,
 }
 
 Matrix SymmetricSqrt(const Matrix& Q) {
-  Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (Q + Q.transpose()));
-  const Vector d = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  const linalg::SymmetricDecomposition es = linalg::SymmetricEigenDecompose(0.5 * (Q + Q.transpose()));
+  const Vector d = es.values.cwiseMax(0.0).cwiseSqrt();
+  return es.vectors * d.asDiagonal() * es.vectors.transpose();
 }
 }  // namespace
 
@@ -194,7 +194,7 @@ TurbulenceGenerator::TurbulenceGenerator(const TurbulenceConditions& conditions,
   M.topLeftCorner(n, n) = -A;
   M.topRightCorner(n, n) = kPi * B * B.transpose();
   M.bottomRightCorner(n, n) = A.transpose();
-  const Matrix E = (M * period).exp();
+  const Matrix E = linalg::Expm(M * period);
   Ad_ = E.bottomRightCorner(n, n).transpose();
   Qd_ = Ad_ * E.topRightCorner(n, n);
   Qd_ = 0.5 * (Qd_ + Qd_.transpose());

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 
 namespace uavmpc::control {
@@ -58,7 +58,7 @@ LaguerreController::LaguerreController(const models::ContinuousLti& plant, Lague
       Mx.topLeftCorner(n, n) = Ao * dt;
       Mx.block(0, n, n, m) = model.B * dt;
       Mx.block(0, n + m, n, q) = K_ob_ * dt;
-      const Matrix E = Mx.exp();
+      const Matrix E = linalg::Expm(Mx);
       Phi_ob_ = E.topLeftCorner(n, n);
       Gamma_u_ob_ = E.block(0, n, n, m);
       Gamma_y_ob_ = E.block(0, n + m, n, q);
@@ -101,7 +101,7 @@ LaguerreController::LaguerreController(const models::ContinuousLti& plant, Lague
     }
     if (any_y) {
       const Matrix Cphi = model.C * laguerre::PhiTranspose(design_.A_design, model.B, design_.basis, tau) * w;
-      CeA_.push_back(model.C * (model.A * tau).exp());
+      CeA_.push_back(model.C * linalg::Expm(model.A * tau));
       for (int o = 0; o < q; ++o) {
         if (!Finite(s.y_min(o)) && !Finite(s.y_max(o))) continue;
         RowVector r = RowVector::Zero(nv);

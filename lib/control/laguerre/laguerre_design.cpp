@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "control/conditioning.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 
 namespace uavmpc::control::laguerre {
@@ -18,9 +18,9 @@ struct GaussLegendre {
   explicit GaussLegendre(int g) {
     Matrix J = Matrix::Zero(g, g);
     for (int k = 1; k < g; ++k) J(k, k - 1) = J(k - 1, k) = k / std::sqrt(4.0 * k * k - 1.0);
-    Eigen::SelfAdjointEigenSolver<Matrix> es(J);
-    nodes = es.eigenvalues();
-    weights = 2.0 * es.eigenvectors().row(0).transpose().array().square();
+    const linalg::SymmetricDecomposition es = linalg::SymmetricEigenDecompose(J);
+    nodes = es.values;
+    weights = 2.0 * es.vectors.row(0).transpose().array().square();
   }
 };
 const GaussLegendre& Gauss8() {
@@ -30,7 +30,7 @@ const GaussLegendre& Gauss8() {
 
 double SpectralRadius(const Matrix& A) {
   if (A.rows() == 0) return 0.0;
-  return Eigen::EigenSolver<Matrix>(A, false).eigenvalues().cwiseAbs().maxCoeff();
+  return linalg::Eigenvalues(A).cwiseAbs().maxCoeff();
 }
 
 }  // namespace
@@ -50,12 +50,12 @@ LaguerreBasis MakeBasis(double pole, int terms) {
   return b;
 }
 
-Vector BasisAt(const LaguerreBasis& b, double tau) { return (b.Ap * tau).exp() * b.L0; }
+Vector BasisAt(const LaguerreBasis& b, double tau) { return linalg::Expm(b.Ap * tau) * b.L0; }
 
 Vector BasisIntegral(const LaguerreBasis& b, double tau, double alpha) {
   const Matrix Apa = b.Ap + alpha * Matrix::Identity(b.terms, b.terms);
   UAVMPC_DEMAND(std::abs(alpha - b.pole) > 1e-12 * b.pole, "the weighting α must differ from the Laguerre pole p");
-  return Apa.partialPivLu().solve(((Apa * tau).exp() - Matrix::Identity(b.terms, b.terms)) * b.L0);
+  return Apa.partialPivLu().solve((linalg::Expm(Apa * tau) - Matrix::Identity(b.terms, b.terms)) * b.L0);
 }
 
 AugmentedModel Augment(const models::ContinuousLti& plant) {
@@ -80,12 +80,12 @@ Matrix PhiTranspose(const Matrix& A_d, const Matrix& B, const std::vector<Laguer
   Index n_eta = 0;
   for (const auto& b : basis) n_eta += b.terms;
   Matrix phi_t(n, n_eta);
-  const Matrix E = (A_d * tau).exp();
+  const Matrix E = linalg::Expm(A_d * tau);
   Index off = 0;
   for (std::size_t k = 0; k < basis.size(); ++k) {
     const auto& b = basis[k];
     const Eigen::PartialPivLU<Matrix> lu(A_d + b.pole * Matrix::Identity(n, n));
-    const Vector Lt = (b.Ap * tau).exp() * b.L0;
+    const Vector Lt = linalg::Expm(b.Ap * tau) * b.L0;
     const Vector Bk = B.col(static_cast<Index>(k));
     const Matrix Y = -Bk * Lt.transpose() + (E * Bk) * b.L0.transpose();
     Vector acc = Vector::Zero(n);
@@ -101,7 +101,7 @@ Matrix PhiTranspose(const Matrix& A_d, const Matrix& B, const std::vector<Laguer
 
 double SylvesterSeparation(const AugmentedModel& model, const std::vector<double>& poles, double alpha) {
   const Matrix Ad = model.A - alpha * Matrix::Identity(model.n(), model.n());
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(Ad, false).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::Eigenvalues(Ad);
   double sep = std::numeric_limits<double>::infinity();
   for (double p : poles)
     for (Index i = 0; i < ev.size(); ++i) sep = std::min(sep, std::abs(ev(i) + p) / std::max(1.0, p));
@@ -154,8 +154,8 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   d.quadrature_nodes = S * G;
   std::vector<Matrix> E_node(static_cast<std::size_t>(G));
   for (int g = 0; g < G; ++g)
-    E_node[static_cast<std::size_t>(g)] = (d.A_design * (0.5 * h * (1.0 + gl.nodes(g)))).exp();
-  const Matrix E_h = (d.A_design * h).exp();
+    E_node[static_cast<std::size_t>(g)] = linalg::Expm(d.A_design * (0.5 * h * (1.0 + gl.nodes(g))));
+  const Matrix E_h = linalg::Expm(d.A_design * h);
   // Per input: e^{Ap τ_g} L(0)-type stepping on vectors, L(s·h + τ_g) = e^{Ap τ_g} (e^{Ap s h} L(0)).
   std::vector<std::vector<Matrix>> L_node(static_cast<std::size_t>(m));
   std::vector<Matrix> L_h(static_cast<std::size_t>(m));
@@ -164,8 +164,8 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   for (int k = 0; k < m; ++k) {
     const auto& b = d.basis[static_cast<std::size_t>(k)];
     for (int g = 0; g < G; ++g)
-      L_node[static_cast<std::size_t>(k)].push_back((b.Ap * (0.5 * h * (1.0 + gl.nodes(g)))).exp());
-    L_h[static_cast<std::size_t>(k)] = (b.Ap * h).exp();
+      L_node[static_cast<std::size_t>(k)].push_back(linalg::Expm(b.Ap * (0.5 * h * (1.0 + gl.nodes(g)))));
+    L_h[static_cast<std::size_t>(k)] = linalg::Expm(b.Ap * h);
     L_start[static_cast<std::size_t>(k)] = b.L0;
     Lt[static_cast<std::size_t>(k)] = b.L0;
     lus.emplace_back(d.A_design + b.pole * I);

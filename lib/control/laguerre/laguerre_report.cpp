@@ -7,18 +7,18 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 
 namespace uavmpc::control::laguerre {
 namespace {
 std::vector<std::complex<double>> Eigenvalues(const Matrix& M) {
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(M, false).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::Eigenvalues(M);
   std::vector<std::complex<double>> v(ev.data(), ev.data() + ev.size());
   std::sort(v.begin(), v.end(),
             [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   return v;
 }
-double Norm2(const Matrix& M) { return M.size() ? Eigen::JacobiSVD<Matrix>(M).singularValues()(0) : 0.0; }
 }  // namespace
 
 DesignReport ReviewDesign(const LaguerreController& c) {
@@ -37,7 +37,7 @@ DesignReport ReviewDesign(const LaguerreController& c) {
     const Matrix R = c.settings().design.rate_weight.asDiagonal();
     const Matrix A_lqr = mdl.A + d.beta * Matrix::Identity(mdl.n(), mdl.n());
     r.K_lqr = estimation::SolveCare(A_lqr, mdl.B, c.settings().design.Q, R).K;
-    r.lqr_distance = Norm2(d.K - r.K_lqr) / Norm2(r.K_lqr);
+    r.lqr_distance = linalg::Norm2(d.K - r.K_lqr) / linalg::Norm2(r.K_lqr);
   } catch (const NumericalError& e) {
     r.warnings.push_back(std::string("no LQR reference: ") + e.what());
   }
@@ -64,12 +64,12 @@ DesignReport ReviewDesign(const LaguerreController& c) {
                     d.beta, max_re));
   // Observability of (A, C) by the PBH test, for the observer.
   if (c.settings().observer) {
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(mdl.A, false).eigenvalues();
+    const Eigen::VectorXcd ev = linalg::Eigenvalues(mdl.A);
     for (Index i = 0; i < ev.size(); ++i) {
       Eigen::MatrixXcd P(mdl.n() + mdl.q, mdl.n());
       P.topRows(mdl.n()) = ev(i) * Eigen::MatrixXcd::Identity(mdl.n(), mdl.n()) - mdl.A.cast<std::complex<double>>();
       P.bottomRows(mdl.q) = mdl.C.cast<std::complex<double>>();
-      const auto sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(P).singularValues();
+      const auto sv = linalg::SingularValues(Eigen::MatrixXcd(P));
       if (sv(sv.size() - 1) < 1e-8 * std::max(1.0, sv(0)))
         r.warnings.push_back(
             fmt::format("the mode λ = {:.4g}{:+.4g}j is unobservable from the outputs", ev(i).real(), ev(i).imag()));

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 #include "models/discretize.hpp"
 
@@ -12,8 +13,8 @@ namespace uavmpc::control::lq {
 std::vector<std::complex<double>> Eigenvalues(const Matrix& M) {
   std::vector<std::complex<double>> out;
   if (M.rows() == 0) return out;
-  const Eigen::EigenSolver<Matrix> es(M, false);
-  for (Index i = 0; i < M.rows(); ++i) out.push_back(es.eigenvalues()(i));
+  const Eigen::VectorXcd ev = linalg::Eigenvalues(M);
+  for (Index i = 0; i < M.rows(); ++i) out.push_back(ev(i));
   std::sort(out.begin(), out.end(),
             [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   return out;
@@ -191,7 +192,7 @@ std::vector<double> GainConvergence(const TrackingModel& t, const Matrix& Q, con
   std::vector<double> err;
   for (const auto& p : P) {
     const Matrix F = RinvBt * p;
-    err.push_back(Eigen::JacobiSVD<Matrix>(F - K_lqr).singularValues()(0));
+    err.push_back(linalg::Norm2(F - K_lqr));
   }
   return err;
 }

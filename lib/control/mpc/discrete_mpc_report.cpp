@@ -7,12 +7,11 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 
 namespace uavmpc::control::mpc {
-namespace {
-double Norm2(const Matrix& M) { return M.size() ? Eigen::JacobiSVD<Matrix>(M).singularValues()(0) : 0.0; }
-}  // namespace
+namespace {}  // namespace
 
 DesignReport ReviewDesign(const DiscreteMpcController& c) {
   const auto& d = c.design();
@@ -22,7 +21,7 @@ DesignReport ReviewDesign(const DiscreteMpcController& c) {
   r.K = d.K_x;
   r.K_r0 = d.K_r0;
   r.hessian_condition = d.hessian_condition;
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(mdl.A - mdl.B * d.K_x, false).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::Eigenvalues(mdl.A - mdl.B * d.K_x);
   r.closed_loop.assign(ev.data(), ev.data() + ev.size());
   std::sort(r.closed_loop.begin(), r.closed_loop.end(), [](auto a, auto b) {
     return std::abs(a) != std::abs(b) ? std::abs(a) > std::abs(b) : a.imag() < b.imag();
@@ -31,7 +30,7 @@ DesignReport ReviewDesign(const DiscreteMpcController& c) {
   r.lqr_distance = std::numeric_limits<double>::quiet_NaN();
   try {
     r.K_lqr = estimation::SolveDare(mdl.A, mdl.B, ds.Q, Matrix(ds.move_weight.asDiagonal())).K;
-    r.lqr_distance = Norm2(d.K_x - r.K_lqr) / Norm2(r.K_lqr);
+    r.lqr_distance = linalg::Norm2(d.K_x - r.K_lqr) / linalg::Norm2(r.K_lqr);
   } catch (const NumericalError& e) {
     r.warnings.push_back(std::string("no DLQR reference: ") + e.what());
   }
@@ -41,7 +40,7 @@ DesignReport ReviewDesign(const DiscreteMpcController& c) {
         "use exponential_weight",
         r.spectral_radius));
   if (d.alpha > 1.0) {
-    const Eigen::VectorXcd open = Eigen::EigenSolver<Matrix>(mdl.A, false).eigenvalues();
+    const Eigen::VectorXcd open = linalg::Eigenvalues(mdl.A);
     const double rho = open.cwiseAbs().maxCoeff();
     if (rho >= d.alpha)
       r.warnings.push_back(fmt::format(

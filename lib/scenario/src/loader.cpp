@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "flight_mission_schema.hpp"
 #include "loader_detail.hpp"
 #include "models/continuous_lti.hpp"
@@ -267,8 +268,7 @@ Matrix ParseSquare(const Node& n, Index size, const char* what) {
   }
   if (!M.allFinite()) n.FailGot(std::string(what) + " must be finite");
   if ((M - M.transpose()).norm() > 1e-12 * (1 + M.norm())) n.Fail(std::string(what) + " must be symmetric");
-  const Eigen::SelfAdjointEigenSolver<Matrix> es(M);
-  if (es.eigenvalues().minCoeff() < -1e-12 * (1 + M.norm()))
+  if (linalg::SymmetricEigenDecompose(M).values.minCoeff() < -1e-12 * (1 + M.norm()))
     n.Fail(std::string(what) + " must be positive semidefinite");
   return M;
 }

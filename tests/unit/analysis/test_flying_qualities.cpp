@@ -3,10 +3,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "analysis/flying_qualities.hpp"
 #include "analysis/linear_loop.hpp"
+#include "core/linalg.hpp"
 
 using namespace uavmpc;
 using namespace uavmpc::analysis;
@@ -48,7 +48,7 @@ TEST_CASE("Eq. 48 open-loop lateral modes: roll, spiral and Dutch roll identifie
 
 TEST_CASE("The same modes from the sampled (discrete) system via s = ln z / dt", "[analysis][fq]") {
   const double dt = 0.005;
-  const Matrix Phi = Matrix(Eq48() * dt).exp();
+  const Matrix Phi = linalg::Expm(Eq48() * dt);
   const auto m = IdentifyLateralModes(Phi, false, dt, {0, 1, 2, 3});
   CHECK(m.roll_s.real() == Approx(-17.538).margin(5e-4));
   CHECK(m.spiral_s.real() == Approx(0.1913).margin(5e-5));

@@ -8,6 +8,7 @@
 #include "analysis/linear_loop.hpp"
 #include "control/dmc/dmc_controller.hpp"
 #include "core/constants.hpp"
+#include "core/linalg.hpp"
 #include "models/discretize.hpp"
 #include "models/transfer_function.hpp"
 #include "scenario/build.hpp"
@@ -187,7 +188,7 @@ TEST_CASE("Eigenvalues: a nilpotent shift register gives exact zeros, not a ring
   const auto e = Eigenvalues(A, &zeros);
   CHECK(zeros == n);
   // Plain QR scatters them: the reason for the deflation.
-  CHECK((Eigen::EigenSolver<Matrix>(A, false).eigenvalues().cwiseAbs().array() > 0.1).count() > 10);
+  CHECK((linalg::Eigenvalues(A).cwiseAbs().array() > 0.1).count() > 10);
   CHECK(SortedEigenvalues(A)(0).real() == Approx(0.5).epsilon(1e-9));  // the documented deflation tolerance
   CHECK(SortedEigenvalues(A).tail(n).cwiseAbs().maxCoeff() == 0.0);
   (void)e;

@@ -3,12 +3,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "control/laguerre/laguerre_controller.hpp"
 #include "control/laguerre/laguerre_design.hpp"
 #include "control/laguerre/laguerre_report.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 #include "models/discretize.hpp"
 #include "qp/dual_active_set.hpp"
@@ -53,7 +53,7 @@ TEST_CASE("Laguerre functions are orthonormal on 0 <= t < inf", "[laguerre]") {
     // Composite Simpson over [0, 60/p] (e^{−120} tail) with L(t) stepped exactly by e^{Ap h}.
     const int n = 200000;
     const double h = 60.0 / p / n;
-    const Matrix step = (b.Ap * h).exp();
+    const Matrix step = linalg::Expm(b.Ap * h);
     Vector L = b.L0;
     Matrix G = Matrix::Zero(5, 5);
     for (int i = 0; i <= n; ++i) {
@@ -79,9 +79,9 @@ TEST_CASE("The Sylvester solution equals the direct convolution integral", "[lag
   for (double tau : {0.05, 0.4, 2.0}) {
     const Matrix phi_t = PhiTranspose(m.A, m.B, basis, tau);
     // I(τ) = ∫_0^τ e^{A(τ−γ)} B L(γ)ᵀ dγ
-    const Matrix conv =
-        Simpson([&](double g) -> Matrix { return (m.A * (tau - g)).exp() * m.B * BasisAt(basis[0], g).transpose(); },
-                tau, 4000);
+    const Matrix conv = Simpson(
+        [&](double g) -> Matrix { return linalg::Expm(m.A * (tau - g)) * m.B * BasisAt(basis[0], g).transpose(); }, tau,
+        4000);
     CHECK((phi_t - conv).cwiseAbs().maxCoeff() < 1e-9 * std::max(1.0, conv.cwiseAbs().maxCoeff()));
   }
 }
@@ -98,8 +98,10 @@ TEST_CASE("Omega and Psi match a brute-force fine quadrature, also for large p*T
         },
         Tp, 6000);
     const auto psi = Simpson(
-        [&](double t) -> Matrix { return PhiTranspose(m.A, m.B, d.basis, t).transpose() * s.Q * (m.A * t).exp(); }, Tp,
-        6000);
+        [&](double t) -> Matrix {
+          return PhiTranspose(m.A, m.B, d.basis, t).transpose() * s.Q * linalg::Expm(m.A * t);
+        },
+        Tp, 6000);
     const Matrix omega_ref = omega + 0.01 * Matrix::Identity(4, 4);
     CHECK((d.Omega - omega_ref).norm() <= 1e-9 * omega_ref.norm());
     CHECK((d.Psi - psi).norm() <= 1e-9 * psi.norm());
@@ -139,7 +141,7 @@ TEST_CASE("Exponential weighting with Q_alpha keeps the LQR limit, beta places a
   sb.alpha = 1.0;
   sb.beta = 1.0;
   const Design db = DesignLaguerre(m, sb);
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(m.A - m.B * db.K).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::EigenDecompose(m.A - m.B * db.K).values;
   for (Index i = 0; i < ev.size(); ++i) CHECK(ev(i).real() < -1.0);
 }
 
@@ -169,8 +171,8 @@ TEST_CASE("Nominal closed loop: the sampled loop's poles approach eig(A - B K) a
     const Index nx = 2, nc = lc->A.rows();
     Matrix Acl(nx + nc, nx + nc);
     Acl << zoh.Phi + zoh.Gamma * lc->Dy, zoh.Gamma * lc->C, lc->By, lc->A;
-    const Eigen::VectorXcd z = Eigen::EigenSolver<Matrix>(Acl).eigenvalues();
-    const Eigen::VectorXcd lam = Eigen::EigenSolver<Matrix>(m.A - m.B * c.design().K).eigenvalues();
+    const Eigen::VectorXcd z = linalg::EigenDecompose(Acl).values;
+    const Eigen::VectorXcd lam = linalg::EigenDecompose(m.A - m.B * c.design().K).values;
     // Every continuous eigenvalue has a sampled counterpart ln(z)/dt within O(dt·|λ|²).
     for (Index i = 0; i < lam.size(); ++i) {
       double best = std::numeric_limits<double>::infinity();

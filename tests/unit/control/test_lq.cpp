@@ -6,6 +6,7 @@
 #include "analysis/linear_loop.hpp"
 #include "control/lq/lq_controller.hpp"
 #include "control/lq/lq_design.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 #include "sim/simulator.hpp"
 
@@ -38,7 +39,7 @@ Matrix TrackingQ(const lq::TrackingModel& t) {
   return Q;
 }
 
-double Norm2(const Matrix& M) { return Eigen::JacobiSVD<Matrix>(M).singularValues()(0); }
+double Norm2(const Matrix& M) { return linalg::Norm2(M); }
 
 }  // namespace
 
@@ -133,8 +134,7 @@ TEST_CASE("Receding-horizon LQ: F(0, T_p) tends to K_lqr monotonically as T_p gr
   const auto P = lq::IntegrateRiccati(t.A, t.B, Q, R, S, horizons, lq::RiccatiIntegratorSettings());
   double last = 1e300;
   for (const auto& p : P) {
-    const Eigen::SelfAdjointEigenSolver<Matrix> es(care.X - p);
-    CHECK(es.eigenvalues().minCoeff() >= -1e-8 * care.X.norm());
+    CHECK(linalg::SymmetricEigenDecompose(care.X - p).values.minCoeff() >= -1e-8 * care.X.norm());
     const double e = (care.X - p).norm();
     CHECK(e < last);
     last = e;

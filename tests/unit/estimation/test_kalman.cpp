@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/linalg.hpp"
 #include "estimation/kalman_filter.hpp"
 #include "models/continuous_lti.hpp"
 #include "models/discretize.hpp"
@@ -38,8 +39,8 @@ KalmanSettings LateralFilter(double dt, bool time_varying) {
 
 /// A square root of a symmetric positive semidefinite matrix (for sampling N(0, S)).
 Matrix SqrtPsd(const Matrix& S) {
-  const Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (S + S.transpose()));
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  const linalg::SymmetricDecomposition es = linalg::SymmetricEigenDecompose(0.5 * (S + S.transpose()));
+  return es.vectors * es.values.cwiseMax(0.0).cwiseSqrt().asDiagonal();
 }
 
 Vector Gaussian(std::mt19937_64& rng, Index n) {
@@ -69,9 +70,9 @@ TEST_CASE("Kalman filter: the steady-state covariance solves the filter DARE", "
   CHECK(res.norm() <= 1e-12 * X.norm());
   CHECK(kf.dare_residual() < 1e-10);
   // X is symmetric positive definite and the error dynamics (I − M C) Φ are stable.
-  CHECK(Eigen::SelfAdjointEigenSolver<Matrix>(X).eigenvalues().minCoeff() > 0);
+  CHECK(linalg::SymmetricEigenDecompose(X).values.minCoeff() > 0);
   const Matrix Ae = (Matrix::Identity(4, 4) - kf.steady_gain() * C) * F;
-  CHECK(Eigen::EigenSolver<Matrix>(Ae).eigenvalues().cwiseAbs().maxCoeff() < 1.0);
+  CHECK(linalg::EigenDecompose(Ae).values.cwiseAbs().maxCoeff() < 1.0);
 }
 
 TEST_CASE("Kalman filter: the time-varying gain converges to the steady-state gain", "[kalman]") {

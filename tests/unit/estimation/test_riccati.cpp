@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 
 using namespace uavmpc;
@@ -27,7 +28,7 @@ TEST_CASE("Double-integrator LQR: K = (1, sqrt 3) for Q = I, R = 1", "[riccati]"
   CHECK(res.K(0, 0) == Approx(1.0).epsilon(1e-12));
   CHECK(res.K(0, 1) == Approx(std::sqrt(3.0)).epsilon(1e-12));
   // The closed loop is stable.
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A - B * res.K).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::EigenDecompose(A - B * res.K).values;
   for (int i = 0; i < 2; ++i) CHECK(ev(i).real() < 0);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "models/continuous_lti.hpp"
 #include "models/discretize.hpp"
 #include "models/transfer_function.hpp"
@@ -89,9 +90,9 @@ TEST_CASE("Series and parallel connections multiply and add DC gains", "[models]
   CHECK(app.DcGain()(1, 1) == Approx(3.0));
   CHECK(app.DcGain()(0, 1) == 0.0);
   // Series: the poles of both.
-  Eigen::EigenSolver<Matrix> es(Series(a, b).A());
+  const Eigen::VectorXcd ev = linalg::EigenDecompose(Series(a, b).A()).values;
   std::vector<double> re;
-  for (int i = 0; i < 2; ++i) re.push_back(es.eigenvalues()(i).real());
+  for (int i = 0; i < 2; ++i) re.push_back(ev(i).real());
   std::sort(re.begin(), re.end());
   CHECK(re[0] == Approx(-2.0));
   CHECK(re[1] == Approx(-1.0));

@@ -7,11 +7,11 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "ode/cvode_integrator.hpp"
 
 namespace {
@@ -138,7 +138,7 @@ std::pair<Matrix, Matrix> ZeroOrderHold(const Matrix& a, const Matrix& b, double
   Matrix augmented = Matrix::Zero(n + m, n + m);
   augmented.topLeftCorner(n, n) = a * dt;
   augmented.topRightCorner(n, m) = b * dt;
-  const Matrix e = augmented.exp();
+  const Matrix e = linalg::Expm(augmented);
   return {e.topLeftCorner(n, n), e.topRightCorner(n, m)};
 }
 
@@ -344,7 +344,7 @@ TEST_CASE("ode: backwards integration", "[ode]") {
     x_final << 1.0, -1.0;
     integrator.Reset(4.0, x_final);
     const Vector x = integrator.AdvanceTo(0.0);
-    const Vector exact = (a * -4.0).exp() * x_final;
+    const Vector exact = linalg::Expm(a * -4.0) * x_final;
     CHECK(Close(x, exact, 1e-8));
   }
   SECTION("scalar Riccati equation backwards from p(T) = 0") {
@@ -500,7 +500,7 @@ TEST_CASE("ode: failures throw with the CVODE flag name", "[ode]") {
         }
       }
     };
-    CHECK(Close(advance_in_pieces(0.5), (a * 0.5).exp() * Vector::Ones(2), 1e-8));
+    CHECK(Close(advance_in_pieces(0.5), linalg::Expm(a * 0.5) * Vector::Ones(2), 1e-8));
     CHECK(integrator.time() == 0.5);
     CHECK(Close(advance_in_pieces(0.0), Vector::Ones(2), 1e-8));
     CHECK(integrator.time() == 0.0);

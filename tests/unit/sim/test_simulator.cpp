@@ -2,7 +2,6 @@
 // disturbance inputs, the trace layout.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "control/controller.hpp"
 #include "core/error.hpp"
