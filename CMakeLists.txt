@@ -37,7 +37,7 @@ find_package(NLopt REQUIRED)
 # `uavmpc run configs/paper_fig4.yaml` as a whole process); the dynamic loader's symbol relocations for
 # libstdc++, yaml-cpp, SUNDIALS and fmt are most of that. With this option (default on, off under the
 # sanitizers, which need the shared libstdc++) the executables link yaml-cpp and SUNDIALS from the
-# static archives Debian ships, fmt in its header-only form (Debian ships no libfmt.a) and libstdc++ /
+# static archives Debian ships, fmt compiled in-tree (Debian ships no libfmt.a) and libstdc++ /
 # libgcc statically; only glibc stays shared. The Fortran stack is always static (lib/estimation).
 option(UAVMPC_STATIC_DEPS "Link yaml-cpp, SUNDIALS, fmt and libstdc++ statically (faster process start)" ON)
 if(UAVMPC_SANITIZE)
@@ -52,7 +52,11 @@ if(UAVMPC_STATIC_DEPS)
   if(NOT UAVMPC_YAML_CPP_STATIC)
     message(FATAL_ERROR "UAVMPC_STATIC_DEPS: libyaml-cpp.a not found (libyaml-cpp-dev); configure with -DUAVMPC_STATIC_DEPS=OFF")
   endif()
-  target_link_libraries(uavmpc_dep_fmt INTERFACE fmt::fmt-header-only)
+  # fmt: its compiled part built once (lib/core/src/fmt_library.cpp) rather than header-only in
+  # every file that formats.
+  add_library(uavmpc_fmt STATIC lib/core/src/fmt_library.cpp)
+  target_include_directories(uavmpc_fmt PUBLIC $<TARGET_PROPERTY:fmt::fmt-header-only,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_libraries(uavmpc_dep_fmt INTERFACE uavmpc_fmt)
   target_include_directories(uavmpc_dep_yaml INTERFACE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
   target_link_libraries(uavmpc_dep_yaml INTERFACE ${UAVMPC_YAML_CPP_STATIC})
   foreach(part ${UAVMPC_SUNDIALS_PARTS})
@@ -67,6 +71,19 @@ else()
     target_link_libraries(uavmpc_dep_sundials INTERFACE SUNDIALS::${part})
   endforeach()
 endif()
+
+# Unity batches (CMake's UNITY_BUILD) for the targets whose files share heavy headers: CLI11,
+# nlohmann-json, yaml-cpp and fmt cost 10–40 s of -O3 compile time per file that includes them
+# (CLI11's validator objects and the JSON and YAML templates are compiled again in every file).
+# Batches of a few files pay that once per batch; the batch sizes keep two batches per target so
+# that both cores of the CI machine stay busy. OFF: one object per file (faster edit-compile
+# cycles on one file).
+option(UAVMPC_UNITY_BUILD "Compile apps, lib/io, lib/batch and lib/scenario in unity batches" ON)
+function(uavmpc_unity_batches target size)
+  if(UAVMPC_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${size})
+  endif()
+endfunction()
 
 # The git revision for provenance (--version, summary JSON) is read at build time: apps/uavmpc.
 find_package(Git QUIET)

@@ -22,7 +22,7 @@ namespace {
 using nlohmann::json;
 json Num(double v) { return io::FiniteOrNull(v); }
 
-struct Options {
+struct MetricsOptions {
   std::string path, output, reference;
   std::vector<std::string> inputs;
   std::optional<double> final_value, initial_value;
@@ -44,7 +44,7 @@ std::string Available(const sim::Trace& trace) {
   return s;
 }
 
-int Metrics(const Options& o) {
+int Metrics(const MetricsOptions& o) {
   const sim::Trace trace = io::ReadTraceCsv(o.path);  // IoError: exit 4
   auto usage = [&](const std::string& message) {
     fmt::print(stderr, "error: {}: {}\n", o.path, message);
@@ -129,7 +129,7 @@ int Metrics(const Options& o) {
 }  // namespace
 
 void RegisterMetrics(CLI::App& app, Context& ctx) {
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<MetricsOptions>();
   auto* cmd = app.add_subcommand("metrics", "Step and integral indices of a column of any CSV with a 't' column");
   cmd->add_option("trace", opt->path, "CSV file: one header line, numeric rows, a 't' column")->required();
   cmd->add_option("--output", opt->output, "The response column (e.g. y_p; 'p' finds y_p)")->required();

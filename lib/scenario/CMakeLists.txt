@@ -8,6 +8,7 @@ add_library(uavmpc_scenario src/loader.cpp src/yaml_node.cpp src/emit.cpp src/bu
             src/controllers/pid.cpp src/loader_flight_mission.cpp
             src/build_flight_mission.cpp)
 target_include_directories(uavmpc_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+uavmpc_unity_batches(uavmpc_scenario 6)  # yaml-cpp, fmt and the schema templates in every file
 target_link_libraries(uavmpc_scenario PUBLIC uavmpc_core uavmpc_models uavmpc_control uavmpc_sim uavmpc_mission uavmpc_guidance uavmpc_signals
                       uavmpc_ode PRIVATE uavmpc_dep_yaml uavmpc_dep_fmt)
 

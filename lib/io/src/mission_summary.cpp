@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/src/report_json.hpp"
+
 namespace uavmpc::io {
 namespace {
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 double Rms(const Vector& v, Index from) {
   const Index n = v.size() - from;
@@ -30,13 +31,13 @@ nlohmann::json MissionSummary(const scenario::Scenario& s, const sim::Trace& tra
     for (Index k = ey.size() - 1; k >= 0 && std::abs(ey(k)) <= kCaptureBand; --k) capture = k;
     j["capture_band"] = kCaptureBand;
     j["capture_time"] = capture >= 0 ? json(t(capture)) : json(nullptr);
-    j["cross_track"] = {{"rms", Num(Rms(ey, 0))},
-                        {"max_abs", Num(MaxAbs(ey, 0))},
-                        {"rms_after_capture", capture >= 0 ? Num(Rms(ey, capture)) : json(nullptr)},
-                        {"max_abs_after_capture", capture >= 0 ? Num(MaxAbs(ey, capture)) : json(nullptr)}};
+    j["cross_track"] = {{"rms", FiniteOrNull(Rms(ey, 0))},
+                        {"max_abs", FiniteOrNull(MaxAbs(ey, 0))},
+                        {"rms_after_capture", capture >= 0 ? FiniteOrNull(Rms(ey, capture)) : json(nullptr)},
+                        {"max_abs_after_capture", capture >= 0 ? FiniteOrNull(MaxAbs(ey, capture)) : json(nullptr)}};
   }
   const std::string bank = "y_" + s.flight_mission.bank;
-  if (trace.has_column(bank)) j["max_bank"] = Num(MaxAbs(trace.Column(bank), 0));
+  if (trace.has_column(bank)) j["max_bank"] = FiniteOrNull(MaxAbs(trace.Column(bank), 0));
   j["separation"] = json::object();
   std::vector<std::string> names;
   for (const auto& o : s.flight_mission.obstacles) names.push_back(o.name);
@@ -52,7 +53,7 @@ nlohmann::json MissionSummary(const scenario::Scenario& s, const sim::Trace& tra
     for (Index k = 0; k < d.size(); ++k)
       if (d(k) < 0) ++inside, inside_any[static_cast<std::size_t>(k)] = true;
     j["separation"][name] = {
-        {"min", Num(d(k_min))}, {"min_time", t(k_min)}, {"time_inside", static_cast<double>(inside) * dt}};
+        {"min", FiniteOrNull(d(k_min))}, {"min_time", t(k_min)}, {"time_inside", static_cast<double>(inside) * dt}};
   }
   j["time_inside_keep_out"] = static_cast<double>(std::count(inside_any.begin(), inside_any.end(), true)) * dt;
   return j;

@@ -1,6 +1,7 @@
 // The objects of a flight-path mission run (scenario/flight_mission.hpp).
 #include <cmath>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "scenario/flight_mission.hpp"
 
@@ -8,7 +9,6 @@
 
 namespace uavmpc::scenario {
 namespace {
-constexpr double kDeg = guidance::kPi / 180.0;
 
 Index IndexOf(const std::vector<SignalInfo>& signals, const std::string& name) {
   for (std::size_t i = 0; i < signals.size(); ++i)

@@ -10,11 +10,13 @@
 
 #include "allocation_counter.hpp"
 #include "control/path/path_mpc_controller.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "path_flight.hpp"
 
 namespace {
 
+using uavmpc::kDeg;
 using uavmpc::Matrix;
 using uavmpc::Vector;
 using uavmpc::control::PathMpcController;
@@ -22,7 +24,6 @@ using uavmpc::control::PathMpcSettings;
 namespace guidance = uavmpc::guidance;
 namespace tp = uavmpc::test_path;
 
-constexpr double kDeg = guidance::kPi / 180.0;
 constexpr double kV = 19.0;
 
 /// The eastbound line (0, 0) → (0, 3000) (north, east): right of the path is south (−north).

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "flight.hpp"
 #include "guidance/kinematics.hpp"
@@ -12,7 +13,6 @@ using namespace uavmpc::guidance;
 using guidance_test::Rk4Step;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 constexpr double kG = kStandardGravity;
 }  // namespace
 

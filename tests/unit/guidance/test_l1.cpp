@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "flight.hpp"
 #include "guidance/l1.hpp"
@@ -19,7 +20,6 @@ using guidance_test::Fly;
 using guidance_test::Sample;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 L1Parameters WithoutIntegrator(double period = 17.0, double damping = 0.75) {
   L1Parameters p;

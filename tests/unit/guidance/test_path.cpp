@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/constants.hpp"
 #include "guidance/path.hpp"
 
 using namespace uavmpc;
@@ -12,7 +13,6 @@ using namespace uavmpc::guidance;
 using Catch::Matchers::Contains;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 Waypoint Wp(double n, double e, TurnKind turn = TurnKind::kFlyBy, double radius = 0.0) {
   return Waypoint{Vec2(n, e), turn, radius};

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../guidance/flight.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "guidance/keep_out.hpp"
 #include "guidance/l1.hpp"
@@ -20,8 +21,6 @@ using guidance::kPi;
 using guidance::Vec2;
 
 namespace {
-
-constexpr double kDeg = kPi / 180.0;
 
 /// Every field set to a value that differs from its default, with numbers that do not print short.
 io::MissionGeometry FullGeometry() {

@@ -16,7 +16,6 @@ using mission::FlightParameters;
 using mission::FlightPlant;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 constexpr double kG = mission::kGravity;
 
 // The roll model of eq. 49 (states p, phi; input delta_a): with delta_a = 0 and p(0) = 0 the bank

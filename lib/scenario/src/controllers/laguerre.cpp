@@ -21,7 +21,7 @@ using schema::Archive;
 using schema::Node;
 
 /// No plant dead time, no feed-forward.
-void CheckPlant(const ControllerContext& c) {
+void CheckLaguerrePlant(const ControllerContext& c) {
   const auto& s = c.s;
   const auto& pm = s.plant.model;
   if (pm.kind == ModelSpec::Kind::kTransferFunction
@@ -46,7 +46,7 @@ void EmitController(YAML::Emitter& e, const LaguerreSpec& spec, const Scenario& 
 
 void Serialize(Archive& a, LaguerreSpec& l, const ControllerContext& c) {
   using namespace schema;
-  if (a.parsing()) CheckPlant(c);
+  if (a.parsing()) CheckLaguerrePlant(c);
   const Node block = a.node();
   // The augmented model's sizes (parsing only: the plant is known then).
   Index n = 0, q = 0;

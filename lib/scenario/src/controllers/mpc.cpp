@@ -34,7 +34,7 @@ int PositiveInt(const Node& n, int fallback, int min, const char* what) {
 }
 
 /// What the augmented [Δx; y] model needs: no direct feedthrough, no dead time, no feed-forward.
-void CheckPlant(const ControllerContext& c) {
+void CheckMpcPlant(const ControllerContext& c) {
   const auto& s = c.s;
   const auto& pm = s.plant.model;
   const auto lti = ToLti(pm).model;
@@ -60,7 +60,7 @@ void EmitController(YAML::Emitter& e, const MpcSpec& spec, const Scenario& s) { 
 
 void Serialize(Archive& a, MpcSpec& m, const ControllerContext& c) {
   using namespace schema;
-  if (a.parsing()) CheckPlant(c);
+  if (a.parsing()) CheckMpcPlant(c);
   const Node block = a.node();
   a.Visit(Custom(
               "prediction_horizon",
