@@ -42,8 +42,10 @@ std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> Section
   return s;
 }
 
+/// The sections that make the task. The controller is what is compared, and so is `guidance:`
+/// (the L1 outer loop is part of the cascade compared with, e.g., the path MPC, which has none).
 bool Compared(const std::string& section) {
-  return section != "name" && section != "description" && section != "controller";
+  return section != "name" && section != "description" && section != "controller" && section != "guidance";
 }
 
 /// The value on a line of emitted YAML: after "key: ", or the whole item for a "- " line.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "io/src/report_json.hpp"
+#include "scenario/flight_mission.hpp"
 
 namespace uavmpc::io {
 namespace {
@@ -35,6 +36,27 @@ nlohmann::json MissionSummary(const scenario::Scenario& s, const sim::Trace& tra
                         {"max_abs", FiniteOrNull(MaxAbs(ey, 0))},
                         {"rms_after_capture", capture >= 0 ? FiniteOrNull(Rms(ey, capture)) : json(nullptr)},
                         {"max_abs_after_capture", capture >= 0 ? FiniteOrNull(MaxAbs(ey, capture)) : json(nullptr)}};
+  }
+  // Progress along the path: an open route is complete when the along-track position reaches its
+  // length (the first such sample); a closed route or an orbit counts its laps (wraps of s).
+  const guidance::Path path = scenario::BuildFlightPath(s);
+  j["path_length"] = path.length();
+  j["completion_time"] = nullptr;
+  if (trace.has_column("along_track")) {
+    const Vector sv = trace.Column("along_track");
+    j["along_track_final"] = FiniteOrNull(sv(sv.size() - 1));
+    if (!path.closed()) {
+      for (Index k = 0; k < sv.size(); ++k)
+        if (sv(k) >= path.length()) {
+          j["completion_time"] = t(k);
+          break;
+        }
+    } else {
+      int laps = 0;
+      for (Index k = 1; k < sv.size(); ++k)
+        if (sv(k) < sv(k - 1) - 0.5 * path.length()) ++laps;
+      j["laps"] = laps;
+    }
   }
   const std::string bank = "y_" + s.flight_mission.bank;
   if (trace.has_column(bank)) j["max_bank"] = FiniteOrNull(MaxAbs(trace.Column(bank), 0));
