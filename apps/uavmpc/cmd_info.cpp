@@ -16,9 +16,11 @@
 #include "control/mpc/discrete_mpc_report.hpp"
 #include "control/pid/pid_controller.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "estimation/riccati.hpp"
 #include "exit_codes.hpp"
 #include "json_util.hpp"
+#include "mission/path_mpc_loop.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
 
@@ -151,7 +153,7 @@ json LqReport(const scenario::Scenario& s, const control::LqController& c, bool 
     j["terminal_weight"] = Rows(S);
     j["riccati_ode"] = {
         {"method", "adams"}, {"steps", st.riccati_stats.steps}, {"rhs_evaluations", st.riccati_stats.rhs_evaluations}};
-    j["gain_distance_to_lqr"] = Eigen::JacobiSVD<Matrix>(st.K - care.K).singularValues()(0);
+    j["gain_distance_to_lqr"] = linalg::Norm2(st.K - care.K);
     if (st.finite_horizon) j["time_varying_gains"] = static_cast<int>(st.K_t.size());
   }
   json out;
@@ -279,6 +281,37 @@ json PidReport(const scenario::Scenario& s, const scenario::PidSpec& p, const co
 }
 
 /// The Kalman filter of the scenario's estimator: block.
+json PathMpcReport(const scenario::Scenario& s, const scenario::PathMpcSpec& p,
+                   const mission::PathMpcLoopController& loop, bool print) {
+  const control::PathMpcController& c = loop.path_mpc();
+  json j;
+  j["type"] = "path_mpc";
+  j["prediction_horizon"] = p.prediction_horizon;
+  j["sample_time"] = s.simulation.sample_time;
+  j["airspeed"] = s.flight_mission.airspeed;
+  json designs = json::array();
+  for (int d = 0; d < c.num_designs(); ++d) {
+    const double kappa = c.design_curvature(d);
+    designs.push_back({{"curvature", kappa}, {"radius", kappa > 0 ? json(1.0 / kappa) : json(nullptr)}});
+  }
+  j["designs"] = designs;
+  j["variables"] = c.num_variables();
+  j["constraint_rows"] = c.num_constraint_rows();
+  j["keep_out_samples"] = c.keep_out_samples();
+  j["regions"] = s.flight_mission.obstacles.size() + s.flight_mission.intruders.size();
+  json out;
+  out["controller"] = j;
+  out["warnings"] = json::array();
+  if (print) {
+    fmt::print("{}: MPC path follower, Np = {} ({} s ahead at V = {} m/s)\n", s.name, p.prediction_horizon,
+               p.prediction_horizon * s.simulation.sample_time, s.flight_mission.airspeed);
+    for (const auto& line : scenario::ControllerDesignSummary(s.controller, loop)) fmt::print("  {}\n", line);
+    fmt::print("  keep-out regions: {} obstacle(s), {} intruder(s)\n", s.flight_mission.obstacles.size(),
+               s.flight_mission.intruders.size());
+  }
+  return out;
+}
+
 json EstimatorReport(const scenario::Scenario& s, const estimation::KalmanFilter& k, bool print) {
   const Index n = k.num_states(), na = k.num_filter_states();
   const Matrix& M = k.steady_gain();
@@ -393,6 +426,9 @@ void RegisterInfo(CLI::App& app, Context& ctx) {
               [&](const scenario::LqrSpec&) { return LqReport(s, As<control::LqController>(c), print); },
               [&](const scenario::RhlqSpec&) { return LqReport(s, As<control::LqController>(c), print); },
               [&](const scenario::PidSpec& p) { return PidReport(s, p, As<control::PidController>(c), print); },
+              [&](const scenario::PathMpcSpec& p) {
+                return PathMpcReport(s, p, As<mission::PathMpcLoopController>(c), print);
+              },
           },
           s.controller);
       if (setup.settings.estimator) report["estimator"] = EstimatorReport(s, *setup.settings.estimator, !opt->json);

@@ -5,7 +5,7 @@
 add_library(uavmpc_scenario src/loader.cpp src/yaml_node.cpp src/emit.cpp src/build.cpp src/loader_signals.cpp
             src/schema_mission.cpp src/build_mission.cpp src/schema_estimator.cpp src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/reference.cpp src/controllers/common.cpp
             src/controllers/dmc.cpp src/controllers/laguerre.cpp src/controllers/mpc.cpp src/controllers/lq.cpp
-            src/controllers/pid.cpp src/loader_flight_mission.cpp
+            src/controllers/pid.cpp src/controllers/path_mpc.cpp src/loader_flight_mission.cpp
             src/build_flight_mission.cpp)
 target_include_directories(uavmpc_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 uavmpc_unity_batches(uavmpc_scenario 6)  # yaml-cpp, fmt and the schema templates in every file

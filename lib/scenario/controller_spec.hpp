@@ -11,11 +11,12 @@
 #include "scenario/controllers/laguerre.hpp"
 #include "scenario/controllers/lq.hpp"
 #include "scenario/controllers/mpc.hpp"
+#include "scenario/controllers/path_mpc.hpp"
 #include "scenario/controllers/pid.hpp"
 
 namespace uavmpc::scenario {
 
-using ControllerSpec = std::variant<DmcSpec, LaguerreSpec, MpcSpec, LqrSpec, RhlqSpec, PidSpec>;
+using ControllerSpec = std::variant<DmcSpec, LaguerreSpec, MpcSpec, LqrSpec, RhlqSpec, PidSpec, PathMpcSpec>;
 
 /// The `controller.type` name of the alternative held ("dmc", "laguerre", …).
 std::string_view ControllerType(const ControllerSpec& spec);

@@ -14,6 +14,9 @@
 
 namespace uavmpc::scenario {
 
+/// The bank limit [rad] behind a route's default fly-by radius R_min = V²/(g tan φ_max): the
+/// path_mpc controller's max_bank when it has one, else guidance.max_bank (45° by default).
+double MissionBankLimit(const Scenario& s);
 /// The validated path (the loader has checked it; throws guidance's InvalidArgument otherwise).
 guidance::Path BuildFlightPath(const Scenario& s);
 std::vector<mission::NamedRegion> BuildObstacles(const Scenario& s);

@@ -19,3 +19,5 @@ add_test(NAME "cli: tune" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_tests.sh
 add_test(NAME "cli: top view (plot --top-view)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/topview_tests.sh $<TARGET_FILE:uavmpc> $<TARGET_FILE:uavmpc_unit_tests> ${PROJECT_SOURCE_DIR})
 # Flight-path missions (issue 11): the L1 missions, their sidecars and metrics, loiter radius, 60 m capture.
 add_test(NAME "cli: flight-path missions (L1)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mission_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+# The MPC path follower (controller type path_mpc): the path-MPC missions, keep-out, compare with L1.
+add_test(NAME "cli: flight-path missions (path MPC)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_mpc_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})

@@ -19,6 +19,10 @@
 #include "control/controller.hpp"
 #include "scenario/common_spec.hpp"
 
+namespace uavmpc::sim {
+class SampleHook;
+}
+
 namespace uavmpc::scenario {
 
 struct Scenario;
@@ -31,11 +35,13 @@ struct ControllerContext;
 
 using SignalLimitsMap = std::map<std::string, SignalLimits>;
 
-/// What BuildController returns: the controller and the design review's warnings (located, one
-/// sentence each).
+/// What BuildController returns: the controller, the design review's warnings (located, one
+/// sentence each) and the sample hooks the controller needs in the loop (path_mpc: the tap that
+/// hands it the mission plant's state), appended to the run's hooks after the mission's own.
 struct BuiltController {
   std::unique_ptr<control::Controller> controller;
   std::vector<std::string> warnings;
+  std::vector<std::shared_ptr<sim::SampleHook>> hooks;
 };
 
 }  // namespace uavmpc::scenario

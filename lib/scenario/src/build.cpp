@@ -87,11 +87,13 @@ sim::PlantModel BuildPlant(const Scenario& s) {
 
 RunSetup BuildRun(const Scenario& s) {
   RunSetup r;
+  std::vector<std::shared_ptr<sim::SampleHook>> controller_hooks;
   try {
     r.plant = BuildPlant(s);
     auto built = std::visit([&](const auto& spec) { return BuildController(spec, s); }, s.controller);
     r.controller = std::move(built.controller);
     r.warnings = std::move(built.warnings);
+    controller_hooks = std::move(built.hooks);
   } catch (const InvalidArgument& e) {
     throw ScenarioError(s.source, "controller", std::string("the design failed: ") + e.what());
   } catch (const NumericalError& e) {
@@ -112,8 +114,9 @@ RunSetup BuildRun(const Scenario& s) {
   r.settings.integrator = s.simulation.integrator;
   r.settings.dense_subdivisions = s.output.dense_subdivisions;  // indices on the continuous output
   detail::ApplyMission(s, r);  // sensors, seed, trace columns, turbulence: build_mission.cpp
-  if (s.flight_mission.enabled) ApplyFlightMission(s, r);  // build_flight_mission.cpp
-  if (s.estimator.enabled) {                               // top-level estimator: (build_lq.cpp)
+  if (s.flight_mission.enabled) ApplyFlightMission(s, r);                     // build_flight_mission.cpp
+  for (auto& h : controller_hooks) r.settings.hooks.push_back(std::move(h));  // after the mission's
+  if (s.estimator.enabled) {                                                  // top-level estimator: (build_lq.cpp)
     try {
       r.settings.estimator = BuildEstimator(s);
     } catch (const std::exception& e) {

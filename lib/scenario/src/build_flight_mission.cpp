@@ -17,9 +17,14 @@ Index IndexOf(const std::vector<SignalInfo>& signals, const std::string& name) {
 }
 }  // namespace
 
+double MissionBankLimit(const Scenario& s) {
+  const auto* path_mpc = std::get_if<PathMpcSpec>(&s.controller);
+  return (path_mpc && path_mpc->max_bank > 0 ? path_mpc->max_bank : s.guidance.max_bank) * kDeg;
+}
+
 guidance::Path BuildFlightPath(const Scenario& s) {
   const auto& m = s.flight_mission;
-  const guidance::TurnLimits limits{m.airspeed, s.guidance.max_bank * kDeg};
+  const guidance::TurnLimits limits{m.airspeed, MissionBankLimit(s)};
   const auto& p = m.path;
   if (p.kind == FlightPathSpec::Kind::kOrbit)
     return guidance::Path::Orbit({p.centre[0], p.centre[1]}, p.radius,

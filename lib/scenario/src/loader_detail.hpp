@@ -52,6 +52,7 @@ void ParseController(const Node& c, MpcSpec& spec, const Scenario& s, const Node
 void ParseController(const Node& c, LqrSpec& spec, const Scenario& s, const Node& root);
 void ParseController(const Node& c, RhlqSpec& spec, const Scenario& s, const Node& root);
 void ParseController(const Node& c, PidSpec& spec, const Scenario& s, const Node& root);
+void ParseController(const Node& c, PathMpcSpec& spec, const Scenario& s, const Node& root);
 /// The keys after `type` of the controller block.
 void EmitController(YAML::Emitter& e, const DmcSpec& spec, const Scenario& s);
 void EmitController(YAML::Emitter& e, const LaguerreSpec& spec, const Scenario& s);
@@ -59,6 +60,7 @@ void EmitController(YAML::Emitter& e, const MpcSpec& spec, const Scenario& s);
 void EmitController(YAML::Emitter& e, const LqrSpec& spec, const Scenario& s);
 void EmitController(YAML::Emitter& e, const RhlqSpec& spec, const Scenario& s);
 void EmitController(YAML::Emitter& e, const PidSpec& spec, const Scenario& s);
+void EmitController(YAML::Emitter& e, const PathMpcSpec& spec, const Scenario& s);
 
 /// The filter of disturbance d as an ny-output model, its output placed at the output it enters
 /// (build.cpp).

@@ -246,6 +246,15 @@ void ParseFlightMission(const Node& root, Scenario& s) {
                   .Optional(&m.enabled))
       .parse(root["mission"]);
   if (g.enabled && !m.enabled) root["guidance"].Fail("needs a 'mission:' block (the path to guide along)");
+  if (std::holds_alternative<PathMpcSpec>(s.controller)) {  // the path follower is its own outer loop
+    if (!m.enabled)
+      root["controller"]["type"].Fail("path_mpc needs a 'mission:' block (the path to follow and what to avoid)");
+    if (g.enabled)
+      root["guidance"].Fail(
+          "is not used with controller type path_mpc (the path MPC is its own outer loop); remove it");
+    if (s.estimator.enabled)
+      root["estimator"].Fail("is not used by controller type path_mpc (it feeds back the true state); remove it");
+  }
   if (!m.enabled) return;
   const Node mission = root["mission"];
   const Node path = mission["path"];

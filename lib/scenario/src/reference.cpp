@@ -41,6 +41,7 @@ const std::vector<Block>& Blocks() {
       Controller<LqrSpec>(),
       Controller<RhlqSpec>(),
       Controller<PidSpec>(),
+      Controller<PathMpcSpec>(),
       {"estimator",
        [](Archive& a) {
          static const Scenario none;

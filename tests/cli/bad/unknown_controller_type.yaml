@@ -1,4 +1,4 @@
-# expect: controller.type: unknown controller type; available: dmc, laguerre, mpc, lqr, rhlq, pid (got 'pid2')
+# expect: controller.type: unknown controller type; available: dmc, laguerre, mpc, lqr, rhlq, pid, path_mpc (got 'pid2')
 plant:
   transfer_function:
     numerator: [1.1965]

@@ -233,7 +233,7 @@ control::DmcSettings BuildDmcSettings(const Scenario& s) {
 BuiltController BuildController(const DmcSpec& spec, const Scenario& s) {
   auto dmc = std::make_unique<control::DmcController>(BuildDmcModel(s), BuildDmcSettings(s));
   auto warnings = ReviewStepModel(spec, *dmc, s);
-  return {std::move(dmc), std::move(warnings)};
+  return {std::move(dmc), std::move(warnings), {}};
 }
 
 const SignalLimitsMap* EnforcedLimits(const DmcSpec& spec) { return &spec.constraints; }

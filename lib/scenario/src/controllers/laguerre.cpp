@@ -245,7 +245,7 @@ control::LaguerreSettings BuildLaguerreSettings(const Scenario& s) {
 }
 
 BuiltController BuildController(const LaguerreSpec&, const Scenario& s) {
-  return {std::make_unique<control::LaguerreController>(ToLti(s.plant.model).model, BuildLaguerreSettings(s)), {}};
+  return {std::make_unique<control::LaguerreController>(ToLti(s.plant.model).model, BuildLaguerreSettings(s)), {}, {}};
 }
 
 const SignalLimitsMap* EnforcedLimits(const LaguerreSpec& spec) { return &spec.constraints; }

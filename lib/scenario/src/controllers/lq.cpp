@@ -159,10 +159,10 @@ control::LqSettings BuildLqSettings(const Scenario& s) {
 }
 
 BuiltController BuildController(const LqrSpec&, const Scenario& s) {
-  return {std::make_unique<control::LqController>(BuildLqSettings(s)), {}};
+  return {std::make_unique<control::LqController>(BuildLqSettings(s)), {}, {}};
 }
 BuiltController BuildController(const RhlqSpec&, const Scenario& s) {
-  return {std::make_unique<control::LqController>(BuildLqSettings(s)), {}};
+  return {std::make_unique<control::LqController>(BuildLqSettings(s)), {}, {}};
 }
 
 // The input limits of lqr and rhlq clip the computed input (a saturation, not a predicted

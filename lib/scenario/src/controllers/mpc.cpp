@@ -238,6 +238,7 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
 
 BuiltController BuildController(const MpcSpec&, const Scenario& s) {
   return {std::make_unique<control::DiscreteMpcController>(ToLti(s.plant.model).model, BuildDiscreteMpcSettings(s)),
+          {},
           {}};
 }
 

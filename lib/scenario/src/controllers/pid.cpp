@@ -158,7 +158,7 @@ control::PidSettings BuildPidSettings(const Scenario& s) {
 }
 
 BuiltController BuildController(const PidSpec&, const Scenario& s) {
-  return {std::make_unique<control::PidController>(BuildPidSettings(s)), {}};
+  return {std::make_unique<control::PidController>(BuildPidSettings(s)), {}, {}};
 }
 
 // The input limits of pid are a saturation, not predicted constraints; there is no QP.

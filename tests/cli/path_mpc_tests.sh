@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The MPC path follower from YAML (controller type path_mpc, issue 11 items 3a and 4): the shipped
+# path-MPC missions run, record the path errors and separations, keep clear of their keep-out
+# regions (the inflated boundary to within 1 m: at least 4 m outside the 5 m margin's
+# obstacle or protected zone), pass on the side the rule gives; `compare` sets the path MPC
+# against the L1 cascade on one route with the mission metrics as rows; validate and info describe
+# the designs. The figures are printed.
+#   path_mpc_tests.sh UAVMPC SOURCE_DIR
+set -u
+uavmpc=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/checks.sh"  # pass/fail counters, check, contains, lacks
+json() { python3 -c "import json,sys; d=json.load(open('$1')); print(eval('d' + sys.argv[1]))" "$2"; }
+# column CSV NAME: the values of one column (one per line)
+column() { awk -F, -v n="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == n) c = i; next } { print $c }' "$1"; }
+
+for m in route mast headon crossing; do
+  check "$m" 0 "$uavmpc" run "$src/configs/mission_${m}_mpc.yaml" -o "$tmp/$m.csv" --summary "$tmp/$m.json"
+  head -n 1 "$tmp/$m.csv" | grep -q ',north,east,heading,course,' && ok || bad "$m: the plant's mission columns"
+  head -n 1 "$tmp/$m.csv" | grep -q 'cross_track,heading_error,along_track' && ok || bad "$m: the path columns"
+  lacks "$m-no-l1" "$tmp/$m.csv" "bank_command"
+  [ -s "$tmp/$m.geometry.json" ] && ok || bad "$m: no geometry sidecar"
+  contains "$m-summary" "$tmp/$m.json" '"capture_time"'
+  # every QP solved (qp_status 1), no fallback
+  n_bad=$(column "$tmp/$m.csv" qp_status | awk '$1 != 1' | wc -l)
+  [ "$n_bad" -eq 0 ] && ok || bad "$m: $n_bad samples without a solved QP"
+done
+
+# Keep-out: minimum separation from the inflated boundary and the side passed (e_y > 0: right).
+for m in mast:mast headon:intruder crossing:intruder; do
+  name=${m%%:*} region=${m##*:}
+  sep=$(json "$tmp/$name.json" "['mission']['separation']['$region']['min']")
+  at=$(json "$tmp/$name.json" "['mission']['separation']['$region']['min_time']")
+  side=$(awk -F, -v t="$at" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    $c["t"] + 0 == t + 0 { print ($c["cross_track"] > 0 ? "right" : "left") }' "$tmp/$name.csv")
+  echo "path MPC, $name: minimum separation from the inflated $region $sep m at t = $at s, passed on the $side"
+  python3 -c "import sys; sys.exit(0 if $sep > -1.0 else 1)" && ok || bad "$name: separation $sep m"
+  [ "$side" = right ] && ok || bad "$name: passed on the $side, expected right"
+done
+
+# The route: captured sooner than the L1 cascade on the same route; compare puts them side by side.
+check compare 0 "$uavmpc" compare "$src/configs/mission_route_l1.yaml" "$src/configs/mission_route_mpc.yaml" \
+  --kpi mission. -o "$tmp/cmp" --no-plot
+cp "$tmp/out" "$tmp/compare.txt"
+contains compare-capture "$tmp/compare.txt" "mission.capture_time"
+contains compare-rms "$tmp/compare.txt" "mission.cross_track.rms"
+l1=$(python3 -c "import json; d=json.load(open('$tmp/cmp/compare.json')); e=[x for x in d['controllers'] if x['label']=='mission_route_l1'][0]; print(e['kpis']['mission.capture_time'])")
+mpc=$(python3 -c "import json; d=json.load(open('$tmp/cmp/compare.json')); e=[x for x in d['controllers'] if x['label']=='mission_route_mpc'][0]; print(e['kpis']['mission.capture_time'])")
+echo "route capture (|e_y| <= 1 m from then on): L1 + LQR $l1 s, path MPC $mpc s"
+python3 -c "import sys; sys.exit(0 if $mpc < $l1 else 1)" && ok || bad "route: path MPC capture $mpc s not before L1 $l1 s"
+
+# A different task is still refused (the mission belongs to the task).
+check compare-task 2 "$uavmpc" compare "$src/configs/mission_route_mpc.yaml" "$src/configs/mission_mast_mpc.yaml" --no-plot
+contains compare-task-msg "$tmp/err" "differs from"
+
+# validate and info describe the designs (one per path curvature: straight legs and the 80 m arcs).
+check validate 0 "$uavmpc" validate "$src/configs/mission_route_mpc.yaml"
+contains validate-designs "$tmp/out" "path MPC: 2 design(s)"
+check info 0 "$uavmpc" info "$src/configs/mission_route_mpc.yaml" --json
+python3 -c "import json; d=json.load(open('$tmp/out')); c=d['controller']; assert c['type']=='path_mpc' and len(c['designs'])==2 and abs(c['designs'][1]['radius']-80)<1e-9, c" &&
+  ok || bad "info --json: $(head -c 600 "$tmp/out")"
+
+echo "path_mpc: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
