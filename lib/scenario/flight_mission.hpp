@@ -20,6 +20,8 @@ double MissionBankLimit(const Scenario& s);
 /// The validated path (the loader has checked it; throws guidance's InvalidArgument otherwise).
 guidance::Path BuildFlightPath(const Scenario& s);
 std::vector<mission::NamedRegion> BuildObstacles(const Scenario& s);
+/// The intruder of a spec (constant velocity or scripted), its zone radius enlarged by extra_radius.
+guidance::Intruder IntruderOf(const IntruderSpec& i, double extra_radius = 0.0);
 std::vector<mission::NamedIntruder> BuildIntruders(const Scenario& s);
 
 struct FlightMissionRun {

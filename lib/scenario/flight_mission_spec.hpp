@@ -38,13 +38,18 @@ struct ObstacleSpec {
   double margin = 0.0;                  ///< [m], the keep-out region inflated by it
 };
 
-/// Another aircraft flying at constant velocity: p(t) = start + t·velocity.
+/// Another aircraft: at constant velocity, p(t) = start + t·velocity, or along a scripted track
+/// (times t_0 < t_1 < …, positions p_i; linear between the knots, holding its end positions
+/// outside them: guidance::Intruder::Scripted).
 struct IntruderSpec {
   std::string name;
-  NorthEastPair start{0.0, 0.0};     ///< position at t = 0 [m]
-  NorthEastPair velocity{0.0, 0.0};  ///< [m/s]
-  double radius = 0.0;               ///< protected-zone radius [m]
-  double margin = 0.0;               ///< [m]
+  NorthEastPair start{0.0, 0.0};               ///< position at t = 0 [m] (constant velocity)
+  NorthEastPair velocity{0.0, 0.0};            ///< [m/s] (constant velocity)
+  std::vector<double> track_times;             ///< scripted track: the knot times [s] (empty: constant velocity)
+  std::vector<NorthEastPair> track_positions;  ///< scripted track: (north, east) at each knot [m]
+  double radius = 0.0;                         ///< protected-zone radius [m]
+  double margin = 0.0;                         ///< [m]
+  bool scripted() const { return !track_times.empty(); }
 };
 
 struct FlightMissionSpec {

@@ -57,13 +57,18 @@ std::vector<mission::NamedRegion> BuildObstacles(const Scenario& s) {
   return out;
 }
 
+guidance::Intruder IntruderOf(const IntruderSpec& i, double extra_radius) {
+  const double radius = i.radius + extra_radius;
+  if (!i.scripted())
+    return guidance::Intruder::ConstantVelocity({i.start[0], i.start[1]}, {i.velocity[0], i.velocity[1]}, 0.0, radius);
+  std::vector<guidance::Vec2> positions;
+  for (const auto& p : i.track_positions) positions.emplace_back(p[0], p[1]);
+  return guidance::Intruder::Scripted(i.track_times, positions, radius);
+}
+
 std::vector<mission::NamedIntruder> BuildIntruders(const Scenario& s) {
   std::vector<mission::NamedIntruder> out;
-  for (const auto& i : s.flight_mission.intruders)
-    out.push_back(
-        {i.name,
-         guidance::Intruder::ConstantVelocity({i.start[0], i.start[1]}, {i.velocity[0], i.velocity[1]}, 0.0, i.radius),
-         i.margin});
+  for (const auto& i : s.flight_mission.intruders) out.push_back({i.name, IntruderOf(i), i.margin});
   return out;
 }
 

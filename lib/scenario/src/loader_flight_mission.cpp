@@ -155,14 +155,101 @@ void Serialize(Archive& a, ObstacleSpec& o) {
   }
 }
 
+/// An intruder's scripted track: {times: [t_0, …], positions: [[n, e], …]}.
+struct TrackSpec {
+  std::vector<double>* times;
+  std::vector<NorthEastPair>* positions;
+};
+
+/// The track of a CSV file: a header row whose first column is the time [s] and which names the
+/// columns `north` and `east` [m] (other columns ignored), then one row per knot (detail::ReadSignalTable's rules:
+/// increasing times, finite numbers, errors with the file's line). A relative path is relative to the scenario file.
+void ReadTrackFile(const Node& n, TrackSpec& t) {
+  std::string path = n.AsString();
+  if (!path.empty() && path[0] != '/') {
+    const std::string& scenario = n.file();
+    const auto slash = scenario.find_last_of('/');
+    if (slash != std::string::npos) path = scenario.substr(0, slash + 1) + path;
+  }
+  std::vector<double> times_e, north, east;
+  detail::ReadSignalTable(n, path, "north", *t.times, north);
+  detail::ReadSignalTable(n, path, "east", times_e, east);
+  if (t.times->size() < 2) n.Fail("the track file '" + path + "' needs at least two rows");
+  t.positions->clear();
+  for (std::size_t k = 0; k < north.size(); ++k) t.positions->push_back({north[k], east[k]});
+}
+
+void Serialize(Archive& a, TrackSpec& t) {
+  a.Visit(Custom(
+              "file",
+              [&t](const Node& n) {
+                if (n.defined()) ReadTrackFile(n, t);
+              },
+              [](YAML::Emitter&) {})
+              .EmitIf(false)
+              .Doc("a CSV file instead of `times` and `positions`: a header row (first column the time [s], columns "
+                   "named `north` and `east` [m]), one row per knot; relative to the scenario file (--print-config "
+                   "writes the knots inline)")
+              .DefaultText("none"));
+  if (a.parsing()) {
+    const Node n = a.node();
+    if (n["file"].defined()) {
+      for (const char* k : {"times", "positions"})
+        if (n[k].defined()) n[k].Fail("is not used with a track `file`; give one or the other");
+    } else {
+      for (const char* k : {"times", "positions"})
+        if (!n[k].defined()) n[k].Fail("is required but missing (or give a track `file`)");
+    }
+  }
+  a.Visit(DoubleList("times", t.times)
+              .Check([](const Node& n, const std::vector<double>& v) {
+                if (v.size() < 2) n.Fail("a track needs at least two knots");
+                for (std::size_t k = 0; k < v.size(); ++k) {
+                  if (!std::isfinite(v[k])) n.at(k).FailGot("knot times must be finite");
+                  if (k > 0 && v[k] <= v[k - 1]) n.at(k).FailGot("knot times must increase strictly");
+                }
+              })
+              .Doc("knot times t_0 < t_1 < … [s], at least two")
+              .DefaultText("(required without `file`)"));
+  a.Visit(Pairs("positions", t.positions, "[north, east] pairs [m]")
+              .Then([&t](const Node& n) {
+                if (n.defined() && t.positions->size() != t.times->size())
+                  n.Fail(fmt::format("must have one [north, east] per knot time ({}, got {})", t.times->size(),
+                                     t.positions->size()));
+              })
+              .Doc("`[[north, east], …]` [m] at the knots; linear between them, held before the first and after "
+                   "the last")
+              .DefaultText("(required without `file`)"));
+}
+
 void Serialize(Archive& a, IntruderSpec& i) {
   a.Visit(NameKey(&i.name));
-  a.Visit(Pair("start", &i.start, "[north, east] [m]", true)
-              .Doc("position `[north, east]` [m] at t = 0")
-              .DefaultText("(required)"));
-  a.Visit(Pair("velocity", &i.velocity, "[v_north, v_east] [m/s]", true)
+  const bool scripted = i.scripted();
+  a.Visit(Pair("start", &i.start, "[north, east] [m]")
+              .EmitIf(!scripted)
+              .Doc("constant velocity: the position `[north, east]` [m] at t = 0")
+              .DefaultText("(required without `track`)"));
+  a.Visit(Pair("velocity", &i.velocity, "[v_north, v_east] [m/s]")
+              .EmitIf(!scripted)
               .Doc("constant velocity `[v_north, v_east]` [m/s]")
-              .DefaultText("(required)"));
+              .DefaultText("(required without `track`)"));
+  TrackSpec track{&i.track_times, &i.track_positions};
+  bool track_given = scripted;  // parsing: set by the Map; emitting: only a scripted track is written
+  a.Visit(Map("track", [&track](Archive& b) { Serialize(b, track); })
+              .Flow()
+              .Optional(&track_given)
+              .Doc("a scripted track instead of `start` and `velocity`")
+              .DefaultText("none"));
+  if (a.parsing()) {
+    const Node n = a.node();
+    if (n["track"].defined()) {
+      for (const char* k : {"start", "velocity"})
+        if (n[k].defined()) n[k].Fail("is not used with a scripted `track`; give one or the other");
+    } else {
+      for (const char* k : {"start", "velocity"})
+        if (!n[k].defined()) n[k].Fail("is required but missing (or give a scripted `track` instead)");
+    }
+  }
   a.Visit(Double("radius", &i.radius)
               .Positive("must be > 0 m")
               .Required()
@@ -304,7 +391,7 @@ void ParseFlightMission(const Node& root, Scenario& s) {
     const auto& in = m.intruders[i];
     const Node n = intruders.at(i);
     if (!seen.insert(in.name).second) n["name"].FailGot("is used twice (obstacle and intruder names must be unique)");
-    const double d = (start - guidance::Vec2(in.start[0], in.start[1])).norm() - in.radius - in.margin;
+    const double d = (start - IntruderOf(in).PositionAt(0.0)).norm() - in.radius - in.margin;
     if (d <= 0)
       n.Fail(fmt::format("its protected zone contains the start point [{}, {}] at t = 0", schema::Num(start.x()),
                          schema::Num(start.y())));

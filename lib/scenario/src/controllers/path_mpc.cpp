@@ -236,8 +236,7 @@ BuiltController BuildController(const PathMpcSpec& m, const Scenario& s) {
   p.keep_out_penalty = m.keep_out_penalty;
   for (const auto& r : BuildObstacles(s)) p.regions.push_back(r.region);
   for (const auto& i : fm.intruders)  // the margin folded into the protected-zone radius
-    p.intruders.push_back(guidance::Intruder::ConstantVelocity({i.start[0], i.start[1]}, {i.velocity[0], i.velocity[1]},
-                                                               0.0, i.radius + i.margin));
+    p.intruders.push_back(IntruderOf(i, i.margin));
   p.qp.max_iterations = m.qp.max_iterations;
   p.qp.primal_tolerance = m.qp.tolerance;
   p.initial_input = s.plant.initial_input;
