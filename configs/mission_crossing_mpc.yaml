@@ -43,6 +43,7 @@ controller:
     delta_r: {min: -0.436, max: 0.436, rate_max: 3.5}
   max_bank: 45
   max_roll_rate: 85.94
+  prediction_times: [8, 11]  # predicted paths kept for `uavmpc plot --top-view`
 mission:
   airspeed: 19
   wind: [0, 0]

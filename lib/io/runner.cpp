@@ -1,6 +1,7 @@
 #include "io/runner.hpp"
 
 #include "io/summary.hpp"
+#include "mission/path_mpc_loop.hpp"
 #include "scenario/build.hpp"
 #include "scenario/flight_mission.hpp"
 #include "scenario/loader.hpp"
@@ -30,7 +31,18 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
                                                   setup.measured, setup.names, setup.settings);
   const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
   out.summary_json = BuildSummary(s, out.result, prov);
-  if (s.flight_mission.enabled) out.geometry = MissionGeometryOf(s, out.result.trace);
+  if (s.flight_mission.enabled) {
+    out.geometry = MissionGeometryOf(s, out.result.trace);
+    // The path MPC's predicted paths at its `prediction_times`, for the top view.
+    if (const auto* loop = dynamic_cast<const mission::PathMpcLoopController*>(setup.controller.get()))
+      for (const auto& p : loop->predictions()) {
+        GeometryPrediction g;
+        g.t = p.t;
+        g.positions.north = p.north;
+        g.positions.east = p.east;
+        out.geometry->predictions.push_back(std::move(g));
+      }
+  }
   return out;
 }
 

@@ -16,6 +16,7 @@
 /// Both are allocation-free per sample. The tap sees the true state (ideal navigation, as the L1
 /// hook does); no estimator is involved.
 #include <memory>
+#include <vector>
 
 #include "control/path/path_mpc_controller.hpp"
 #include "guidance/path.hpp"
@@ -45,9 +46,19 @@ class PlantStateTap : public sim::SampleHook {
   guidance::PathTracker tracker_;
 };
 
+/// The path follower's predicted positions (north, east) at its keep-out samples, kept at one
+/// sample for the top view (io::GeometryPrediction).
+struct PredictedPath {
+  double t = 0.0;  ///< the sample time t_k at which it was computed [s]
+  std::vector<double> north, east;
+};
+
 class PathMpcLoopController final : public control::Controller {
  public:
-  PathMpcLoopController(std::unique_ptr<control::PathMpcController> inner, std::shared_ptr<PathStateBuffer> buffer);
+  /// record_times: times [s] (increasing) at whose nearest samples the predicted path is kept
+  /// (predictions()); only with keep-out regions (the prediction is made at the keep-out samples).
+  PathMpcLoopController(std::unique_ptr<control::PathMpcController> inner, std::shared_ptr<PathStateBuffer> buffer,
+                        std::vector<double> record_times = {});
   double sample_period() const override { return inner_->sample_period(); }
   Index num_inputs() const override { return inner_->num_inputs(); }
   Index num_outputs() const override { return inner_->num_outputs(); }
@@ -57,10 +68,17 @@ class PathMpcLoopController final : public control::Controller {
                      const Eigen::Ref<const Vector>& measured_disturbance) override;
   const control::StepInfo& last_step() const override { return inner_->last_step(); }
   const control::PathMpcController& path_mpc() const { return *inner_; }
+  /// The predicted paths kept so far (one per record time reached; preallocated, so Step does not
+  /// allocate).
+  std::vector<PredictedPath> predictions() const;
 
  private:
   std::unique_ptr<control::PathMpcController> inner_;
   std::shared_ptr<PathStateBuffer> buffer_;
+  std::vector<long> record_samples_;        // k of each record time, increasing
+  std::vector<PredictedPath> predictions_;  // preallocated, one per record sample
+  std::size_t recorded_ = 0;
+  long k_ = 0;
 };
 
 }  // namespace uavmpc::mission

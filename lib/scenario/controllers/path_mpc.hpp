@@ -37,9 +37,10 @@ struct PathMpcSpec {
   double max_bank = 45.0;                                        ///< |φ| ≤ φ_max [deg] (0: none)
   double max_roll_rate = 0.0;                                    ///< |p| ≤ p_max [deg/s] (0: none)
   std::vector<int> state_samples;                                ///< horizon samples of the φ, p rows (empty: default)
-  std::vector<int> keep_out_samples;  ///< horizon samples of the keep-out rows (empty: default)
-  double state_penalty = 1e6;         ///< ρ_x of the soft φ, p limits
-  double keep_out_penalty = 1e5;      ///< ρ_r of the soft keep-out rows
+  std::vector<int> keep_out_samples;     ///< horizon samples of the keep-out rows (empty: default)
+  double state_penalty = 1e6;            ///< ρ_x of the soft φ, p limits
+  double keep_out_penalty = 1e5;         ///< ρ_r of the soft keep-out rows
+  std::vector<double> prediction_times;  ///< [s]: predicted paths kept for the top view (sidecar)
   QpSpec qp;
 };
 

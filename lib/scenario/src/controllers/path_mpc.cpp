@@ -187,6 +187,17 @@ void Serialize(Archive& a, PathMpcSpec& m, const ControllerContext& c) {
   a.Visit(Double("keep_out_penalty", &m.keep_out_penalty)
               .Positive("must be > 0")
               .Doc("ρ_r [1/m]: exact penalty of the soft keep-out rows"));
+  a.Visit(DoubleList("prediction_times", &m.prediction_times)
+              .Check([](const Node& n, const std::vector<double>& v) {
+                for (std::size_t k = 0; k < v.size(); ++k) {
+                  if (!(std::isfinite(v[k]) && v[k] >= 0)) n.at(k).FailGot("prediction times must be >= 0 s");
+                  if (k > 0 && v[k] <= v[k - 1]) n.at(k).FailGot("prediction times must increase");
+                }
+              })
+              .EmitIf(!m.prediction_times.empty())
+              .Doc("times [s] at whose nearest samples the predicted path (at the keep-out samples) is written to "
+                   "the geometry sidecar, for `uavmpc plot --top-view`; needs keep-out regions")
+              .DefaultText("none"));
   a.Visit(Map("qp", [&](Archive& b) { Serialize(b, m.qp); }).Then([&m](const Node& n) {
     if (m.qp.fallback != control::QpFallback::kHold)
       n["fallback"].FailGot("the path MPC's fallback is 'hold' (no move) only");
@@ -249,7 +260,7 @@ BuiltController BuildController(const PathMpcSpec& m, const Scenario& s) {
   const Index north = BuildPlant(s).model.num_states();
   BuiltController built;
   built.hooks.push_back(std::make_shared<mission::PlantStateTap>(buffer, lateral.num_states(), north, path));
-  built.controller = std::make_unique<mission::PathMpcLoopController>(std::move(inner), buffer);
+  built.controller = std::make_unique<mission::PathMpcLoopController>(std::move(inner), buffer, m.prediction_times);
   return built;
 }
 
