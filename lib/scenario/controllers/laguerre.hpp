@@ -31,6 +31,7 @@ struct LaguerreSpec {
   int quadrature_intervals = 0;
 };
 
+void Serialize(schema::Archive& a, LaguerreSpec& spec, const ControllerContext& c);
 BuiltController BuildController(const LaguerreSpec& spec, const Scenario& s);
 const SignalLimitsMap* EnforcedLimits(const LaguerreSpec& spec);
 control::QpFallback FallbackPolicy(const LaguerreSpec& spec);

@@ -35,6 +35,8 @@ struct RhlqSpec : LqSpec {
   Matrix terminal_weight;         ///< S (na×na; empty: 0)
 };
 
+void Serialize(schema::Archive& a, LqrSpec& spec, const ControllerContext& c);
+void Serialize(schema::Archive& a, RhlqSpec& spec, const ControllerContext& c);
 BuiltController BuildController(const LqrSpec& spec, const Scenario& s);
 BuiltController BuildController(const RhlqSpec& spec, const Scenario& s);
 const SignalLimitsMap* EnforcedLimits(const LqSpec& spec);

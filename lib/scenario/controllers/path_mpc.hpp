@@ -44,6 +44,7 @@ struct PathMpcSpec {
   QpSpec qp;
 };
 
+void Serialize(schema::Archive& a, PathMpcSpec& spec, const ControllerContext& c);
 BuiltController BuildController(const PathMpcSpec& spec, const Scenario& s);
 const SignalLimitsMap* EnforcedLimits(const PathMpcSpec& spec);
 control::QpFallback FallbackPolicy(const PathMpcSpec& spec);

@@ -29,6 +29,7 @@ struct PidSpec {
   std::string discretisation = "tustin";       ///< tustin | backward_euler
 };
 
+void Serialize(schema::Archive& a, PidSpec& spec, const ControllerContext& c);
 BuiltController BuildController(const PidSpec& spec, const Scenario& s);
 const SignalLimitsMap* EnforcedLimits(const PidSpec& spec);
 control::QpFallback FallbackPolicy(const PidSpec& spec);

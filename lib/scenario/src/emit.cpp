@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "controllers/context.hpp"
 #include "flight_mission_schema.hpp"
 #include "loader_detail.hpp"
 #include "scenario/loader.hpp"
@@ -212,7 +213,7 @@ std::string ToYaml(const Scenario& s) {
   std::visit(
       [&](const auto& spec) {
         e << YAML::Key << "type" << YAML::Value << spec.kType;
-        detail::EmitController(e, spec, s);  // controllers/<type>.cpp
+        schema::EmitController(e, spec, s);  // its Serialize: controllers/<type>.cpp
       },
       s.controller);
   e << YAML::EndMap;

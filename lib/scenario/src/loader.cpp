@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "controllers/context.hpp"
 #include "core/error.hpp"
 #include "core/linalg.hpp"
 #include "flight_mission_schema.hpp"
@@ -280,7 +281,7 @@ bool ParseControllerOfType(const std::string& type, const Node& ctrl, Scenario& 
     using Spec = std::variant_alternative_t<I, ControllerSpec>;
     if (type != Spec::kType) return ParseControllerOfType<I + 1>(type, ctrl, s, root);
     Spec spec;
-    detail::ParseController(ctrl, spec, s, root);  // controllers/<type>.cpp
+    schema::ParseController(ctrl, spec, s, root);  // its Serialize: controllers/<type>.cpp
     s.controller = std::move(spec);
     return true;
   } else {

@@ -42,26 +42,6 @@ void EmitMatrix(YAML::Emitter& e, const Matrix& m);
 void EmitSquare(YAML::Emitter& e, const Matrix& m);  ///< a diagonal matrix as its diagonal
 void EmitModel(YAML::Emitter& e, const ModelSpec& m);
 
-// ---- the controller rows' parse and emit (controllers/<type>.cpp) ----
-
-/// Parses controller block c (its `type` already read) into spec; s holds everything parsed
-/// before the controller (plant, disturbances, references, simulation).
-void ParseController(const Node& c, DmcSpec& spec, const Scenario& s, const Node& root);
-void ParseController(const Node& c, LaguerreSpec& spec, const Scenario& s, const Node& root);
-void ParseController(const Node& c, MpcSpec& spec, const Scenario& s, const Node& root);
-void ParseController(const Node& c, LqrSpec& spec, const Scenario& s, const Node& root);
-void ParseController(const Node& c, RhlqSpec& spec, const Scenario& s, const Node& root);
-void ParseController(const Node& c, PidSpec& spec, const Scenario& s, const Node& root);
-void ParseController(const Node& c, PathMpcSpec& spec, const Scenario& s, const Node& root);
-/// The keys after `type` of the controller block.
-void EmitController(YAML::Emitter& e, const DmcSpec& spec, const Scenario& s);
-void EmitController(YAML::Emitter& e, const LaguerreSpec& spec, const Scenario& s);
-void EmitController(YAML::Emitter& e, const MpcSpec& spec, const Scenario& s);
-void EmitController(YAML::Emitter& e, const LqrSpec& spec, const Scenario& s);
-void EmitController(YAML::Emitter& e, const RhlqSpec& spec, const Scenario& s);
-void EmitController(YAML::Emitter& e, const PidSpec& spec, const Scenario& s);
-void EmitController(YAML::Emitter& e, const PathMpcSpec& spec, const Scenario& s);
-
 /// The filter of disturbance d as an ny-output model, its output placed at the output it enters
 /// (build.cpp).
 models::ContinuousLti PlacedDisturbanceFilter(const Scenario& s, const DisturbanceSpec& d);

@@ -4,6 +4,7 @@
 #include <functional>
 #include <stdexcept>
 #include <utility>
+#include <variant>
 
 #include "controllers/context.hpp"
 #include "flight_mission_schema.hpp"
@@ -27,65 +28,69 @@ Block Controller() {
           }};
 }
 
+/// controller.<type> for every alternative of the registry (controller_spec.hpp), in its order.
+template <std::size_t... I>
+std::vector<Block> ControllerBlocks(std::index_sequence<I...>) {
+  return {Controller<std::variant_alternative_t<I, ControllerSpec>>()...};
+}
+
 /// Every block with a generated table, and how to visit its keys with its defaults.
 const std::vector<Block>& Blocks() {
-  static const std::vector<Block> blocks = {
-      {"simulation",
-       [](Archive& a) {
-         SimulationSpec s;
-         schema::Serialize(a, s);
-       }},
-      Controller<DmcSpec>(),
-      Controller<LaguerreSpec>(),
-      Controller<MpcSpec>(),
-      Controller<LqrSpec>(),
-      Controller<RhlqSpec>(),
-      Controller<PidSpec>(),
-      Controller<PathMpcSpec>(),
-      {"estimator",
-       [](Archive& a) {
-         static const Scenario none;
-         EstimatorSpec est;
-         schema::Serialize(a, est, none);
-       }},
-      {"actuators",
-       [](Archive& a) {
-         static const Scenario none;
-         ActuatorSpec act;
-         schema::Serialize(a, act, "", none);
-       }},
-      {"sensors",
-       [](Archive& a) {
-         SensorSpec sn;
-         schema::Serialize(a, sn);
-       }},
-      {"turbulence",
-       [](Archive& a) {
-         static const Scenario none;
-         TurbulenceSpec t;
-         schema::Serialize(a, t, none);
-       }},
-      {"output",
-       [](Archive& a) {
-         OutputSpec o;
-         schema::Serialize(a, o, {});
-       }},
-      {"analysis",
-       [](Archive& a) {
-         AnalysisSpec an;
-         schema::Serialize(a, an, {});
-       }},
-      {"mission",
-       [](Archive& a) {
-         FlightMissionSpec m;
-         schema::Serialize(a, m, {});
-       }},
-      {"guidance",
-       [](Archive& a) {
-         GuidanceSpec g;
-         schema::Serialize(a, g);
-       }},
-  };
+  static const std::vector<Block> blocks = [] {
+    std::vector<Block> b = {
+        {"simulation",
+         [](Archive& a) {
+           SimulationSpec s;
+           schema::Serialize(a, s);
+         }},
+        {"estimator",
+         [](Archive& a) {
+           static const Scenario none;
+           EstimatorSpec est;
+           schema::Serialize(a, est, none);
+         }},
+        {"actuators",
+         [](Archive& a) {
+           static const Scenario none;
+           ActuatorSpec act;
+           schema::Serialize(a, act, "", none);
+         }},
+        {"sensors",
+         [](Archive& a) {
+           SensorSpec sn;
+           schema::Serialize(a, sn);
+         }},
+        {"turbulence",
+         [](Archive& a) {
+           static const Scenario none;
+           TurbulenceSpec t;
+           schema::Serialize(a, t, none);
+         }},
+        {"output",
+         [](Archive& a) {
+           OutputSpec o;
+           schema::Serialize(a, o, {});
+         }},
+        {"analysis",
+         [](Archive& a) {
+           AnalysisSpec an;
+           schema::Serialize(a, an, {});
+         }},
+        {"mission",
+         [](Archive& a) {
+           FlightMissionSpec m;
+           schema::Serialize(a, m, {});
+         }},
+        {"guidance",
+         [](Archive& a) {
+           GuidanceSpec g;
+           schema::Serialize(a, g);
+         }},
+    };
+    for (auto& c : ControllerBlocks(std::make_index_sequence<std::variant_size_v<ControllerSpec>>()))
+      b.push_back(std::move(c));
+    return b;
+  }();
   return blocks;
 }
 }  // namespace

@@ -18,13 +18,6 @@ struct ControllerContext {
   bool parsing() const { return root.defined(); }
 };
 
-/// The schemas of the types not declared in their public headers (controllers/<type>.cpp).
-void Serialize(schema::Archive& a, LaguerreSpec& spec, const ControllerContext& c);
-void Serialize(schema::Archive& a, LqrSpec& spec, const ControllerContext& c);
-void Serialize(schema::Archive& a, RhlqSpec& spec, const ControllerContext& c);
-void Serialize(schema::Archive& a, PidSpec& spec, const ControllerContext& c);
-void Serialize(schema::Archive& a, PathMpcSpec& spec, const ControllerContext& c);
-
 /// The context of s (root: undefined for emitting and documenting).
 ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root);
 

@@ -13,13 +13,6 @@
 #include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
-namespace detail {
-void ParseController(const Node& c, DmcSpec& spec, const Scenario& s, const Node& root) {
-  schema::ParseController(c, spec, s, root);
-}
-void EmitController(YAML::Emitter& e, const DmcSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
-}  // namespace detail
-
 void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
   using namespace schema;
   const Node block = a.node();

@@ -35,15 +35,6 @@ void CheckLaguerrePlant(const ControllerContext& c) {
 }
 }  // namespace
 
-namespace detail {
-void ParseController(const Node& c, LaguerreSpec& spec, const Scenario& s, const Node& root) {
-  schema::ParseController(c, spec, s, root);
-}
-void EmitController(YAML::Emitter& e, const LaguerreSpec& spec, const Scenario& s) {
-  schema::EmitController(e, spec, s);
-}
-}  // namespace detail
-
 void Serialize(Archive& a, LaguerreSpec& l, const ControllerContext& c) {
   using namespace schema;
   if (a.parsing()) CheckLaguerrePlant(c);

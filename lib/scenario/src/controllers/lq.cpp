@@ -65,17 +65,6 @@ void SerializeLq(Archive& a, LqSpec& l, const ControllerContext& c) {
 }
 }  // namespace
 
-namespace detail {
-void ParseController(const Node& c, LqrSpec& spec, const Scenario& s, const Node& root) {
-  schema::ParseController(c, spec, s, root);
-}
-void ParseController(const Node& c, RhlqSpec& spec, const Scenario& s, const Node& root) {
-  schema::ParseController(c, spec, s, root);
-}
-void EmitController(YAML::Emitter& e, const LqrSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
-void EmitController(YAML::Emitter& e, const RhlqSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
-}  // namespace detail
-
 void Serialize(Archive& a, LqrSpec& q, const ControllerContext& c) {
   using namespace schema;
   if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "lqr");

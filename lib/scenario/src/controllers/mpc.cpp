@@ -51,13 +51,6 @@ void CheckMpcPlant(const ControllerContext& c) {
 }
 }  // namespace
 
-namespace detail {
-void ParseController(const Node& c, MpcSpec& spec, const Scenario& s, const Node& root) {
-  schema::ParseController(c, spec, s, root);
-}
-void EmitController(YAML::Emitter& e, const MpcSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
-}  // namespace detail
-
 void Serialize(Archive& a, MpcSpec& m, const ControllerContext& c) {
   using namespace schema;
   if (a.parsing()) CheckMpcPlant(c);

@@ -82,15 +82,6 @@ void CheckPathMpcPlant(const ControllerContext& c) {
 }
 }  // namespace
 
-namespace detail {
-void ParseController(const Node& c, PathMpcSpec& spec, const Scenario& s, const Node& root) {
-  schema::ParseController(c, spec, s, root);
-}
-void EmitController(YAML::Emitter& e, const PathMpcSpec& spec, const Scenario& s) {
-  schema::EmitController(e, spec, s);
-}
-}  // namespace detail
-
 void Serialize(Archive& a, PathMpcSpec& m, const ControllerContext& c) {
   using namespace schema;
   if (a.parsing()) CheckPathMpcPlant(c);

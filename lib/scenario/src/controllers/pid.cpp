@@ -78,13 +78,6 @@ void Serialize(Archive& a, PidLoopSpec& L, LoopKind kind, const PidSpec& p, cons
 }
 }  // namespace
 
-namespace detail {
-void ParseController(const Node& c, PidSpec& spec, const Scenario& s, const Node& root) {
-  schema::ParseController(c, spec, s, root);
-}
-void EmitController(YAML::Emitter& e, const PidSpec& spec, const Scenario& s) { schema::EmitController(e, spec, s); }
-}  // namespace detail
-
 void Serialize(Archive& a, PidSpec& p, const ControllerContext& c) {
   using namespace schema;
   if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "pid");  // (both passes: a pure check)
