@@ -5,6 +5,12 @@
 
 namespace uavmpc::mission {
 
+void WritePathErrors(const guidance::TrackPoint& track, double psi, Eigen::Ref<Vector> out) {
+  out(0) = track.cross_track;
+  out(1) = guidance::WrapPi(psi - track.course);
+  out(2) = track.s;
+}
+
 L1GuidanceHook::L1GuidanceHook(guidance::Path path, const L1HookSettings& settings)
     : tracker_(std::move(path), settings.tracker), l1_(settings.l1), settings_(settings) {}
 
@@ -35,9 +41,7 @@ void L1GuidanceHook::OnSample(Index, double t, const Eigen::Ref<const Vector>& x
     last_ = l1_.Update(p, vg, track, dt);
   }
   reference.row(settings_.bank_output).setConstant(last_.bank / settings_.bank_scale);
-  out(0) = track.cross_track;
-  out(1) = guidance::WrapPi(psi - track.course);
-  out(2) = track.s;
+  WritePathErrors(track, psi, out);
   out(3) = last_.bank;
 }
 

@@ -44,6 +44,10 @@ struct L1HookSettings {
   guidance::TrackerOptions tracker;
 };
 
+/// The path-error columns both the L1 hook and the path MPC's state tap record, from the tracker's
+/// answer and the heading ψ [rad]: out(0) = e_y [m], out(1) = wrap(ψ − χ_p) [rad], out(2) = s [m].
+void WritePathErrors(const guidance::TrackPoint& track, double psi, Eigen::Ref<Vector> out);
+
 class L1GuidanceHook : public sim::SampleHook {
  public:
   L1GuidanceHook(guidance::Path path, const L1HookSettings& settings);

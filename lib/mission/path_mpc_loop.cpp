@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
-#include "guidance/kinematics.hpp"
+#include "mission/hooks.hpp"
 
 namespace uavmpc::mission {
 
@@ -35,9 +35,7 @@ void PlantStateTap::OnSample(Index, double, const Eigen::Ref<const Vector>& x, E
   buffer_->fresh = true;
   const double psi = x(north_index_ + 2);
   const guidance::TrackPoint track = tracker_.Update(guidance::Vec2(x(north_index_), x(north_index_ + 1)));
-  out(0) = track.cross_track;
-  out(1) = guidance::WrapPi(psi - track.course);
-  out(2) = track.s;
+  WritePathErrors(track, psi, out);
 }
 
 PathMpcLoopController::PathMpcLoopController(std::unique_ptr<control::PathMpcController> inner,

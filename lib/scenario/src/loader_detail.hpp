@@ -69,6 +69,9 @@ void EmitEstimator(YAML::Emitter& e, const Scenario& s);  ///< nothing without a
 bool ParseExtraComponent(const Node& n, const std::string& type, signals::SignalComponent& c,
                          std::vector<signals::SignalComponent>& extra);
 
+/// A data file named in the scenario at node n: a relative path is relative to the scenario file.
+std::string ScenarioRelativePath(const Node& n, const std::string& path);
+
 /// Reads a two-column (or named-column) CSV table t, value. Throws ScenarioError located at at.
 void ReadSignalTable(const Node& at, const std::string& path, const std::string& column, std::vector<double>& times,
                      std::vector<double>& values);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <initializer_list>
 #include <set>
 
 #include "flight_mission_schema.hpp"
@@ -155,6 +156,18 @@ void Serialize(Archive& a, ObstacleSpec& o) {
   }
 }
 
+/// Block n gives either `alternative` or all of `keys`, not both: "is not used with <what>; give one
+/// or the other" at a key given beside it, "is required but missing (or give <what> instead)" at a
+/// missing key.
+void KeysOrAlternative(const Node& n, std::initializer_list<const char*> keys, const char* alternative,
+                       const std::string& what) {
+  const bool alt = n[alternative].defined();
+  for (const char* k : keys) {
+    if (alt && n[k].defined()) n[k].Fail("is not used with " + what + "; give one or the other");
+    if (!alt && !n[k].defined()) n[k].Fail("is required but missing (or give " + what + " instead)");
+  }
+}
+
 /// An intruder's scripted track: {times: [t_0, …], positions: [[n, e], …]}.
 struct TrackSpec {
   std::vector<double>* times;
@@ -165,12 +178,7 @@ struct TrackSpec {
 /// columns `north` and `east` [m] (other columns ignored), then one row per knot (detail::ReadSignalTable's rules:
 /// increasing times, finite numbers, errors with the file's line). A relative path is relative to the scenario file.
 void ReadTrackFile(const Node& n, TrackSpec& t) {
-  std::string path = n.AsString();
-  if (!path.empty() && path[0] != '/') {
-    const std::string& scenario = n.file();
-    const auto slash = scenario.find_last_of('/');
-    if (slash != std::string::npos) path = scenario.substr(0, slash + 1) + path;
-  }
+  const std::string path = detail::ScenarioRelativePath(n, n.AsString());
   std::vector<double> times_e, north, east;
   detail::ReadSignalTable(n, path, "north", *t.times, north);
   detail::ReadSignalTable(n, path, "east", times_e, east);
@@ -191,16 +199,7 @@ void Serialize(Archive& a, TrackSpec& t) {
                    "named `north` and `east` [m]), one row per knot; relative to the scenario file (--print-config "
                    "writes the knots inline)")
               .DefaultText("none"));
-  if (a.parsing()) {
-    const Node n = a.node();
-    if (n["file"].defined()) {
-      for (const char* k : {"times", "positions"})
-        if (n[k].defined()) n[k].Fail("is not used with a track `file`; give one or the other");
-    } else {
-      for (const char* k : {"times", "positions"})
-        if (!n[k].defined()) n[k].Fail("is required but missing (or give a track `file`)");
-    }
-  }
+  if (a.parsing()) KeysOrAlternative(a.node(), {"times", "positions"}, "file", "a track `file`");
   a.Visit(DoubleList("times", t.times)
               .Check([](const Node& n, const std::vector<double>& v) {
                 if (v.size() < 2) n.Fail("a track needs at least two knots");
@@ -240,16 +239,7 @@ void Serialize(Archive& a, IntruderSpec& i) {
               .Optional(&track_given)
               .Doc("a scripted track instead of `start` and `velocity`")
               .DefaultText("none"));
-  if (a.parsing()) {
-    const Node n = a.node();
-    if (n["track"].defined()) {
-      for (const char* k : {"start", "velocity"})
-        if (n[k].defined()) n[k].Fail("is not used with a scripted `track`; give one or the other");
-    } else {
-      for (const char* k : {"start", "velocity"})
-        if (!n[k].defined()) n[k].Fail("is required but missing (or give a scripted `track` instead)");
-    }
-  }
+  if (a.parsing()) KeysOrAlternative(a.node(), {"start", "velocity"}, "track", "a scripted `track`");
   a.Visit(Double("radius", &i.radius)
               .Positive("must be > 0 m")
               .Required()

@@ -60,6 +60,13 @@ bool ToNumber(const std::string& s, double& v) {
 }
 }  // namespace
 
+std::string ScenarioRelativePath(const Node& n, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const std::string& scenario = n.file();
+  const auto slash = scenario.find_last_of('/');
+  return slash == std::string::npos ? path : scenario.substr(0, slash + 1) + path;
+}
+
 void ReadSignalTable(const Node& at, const std::string& path, const std::string& column, std::vector<double>& times,
                      std::vector<double>& values) {
   std::ifstream in(path);
@@ -177,13 +184,8 @@ bool ParseExtraComponent(const Node& n, const std::string& type, signals::Signal
     n.CheckKeys({"type", "file", "column"});
     c.kind = K::kTable;
     const Node file = n.Required("file");
-    std::string path = file.AsString();
-    c.source = path;
-    if (!path.empty() && path[0] != '/') {  // relative to the scenario file
-      const std::string& scen = n.file();
-      const auto slash = scen.find_last_of('/');
-      if (slash != std::string::npos) path = scen.substr(0, slash + 1) + path;
-    }
+    c.source = file.AsString();
+    const std::string path = ScenarioRelativePath(file, c.source);
     const Node col = n["column"];
     c.column = col.defined() ? col.AsString() : "";
     ReadSignalTable(file, path, c.column, c.times, c.values);

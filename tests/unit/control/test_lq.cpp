@@ -39,8 +39,6 @@ Matrix TrackingQ(const lq::TrackingModel& t) {
   return Q;
 }
 
-double Norm2(const Matrix& M) { return linalg::Norm2(M); }
-
 }  // namespace
 
 TEST_CASE("LQR of the double integrator: K = (1, sqrt 3), residual 0, stable", "[lq]") {
@@ -90,7 +88,7 @@ TEST_CASE("Riccati ODE: the steady state equals the CARE solution", "[lq]") {
   const auto P = lq::IntegrateRiccati(t.A, t.B, Q, R, S, {40.0}, lq::RiccatiIntegratorSettings());
   CHECK((P[0] - care.X).norm() <= 1e-8 * care.X.norm());
   const auto d = lq::DesignRhlq(t, Q, R, S, 40.0, lq::RhlqMode::kReceding);
-  CHECK(Norm2(d.F0 - care.K) <= 1e-8 * Norm2(care.K));
+  CHECK(linalg::Norm2(d.F0 - care.K) <= 1e-8 * linalg::Norm2(care.K));
 }
 
 TEST_CASE("Scalar Riccati ODE against the closed-form tanh/coth solution", "[lq]") {
@@ -129,7 +127,7 @@ TEST_CASE("Receding-horizon LQ: F(0, T_p) tends to K_lqr monotonically as T_p gr
     INFO("T_p = " << horizons[i]);
     CHECK(err[i] < err[i - 1]);
   }
-  CHECK(err.back() < 1e-5 * Norm2(care.K));
+  CHECK(err.back() < 1e-5 * linalg::Norm2(care.K));
   // With S = 0, P(τ) increases to X in the Loewner order: X − P(τ) ≥ 0 and ‖X − P(τ)‖_F decreases.
   const auto P = lq::IntegrateRiccati(t.A, t.B, Q, R, S, horizons, lq::RiccatiIntegratorSettings());
   double last = 1e300;

@@ -22,12 +22,6 @@ namespace {
 using schema::Archive;
 using schema::Node;
 
-int StateIndex(const Scenario& s, const std::string& name) {
-  for (std::size_t i = 0; i < s.plant.states.size(); ++i)
-    if (s.plant.states[i].name == name) return static_cast<int>(i);
-  return -1;
-}
-
 /// A state-name key (bank_state, roll_rate_state, sideslip_state).
 schema::Key StateName(const char* name, std::string* field, const ControllerContext& c, bool required,
                       std::string meaning) {
@@ -204,9 +198,9 @@ BuiltController BuildController(const PathMpcSpec& m, const Scenario& s) {
   p.sample_period = s.simulation.sample_time;
   p.airspeed = fm.airspeed;
   p.gravity = mission::kGravity;
-  p.bank_state = StateIndex(s, m.bank_state);
-  p.roll_rate_state = m.roll_rate_state.empty() ? -1 : StateIndex(s, m.roll_rate_state);
-  p.sideslip_state = m.sideslip_state.empty() ? -1 : StateIndex(s, m.sideslip_state);
+  p.bank_state = detail::SignalIndex(s.plant.states, m.bank_state);
+  p.roll_rate_state = m.roll_rate_state.empty() ? -1 : detail::SignalIndex(s.plant.states, m.roll_rate_state);
+  p.sideslip_state = m.sideslip_state.empty() ? -1 : detail::SignalIndex(s.plant.states, m.sideslip_state);
   p.design.prediction_horizon = m.prediction_horizon;
   if (m.move_blocks.empty())
     p.design.control_horizon = m.control_horizon;
