@@ -1,11 +1,69 @@
 #include "mission/flight_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include "core/error.hpp"
+#include "models/discretize.hpp"
 
 namespace uavmpc::mission {
+
+namespace {
+
+/// FlightPlant::MakeStepPropagator: x = [x_lat (nl); n; e; ψ].
+class FlightPropagator final : public sim::StepPropagator {
+ public:
+  FlightPropagator(const FlightPlant& plant, double max_step)
+      : plant_(plant),
+        zoh_(plant.lateral_model()),
+        nl_(plant.lateral_model().num_states()),
+        max_step_(max_step > 0.0 ? max_step : FlightPlant::kDefaultZohStep),
+        half_(nl_),
+        end_(nl_) {}
+
+  void Advance(double, double h, const Eigen::Ref<const Vector>& w, Eigen::Ref<Vector> x) override {
+    const FlightParameters& p = plant_.parameters();
+    const double V = p.airspeed, gv = p.gravity / p.airspeed;
+    const long m = std::max(1L, static_cast<long>(std::ceil(h / max_step_ - 1e-9)));
+    const double s = h / static_cast<double>(m);
+    const models::DiscreteLti& full = zoh_.At(s);
+    const models::DiscreteLti& half = zoh_.At(0.5 * s);
+    double turn0 = gv * std::tan(plant_.Bank(x, w));
+    for (long i = 0; i < m; ++i) {
+      half_.noalias() = half.Phi * x.head(nl_);  // the exact lateral solution at t0 + s/2 and t0 + s
+      half_.noalias() += half.Gamma * w;
+      end_.noalias() = full.Phi * x.head(nl_);
+      end_.noalias() += full.Gamma * w;
+      x.head(nl_) = half_;
+      const double turn_half = gv * std::tan(plant_.Bank(x, w));
+      x.head(nl_) = end_;
+      const double turn1 = gv * std::tan(plant_.Bank(x, w));
+      // RK4 on ψ̇ = ω(t), ṅ = V cos ψ + w_N, ė = V sin ψ + w_E with ω(t) = (g/V) tan φ(t) known.
+      const double psi0 = x(nl_ + 2);
+      const double psi2 = psi0 + 0.5 * s * turn0, psi3 = psi0 + 0.5 * s * turn_half, psi4 = psi0 + s * turn_half;
+      x(nl_) += s / 6.0 * V * (std::cos(psi0) + 2.0 * std::cos(psi2) + 2.0 * std::cos(psi3) + std::cos(psi4)) +
+                s * p.wind_north;
+      x(nl_ + 1) += s / 6.0 * V * (std::sin(psi0) + 2.0 * std::sin(psi2) + 2.0 * std::sin(psi3) + std::sin(psi4)) +
+                    s * p.wind_east;
+      x(nl_ + 2) = psi0 + s / 6.0 * (turn0 + 4.0 * turn_half + turn1);
+      turn0 = turn1;
+    }
+    steps_ += m;
+  }
+  long steps() const override { return steps_; }
+  long exponentials() const override { return zoh_.computed(); }
+
+ private:
+  const FlightPlant& plant_;
+  models::ZohCache zoh_;
+  Index nl_;
+  double max_step_;
+  Vector half_, end_;  ///< x_lat(t0 + s/2), x_lat(t0 + s)
+  long steps_ = 0;
+};
+
+}  // namespace
 
 FlightPlant::FlightPlant(models::ContinuousLti lateral, Index num_control_inputs, BankSource bank,
                          const FlightParameters& parameters)
@@ -66,6 +124,10 @@ void FlightPlant::Jacobian(double, const Eigen::Ref<const Vector>& x, const Eige
   const double sigma = p.gravity / p.airspeed / (c * c);  // d/dφ (g/V) tan φ = (g/V) sec² φ
   dfdx.row(nl_ + 2).head(nl_) = sigma * bank_row_x_.transpose();
   dfdw.row(nl_ + 2) = sigma * bank_row_w_.transpose();
+}
+
+std::unique_ptr<sim::StepPropagator> FlightPlant::MakeStepPropagator(double max_step) const {
+  return std::make_unique<FlightPropagator>(*this, max_step);
 }
 
 void FlightPlant::Record(double, const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>&,

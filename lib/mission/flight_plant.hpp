@@ -68,6 +68,14 @@ class FlightPlant : public sim::Plant {
   void Jacobian(double t, const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& w, Eigen::Ref<Matrix> dfdx,
                 Eigen::Ref<Matrix> dfdw) const override;
 
+  /// Integrator method `zoh`: the lateral states exact (x_lat(t + s) = Φ(s) x_lat + Γ(s) w,
+  /// models::ZohCache), n, e, ψ by classical RK4 (Butcher 2008, §2.3) on sub-steps s ≤ max_step
+  /// (0: kDefaultZohStep) of each interval, its stages fed the exact bank φ(t0), φ(t0 + s/2),
+  /// φ(t0 + s) — so ψ is Simpson's rule on (g/V) tan φ and the global error is O(s⁴)
+  /// (docs/simulator.md, "Exact propagation", for the measured accuracy).
+  std::unique_ptr<sim::StepPropagator> MakeStepPropagator(double max_step) const override;
+  static constexpr double kDefaultZohStep = 0.005;  ///< [s]
+
   std::vector<std::string> recorded_names() const override { return {"north", "east", "heading", "course"}; }
   void Record(double t, const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& w,
               Eigen::Ref<Vector> out) const override;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/linalg.hpp"
@@ -27,6 +28,34 @@ DiscreteLti DiscretizeZoh(const ContinuousLti& model, double time_step) {
   d.Phi = E.topLeftCorner(n, n);
   d.Gamma = E.topRightCorner(n, m);
   return d;
+}
+
+ZohCache::ZohCache(ContinuousLti model, std::size_t capacity)
+    : model_(std::move(model)), capacity_(capacity), scratch_(model_.num_states()) {
+  UAVMPC_DEMAND(capacity_ >= 1, "capacity must be >= 1");
+  entries_.reserve(capacity_);
+}
+
+const DiscreteLti& ZohCache::At(double h) {
+  UAVMPC_DEMAND(std::isfinite(h) && h > 0.0, "the interval length must be > 0");
+  for (const DiscreteLti& e : entries_)
+    if (std::abs(e.time_step - h) <= kSameLength) return e;
+  ++computed_;
+  if (entries_.size() < capacity_) {
+    entries_.push_back(DiscretizeZoh(model_, h));
+    return entries_.back();
+  }
+  DiscreteLti& slot = entries_[next_];
+  next_ = (next_ + 1) % capacity_;
+  slot = DiscretizeZoh(model_, h);
+  return slot;
+}
+
+void ZohCache::Advance(double h, const Eigen::Ref<const Vector>& w, Eigen::Ref<Vector> x) {
+  const DiscreteLti& d = At(h);
+  scratch_.noalias() = d.Phi * x;  // x(t + h) = Φ(h) x(t) + Γ(h) w
+  scratch_.noalias() += d.Gamma * w;
+  x = scratch_;
 }
 
 std::vector<Matrix> StepResponseCoefficients(const ContinuousLti& model, double time_step, int count,

@@ -1,5 +1,6 @@
 #pragma once
 /// Zero-order-hold discretisation and step-response coefficients.
+#include <cstddef>
 #include <vector>
 
 #include "models/continuous_lti.hpp"
@@ -15,6 +16,34 @@ struct DiscreteLti {
 /// Exact ZOH by the block matrix exponential (Van Loan 1978):
 ///   exp([A B; 0 0]·Δt) = [Φ Γ; 0 I],  Φ = e^{AΔt},  Γ = ∫_0^Δt e^{Aτ} dτ B.
 DiscreteLti DiscretizeZoh(const ContinuousLti& model, double time_step);
+
+/// Φ(h), Γ(h) of DiscretizeZoh for the few distinct interval lengths h of a simulation (the sample
+/// period, its dense-output and disturbance sub-intervals, the pieces cut by dead times): each is
+/// computed on first use and kept, so a lookup of a known length does not allocate. A length within
+/// kSameLength = 1e-11 s of a cached one reuses it: the simulator's instants are rounded to 1e-12 s
+/// and an interval t_b − t_a near t = 600 s is off by ulps of t (1e-13 s each), which must not
+/// make a new exponential per sample; the state error is then at most 1e-11 s·|ẋ| per interval.
+/// Past `capacity` lengths the oldest entry is replaced.
+/// n = model states, m = model inputs: Φ n×n, Γ n×m.
+class ZohCache {
+ public:
+  static constexpr double kSameLength = 1e-11;  ///< [s]
+  explicit ZohCache(ContinuousLti model, std::size_t capacity = 32);
+  /// The discretisation for h > 0 (InvalidArgument otherwise).
+  const DiscreteLti& At(double h);
+  /// x ← Φ(h) x + Γ(h) w, x (n), w (m): the exact solution of ẋ = A x + B w with w held over h.
+  void Advance(double h, const Eigen::Ref<const Vector>& w, Eigen::Ref<Vector> x);
+  std::size_t size() const { return entries_.size(); }
+  long computed() const { return computed_; }  ///< matrix exponentials evaluated so far
+  const ContinuousLti& model() const { return model_; }
+
+ private:
+  ContinuousLti model_;
+  std::size_t capacity_, next_ = 0;
+  std::vector<DiscreteLti> entries_;
+  Vector scratch_;
+  long computed_ = 0;
+};
 
 /// Unit-step-response coefficients of a continuous model with per-input dead times θ_j ≥ 0,
 /// sampled at t = kΔt, k = 1..N (S_0 dropped, as in the legacy MPC Toolbox):

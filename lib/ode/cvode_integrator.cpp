@@ -74,6 +74,8 @@ const char* ToString(Method m) {
       return "bdf";
     case Method::kAdams:
       return "adams";
+    case Method::kZoh:
+      return "zoh";
   }
   return "unknown";
 }
@@ -86,8 +88,8 @@ void Validate(const IntegratorSettings& settings) {
     }
     problems += sentence;
   };
-  if (settings.method != Method::kBdf && settings.method != Method::kAdams) {
-    add("method must be bdf or adams.");
+  if (settings.method != Method::kBdf && settings.method != Method::kAdams && settings.method != Method::kZoh) {
+    add("method must be bdf, adams or zoh.");
   }
   if (!(std::isfinite(settings.relative_tolerance) && settings.relative_tolerance > 0.0)) {
     add("relative_tolerance must be > 0 and finite, got " + FormatDouble(settings.relative_tolerance) + ".");
@@ -497,6 +499,8 @@ struct CvodeIntegrator::Impl {
 
 CvodeIntegrator::CvodeIntegrator(OdeSystem& system, const IntegratorSettings& settings) {
   Validate(settings);
+  if (settings.method == Method::kZoh)
+    throw InvalidArgument("CvodeIntegrator: method zoh is the simulator's own propagation, not a CVODE method");
   impl_ = std::make_unique<Impl>(system, settings);
   impl_->Allocate();
 }

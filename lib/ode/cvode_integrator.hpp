@@ -22,10 +22,13 @@ namespace uavmpc::ode {
 /// Linear multistep family. kBdf: variable-order BDF (orders 1–5) with Newton iteration and a dense
 /// direct linear solver (analytic Jacobian if the system provides one, else difference quotients);
 /// for stiff problems. kAdams: Adams–Moulton (orders 1–12) with fixed-point iteration, no Jacobian;
-/// for non-stiff problems.
-enum class Method { kBdf, kAdams };
+/// for non-stiff problems. kZoh is not a CVODE method: it names the simulator's own exact
+/// zero-order-hold propagation of plants that provide one (sim::StepPropagator, docs/simulator.md);
+/// the settings carry it so that a scenario chooses it where it chooses bdf or adams, and
+/// CvodeIntegrator rejects it.
+enum class Method { kBdf, kAdams, kZoh };
 
-/// "bdf" or "adams" ("unknown" for a value outside the enumeration).
+/// "bdf", "adams" or "zoh" ("unknown" for a value outside the enumeration).
 const char* ToString(Method m);
 
 struct IntegratorSettings {
@@ -55,6 +58,8 @@ struct IntegratorStats {
   long reinitialisations = 0;               ///< CVodeReInit calls: every Reset after the first, direction
                                             ///< reversals, restarts after a sub-roundoff interval
   double last_step_size = 0.0;              ///< signed: negative when integrating backwards
+  long exponentials = 0;                    ///< method zoh (the simulator's propagator): matrix
+                                            ///< exponentials evaluated; CVODE: 0
 };
 
 /// ẋ = f(t, x), x ∈ R^n. Implemented by the plant (and later the Riccati ODE).
@@ -81,7 +86,7 @@ class OdeSystem {
 
 class CvodeIntegrator {
  public:
-  /// Validates settings (InvalidArgument) and allocates all CVODE memory for system.dimension()
+  /// Validates settings (InvalidArgument, also for Method::kZoh) and allocates all CVODE memory for system.dimension()
   /// states. The system must outlive the integrator.
   CvodeIntegrator(OdeSystem& system, const IntegratorSettings& settings);
   ~CvodeIntegrator();

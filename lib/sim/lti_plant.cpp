@@ -1,8 +1,27 @@
 #include "sim/lti_plant.hpp"
 
 #include "core/error.hpp"
+#include "models/discretize.hpp"
 
 namespace uavmpc::sim {
+namespace {
+
+class ExactLtiPropagator final : public StepPropagator {
+ public:
+  explicit ExactLtiPropagator(const models::ContinuousLti& model) : zoh_(model) {}
+  void Advance(double, double h, const Eigen::Ref<const Vector>& w, Eigen::Ref<Vector> x) override {
+    zoh_.Advance(h, w, x);
+    ++steps_;
+  }
+  long steps() const override { return steps_; }
+  long exponentials() const override { return zoh_.computed(); }
+
+ private:
+  models::ZohCache zoh_;
+  long steps_ = 0;
+};
+
+}  // namespace
 
 LtiPlant::LtiPlant(models::ContinuousLti model, Index num_control_inputs)
     : model_(std::move(model)), nu_(num_control_inputs) {
@@ -25,6 +44,10 @@ void LtiPlant::Jacobian(double, const Eigen::Ref<const Vector>&, const Eigen::Re
                         Eigen::Ref<Matrix> dfdx, Eigen::Ref<Matrix> dfdw) const {
   dfdx = model_.A();
   dfdw = model_.B();
+}
+
+std::unique_ptr<StepPropagator> LtiPlant::MakeStepPropagator(double) const {
+  return std::make_unique<ExactLtiPropagator>(model_);
 }
 
 }  // namespace uavmpc::sim

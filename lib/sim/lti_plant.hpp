@@ -29,6 +29,8 @@ class LtiPlant final : public Plant {
   void Jacobian(double t, const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& w, Eigen::Ref<Matrix> dfdx,
                 Eigen::Ref<Matrix> dfdw) const override;
   const models::ContinuousLti* linear_model() const override { return &model_; }
+  /// Exact: x(t + h) = Φ(h) x + Γ(h) w (models::ZohCache); max_step is not used.
+  std::unique_ptr<StepPropagator> MakeStepPropagator(double max_step) const override;
 
  private:
   models::ContinuousLti model_;

@@ -16,6 +16,7 @@
 /// Rules for implementers: the callbacks are const, allocation-free and called many times per
 /// sample (CVODE's right-hand side); they may throw (the integrator rethrows); a non-finite
 /// derivative makes CVODE retry with a smaller step.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,22 @@
 #include "models/continuous_lti.hpp"
 
 namespace uavmpc::sim {
+
+/// A plant's own propagation over an interval on which its input w is held: what the simulator
+/// uses instead of CVODE with the integrator method `zoh` (ode::Method::kZoh; docs/simulator.md).
+/// LtiPlant: x(t + h) = Φ(h) x + Γ(h) w, exact (Van Loan); the mission plant: its lateral part
+/// exact, the kinematics by classical RK4 on that exact solution (mission/flight_plant.hpp).
+/// Advance allocates only the first time it meets an interval length (models::ZohCache).
+class StepPropagator {
+ public:
+  virtual ~StepPropagator() = default;
+  /// x (nx) ← x(t + h) for ẋ = f(t, x, w) with w (nu + nd) held over [t, t + h], h > 0.
+  virtual void Advance(double t, double h, const Eigen::Ref<const Vector>& w, Eigen::Ref<Vector> x) = 0;
+  /// Propagation steps taken (RK4 sub-steps, or exact steps) since construction.
+  virtual long steps() const = 0;
+  /// Matrix exponentials evaluated since construction (one per distinct interval length).
+  virtual long exponentials() const = 0;
+};
 
 class Plant {
  public:
@@ -51,6 +68,14 @@ class Plant {
   /// The plant as an LTI model when it is one (nullptr otherwise): what design-time tools
   /// (analysis, the Kalman filter's model) may use instead of f and g.
   virtual const models::ContinuousLti* linear_model() const { return nullptr; }
+
+  /// The plant's own propagator for the integrator method `zoh`, or nullptr when it has none (the
+  /// simulator then refuses that method). max_step [s]: the largest sub-step a propagator that is
+  /// not exact may take (0: its own default); an exact one ignores it.
+  virtual std::unique_ptr<StepPropagator> MakeStepPropagator(double max_step) const {
+    (void)max_step;
+    return nullptr;
+  }
 
   /// Extra signals the plant records in every trace row, after the simulator's own columns
   /// (e.g. north, east, heading, course of a mission plant). Names are trace column names.

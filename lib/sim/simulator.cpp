@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "actuator_bank.hpp"
 #include "core/error.hpp"
@@ -78,7 +79,9 @@ class ClosedLoop {
         actuators_(setup.actuators, nu_),
         sensors_(settings.sensors, settings.seed),
         ode_(plant_, actuators_),
-        integrator_(ode_, settings.integrator),
+        zoh_(settings.integrator.method == ode::Method::kZoh),
+        propagator_(zoh_ ? plant_.MakeStepPropagator(settings.integrator.max_step_size) : nullptr),
+
         dense_(result_.dense, settings.dense_subdivisions, K_, model_states_, nu_, ny_),
         z_(nx_ + actuators_.num_states()),
         u_prev_(setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_)),
@@ -98,7 +101,14 @@ class ClosedLoop {
     actuators_.Initialize(u_prev_, z_.tail(actuators_.num_states()));
     if (settings.estimator) settings.estimator->Reset();
     for (const auto& hook : settings.hooks) hook->Reset();
-    integrator_.Reset(0.0, z_);
+    if (zoh_) {
+      UAVMPC_DEMAND(propagator_ != nullptr, "integrator method zoh needs a plant with its own propagator");
+      UAVMPC_DEMAND(actuators_.num_states() == 0,
+                    "integrator method zoh needs actuators without a state (no rate limit, no servo lag)");
+    } else {
+      integrator_.emplace(ode_, settings.integrator);
+      integrator_->Reset(0.0, z_);
+    }
   }
 
   Index num_samples() const { return K_; }
@@ -189,10 +199,45 @@ class ClosedLoop {
     }
   }
 
+  void Integrate(Index k) {
+    if (zoh_)
+      Propagate(k);
+    else
+      IntegrateCvode(k);
+  }
+
+  /// z over [t_k, t_{k+1}] with the plant's own propagator (method zoh): one Advance per piece
+  /// between consecutive switching instants of the input, split at the dense-output points. No
+  /// actuator states here (checked at construction): a position limit only clips the held input.
+  void Propagate(Index k) {
+    const double tnext = SampleTime(k + 1, dt_);
+    schedule_.SwitchingInstants(tk_, tnext, events_);
+    Vector& w = ode_.input();
+    double tstart = tk_;
+    int sub = 1;
+    for (double te : events_) {
+      if (!Before(tstart, te)) continue;
+      schedule_.Held(k, tstart, te, w);
+      weff_ = w;
+      actuators_.Substitute(nullptr, weff_);
+      for (; sub < dense_.subdivisions() && !Before(te, dense_.Time(tk_, tnext, sub)); ++sub) {
+        const double tp = dense_.Time(tk_, tnext, sub);
+        if (Before(tstart, tp)) {
+          propagator_->Advance(tstart, tp - tstart, weff_, z_);
+          tstart = tp;
+        }
+        plant_.Output(tp, z_, weff_, y_dense_);
+        dense_.Add(tp, y_dense_, z_, weff_);
+      }
+      if (Before(tstart, te)) propagator_->Advance(tstart, te - tstart, weff_, z_);
+      tstart = te;
+    }
+  }
+
   /// z over [t_k, t_{k+1}]: one CVODE piece between consecutive switching instants of the input
   /// and of the actuator modes (no re-initialisation inside a piece), the interior dense points
   /// from CVODE's interpolant on the way.
-  void Integrate(Index k) {
+  void IntegrateCvode(Index k) {
     const double tnext = SampleTime(k + 1, dt_);
     schedule_.SwitchingInstants(tk_, tnext, events_);
     Vector& w = ode_.input();
@@ -209,15 +254,15 @@ class ClosedLoop {
           tstart = tend;
           continue;
         }
-        integrator_.Reset(tstart, z_);
+        integrator_->Reset(tstart, z_);
         for (; sub < dense_.subdivisions() && !Before(tend, dense_.Time(tk_, tnext, sub)); ++sub) {
           const double tp = dense_.Time(tk_, tnext, sub);
-          const Vector& zp = Before(tstart, tp) ? integrator_.Interpolate(std::min(tp, tend), tend) : z_;
+          const Vector& zp = Before(tstart, tp) ? integrator_->Interpolate(std::min(tp, tend), tend) : z_;
           actuators_.Applied(w, zp.tail(na), weff_);
           plant_.Output(tp, zp.head(nx_), weff_, y_dense_);
           dense_.Add(tp, y_dense_, zp, weff_);
         }
-        z_ = integrator_.AdvanceTo(tend);
+        z_ = integrator_->AdvanceTo(tend);
         if (na > 0) actuators_.Snap(tend, w, a());
         tstart = Before(tend, te) ? tend : te;
       }
@@ -226,7 +271,12 @@ class ClosedLoop {
 
   SimulationResult Finish() {
     UAVMPC_DEMAND(dense_.complete(), "internal: dense record size");
-    result_.stats.integrator = integrator_.stats();
+    if (zoh_) {
+      result_.stats.integrator.steps = propagator_->steps();
+      result_.stats.integrator.exponentials = propagator_->exponentials();
+    } else {
+      result_.stats.integrator = integrator_->stats();
+    }
     return std::move(result_);
   }
 
@@ -248,7 +298,9 @@ class ClosedLoop {
   detail::ActuatorBank actuators_;
   detail::SensorBank sensors_;
   detail::PlantOde ode_;
-  ode::CvodeIntegrator integrator_;
+  const bool zoh_;                                  ///< integrator method zoh: the plant's propagator
+  std::unique_ptr<StepPropagator> propagator_;      ///< with zoh_
+  std::optional<ode::CvodeIntegrator> integrator_;  ///< without zoh_
   SimulationResult result_;
   detail::DenseRecorder dense_;
   Vector z_;  ///< [x; a]

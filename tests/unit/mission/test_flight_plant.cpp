@@ -138,3 +138,57 @@ TEST_CASE("Mission plant: invalid parameters are rejected", "[mission]") {
   CHECK_THROWS_AS(FlightPlant(RollModel(), 1, BankSource{BankSource::Kind::kOutput, 1, 1.0}, FlightParameters{}),
                   InvalidArgument);
 }
+
+TEST_CASE("Mission plant, method zoh: a constant-bank half circle, the error O(s^4)", "[mission]") {
+  // Constant bank: φ stays exact and ω = (g/V) tan φ is constant, so ψ is exact and only n, e carry
+  // the RK4 (here Simpson) error. Half a period (a full one would hide it: Simpson's rule is
+  // spectrally accurate on a whole period): from (0, 0) heading north to (0, 2R) heading south,
+  // drifted by w·T/2 in the wind (2, −1) m/s.
+  const double v = 19.0, bank = 40.0 * kDeg;
+  const FlightPlant plant(RollModel(), 1, BankSource{BankSource::Kind::kState, 1, 1.0}, FlightParameters{v, 2.0, -1.0});
+  const double omega = kG / v * std::tan(bank), half_period = kPi / omega, radius = v / omega;
+  const int samples = 50;
+  const double h = half_period / samples;
+  double previous = 0.0;
+  for (const double step : {h / 2, h / 4, h / 8}) {
+    auto propagator = plant.MakeStepPropagator(step);
+    Vector x = Vector::Zero(5);
+    x(1) = bank;
+    for (int k = 0; k < samples; ++k) propagator->Advance(k * h, h, Vector::Zero(1), x);
+    const double error = std::hypot(x(2) - 2.0 * half_period, x(3) - (2.0 * radius - 1.0 * half_period));
+    CHECK(x(4) == Approx(kPi).epsilon(1e-12));
+    CHECK(x(1) == Approx(bank).epsilon(1e-12));
+    CHECK(error < 1e-6 * radius);
+    if (previous > 0.0) CHECK(previous / error == Approx(16.0).epsilon(0.05));  // fourth order
+    previous = error;
+    CAPTURE(step, error);
+  }
+}
+
+TEST_CASE("Mission plant, method zoh: agrees with CVODE on a rolling manoeuvre to 1e-9", "[mission]") {
+  // p, φ respond to an aileron doublet (the lateral part exact), ψ, n, e by RK4 sub-steps of 5 ms.
+  const double v = 19.0, dt = 0.02;
+  const FlightPlant plant(RollModel(), 1, BankSource{BankSource::Kind::kState, 1, 1.0}, FlightParameters{v, 1.0, 0.5});
+  auto propagator = plant.MakeStepPropagator(0.0);  // default sub-step
+  mission_test::HeldInputOde ode(plant, Vector::Zero(1));
+  ode::IntegratorSettings tight = Tight();
+  tight.relative_tolerance = 1e-13;
+  tight.absolute_tolerance = 1e-13;
+  ode::CvodeIntegrator integrator(ode, tight);
+  Vector x = Vector::Zero(5), z = x;
+  double worst = 0.0, max_bank = 0.0;
+  for (int k = 0; k < 500; ++k) {  // 10 s
+    const double t = k * dt;
+    ode.input()(0) = (t < 1.0 ? -0.3 : t < 2.0 ? 0.3 : 0.0) + 0.02 * std::sin(3.0 * t);
+    integrator.Reset(t, z);
+    z = integrator.AdvanceTo(t + dt);
+    propagator->Advance(t, dt, ode.input(), x);
+    worst = std::max(worst, (x - z).cwiseAbs().maxCoeff());
+    max_bank = std::max(max_bank, std::abs(x(1)));
+  }
+  CHECK(max_bank > 0.3);  // the manoeuvre banks
+  CHECK(worst < 1e-9);
+  CHECK(propagator->steps() == 4 * 500);
+  CHECK(propagator->exponentials() == 2);  // Φ(s), Φ(s/2) for s = 5 ms
+  CAPTURE(worst);
+}

@@ -97,3 +97,31 @@ TEST_CASE("Series and parallel connections multiply and add DC gains", "[models]
   CHECK(re[0] == Approx(-2.0));
   CHECK(re[1] == Approx(-1.0));
 }
+
+TEST_CASE("ZohCache: the exact scalar solution, one exponential per interval length", "[models]") {
+  // ẋ = a x + b u: x(h) = e^{ah} x + (e^{ah} − 1)/a · b u.
+  const double a = -2.5, b = 1.5;
+  Matrix A(1, 1), B(1, 1), C(1, 1), D(1, 1);
+  A << a;
+  B << b;
+  C << 1;
+  D << 0;
+  models::ZohCache cache(models::ContinuousLti(A, B, C, D), 2);
+  Vector x(1), u(1);
+  x << 0.7;
+  u << -0.3;
+  double exact = 0.7, bound = 1e-15;  // the reuse error is at most 1e-11 s·|ẋ| per interval
+  for (const double h : {0.1, 0.1 + 3e-12, 0.1, 0.025, 0.1}) {
+    bound += models::ZohCache::kSameLength * std::abs(a * exact + b * -0.3);
+    cache.Advance(h, u, x);
+    exact = std::exp(a * h) * exact + (std::exp(a * h) - 1.0) / a * b * -0.3;
+    CHECK(std::abs(x(0) - exact) <= bound);
+  }
+  CHECK(cache.computed() == 2);  // 0.1 (reused within 1e-11 s) and 0.025
+  CHECK(cache.size() == 2);
+  cache.At(0.5);  // a third length replaces the oldest (capacity 2)
+  CHECK(cache.size() == 2);
+  CHECK(cache.computed() == 3);
+  CHECK(cache.At(0.5).Phi(0, 0) == Approx(std::exp(a * 0.5)).epsilon(1e-14));
+  CHECK_THROWS_AS(cache.At(0.0), InvalidArgument);
+}

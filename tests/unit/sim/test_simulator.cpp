@@ -163,3 +163,65 @@ TEST_CASE("Dense output: one subdivision is the sample record", "[sim][dense]") 
   REQUIRE(result.dense.t.size() == result.trace.num_rows());
   for (Index k = 0; k < result.trace.num_rows(); ++k) CHECK(result.dense.y(k, 0) == result.trace.at(k, 2));
 }
+
+TEST_CASE("Method zoh: the exact propagation agrees with CVODE to 1e-9 with dead times, substeps, dense output",
+          "[sim]") {
+  // The plant of the first test case; the input delayed by 0.4 Δt, turbulence-like disturbance
+  // sub-steps (3 per sample), 4 dense points per sample: every piece length the simulator cuts.
+  Matrix A(4, 4);
+  A << -19.9149, 0, 0, 0,  //
+      1, 0, 0, 0,          //
+      0, 0, -2.97, 38.17,  //
+      0, 0, -38.17, -2.97;
+  Matrix B(4, 2);
+  B << -23.8289, 0, 0, 0, 1.0, 0.3, 0, 1.0;
+  Matrix C(2, 4);
+  C << 1, 0, 0.5, 0, 0, 1, 0, 0.2;
+  const models::ContinuousLti m(A, B, C, Matrix::Zero(2, 2));
+  const double dt = 0.05;
+  auto run = [&](ode::Method method) {
+    sim::PlantModel plant{m, 1, -1, {0.4 * dt, 0.0}, Vector(), Vector(), {}};
+    Playback ctrl(dt, 1, 2, [](int k, int) { return std::sin(0.7 * k) + (k % 7 == 0 ? 1.0 : 0.0); });
+    auto settings = Settings(3.0, dt);
+    settings.integrator.method = method;
+    settings.integrator.relative_tolerance = 1e-13;
+    settings.integrator.absolute_tolerance = 1e-14;
+    settings.disturbance_substeps = 3;
+    settings.dense_subdivisions = 4;
+    signals::SignalComponent ramp;  // d(t) = 0.8 (t − 0.3) for t ≥ 0.3: a new value at every sub-step
+    ramp.kind = signals::SignalComponent::Kind::kRamp;
+    ramp.time = 0.3;
+    ramp.value = 0.8;
+    return sim::Simulate(plant, ctrl, {signals::Signal(), signals::Signal()}, {signals::Signal({ramp})}, {},
+                         {{"y1", "y2"}, {"u"}, {"d"}}, settings);
+  };
+  const auto exact = run(ode::Method::kZoh);
+  const auto cvode = run(ode::Method::kBdf);
+  REQUIRE(exact.trace.num_rows() == cvode.trace.num_rows());
+  const Index y1 = exact.trace.column("y_y1"), y2 = exact.trace.column("y_y2");
+  double worst = 0.0;
+  for (Index k = 0; k < exact.trace.num_rows(); ++k)
+    for (Index c : {y1, y2}) worst = std::max(worst, std::abs(exact.trace.at(k, c) - cvode.trace.at(k, c)));
+  CHECK(worst < 1e-9);
+  REQUIRE(exact.dense.y.rows() == cvode.dense.y.rows());
+  CHECK((exact.dense.t - cvode.dense.t).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((exact.dense.y - cvode.dense.y).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(exact.dense.y.cwiseAbs().maxCoeff() > 0.1);  // a real response, not two zero traces
+  // Piece lengths: 0.4Δt, 0.6Δt cut at the delayed switch, at Δt/3 and at the dense points Δt/4.
+  CHECK(exact.stats.integrator.exponentials <= 32);
+  CHECK(exact.stats.integrator.steps > 4 * 60);
+  CHECK(exact.stats.integrator.rhs_evaluations == 0);
+  CAPTURE(worst, exact.stats.integrator.exponentials);
+}
+
+TEST_CASE("Method zoh refuses an actuator with a state", "[sim]") {
+  const auto m = models::ToStateSpace({{2.0}, {0.3, 1.0}, 0.0});
+  sim::ActuatorModel rate_limited;
+  rate_limited.rate_max = 1.0;
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {rate_limited}};
+  Playback ctrl(0.1, 1, 1, [](int, int) { return 1.0; });
+  auto settings = Settings(1.0, 0.1);
+  settings.integrator.method = ode::Method::kZoh;
+  CHECK_THROWS_AS(sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, settings),
+                  InvalidArgument);
+}
