@@ -198,6 +198,14 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
                                   {"sample_period_us", s.simulation.sample_time * 1e6}};
   const auto& is = stats.integrator;
   const auto& iset = s.simulation.integrator;
+  if (iset.method == ode::Method::kZoh) {
+    j["integrator"] = {{"library", "uavmpc exact ZOH"},
+                       {"method", ode::ToString(iset.method)},
+                       {"max_step", iset.max_step_size},
+                       {"steps", is.steps},
+                       {"exponentials", is.exponentials}};
+    return j;
+  }
   j["integrator"] = {{"library", "SUNDIALS CVODE"},
                      {"method", ode::ToString(iset.method)},
                      {"rtol", iset.relative_tolerance},

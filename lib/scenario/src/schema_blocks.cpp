@@ -24,9 +24,12 @@ void Serialize(Archive& a, SoftLimitsSpec& soft) {
 
 namespace {
 void Serialize(Archive& a, ode::IntegratorSettings& is) {
-  a.Visit(Choice<ode::Method>("method", &is.method, {{"bdf", ode::Method::kBdf}, {"adams", ode::Method::kAdams}},
-                              "must be 'bdf' or 'adams'")
-              .Doc("CVODE's linear multistep method, `bdf` or `adams`"));
+  a.Visit(Choice<ode::Method>("method", &is.method,
+                              {{"bdf", ode::Method::kBdf}, {"adams", ode::Method::kAdams}, {"zoh", ode::Method::kZoh}},
+                              "must be 'bdf', 'adams' or 'zoh'")
+              .Doc("CVODE's `bdf` or `adams`, or `zoh`: the exact zero-order-hold propagation of the LTI "
+                   "plant (the mission plant: its lateral part, the kinematics by RK4 sub-steps <= max_step); "
+                   "docs/simulator.md"));
   a.Visit(Double("rtol", &is.relative_tolerance).Positive("must be > 0").Doc("CVODE's relative tolerance"));
   a.Visit(Double("atol", &is.absolute_tolerance).Positive("must be > 0").Doc("CVODE's absolute tolerance"));
   a.Visit(Scalar<long>("max_steps", &is.max_steps)
@@ -34,7 +37,8 @@ void Serialize(Archive& a, ode::IntegratorSettings& is) {
               .Doc("internal steps per integration interval"));
   a.Visit(Double("max_step", &is.max_step_size)
               .AtLeast(0.0, "must be >= 0 s (0: no limit)")
-              .Doc("largest internal step [s]; 0: no limit"));
+              .Doc("largest internal step [s]; 0: no limit (zoh: the mission kinematics' RK4 sub-step, "
+                   "0: 0.005 s)"));
 }
 }  // namespace
 

@@ -41,6 +41,10 @@ void Serialize(Archive& a, ActuatorSpec& act, const std::string& input, const Sc
               .Doc("the command computed at t_k is applied at t_{k+1} (an extra input dead time Δt, which the "
                    "controller does not know)"));
   if (!a.parsing()) return;
+  if (s.simulation.integrator.method == ode::Method::kZoh && (std::isfinite(act.rate_max) || act.time_constant > 0.0))
+    entry.Fail(
+        "has a rate limit or a servo lag, an ODE state that simulation.integrator.method zoh cannot propagate "
+        "(use bdf or adams, or keep only min/max)");
   const auto ins = detail::Names(s.plant.inputs);
   const auto& u0 = s.plant.initial_input;
   const auto idx = static_cast<Index>(std::find(ins.begin(), ins.end(), input) - ins.begin());
