@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "app.hpp"
 #include "exit_codes.hpp"
@@ -47,13 +48,20 @@ int Run(const RunOptions& o, const Context& ctx) {
   }
   const io::RunOutput out = io::RunScenario(s, ctx.command_line);
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
-  // Format everything first, then write: no partial output on error.
-  const std::string csv = o.trace_path.empty() ? "" : io::FormatTraceCsv(out.result.trace);
+  // Format everything first, then write: no partial output on error. A trace file is streamed
+  // under a temporary name (no 10 MB string for a 30 000-row trace) and renamed with the others.
+  const bool trace_to_file = !o.trace_path.empty() && o.trace_path != "-";
+  std::optional<io::StagedFile> trace_file;
+  if (trace_to_file) {
+    trace_file.emplace(o.trace_path);
+    io::WriteTraceCsv(out.result.trace, *trace_file);
+  }
+  const std::string csv = o.trace_path == "-" ? io::FormatTraceCsv(out.result.trace) : "";
   const nlohmann::json summary_doc = nlohmann::json::parse(out.summary_json);
   const std::string summary = o.summary_path.empty() ? "" : summary_doc.dump(o.json_lines ? -1 : 2) + "\n";
-  const std::string geometry =
-      out.geometry && !o.trace_path.empty() && o.trace_path != "-" ? io::GeometryJson(*out.geometry) : "";
-  if (!o.trace_path.empty()) Emit(o.trace_path, csv);
+  const std::string geometry = out.geometry && trace_to_file ? io::GeometryJson(*out.geometry) : "";
+  if (trace_file) trace_file->Commit();
+  if (o.trace_path == "-") Emit(o.trace_path, csv);
   if (!geometry.empty()) Emit(io::GeometrySidecarPath(o.trace_path), geometry);  // beside the trace
   if (!o.summary_path.empty()) Emit(o.summary_path, summary);
   if (o.verbose) PrintReport(s, out, summary_doc);

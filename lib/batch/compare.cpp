@@ -220,7 +220,7 @@ CompareResult RunCompare(const CompareOptions& o) {
         if (ec) throw IoError(dir.string() + ": cannot create the directory: " + ec.message());
         io::WriteFileAtomic((dir / "scenario.yaml").string(), out.effective_yaml);
         e.trace_path = (dir / "trace.csv").string();
-        io::WriteFileAtomic(e.trace_path, io::FormatTraceCsv(out.result.trace));
+        io::WriteTraceCsv(out.result.trace, e.trace_path);
         io::WriteFileAtomic((dir / "summary.json").string(), nlohmann::json::parse(out.summary_json).dump(2) + "\n");
       }
     } catch (const IoError&) {

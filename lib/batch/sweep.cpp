@@ -284,7 +284,7 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
     io::RunOutput out = io::RunScenario(s, o.command_line + "  # point " + std::to_string(i) + ":" + point_label);
     effective_yaml = std::move(out.effective_yaml);
     io::WriteFileAtomic((dir / "scenario.yaml").string(), effective_yaml);
-    if (o.write_traces) io::WriteFileAtomic((dir / "trace.csv").string(), io::FormatTraceCsv(out.result.trace));
+    if (o.write_traces) io::WriteTraceCsv(out.result.trace, (dir / "trace.csv").string());
     if (!out.warnings.empty()) {
       std::string w;
       for (const auto& x : out.warnings) w += "warning: " + x + "\n";

@@ -10,50 +10,102 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "core/error.hpp"
 
 namespace uavmpc::io {
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError("cannot write '" + path + "': " + std::strerror(errno));
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw IoError("cannot write '" + path + "': " + std::strerror(errno));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw IoError("cannot write '" + path + "': " + why);
+StagedFile::StagedFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp-" + std::to_string(::getpid())) {
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (file_ == nullptr) throw IoError("cannot write '" + path_ + "': " + std::strerror(errno));
+}
+
+StagedFile::~StagedFile() {
+  if (file_ != nullptr) {
+    std::fclose(file_);
+    std::remove(tmp_.c_str());
   }
 }
 
-std::string FormatTraceCsv(const sim::Trace& trace) {
-  fmt::memory_buffer out;
+void StagedFile::Write(const char* data, std::size_t size) {
+  if (file_ == nullptr) throw IoError("'" + path_ + "' is already committed");
+  if (size > 0 && std::fwrite(data, 1, size, file_) != size)
+    throw IoError("cannot write '" + path_ + "': " + std::strerror(errno));
+}
+
+void StagedFile::Commit() {
+  if (file_ == nullptr) throw IoError("'" + path_ + "' is already committed");
+  const bool written = std::fflush(file_) == 0 && !std::ferror(file_);
+  const std::string why = std::strerror(errno);
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!written || !closed) {
+    std::remove(tmp_.c_str());
+    throw IoError("cannot write '" + path_ + "': " + why);
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(tmp_.c_str());
+    throw IoError("cannot write '" + path_ + "': " + reason);
+  }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  StagedFile file(path);
+  file.Write(content.data(), content.size());
+  file.Commit();
+}
+
+namespace {
+
+void AppendHeader(fmt::memory_buffer& out, const sim::Trace& trace) {
   const auto& cols = trace.columns();
   for (std::size_t c = 0; c < cols.size(); ++c) fmt::format_to(std::back_inserter(out), "{}{}", c ? "," : "", cols[c]);
   out.push_back('\n');
-  for (Index r = 0; r < trace.num_rows(); ++r) {
-    for (Index c = 0; c < trace.num_columns(); ++c) {
-      const double v = trace.at(r, c);
-      if (c) out.push_back(',');
-      if (v == 0.0)
-        out.push_back('0');  // also folds −0 to 0
-      else
-        fmt::format_to(std::back_inserter(out), "{}", v);
-    }
-    out.push_back('\n');
+}
+
+void AppendRow(fmt::memory_buffer& out, const sim::Trace& trace, Index r) {
+  for (Index c = 0; c < trace.num_columns(); ++c) {
+    const double v = trace.at(r, c);
+    if (c) out.push_back(',');
+    if (v == 0.0)
+      out.push_back('0');  // also folds −0 to 0
+    else
+      fmt::format_to(std::back_inserter(out), "{}", v);
   }
+  out.push_back('\n');
+}
+
+}  // namespace
+
+std::string FormatTraceCsv(const sim::Trace& trace) {
+  fmt::memory_buffer out;
+  AppendHeader(out, trace);
+  for (Index r = 0; r < trace.num_rows(); ++r) AppendRow(out, trace, r);
   return fmt::to_string(out);
 }
 
-void WriteTraceCsv(const sim::Trace& trace, const std::string& path) { WriteFileAtomic(path, FormatTraceCsv(trace)); }
+void WriteTraceCsv(const sim::Trace& trace, StagedFile& file) {
+  constexpr std::size_t kPiece = 64 * 1024;
+  fmt::memory_buffer out;
+  out.reserve(2 * kPiece);
+  AppendHeader(out, trace);
+  for (Index r = 0; r < trace.num_rows(); ++r) {
+    AppendRow(out, trace, r);
+    if (out.size() >= kPiece) {
+      file.Write(out.data(), out.size());
+      out.clear();
+    }
+  }
+  file.Write(out.data(), out.size());
+}
+
+void WriteTraceCsv(const sim::Trace& trace, const std::string& path) {
+  StagedFile file(path);
+  WriteTraceCsv(trace, file);
+  file.Commit();
+}
 
 sim::Trace ReadTraceCsv(const std::string& path) {
   std::ifstream in(path);

@@ -1,6 +1,8 @@
 #pragma once
 /// Trace CSV: one header line, then one row per sample, values in the shortest form that reads
 /// back to the same double. Files are written whole or not at all (temporary file, then rename).
+#include <cstddef>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -8,10 +10,33 @@
 
 namespace uavmpc::io {
 
+/// A file written under a temporary name (path.tmp-<pid>) and renamed to path by Commit(); removed
+/// when destroyed uncommitted, so that a command's outputs appear whole or not at all even when a
+/// large one is streamed before the others are ready. Throws IoError naming path.
+class StagedFile {
+ public:
+  explicit StagedFile(std::string path);
+  ~StagedFile();
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+  void Write(const char* data, std::size_t size);
+  /// Flushes, closes and renames onto path (once).
+  void Commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* file_ = nullptr;
+};
+
 /// Writes content to path atomically: path.tmp-<pid> then rename(2). Throws IoError.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
 std::string FormatTraceCsv(const sim::Trace& trace);
+/// The text of FormatTraceCsv streamed into out in pieces of about 64 kB (no copy of the whole
+/// text in memory: a 30 000-row trace is 10 MB of CSV).
+void WriteTraceCsv(const sim::Trace& trace, StagedFile& out);
+/// WriteTraceCsv into a StagedFile on path, committed.
 void WriteTraceCsv(const sim::Trace& trace, const std::string& path);
 
 /// Reads a numeric CSV with one header line (as written above, or exported elsewhere).

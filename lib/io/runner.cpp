@@ -25,6 +25,7 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
   out.effective_yaml = scenario::ToYaml(s);
   auto setup = scenario::BuildRun(s);
   out.warnings = setup.warnings;
+  setup.settings.dense_states_and_inputs = false;  // the summary reads the dense t and y only
   out.result = setup.flight.plant ? sim::Simulate(setup.flight, *setup.controller, setup.references, setup.disturbances,
                                                   setup.measured, setup.names, setup.settings)
                                   : sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,

@@ -82,7 +82,8 @@ class ClosedLoop {
         zoh_(settings.integrator.method == ode::Method::kZoh),
         propagator_(zoh_ ? plant_.MakeStepPropagator(settings.integrator.max_step_size) : nullptr),
 
-        dense_(result_.dense, settings.dense_subdivisions, K_, model_states_, nu_, ny_),
+        dense_(result_.dense, settings.dense_subdivisions, K_, settings.dense_states_and_inputs ? model_states_ : 0,
+               settings.dense_states_and_inputs ? nu_ : 0, ny_),
         z_(nx_ + actuators_.num_states()),
         u_prev_(setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_)),
         y_(ny_),

@@ -62,6 +62,9 @@ struct SimulationSettings {
   /// Dense output: each sample interval [t_k, t_{k+1}] is divided into this many equal parts and
   /// the plant is also recorded at the interior points (1: the samples only). ≥ 1.
   int dense_subdivisions = 1;
+  /// false: the dense record keeps t and y only (x and u get no columns) — what the run summary
+  /// needs, at a third of the memory of a long mission's record.
+  bool dense_states_and_inputs = true;
   /// Per output (empty: ideal sensors, the controller sees y).
   std::vector<SensorModel> sensors;
   std::uint64_t seed = 1;  ///< sensor-noise seed
@@ -91,7 +94,8 @@ struct DenseRecord {
   int subdivisions = 1;  ///< n
   Vector t;              ///< P
   Matrix y;              ///< P × ny, plant outputs
-  Matrix x;              ///< P × num_model_states, the plant model's states (not the disturbance filters')
+  Matrix x;              ///< P × num_model_states, the plant model's states (not the disturbance filters');
+                         ///< P × 0 without SimulationSettings::dense_states_and_inputs (as u)
   Matrix u;              ///< P × nu, the control input applied to the plant at t (after dead times
                          ///< and the actuator model; at a sample instant the value before the new
                          ///< command, u(t_k⁻))

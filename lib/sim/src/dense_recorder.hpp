@@ -7,7 +7,8 @@ namespace uavmpc::sim::detail {
 
 class DenseRecorder {
  public:
-  /// P = (K − 1)·n + 1 points; x keeps the first model_states plant states, u the nu control inputs.
+  /// P = (K − 1)·n + 1 points; x keeps the first model_states plant states, u the nu control inputs
+  /// (both 0 for t and y only).
   DenseRecorder(DenseRecord& record, int subdivisions, Index samples, Index model_states, Index nu, Index ny)
       : record_(record), model_states_(model_states), nu_(nu) {
     record_.subdivisions = subdivisions;
@@ -26,8 +27,8 @@ class DenseRecorder {
   void Add(double t, const Vector& y, const Vector& z, const Vector& w) {
     record_.t(point_) = t;
     record_.y.row(point_) = y.transpose();
-    record_.x.row(point_) = z.head(model_states_).transpose();
-    record_.u.row(point_) = w.head(nu_).transpose();
+    if (model_states_ > 0) record_.x.row(point_) = z.head(model_states_).transpose();
+    if (nu_ > 0) record_.u.row(point_) = w.head(nu_).transpose();
     ++point_;
   }
   bool complete() const { return point_ == record_.t.size(); }

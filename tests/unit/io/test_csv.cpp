@@ -1,7 +1,10 @@
 // CSV: shortest round-trip formatting, reading back, golden comparison.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "core/error.hpp"
 #include "io/csv.hpp"
@@ -56,4 +59,31 @@ TEST_CASE("Reading a malformed CSV names the line", "[io]") {
     CHECK(std::string(e.what()) == path + ":3: not a number: 'abc'");
   }
   std::remove(path.c_str());
+}
+
+TEST_CASE("A streamed trace CSV is the formatted text; a staged file appears only on commit", "[io]") {
+  sim::Trace t({"t", "y_p", "u_delta_a"}, 5000);  // ~150 kB: several 64 kB pieces
+  for (int r = 0; r < 5000; ++r) {
+    t.at(r, 0) = r * 0.02;
+    t.at(r, 1) = std::sin(0.01 * r) / 3.0;
+    t.at(r, 2) = r % 7 == 0 ? 0.0 : -1.0 / (r + 1);
+  }
+  const std::string path = "test_csv_streamed.csv";
+  {
+    io::StagedFile file(path);
+    io::WriteTraceCsv(t, file);
+    CHECK_FALSE(std::ifstream(path).good());  // not there before the commit
+  }
+  CHECK_FALSE(std::ifstream(path).good());  // destroyed uncommitted: nothing left
+  io::WriteTraceCsv(t, path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(path.c_str());
+  CHECK(text.size() > 2 * 64 * 1024);
+  CHECK(text == io::FormatTraceCsv(t));
+  io::StagedFile twice(path);
+  twice.Commit();
+  CHECK_THROWS_AS(twice.Commit(), IoError);
+  std::remove(path.c_str());
+  CHECK_THROWS_AS(io::StagedFile("no_such_directory/x.csv"), IoError);
 }
