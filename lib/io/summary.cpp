@@ -198,16 +198,19 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
                                   {"sample_period_us", s.simulation.sample_time * 1e6}};
   const auto& is = stats.integrator;
   const auto& iset = s.simulation.integrator;
-  if (iset.method == ode::Method::kZoh) {
+  const ode::Method method = stats.integrator_method;  // as run (auto resolved)
+  if (method == ode::Method::kZoh) {
     j["integrator"] = {{"library", "uavmpc exact ZOH"},
-                       {"method", ode::ToString(iset.method)},
+                       {"method", ode::ToString(method)},
+                       {"requested", ode::ToString(iset.method)},
                        {"max_step", iset.max_step_size},
                        {"steps", is.steps},
                        {"exponentials", is.exponentials}};
     return j;
   }
   j["integrator"] = {{"library", "SUNDIALS CVODE"},
-                     {"method", ode::ToString(iset.method)},
+                     {"method", ode::ToString(method)},
+                     {"requested", ode::ToString(iset.method)},
                      {"rtol", iset.relative_tolerance},
                      {"atol", iset.absolute_tolerance},
                      {"steps", is.steps},

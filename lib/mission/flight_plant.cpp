@@ -53,6 +53,7 @@ class FlightPropagator final : public sim::StepPropagator {
   }
   long steps() const override { return steps_; }
   long exponentials() const override { return zoh_.computed(); }
+  bool exact() const override { return false; }  // RK4 on the kinematics
 
  private:
   const FlightPlant& plant_;

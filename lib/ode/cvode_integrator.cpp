@@ -76,6 +76,8 @@ const char* ToString(Method m) {
       return "adams";
     case Method::kZoh:
       return "zoh";
+    case Method::kAuto:
+      return "auto";
   }
   return "unknown";
 }
@@ -88,8 +90,9 @@ void Validate(const IntegratorSettings& settings) {
     }
     problems += sentence;
   };
-  if (settings.method != Method::kBdf && settings.method != Method::kAdams && settings.method != Method::kZoh) {
-    add("method must be bdf, adams or zoh.");
+  if (settings.method != Method::kBdf && settings.method != Method::kAdams && settings.method != Method::kZoh &&
+      settings.method != Method::kAuto) {
+    add("method must be bdf, adams, zoh or auto.");
   }
   if (!(std::isfinite(settings.relative_tolerance) && settings.relative_tolerance > 0.0)) {
     add("relative_tolerance must be > 0 and finite, got " + FormatDouble(settings.relative_tolerance) + ".");
@@ -499,8 +502,9 @@ struct CvodeIntegrator::Impl {
 
 CvodeIntegrator::CvodeIntegrator(OdeSystem& system, const IntegratorSettings& settings) {
   Validate(settings);
-  if (settings.method == Method::kZoh)
-    throw InvalidArgument("CvodeIntegrator: method zoh is the simulator's own propagation, not a CVODE method");
+  if (settings.method == Method::kZoh || settings.method == Method::kAuto)
+    throw InvalidArgument(std::string("CvodeIntegrator: method ") + ToString(settings.method) +
+                          " is the simulator's choice, not a CVODE method");
   impl_ = std::make_unique<Impl>(system, settings);
   impl_->Allocate();
 }

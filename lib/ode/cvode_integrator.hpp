@@ -22,13 +22,14 @@ namespace uavmpc::ode {
 /// Linear multistep family. kBdf: variable-order BDF (orders 1–5) with Newton iteration and a dense
 /// direct linear solver (analytic Jacobian if the system provides one, else difference quotients);
 /// for stiff problems. kAdams: Adams–Moulton (orders 1–12) with fixed-point iteration, no Jacobian;
-/// for non-stiff problems. kZoh is not a CVODE method: it names the simulator's own exact
-/// zero-order-hold propagation of plants that provide one (sim::StepPropagator, docs/simulator.md);
-/// the settings carry it so that a scenario chooses it where it chooses bdf or adams, and
-/// CvodeIntegrator rejects it.
-enum class Method { kBdf, kAdams, kZoh };
+/// for non-stiff problems. kZoh and kAuto are not CVODE methods: kZoh names the simulator's own
+/// zero-order-hold propagation of plants that provide one (sim::StepPropagator, docs/simulator.md),
+/// kAuto lets the simulator choose (zoh where that propagation is exact, bdf otherwise); the
+/// settings carry them so that a scenario chooses where it chooses bdf or adams, and
+/// CvodeIntegrator rejects both.
+enum class Method { kBdf, kAdams, kZoh, kAuto };
 
-/// "bdf", "adams" or "zoh" ("unknown" for a value outside the enumeration).
+/// "bdf", "adams", "zoh" or "auto" ("unknown" for a value outside the enumeration).
 const char* ToString(Method m);
 
 struct IntegratorSettings {
@@ -86,8 +87,8 @@ class OdeSystem {
 
 class CvodeIntegrator {
  public:
-  /// Validates settings (InvalidArgument, also for Method::kZoh) and allocates all CVODE memory for system.dimension()
-  /// states. The system must outlive the integrator.
+  /// Validates settings (InvalidArgument, also for Method::kZoh and kAuto) and allocates all CVODE memory for
+  /// system.dimension() states. The system must outlive the integrator.
   CvodeIntegrator(OdeSystem& system, const IntegratorSettings& settings);
   ~CvodeIntegrator();
   /// A moved-from integrator may only be destroyed or assigned to.

@@ -36,7 +36,9 @@ struct DisturbanceSpec {
 struct SimulationSpec {
   double duration = 0.0;     ///< [s]
   double sample_time = 0.0;  ///< [s]
-  ode::IntegratorSettings integrator;
+  /// method auto by default: the exact ZOH for an LTI plant without actuator states, CVODE's BDF
+  /// otherwise (sim::SimulationStats::integrator_method says which ran).
+  ode::IntegratorSettings integrator{ode::Method::kAuto};
 };
 
 struct OutputSpec {

@@ -15,6 +15,7 @@ class ExactLtiPropagator final : public StepPropagator {
   }
   long steps() const override { return steps_; }
   long exponentials() const override { return zoh_.computed(); }
+  bool exact() const override { return true; }
 
  private:
   models::ZohCache zoh_;

@@ -39,6 +39,8 @@ class StepPropagator {
   virtual long steps() const = 0;
   /// Matrix exponentials evaluated since construction (one per distinct interval length).
   virtual long exponentials() const = 0;
+  /// True when Advance is the exact solution (up to rounding): method auto then prefers it to CVODE.
+  virtual bool exact() const = 0;
 };
 
 class Plant {

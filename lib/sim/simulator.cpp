@@ -79,8 +79,10 @@ class ClosedLoop {
         actuators_(setup.actuators, nu_),
         sensors_(settings.sensors, settings.seed),
         ode_(plant_, actuators_),
-        zoh_(settings.integrator.method == ode::Method::kZoh),
-        propagator_(zoh_ ? plant_.MakeStepPropagator(settings.integrator.max_step_size) : nullptr),
+        method_(settings.integrator.method),
+        propagator_(method_ == ode::Method::kZoh || method_ == ode::Method::kAuto
+                        ? plant_.MakeStepPropagator(settings.integrator.max_step_size)
+                        : nullptr),
 
         dense_(result_.dense, settings.dense_subdivisions, K_, settings.dense_states_and_inputs ? model_states_ : 0,
                settings.dense_states_and_inputs ? nu_ : 0, ny_),
@@ -102,12 +104,19 @@ class ClosedLoop {
     actuators_.Initialize(u_prev_, z_.tail(actuators_.num_states()));
     if (settings.estimator) settings.estimator->Reset();
     for (const auto& hook : settings.hooks) hook->Reset();
+    if (method_ == ode::Method::kAuto)  // zoh where it is exact, CVODE's BDF otherwise
+      method_ =
+          propagator_ && propagator_->exact() && actuators_.num_states() == 0 ? ode::Method::kZoh : ode::Method::kBdf;
+    zoh_ = method_ == ode::Method::kZoh;
+    result_.stats.integrator_method = method_;
     if (zoh_) {
       UAVMPC_DEMAND(propagator_ != nullptr, "integrator method zoh needs a plant with its own propagator");
       UAVMPC_DEMAND(actuators_.num_states() == 0,
                     "integrator method zoh needs actuators without a state (no rate limit, no servo lag)");
     } else {
-      integrator_.emplace(ode_, settings.integrator);
+      ode::IntegratorSettings cvode = settings.integrator;
+      cvode.method = method_;
+      integrator_.emplace(ode_, cvode);
       integrator_->Reset(0.0, z_);
     }
   }
@@ -273,6 +282,7 @@ class ClosedLoop {
   SimulationResult Finish() {
     UAVMPC_DEMAND(dense_.complete(), "internal: dense record size");
     if (zoh_) {
+      result_.stats.integrator = ode::IntegratorStats{};
       result_.stats.integrator.steps = propagator_->steps();
       result_.stats.integrator.exponentials = propagator_->exponentials();
     } else {
@@ -299,7 +309,8 @@ class ClosedLoop {
   detail::ActuatorBank actuators_;
   detail::SensorBank sensors_;
   detail::PlantOde ode_;
-  const bool zoh_;                                  ///< integrator method zoh: the plant's propagator
+  ode::Method method_;                              ///< as resolved: bdf, adams or zoh
+  bool zoh_ = false;                                ///< method zoh: the plant's propagator
   std::unique_ptr<StepPropagator> propagator_;      ///< with zoh_
   std::optional<ode::CvodeIntegrator> integrator_;  ///< without zoh_
   SimulationResult result_;

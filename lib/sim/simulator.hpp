@@ -107,6 +107,9 @@ struct SimulationStats {
   long qp_iterations_total = 0;
   int qp_iterations_max = 0;
   ode::IntegratorStats integrator;
+  /// The method that ran: SimulationSettings::integrator.method, with kAuto resolved to kZoh (an
+  /// exact propagator and no actuator state) or kBdf.
+  ode::Method integrator_method = ode::Method::kBdf;
 };
 
 struct SimulationResult {

@@ -64,7 +64,7 @@ cmp -s "$tmp/eff.csv" "$tmp/fig4.csv" && pass=$((pass+1)) || { fail=$((fail+1));
 # I/O error: exit 4, nothing left behind.
 check io-error 4 "$uavmpc" run "$fig4" -o "$tmp/no/such/dir/x.csv";  contains io-error "cannot write"
 # Numerical failure: exit 3 (the integrator may take only one step per sample).
-check numerical 3 "$uavmpc" run "$fig4" --set simulation.integrator.max_steps=1 -o "$tmp/num.csv"
+check numerical 3 "$uavmpc" run "$fig4" --set simulation.integrator.method=bdf --set simulation.integrator.max_steps=1 -o "$tmp/num.csv"
 contains numerical "CV_TOO_MUCH_WORK"
 [ -e "$tmp/num.csv" ] && { fail=$((fail+1)); echo "FAIL numerical: output written"; } || pass=$((pass+1))
 

@@ -25,10 +25,14 @@ void Serialize(Archive& a, SoftLimitsSpec& soft) {
 namespace {
 void Serialize(Archive& a, ode::IntegratorSettings& is) {
   a.Visit(Choice<ode::Method>("method", &is.method,
-                              {{"bdf", ode::Method::kBdf}, {"adams", ode::Method::kAdams}, {"zoh", ode::Method::kZoh}},
-                              "must be 'bdf', 'adams' or 'zoh'")
-              .Doc("CVODE's `bdf` or `adams`, or `zoh`: the exact zero-order-hold propagation of the LTI "
-                   "plant (the mission plant: its lateral part, the kinematics by RK4 sub-steps <= max_step); "
+                              {{"auto", ode::Method::kAuto},
+                               {"bdf", ode::Method::kBdf},
+                               {"adams", ode::Method::kAdams},
+                               {"zoh", ode::Method::kZoh}},
+                              "must be 'auto', 'bdf', 'adams' or 'zoh'")
+              .Doc("`auto` (zoh for an LTI plant without actuator states, bdf otherwise), CVODE's `bdf` or "
+                   "`adams`, or `zoh`: the exact zero-order-hold propagation of the LTI plant (the mission "
+                   "plant: its lateral part exact, the kinematics by RK4 sub-steps <= max_step); "
                    "docs/simulator.md"));
   a.Visit(Double("rtol", &is.relative_tolerance).Positive("must be > 0").Doc("CVODE's relative tolerance"));
   a.Visit(Double("atol", &is.absolute_tolerance).Positive("must be > 0").Doc("CVODE's absolute tolerance"));

@@ -1,4 +1,4 @@
-# expect: simulation.integrator.method: must be 'bdf', 'adams' or 'zoh' (got 'rk4')
+# expect: simulation.integrator.method: must be 'auto', 'bdf', 'adams' or 'zoh' (got 'rk4')
 plant:
   transfer_function:
     numerator: [1.1965]

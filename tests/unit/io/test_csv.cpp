@@ -61,7 +61,7 @@ TEST_CASE("Reading a malformed CSV names the line", "[io]") {
   std::remove(path.c_str());
 }
 
-TEST_CASE("A streamed trace CSV is the formatted text; a staged file appears only on commit", "[io]") {
+TEST_CASE("A streamed trace CSV is the formatted text, and a staged file appears only on commit", "[io]") {
   sim::Trace t({"t", "y_p", "u_delta_a"}, 5000);  // ~150 kB: several 64 kB pieces
   for (int r = 0; r < 5000; ++r) {
     t.at(r, 0) = r * 0.02;

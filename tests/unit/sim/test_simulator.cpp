@@ -225,3 +225,31 @@ TEST_CASE("Method zoh refuses an actuator with a state", "[sim]") {
   CHECK_THROWS_AS(sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, settings),
                   InvalidArgument);
 }
+
+TEST_CASE("Method auto: zoh for an LTI plant, bdf once an actuator has a state", "[sim]") {
+  const auto m = models::ToStateSpace({{2.0}, {0.3, 1.0}, 0.0});
+  auto run = [&](std::vector<sim::ActuatorModel> actuators) {
+    sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), std::move(actuators)};
+    Playback ctrl(0.1, 1, 1, [](int k, int) { return k < 3 ? 1.0 : -0.5; });
+    auto settings = Settings(1.0, 0.1);
+    settings.integrator.method = ode::Method::kAuto;
+    return sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, settings);
+  };
+  const auto ideal = run({});
+  CHECK(ideal.stats.integrator_method == ode::Method::kZoh);
+  CHECK(ideal.stats.integrator.exponentials == 1);
+  CHECK(ideal.stats.integrator.rhs_evaluations == 0);
+  sim::ActuatorModel clipped;  // a position limit alone has no state: still zoh
+  clipped.max = 0.8;
+  const auto limited = run({clipped});
+  CHECK(limited.stats.integrator_method == ode::Method::kZoh);
+  // Linear from rest: over the first 3 samples the clipped input 0.8 gives 0.8 of the response to 1.
+  CHECK(limited.trace.at(3, limited.trace.column("y_y")) ==
+        Approx(0.8 * ideal.trace.at(3, ideal.trace.column("y_y"))).epsilon(1e-14));
+  CHECK(ideal.trace.at(3, ideal.trace.column("y_y")) > 0.5);
+  sim::ActuatorModel lagged;
+  lagged.time_constant = 0.05;
+  const auto servo = run({lagged});
+  CHECK(servo.stats.integrator_method == ode::Method::kBdf);
+  CHECK(servo.stats.integrator.rhs_evaluations > 0);
+}
