@@ -46,7 +46,9 @@ int Run(const RunOptions& o, const Context& ctx) {
     Emit("-", scenario::ToYaml(s));
     return kOk;
   }
-  const io::RunOutput out = io::RunScenario(s, ctx.command_line);
+  io::RunParts parts;
+  parts.summary = !o.summary_path.empty() || o.verbose;  // else only the trace (and geometry) is written
+  const io::RunOutput out = io::RunScenario(s, ctx.command_line, parts);
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
   // Format everything first, then write: no partial output on error. A trace file is streamed
   // under a temporary name (no 10 MB string for a 30 000-row trace) and renamed with the others.
@@ -57,7 +59,7 @@ int Run(const RunOptions& o, const Context& ctx) {
     io::WriteTraceCsv(out.result.trace, *trace_file);
   }
   const std::string csv = o.trace_path == "-" ? io::FormatTraceCsv(out.result.trace) : "";
-  const nlohmann::json summary_doc = nlohmann::json::parse(out.summary_json);
+  const nlohmann::json summary_doc = parts.summary ? nlohmann::json::parse(out.summary_json) : nlohmann::json();
   const std::string summary = o.summary_path.empty() ? "" : summary_doc.dump(o.json_lines ? -1 : 2) + "\n";
   const std::string geometry = out.geometry && trace_to_file ? io::GeometryJson(*out.geometry) : "";
   if (trace_file) trace_file->Commit();

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <utility>
 
 #include "app.hpp"
 #include "batch/grid.hpp"
@@ -39,16 +41,25 @@ int main(int argc, char** argv) {
 
   app::Context ctx;
   for (int i = 0; i < argc; ++i) ctx.command_line += (i ? " " : "") + std::string(argv[i]);
-  app::RegisterRun(app, ctx);
-  app::RegisterValidate(app, ctx);
-  app::RegisterInfo(app, ctx);
-  app::RegisterSweep(app, ctx);
-  app::RegisterCollect(app, ctx);
-  app::RegisterCompare(app, ctx);
-  app::RegisterPlot(app, ctx);
-  app::RegisterAnalyze(app, ctx);
-  app::RegisterMetrics(app, ctx);
-  app::RegisterTune(app, ctx);
+  // Registering a subcommand's options costs more than the rest of a short run (CLI11 parses every
+  // option name; 1.1 M instructions for all ten): register only the one invoked when argv[1] names
+  // it, none for a bare --version, all of them otherwise (help, usage errors).
+  using Register = void (*)(CLI::App&, app::Context&);
+  const std::pair<const char*, Register> commands[] = {
+      {"run", app::RegisterRun},     {"validate", app::RegisterValidate}, {"info", app::RegisterInfo},
+      {"sweep", app::RegisterSweep}, {"collect", app::RegisterCollect},   {"compare", app::RegisterCompare},
+      {"plot", app::RegisterPlot},   {"analyze", app::RegisterAnalyze},   {"metrics", app::RegisterMetrics},
+      {"tune", app::RegisterTune}};
+  const std::string first = argc > 1 ? argv[1] : "";
+  const bool version_only = argc == 2 && first == "--version";
+  bool named = false;
+  for (const auto& [name, add] : commands)
+    if (first == name) {
+      add(app, ctx);
+      named = true;
+    }
+  if (!named && !version_only)
+    for (const auto& [name, add] : commands) add(app, ctx);
 
   try {
     app.parse(argc, argv);

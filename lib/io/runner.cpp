@@ -20,9 +20,9 @@ MissionGeometry MissionGeometryOf(const scenario::Scenario& s, const sim::Trace&
   return g;
 }
 
-RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line) {
+RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line, const RunParts& parts) {
   RunOutput out;
-  out.effective_yaml = scenario::ToYaml(s);
+  if (parts.summary) out.effective_yaml = scenario::ToYaml(s);
   auto setup = scenario::BuildRun(s);
   out.warnings = setup.warnings;
   setup.settings.dense_states_and_inputs = false;  // the summary reads the dense t and y only
@@ -30,8 +30,10 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
                                                   setup.measured, setup.names, setup.settings)
                                   : sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,
                                                   setup.measured, setup.names, setup.settings);
-  const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
-  out.summary_json = BuildSummary(s, out.result, prov);
+  if (parts.summary) {
+    const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
+    out.summary_json = BuildSummary(s, out.result, prov);
+  }
   if (s.flight_mission.enabled) {
     out.geometry = MissionGeometryOf(s, out.result.trace);
     // The path MPC's predicted paths at its `prediction_times`, for the top view.

@@ -12,9 +12,9 @@
 namespace uavmpc::io {
 
 struct RunOutput {
-  std::string effective_yaml;         ///< the scenario as run (scenario::ToYaml)
+  std::string effective_yaml;         ///< the scenario as run (scenario::ToYaml); empty without summary
   sim::SimulationResult result;       ///< trace and statistics
-  std::string summary_json;           ///< BuildSummary(...): the run summary as compact JSON text
+  std::string summary_json;           ///< BuildSummary(...): the run summary as compact JSON text (or empty)
   std::vector<std::string> warnings;  ///< design review warnings (located)
   /// A flight-path mission's geometry (path, obstacles, intruder tracks at the trace's times), for
   /// the sidecar beside the trace (GeometrySidecarPath); empty without `mission:`.
@@ -23,7 +23,13 @@ struct RunOutput {
 
 /// The geometry sidecar's content for a scenario with `mission:` (intruder tracks at the trace's times).
 MissionGeometry MissionGeometryOf(const scenario::Scenario& s, const sim::Trace& trace);
+/// What RunScenario computes beyond the simulation and the geometry.
+struct RunParts {
+  /// The effective scenario (its text and hash are the summary's provenance) and the summary: a
+  /// third of a short run's instructions, skipped by `uavmpc run -o FILE` without --summary or -v.
+  bool summary = true;
+};
 /// Throws ScenarioError (design failures), NumericalError (integrator failures).
-RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line);
+RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line, const RunParts& parts = {});
 
 }  // namespace uavmpc::io

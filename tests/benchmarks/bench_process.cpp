@@ -63,6 +63,14 @@ void BM_Process_run_paper_fig4(benchmark::State& state) {
 }
 BENCHMARK(BM_Process_run_paper_fig4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+void BM_Process_run_paper_fig4_trace_only(benchmark::State& state) {
+  const std::string csv = Tmp("fig4_only.csv");
+  RunProcess(state, {UAVMPC_BINARY, "run", UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml", "-o", csv});
+  std::remove(csv.c_str());
+  state.SetLabel("uavmpc run configs/paper_fig4.yaml -o CSV (no summary: issue 16 asks <= 2 ms above /bin/true)");
+}
+BENCHMARK(BM_Process_run_paper_fig4_trace_only)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_Process_version(benchmark::State& state) {
   RunProcess(state, {UAVMPC_BINARY, "--version"});
   state.SetLabel("uavmpc --version (start-up alone)");
