@@ -57,11 +57,20 @@ done
 # (seeds 1-20) of the head-on and crossing encounters: the aircraft must never enter the intruder's
 # protected zone itself (separation from the zone + 5 m margin > -5 m). The worst is printed.
 turbulence='turbulence={model: dryden_8785c, severity: moderate, altitude: 100, airspeed: 19, wingspan: 2, fade_in: 1, coupling: {v: {state: v}, p: {state: p, exclude: [phi]}, r: {state: r, exclude: [v, phi]}}}'
+# The 40 runs use the integrator method zoh (the lateral model exact, the kinematics by RK4; a tenth
+# of CVODE's time); seed 1 of each is also run with CVODE: the same separation to 1e-4 m.
 for m in headon crossing; do
   worst=1e9; list=""
   for seed in $(seq 1 20); do
     check "turbulent-$m-$seed" 0 "$uavmpc" run "$src/configs/mission_${m}_mpc.yaml" --set "$turbulence" --set seed=$seed \
-      --summary "$tmp/turb.json"
+      --set simulation.integrator.method=zoh --summary "$tmp/turb.json"
+    if [ "$seed" = 1 ]; then
+      check "turbulent-$m-cvode" 0 "$uavmpc" run "$src/configs/mission_${m}_mpc.yaml" --set "$turbulence" --set seed=1 \
+        --set simulation.integrator.method=bdf --summary "$tmp/turb_cvode.json"
+      a=$(json "$tmp/turb.json" "['mission']['separation']['intruder']['min']")
+      b=$(json "$tmp/turb_cvode.json" "['mission']['separation']['intruder']['min']")
+      python3 -c "import sys; sys.exit(0 if abs($a - $b) < 1e-4 else 1)" && ok || bad "turbulent $m: zoh $a m, CVODE $b m"
+    fi
     sep=$(json "$tmp/turb.json" "['mission']['separation']['intruder']['min']")
     list="$list $(printf '%.2f' "$sep")"
     worst=$(python3 -c "print(min($worst, $sep))")
