@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "control/dmc/dmc_controller.hpp"
 #include "io/csv.hpp"
@@ -40,8 +41,8 @@ using namespace uavmpc;
 
 std::string Config(const char* name) { return std::string(UAVMPC_SOURCE_DIR) + "/configs/" + name + ".yaml"; }
 
-void ControllerStep(benchmark::State& state, const char* name) {
-  const auto s = scenario::LoadScenarioFile(Config(name));
+void ControllerStep(benchmark::State& state, const char* name, const std::vector<std::string>& overrides = {}) {
+  const auto s = scenario::LoadScenarioFile(Config(name), overrides);
   const auto model = scenario::BuildDmcModel(s);
   const auto settings = scenario::BuildDmcSettings(s);
   const auto plant = models::DiscretizeZoh(scenario::ToLti(s.plant.model).model, s.simulation.sample_time);
@@ -82,6 +83,15 @@ void BM_DmcStep_paper_fig4_output_limit(benchmark::State& s) { ControllerStep(s,
 BENCHMARK(BM_DmcStep_paper_fig4_unconstrained);
 BENCHMARK(BM_DmcStep_paper_fig4_constrained);
 BENCHMARK(BM_DmcStep_paper_fig4_output_limit);
+// Issue 16 item 4: a long horizon with the output limit on every predicted sample (500 rows).
+void BM_DmcStep_output_limit_P500_M20(benchmark::State& s) {
+  ControllerStep(s, "paper_fig4_output_limit", {"controller.prediction_horizon=500", "controller.control_horizon=20"});
+}
+void BM_DmcStep_output_limit_P100_M20(benchmark::State& s) {
+  ControllerStep(s, "paper_fig4_output_limit", {"controller.prediction_horizon=100", "controller.control_horizon=20"});
+}
+BENCHMARK(BM_DmcStep_output_limit_P500_M20);
+BENCHMARK(BM_DmcStep_output_limit_P100_M20);
 
 void BM_RunInProcess_paper_fig4(benchmark::State& state) {
   for (auto _ : state) {
