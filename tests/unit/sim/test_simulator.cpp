@@ -41,16 +41,9 @@ class Playback final : public control::Controller {
   control::StepInfo info_;
 };
 
-sim::SimulationSettings Settings(double T, double dt) {
-  sim::SimulationSettings s;
-  s.duration = T;
-  s.sample_period = dt;
-  return s;  // default integrator tolerances
-}
-}  // namespace
-
-TEST_CASE("CVODE agrees with the exact ZOH solution at every sample to 1e-9 relative", "[sim]") {
-  // The lateral roll model of eq. 49 plus the lightly damped Dutch-roll-like pair, inputs [u; d].
+/// The lateral roll model of eq. 49 plus a lightly damped Dutch-roll-like pair: 4 states, inputs
+/// [u; d], 2 outputs.
+models::ContinuousLti RollAndDutchRoll() {
   Matrix A(4, 4);
   A << -19.9149, 0, 0, 0,  //
       1, 0, 0, 0,          //
@@ -60,7 +53,20 @@ TEST_CASE("CVODE agrees with the exact ZOH solution at every sample to 1e-9 rela
   B << -23.8289, 0, 0, 0, 1.0, 0.3, 0, 1.0;
   Matrix C(2, 4);
   C << 1, 0, 0.5, 0, 0, 1, 0, 0.2;
-  const models::ContinuousLti m(A, B, C, Matrix::Zero(2, 2));
+  return models::ContinuousLti(A, B, C, Matrix::Zero(2, 2));
+}
+
+sim::SimulationSettings Settings(double T, double dt) {
+  sim::SimulationSettings s;
+  s.duration = T;
+  s.sample_period = dt;
+  return s;  // default integrator tolerances
+}
+}  // namespace
+
+TEST_CASE("CVODE agrees with the exact ZOH solution at every sample to 1e-9 relative", "[sim]") {
+  const models::ContinuousLti m = RollAndDutchRoll();
+  const Matrix C = m.C();
   const double dt = 0.05;
   for (auto method : {ode::Method::kBdf, ode::Method::kAdams}) {
     sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
@@ -168,16 +174,7 @@ TEST_CASE("Method zoh: the exact propagation agrees with CVODE to 1e-9 with dead
           "[sim]") {
   // The plant of the first test case; the input delayed by 0.4 Δt, turbulence-like disturbance
   // sub-steps (3 per sample), 4 dense points per sample: every piece length the simulator cuts.
-  Matrix A(4, 4);
-  A << -19.9149, 0, 0, 0,  //
-      1, 0, 0, 0,          //
-      0, 0, -2.97, 38.17,  //
-      0, 0, -38.17, -2.97;
-  Matrix B(4, 2);
-  B << -23.8289, 0, 0, 0, 1.0, 0.3, 0, 1.0;
-  Matrix C(2, 4);
-  C << 1, 0, 0.5, 0, 0, 1, 0, 0.2;
-  const models::ContinuousLti m(A, B, C, Matrix::Zero(2, 2));
+  const models::ContinuousLti m = RollAndDutchRoll();
   const double dt = 0.05;
   auto run = [&](ode::Method method) {
     sim::PlantModel plant{m, 1, -1, {0.4 * dt, 0.0}, Vector(), Vector(), {}};
