@@ -1,11 +1,13 @@
 # A 10-minute version of mission_route_mpc.yaml (issue 11, item 9; issue 16, item 1): the same
 # path MPC and Trainer-60 lateral model flying the 4-waypoint route closed into a circuit (about 7
-# laps of 1463 m) for 600 s at dt = 0.02 s: 30 001 controller steps. The plant is propagated by
+# laps of 1463 m) for 600 s at dt = 0.02 s: 30 001 controller steps, with a mast (10 m radius, 5 m
+# margin) on each of the first two legs, so that the keep-out rows of the MPC are active near them
+# on every lap. The plant is propagated by
 # integrator method zoh (the lateral model exact, north, east and heading by RK4 sub-steps of at
 # most 5 ms; docs/simulator.md): docs/performance.md, "Long missions", is measured on this file.
-# No golden (10 MB of trace): the CLI tests run it shortened against CVODE.
+# No golden (10 MB of trace): tests/unit/io/test_long_missions.cpp runs it for 60 s against CVODE.
 name: mission_route_mpc_600s
-description: 600 s on the closed 4-waypoint route, path MPC, exact-ZOH lateral model
+description: 600 s on the closed 4-waypoint route past two masts, path MPC, exact-ZOH lateral model
 plant:
   state_space:
     A: [[-0.7724, 0, -18.9671, 9.0867],
@@ -50,3 +52,6 @@ mission:
     turn: fly-by
     turn_radius: 80
     closed: true
+  obstacles:  # a mast on each of the first two legs, passed on every lap (keep-out rows active)
+    - {name: mast_south, type: disc, centre: [200, 0], radius: 10, margin: 5}
+    - {name: mast_east, type: disc, centre: [400, 200], radius: 10, margin: 5}

@@ -5,7 +5,7 @@
 # horizon 8); the surface rate limit 3.5 rad/s is 0.07 rad per sample. The plant is propagated by
 # the exact zero-order hold (integrator method zoh, docs/simulator.md): the figure of
 # docs/performance.md, "Long missions", is measured on this file. No golden (10 MB of trace): the
-# CLI tests run it shortened against CVODE.
+# unit test tests/unit/io/test_long_missions.cpp runs it for 60 s against CVODE.
 name: trainer60_bank_mpc_600s
 description: 600 s of alternating 30 deg bank turns, MPC on the Kalman estimate, exact ZOH plant
 plant:

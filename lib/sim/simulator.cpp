@@ -83,7 +83,6 @@ class ClosedLoop {
         propagator_(method_ == ode::Method::kZoh || method_ == ode::Method::kAuto
                         ? plant_.MakeStepPropagator(settings.integrator.max_step_size)
                         : nullptr),
-
         dense_(result_.dense, settings.dense_subdivisions, K_, settings.dense_states_and_inputs ? model_states_ : 0,
                settings.dense_states_and_inputs ? nu_ : 0, ny_),
         z_(nx_ + actuators_.num_states()),
