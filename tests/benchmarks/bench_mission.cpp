@@ -3,7 +3,8 @@
 // CVODE (BDF, rtol 1e-11, atol 1e-13: the integrator of record and of the golden traces) and with
 // the integrator method zoh (docs/simulator.md, "Exact propagation"):
 //   * Route600s: configs/long/mission_route_mpc_600s.yaml, the path MPC on the closed 4-waypoint
-//     route, Δt = 0.02 s (30 001 samples); also Adams at rtol 1e-6 as a cheaper CVODE setting;
+//     route past two masts, Δt = 0.02 s (30 001 samples); also Adams at rtol 1e-6 as a cheaper
+//     CVODE setting;
 //   * Bank600s: configs/long/trainer60_bank_mpc_600s.yaml, MPC + Kalman filter + noisy sensors on
 //     eq. 48, Δt = 0.02 s (30 001 samples);
 //   * PaperFig4_600s: configs/paper_fig4.yaml (DMC on the roll-rate plant) for 600 s, Δt = 0.1 s.
@@ -45,7 +46,7 @@ void BM_Long_Route600s_Zoh(benchmark::State& state) { RunLong(state, "long/missi
 void BM_Long_Bank600s_Cvode(benchmark::State& state) { RunLong(state, "long/trainer60_bank_mpc_600s.yaml", kBdf); }
 void BM_Long_Bank600s_Zoh(benchmark::State& state) { RunLong(state, "long/trainer60_bank_mpc_600s.yaml", {}); }
 void BM_Long_PaperFig4_600s_Cvode(benchmark::State& state) {
-  RunLong(state, "paper_fig4.yaml", {"simulation.duration=600"});
+  RunLong(state, "paper_fig4.yaml", {"simulation.duration=600", "simulation.integrator.method=bdf"});
 }
 void BM_Long_PaperFig4_600s_Zoh(benchmark::State& state) {
   RunLong(state, "paper_fig4.yaml", {"simulation.duration=600", "simulation.integrator.method=zoh"});
