@@ -4,11 +4,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "allocation_counter.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "mission/flight_plant.hpp"
 #include "ode/cvode_integrator.hpp"
 #include "plant_ode.hpp"
+#include "sim/lti_plant.hpp"
 
 using namespace uavmpc;
 using mission::BankSource;
@@ -191,4 +193,21 @@ TEST_CASE("Mission plant, method zoh: agrees with CVODE on a rolling manoeuvre t
   CHECK(propagator->steps() == 4 * 500);
   CHECK(propagator->exponentials() == 2);  // Φ(s), Φ(s/2) for s = 5 ms
   CAPTURE(worst);
+}
+
+TEST_CASE("Method zoh: Advance allocates nothing once its interval lengths are known", "[mission][zoh]") {
+  // Both propagators: the LTI plant's (exact) and the mission plant's (exact lateral part + RK4).
+  const FlightPlant flight(RollModel(), 1, BankSource{BankSource::Kind::kState, 1, 1.0}, FlightParameters{19.0, 1, 0});
+  const sim::LtiPlant lti(RollModel(), 1);
+  for (const sim::Plant* plant : {static_cast<const sim::Plant*>(&flight), static_cast<const sim::Plant*>(&lti)}) {
+    auto propagator = plant->MakeStepPropagator(0.0);
+    Vector x = Vector::Zero(plant->num_states()), w = Vector::Constant(1, 0.1);
+    propagator->Advance(0.0, 0.02, w, x);  // warm-up: the exponentials of 0.02 s (and 0.01 s)
+    propagator->Advance(0.02, 0.002, w, x);
+    uavmpc::testing::AllocationCounter counter;
+    for (int k = 0; k < 100; ++k) propagator->Advance(0.022 + 0.02 * k, k % 2 ? 0.02 : 0.002, w, x);
+    CHECK(counter.Stop() == 0);
+    CHECK(x.allFinite());
+    CHECK(propagator->exponentials() == (plant == &flight ? 4 : 2));  // s and s/2 for the mission plant
+  }
 }
