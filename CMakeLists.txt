@@ -62,8 +62,10 @@ if(UAVMPC_STATIC_DEPS)
   foreach(part ${UAVMPC_SUNDIALS_PARTS})
     target_link_libraries(uavmpc_dep_sundials INTERFACE SUNDIALS::${part}_static)
   endforeach()
-  # Applies to every executable (the tool, the tests, the benchmarks).
-  add_link_options(-static-libstdc++ -static-libgcc)
+  # Applies to every executable (the tool, the tests, the benchmarks). --gc-sections drops the
+  # unreferenced sections of the static archives: the tool 8.28 -> 7.46 MB, `uavmpc --version`
+  # 139 -> 127 page faults and 1.53 -> 1.43 ms (perf stat -r 100, 2026-12-20).
+  add_link_options(-static-libstdc++ -static-libgcc -Wl,--gc-sections)
 else()
   target_link_libraries(uavmpc_dep_fmt INTERFACE fmt::fmt)
   target_link_libraries(uavmpc_dep_yaml INTERFACE yaml-cpp)
