@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <iterator>
 #include <string>
 #include <utility>
 
@@ -52,13 +54,11 @@ int main(int argc, char** argv) {
       {"tune", app::RegisterTune}};
   const std::string first = argc > 1 ? argv[1] : "";
   const bool version_only = argc == 2 && first == "--version";
-  bool named = false;
-  for (const auto& [name, add] : commands)
-    if (first == name) {
-      add(app, ctx);
-      named = true;
-    }
-  if (!named && !version_only)
+  const auto invoked = std::find_if(std::begin(commands), std::end(commands),
+                                    [&first](const auto& command) { return first == command.first; });
+  if (invoked != std::end(commands))
+    invoked->second(app, ctx);
+  else if (!version_only)
     for (const auto& [name, add] : commands) add(app, ctx);
 
   try {

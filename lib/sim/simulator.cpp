@@ -106,13 +106,13 @@ class ClosedLoop {
     if (method_ == ode::Method::kAuto)  // zoh where it is exact, CVODE's BDF otherwise
       method_ =
           propagator_ && propagator_->exact() && actuators_.num_states() == 0 ? ode::Method::kZoh : ode::Method::kBdf;
-    zoh_ = method_ == ode::Method::kZoh;
     result_.stats.integrator_method = method_;
-    if (zoh_) {
+    if (zoh()) {
       UAVMPC_DEMAND(propagator_ != nullptr, "integrator method zoh needs a plant with its own propagator");
       UAVMPC_DEMAND(actuators_.num_states() == 0,
                     "integrator method zoh needs actuators without a state (no rate limit, no servo lag)");
     } else {
+      propagator_.reset();  // auto chose CVODE
       ode::IntegratorSettings cvode = settings.integrator;
       cvode.method = method_;
       integrator_.emplace(ode_, cvode);
@@ -209,7 +209,7 @@ class ClosedLoop {
   }
 
   void Integrate(Index k) {
-    if (zoh_)
+    if (zoh())
       Propagate(k);
     else
       IntegrateCvode(k);
@@ -280,7 +280,7 @@ class ClosedLoop {
 
   SimulationResult Finish() {
     UAVMPC_DEMAND(dense_.complete(), "internal: dense record size");
-    if (zoh_) {
+    if (zoh()) {
       result_.stats.integrator = ode::IntegratorStats{};
       result_.stats.integrator.steps = propagator_->steps();
       result_.stats.integrator.exponentials = propagator_->exponentials();
@@ -291,6 +291,7 @@ class ClosedLoop {
   }
 
  private:
+  bool zoh() const { return method_ == ode::Method::kZoh; }  ///< the plant's propagator, not CVODE
   Eigen::Ref<const Vector> x() const { return z_.head(nx_); }
   Eigen::Ref<Vector> a() { return z_.tail(actuators_.num_states()); }
 
@@ -309,9 +310,8 @@ class ClosedLoop {
   detail::SensorBank sensors_;
   detail::PlantOde ode_;
   ode::Method method_;                              ///< as resolved: bdf, adams or zoh
-  bool zoh_ = false;                                ///< method zoh: the plant's propagator
-  std::unique_ptr<StepPropagator> propagator_;      ///< with zoh_
-  std::optional<ode::CvodeIntegrator> integrator_;  ///< without zoh_
+  std::unique_ptr<StepPropagator> propagator_;      ///< with zoh()
+  std::optional<ode::CvodeIntegrator> integrator_;  ///< without zoh()
   SimulationResult result_;
   detail::DenseRecorder dense_;
   Vector z_;  ///< [x; a]
