@@ -32,23 +32,24 @@ DiscreteLti DiscretizeZoh(const ContinuousLti& model, double time_step) {
 
 ZohCache::ZohCache(ContinuousLti model, std::size_t capacity)
     : model_(std::move(model)), capacity_(capacity), scratch_(model_.num_states()) {
-  UAVMPC_DEMAND(capacity_ >= 1, "capacity must be >= 1");
+  UAVMPC_DEMAND(capacity_ >= 2, "capacity must be >= 2");
   entries_.reserve(capacity_);
 }
 
 const DiscreteLti& ZohCache::At(double h) {
   UAVMPC_DEMAND(std::isfinite(h) && h > 0.0, "the interval length must be > 0");
-  for (const DiscreteLti& e : entries_)
-    if (std::abs(e.time_step - h) <= kSameLength) return e;
+  for (std::size_t i = 0; i < entries_.size(); ++i)
+    if (std::abs(entries_[i].time_step - h) <= kSameLength) return entries_[last_ = i];
   ++computed_;
-  if (entries_.size() < capacity_) {
+  if (entries_.size() < capacity_) {  // reserved: earlier references stay valid
     entries_.push_back(DiscretizeZoh(model_, h));
-    return entries_.back();
+    return entries_[last_ = entries_.size() - 1];
   }
-  DiscreteLti& slot = entries_[next_];
+  if (next_ == last_) next_ = (next_ + 1) % capacity_;
+  last_ = next_;
   next_ = (next_ + 1) % capacity_;
-  slot = DiscretizeZoh(model_, h);
-  return slot;
+  entries_[last_] = DiscretizeZoh(model_, h);
+  return entries_[last_];
 }
 
 void ZohCache::Advance(double h, const Eigen::Ref<const Vector>& w, Eigen::Ref<Vector> x) {

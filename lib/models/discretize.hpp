@@ -23,11 +23,13 @@ DiscreteLti DiscretizeZoh(const ContinuousLti& model, double time_step);
 /// kSameLength = 1e-11 s of a cached one reuses it: the simulator's instants are rounded to 1e-12 s
 /// and an interval t_b − t_a near t = 600 s is off by ulps of t (1e-13 s each), which must not
 /// make a new exponential per sample; the state error is then at most 1e-11 s·|ẋ| per interval.
-/// Past `capacity` lengths the oldest entry is replaced.
+/// Past `capacity` lengths the oldest entry is replaced, but never the one the previous At call
+/// returned: a caller may hold two references (e.g. Φ(s) and Φ(s/2)) across consecutive calls.
 /// n = model states, m = model inputs: Φ n×n, Γ n×m.
 class ZohCache {
  public:
   static constexpr double kSameLength = 1e-11;  ///< [s]
+  /// capacity ≥ 2 (InvalidArgument otherwise).
   explicit ZohCache(ContinuousLti model, std::size_t capacity = 32);
   /// The discretisation for h > 0 (InvalidArgument otherwise).
   const DiscreteLti& At(double h);
@@ -35,11 +37,10 @@ class ZohCache {
   void Advance(double h, const Eigen::Ref<const Vector>& w, Eigen::Ref<Vector> x);
   std::size_t size() const { return entries_.size(); }
   long computed() const { return computed_; }  ///< matrix exponentials evaluated so far
-  const ContinuousLti& model() const { return model_; }
 
  private:
   ContinuousLti model_;
-  std::size_t capacity_, next_ = 0;
+  std::size_t capacity_, next_ = 0, last_ = 0;  ///< next_: the next to replace; last_: the last returned
   std::vector<DiscreteLti> entries_;
   Vector scratch_;
   long computed_ = 0;

@@ -125,3 +125,20 @@ TEST_CASE("ZohCache: the exact scalar solution, one exponential per interval len
   CHECK(cache.At(0.5).Phi(0, 0) == Approx(std::exp(a * 0.5)).epsilon(1e-14));
   CHECK_THROWS_AS(cache.At(0.0), InvalidArgument);
 }
+
+TEST_CASE("ZohCache: the entry the previous lookup returned survives the next replacement", "[models]") {
+  Matrix A(1, 1), B(1, 1), C(1, 1), D(1, 1);
+  A << -1.0;
+  B << 1.0;
+  C << 1;
+  D << 0;
+  models::ZohCache cache(models::ContinuousLti(A, B, C, D), 2);
+  cache.At(0.1);
+  cache.At(0.2);  // full: the next replacement would be the slot of 0.1
+  const models::DiscreteLti& first = cache.At(0.1);
+  const models::DiscreteLti& second = cache.At(0.3);  // a miss: must not overwrite 0.1
+  CHECK(first.time_step == 0.1);
+  CHECK(first.Phi(0, 0) == Approx(std::exp(-0.1)).epsilon(1e-14));
+  CHECK(second.time_step == 0.3);
+  CHECK(cache.computed() == 3);
+}
