@@ -19,6 +19,7 @@
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
 #include "io/geometry.hpp"
+#include "io/staged_file.hpp"
 
 namespace uavmpc::app {
 namespace fs = std::filesystem;
@@ -47,6 +48,7 @@ std::vector<batch::TraceInput> CompareTraces(const std::string& dir) {
 
 int Plot(const PlotCliOptions& o) {
   batch::PlotFormatOf(o.output);  // check the extension before anything else
+  io::CheckOutputs(o.inputs, {o.script.empty() ? o.output : std::string(), o.script});
   batch::PlotOptions po;
   po.title = o.title;
   po.style = o.style == "lines" ? batch::InputStyle::kLines : batch::InputStyle::kStairs;

@@ -46,26 +46,29 @@ int Run(const RunOptions& o, const Context& ctx) {
     Emit("-", scenario::ToYaml(s));
     return kOk;
   }
+  // Every output is checked and opened before the run (an unwritable path fails now, not after a
+  // ten-minute mission), written after it, and committed only when all are ready: on any error
+  // nothing appears under a final name (io/staged_file.hpp).
+  const bool trace_to_file = !o.trace_path.empty() && o.trace_path != "-";
+  const std::string geometry_path =
+      trace_to_file && s.flight_mission.enabled ? io::GeometrySidecarPath(o.trace_path) : std::string();
+  io::CheckOutputs(s.input_files, {o.trace_path, o.summary_path, geometry_path});
+  std::optional<io::StagedFile> trace_file, summary_file, geometry_file;
+  if (!o.trace_path.empty()) trace_file.emplace(o.trace_path);
+  if (!o.summary_path.empty()) summary_file.emplace(o.summary_path);
+  if (!geometry_path.empty()) geometry_file.emplace(geometry_path);
+
   io::RunParts parts;
-  parts.summary = !o.summary_path.empty() || o.verbose;  // else only the trace (and geometry) is written
+  parts.summary = summary_file.has_value() || o.verbose;  // else only the trace (and geometry) is written
   const io::RunOutput out = io::RunScenario(s, ctx.command_line, parts);
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
-  // Format everything first, then write: no partial output on error. A trace file is streamed
-  // under a temporary name (no 10 MB string for a 30 000-row trace) and renamed with the others.
-  const bool trace_to_file = !o.trace_path.empty() && o.trace_path != "-";
-  std::optional<io::StagedFile> trace_file;
-  if (trace_to_file) {
-    trace_file.emplace(o.trace_path);
-    io::WriteTraceCsv(out.result.trace, *trace_file);
-  }
-  const std::string csv = o.trace_path == "-" ? io::FormatTraceCsv(out.result.trace) : "";
+  // The trace is streamed into its staging file (no 10 MB string for a 30 000-row trace).
+  if (trace_file) io::WriteTraceCsv(out.result.trace, *trace_file);
   const nlohmann::json summary_doc = parts.summary ? nlohmann::json::parse(out.summary_json) : nlohmann::json();
-  const std::string summary = o.summary_path.empty() ? "" : summary_doc.dump(o.json_lines ? -1 : 2) + "\n";
-  const std::string geometry = out.geometry && trace_to_file ? io::GeometryJson(*out.geometry) : "";
-  if (trace_file) trace_file->Commit();
-  if (o.trace_path == "-") Emit(o.trace_path, csv);
-  if (!geometry.empty()) Emit(io::GeometrySidecarPath(o.trace_path), geometry);  // beside the trace
-  if (!o.summary_path.empty()) Emit(o.summary_path, summary);
+  if (summary_file) summary_file->Write(summary_doc.dump(o.json_lines ? -1 : 2) + "\n");
+  if (geometry_file && out.geometry) geometry_file->Write(io::GeometryJson(*out.geometry));
+  for (auto* f : {&trace_file, &geometry_file, &summary_file})
+    if (f->has_value()) (*f)->Commit();
   if (o.verbose) PrintReport(s, out, summary_doc);
   return kOk;
 }

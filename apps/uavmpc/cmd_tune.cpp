@@ -8,12 +8,14 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "app.hpp"
 #include "batch/grid.hpp"
 #include "batch/optimize.hpp"
 #include "batch/tune.hpp"
 #include "exit_codes.hpp"
+#include "io/staged_file.hpp"
 
 namespace uavmpc::app {
 namespace {
@@ -48,13 +50,21 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
   o.max_evals = c.max_evals;
   o.xtol = c.xtol;
   o.command_line = ctx.command_line;
+  // Outputs: checked and opened before the optimisation, committed together after it.
+  io::CheckOutputs({c.scenario}, {c.report, c.history, c.output});
+  std::optional<io::StagedFile> report_file, history_file, tuned_file;
+  if (!c.report.empty()) report_file.emplace(c.report);
+  if (!c.history.empty()) history_file.emplace(c.history);
+  if (!c.output.empty()) tuned_file.emplace(c.output);
   const batch::TuneResult r = batch::RunTune(o);
 
-  // Outputs: every file formatted in memory, each written atomically.
   const nlohmann::json report = nlohmann::json::parse(r.report_json);
-  if (!c.report.empty()) Emit(c.report, report.dump(2) + "\n");
-  if (!c.history.empty()) Emit(c.history, r.history_csv);
-  if (!c.output.empty() && !r.tuned_yaml.empty()) Emit(c.output, r.tuned_yaml);
+  if (report_file) report_file->Write(report.dump(2) + "\n");
+  if (history_file) history_file->Write(r.history_csv);
+  if (tuned_file && r.tuned_yaml.empty()) tuned_file.reset();  // no evaluation succeeded: nothing to write
+  if (tuned_file) tuned_file->Write(r.tuned_yaml);
+  for (auto* f : {&report_file, &history_file, &tuned_file})
+    if (f->has_value()) (*f)->Commit();
 
   if (!c.quiet) {
     const auto& j = report;

@@ -16,19 +16,12 @@
 #include "batch/plot.hpp"
 #include "core/error.hpp"
 #include "exit_codes.hpp"
-#include "io/csv.hpp"
+#include "io/staged_file.hpp"
 #include "scenario/loader.hpp"
 #include "uavmpc_version.hpp"
 
 namespace uavmpc::app {
-void Emit(const std::string& path, const std::string& content) {
-  if (path == "-") {
-    std::fwrite(content.data(), 1, content.size(), stdout);
-    std::fflush(stdout);
-  } else {
-    io::WriteFileAtomic(path, content);
-  }
-}
+void Emit(const std::string& path, const std::string& content) { io::WriteFileAtomic(path, content); }
 }  // namespace uavmpc::app
 
 int main(int argc, char** argv) {
@@ -85,6 +78,9 @@ int main(int argc, char** argv) {
   } catch (const batch::PlotFailed& e) {
     fmt::print(stderr, "internal error (please report): {}\n", e.what());
     return app::kInternalError;
+  } catch (const io::OutputConflict& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return app::kScenarioError;
   } catch (const scenario::ScenarioError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return app::kScenarioError;

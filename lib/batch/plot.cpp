@@ -737,10 +737,7 @@ std::vector<std::string> RenderPlot(const std::string& output,
                                                                 out_path.extension().string()))
                               .string();
   const std::string script_path = tmp + ".gp", err_path = tmp + ".err";
-  {
-    std::ofstream probe(tmp, std::ios::binary);
-    if (!probe) throw IoError(output + ": cannot write");
-  }
+  io::StagedFile published(output);  // checks the path now (a directory, no permission); see Commit below
   struct Cleanup {
     std::vector<std::string> files;
     ~Cleanup() {
@@ -778,7 +775,13 @@ std::vector<std::string> RenderPlot(const std::string& output,
                     WIFEXITED(status) ? fmt::format("exit code {}", WEXITSTATUS(status)) : "killed by a signal",
                     text.empty() ? "; no output written" : text));
   }
-  if (std::rename(tmp.c_str(), output.c_str()) != 0) throw IoError(output + ": cannot write");
+  {  // through a StagedFile: atomic for a regular file, in place for a FIFO or device
+    std::ifstream image(tmp, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(image)), std::istreambuf_iterator<char>());
+    if (!image.good() && !image.eof()) throw IoError(output + ": cannot read back gnuplot's output");
+    published.Write(bytes);
+  }
+  published.Commit();
   return messages;
 }
 

@@ -16,47 +16,6 @@
 
 namespace uavmpc::io {
 
-StagedFile::StagedFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp-" + std::to_string(::getpid())) {
-  file_ = std::fopen(tmp_.c_str(), "wb");
-  if (file_ == nullptr) throw IoError("cannot write '" + path_ + "': " + std::strerror(errno));
-}
-
-StagedFile::~StagedFile() {
-  if (file_ != nullptr) {
-    std::fclose(file_);
-    std::remove(tmp_.c_str());
-  }
-}
-
-void StagedFile::Write(const char* data, std::size_t size) {
-  if (file_ == nullptr) throw IoError("'" + path_ + "' is already committed");
-  if (size > 0 && std::fwrite(data, 1, size, file_) != size)
-    throw IoError("cannot write '" + path_ + "': " + std::strerror(errno));
-}
-
-void StagedFile::Commit() {
-  if (file_ == nullptr) throw IoError("'" + path_ + "' is already committed");
-  const bool written = std::fflush(file_) == 0 && !std::ferror(file_);
-  const std::string why = std::strerror(errno);
-  const bool closed = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (!written || !closed) {
-    std::remove(tmp_.c_str());
-    throw IoError("cannot write '" + path_ + "': " + why);
-  }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp_.c_str());
-    throw IoError("cannot write '" + path_ + "': " + reason);
-  }
-}
-
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  StagedFile file(path);
-  file.Write(content.data(), content.size());
-  file.Commit();
-}
-
 namespace {
 
 void AppendHeader(fmt::memory_buffer& out, const sim::Trace& trace) {

@@ -1,36 +1,15 @@
 #pragma once
 /// Trace CSV: one header line, then one row per sample, values in the shortest form that reads
-/// back to the same double. Files are written whole or not at all (temporary file, then rename).
+/// back to the same double. Files are written whole or not at all (io/staged_file.hpp).
 #include <cstddef>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "io/staged_file.hpp"
 #include "sim/trace.hpp"
 
 namespace uavmpc::io {
-
-/// A file written under a temporary name (path.tmp-<pid>) and renamed to path by Commit(); removed
-/// when destroyed uncommitted, so that a command's outputs appear whole or not at all even when a
-/// large one is streamed before the others are ready. Throws IoError naming path.
-class StagedFile {
- public:
-  explicit StagedFile(std::string path);
-  ~StagedFile();
-  StagedFile(const StagedFile&) = delete;
-  StagedFile& operator=(const StagedFile&) = delete;
-  void Write(const char* data, std::size_t size);
-  /// Flushes, closes and renames onto path (once).
-  void Commit();
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_, tmp_;
-  std::FILE* file_ = nullptr;
-};
-
-/// Writes content to path atomically: path.tmp-<pid> then rename(2). Throws IoError.
-void WriteFileAtomic(const std::string& path, const std::string& content);
 
 std::string FormatTraceCsv(const sim::Trace& trace);
 /// The text of FormatTraceCsv streamed into out in pieces of about 64 kB (no copy of the whole

@@ -62,7 +62,8 @@ struct AnalysisSpec {
 };
 
 struct Scenario {
-  std::string source;  ///< the file it came from
+  std::string source;                    ///< the file it came from
+  std::vector<std::string> input_files;  ///< source and every file it reads (signal and track tables)
   std::string name, description;
   PlantSpec plant;
   std::vector<DisturbanceSpec> disturbances;

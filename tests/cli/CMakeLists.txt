@@ -21,3 +21,5 @@ add_test(NAME "cli: top view (plot --top-view)" COMMAND bash ${CMAKE_CURRENT_SOU
 add_test(NAME "cli: flight-path missions (L1)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mission_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
 # The MPC path follower (controller type path_mpc): the path-MPC missions, keep-out, compare with L1.
 add_test(NAME "cli: flight-path missions (path MPC)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_mpc_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+# Reliability (issue 18): special files and inputs never overwritten, hostile inputs a clear error.
+add_test(NAME "cli: reliability (outputs, hostile inputs)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})

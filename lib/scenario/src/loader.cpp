@@ -465,6 +465,8 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   detail::ParseMission(root, s);  // seed, actuators, sensors, turbulence: schema_mission.cpp
   // mission, guidance: loader_flight_mission.cpp
   detail::ParseFlightMission(root, s);
+  s.input_files.push_back(ctx.file);
+  s.input_files.insert(s.input_files.end(), ctx.inputs.begin(), ctx.inputs.end());
   return s;
 }
 

@@ -71,6 +71,7 @@ void ReadSignalTable(const Node& at, const std::string& path, const std::string&
                      std::vector<double>& values) {
   std::ifstream in(path);
   if (!in) at.Fail("cannot open the CSV file '" + path + "'");
+  at.NoteInput(path);
   std::string line;
   int line_no = 0;
   std::size_t col = 1;

@@ -15,6 +15,7 @@ namespace uavmpc::scenario::detail {
 struct Context {
   std::string file;
   std::map<std::string, std::string> overrides;  ///< normalised key path → the --set argument
+  mutable std::vector<std::string> inputs;       ///< every file the scenario reads (Scenario::input_files)
 };
 
 class Node {
@@ -27,7 +28,8 @@ class Node {
   bool is_sequence() const { return node_.IsDefined() && node_.IsSequence(); }
   bool is_scalar() const { return node_.IsDefined() && node_.IsScalar(); }
   const std::string& path() const { return path_; }
-  const std::string& file() const { return context_->file; }  ///< the scenario file
+  const std::string& file() const { return context_->file; }                           ///< the scenario file
+  void NoteInput(const std::string& path) const { context_->inputs.push_back(path); }  ///< a file read
   std::size_t size() const { return node_.IsDefined() ? node_.size() : 0; }
 
   Node operator[](const std::string& key) const;
