@@ -72,6 +72,7 @@ std::vector<Matrix> StepResponseCoefficients(const ContinuousLti& model, double 
     UAVMPC_DEMAND(std::isfinite(theta) && theta >= 0.0, "input delays must be >= 0");
     // θ = d·Δt + f with 0 ≤ f < Δt (with a tolerance so that θ = 3Δt is not 2Δt + Δt).
     double whole = std::floor(theta / time_step + 1e-9);
+    if (whole >= count) continue;  // delayed beyond the horizon: S stays 0 (and d fits an int)
     double frac = theta - whole * time_step;
     if (frac < 1e-12 * time_step) frac = 0.0;
     const int d = static_cast<int>(whole);

@@ -1,5 +1,7 @@
 #include "sim/simulator.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -213,6 +215,18 @@ class ClosedLoop {
       Propagate(k);
     else
       IntegrateCvode(k);
+    CheckBounded(SampleTime(k + 1, dt_));
+  }
+
+  /// SimulationSettings::divergence_bound on the plant states at t.
+  void CheckBounded(double t) const {
+    for (Index i = 0; i < nx_; ++i)
+      if (!(std::abs(z_(i)) <= settings_.divergence_bound))
+        throw NumericalError(
+            fmt::format("the closed loop diverges: at t = {} s plant state {} of {} is {:.6g} (the bound is {:g}); the "
+                        "plant or the "
+                        "loop is unstable, or the scenario's numbers are too large for it",
+                        t, i + 1, nx_, z_(i), settings_.divergence_bound));
   }
 
   /// z over [t_k, t_{k+1}] with the plant's own propagator (method zoh): one Advance per piece

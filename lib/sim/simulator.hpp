@@ -81,6 +81,11 @@ struct SimulationSettings {
   /// Called at every sample after the measurement and before the controller (sim/plant.hpp), in
   /// this order; Reset at the start of every simulation. Their columns() come last in the trace.
   std::vector<std::shared_ptr<SampleHook>> hooks;
+  /// The run-health guard: the run ends with a NumericalError ("the closed loop diverges", the time
+  /// and the state) when after a sample a plant state is not finite or exceeds this in magnitude —
+  /// before inf or NaN reach the controller's QP. The default is the scenario's magnitude limit of
+  /// its inputs (scenario/limits.hpp); +inf disables the bound (non-finite states still end it).
+  double divergence_bound = 1e15;
 };
 
 /// The plant recorded on the fine grid t = t_k + jΔt/n, j = 0 … n−1 (and the last sample):

@@ -55,5 +55,38 @@ check through-link 0 "$uavmpc" run "$fig4" -o "$tmp/keep-link.csv" --set control
 cmp -s "$tmp/keep.csv" "$tmp/regular.csv" && bad "through-link: the target was not rewritten" || ok
 ls "$tmp" | grep -q '\.tmp-' && bad "a temporary file was left: $(ls "$tmp")" || ok
 
+# --- Hostile inputs: a clear error (exit 2, or 3 for a run that diverges), never a crash or exit 70 --
+# An absurd list index in --set (std::stoul threw out_of_range: exit 70).
+check set-huge-index 2 "$uavmpc" run "$fig4" --set plant.inputs.99999999999999999999.unit=rad -o "$tmp/x.csv"
+contains set-huge-index "$tmp/err" "--set plant.inputs.99999999999999999999.unit=rad: plant.inputs: has no element"
+# An unknown constraint signal made by --set is located at the --set text.
+check set-unknown-constraint 2 "$uavmpc" validate "$fig4" --set controller.constraints.foo.min=1
+contains set-unknown-constraint "$tmp/err" "error: --set controller.constraints.foo.min=1: controller.constraints.foo: unknown signal"
+# A 100 kB value (one argument holds at most 128 kB) is not echoed back whole.
+check huge-value 2 "$uavmpc" validate "$fig4" --set "controller.type=$(head -c 100000 /dev/zero | tr '\0' x)"
+[ "$(wc -c <"$tmp/err")" -lt 2000 ] && ok || bad "huge-value: the error is $(wc -c <"$tmp/err") bytes long"
+# Dead times that overflowed an int (a wild heap write): refused at load.
+for d in 1e9 2147483647 1e308; do
+  check dead-time-$d 2 "$uavmpc" run "$fig4" --set plant.transfer_function.dead_time=$d -o "$tmp/x.csv"
+done
+# A huge Laguerre pole: the quadrature count overflowed an int; now a design error.
+check laguerre-huge-pole 2 "$uavmpc" run "$src/configs/laguerre_roll_angle.yaml" --set controller.pole=1e14 -o "$tmp/x.csv"
+contains laguerre-huge-pole "$tmp/err" "the quadrature would need more than 10^5 intervals"
+# A diverging loop ends with exit 3 (numerical failure) and says so, on both integrators, before
+# inf or NaN reach the numerics; no output file.
+for m in zoh bdf; do
+  check diverges-$m 3 "$uavmpc" run "$fig4" --set simulation.duration=200 --set "plant.transfer_function.denominator=[-0.0502, 1]" \
+    --set simulation.integrator.method=$m -o "$tmp/div.csv" --summary "$tmp/div.json"
+  contains diverges-$m "$tmp/err" "the closed loop diverges: at t = "
+done
+[ -e "$tmp/div.csv" ] || [ -e "$tmp/div.json" ] && bad "diverges: an output was written" || ok
+# Sizes: a scenario file over the size limit is refused before it is read; so is a list over the
+# list limit (yaml-cpp took 1.45 GB for a 10^6-element list).
+{ cat "$fig4"; printf '# %s\n' "$(head -c 4200000 /dev/zero | tr '\0' x)"; } >"$tmp/big.yaml"
+check file-too-large 2 "$uavmpc" validate "$tmp/big.yaml";   contains file-too-large "$tmp/err" "a scenario file has at most 4194304"
+{ cat "$fig4"; printf 'extra: [%s0]\n' "$(yes 0, | head -n 100001 | tr -d '\n')"; } >"$tmp/list.yaml"
+check list-too-long 2 "$uavmpc" validate "$tmp/list.yaml";   contains list-too-long "$tmp/err" "a list has at most 100000"
+check scenario-is-dir 2 "$uavmpc" validate "$tmp";            contains scenario-is-dir "$tmp/err" "is a directory"
+
 echo "reliability: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

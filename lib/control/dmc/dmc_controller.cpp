@@ -71,8 +71,15 @@ void CompleteSettings(DmcSettings& s, int ny, int nu) {
   UAVMPC_DEMAND((s.output_weight.array() >= 0).all(), "output weights must be >= 0");
   UAVMPC_DEMAND((s.move_weight.array() >= 0).all(), "move weights must be >= 0");
   UAVMPC_DEMAND((s.du_max.array() >= 0).all(), "move limits must be >= 0");
-  UAVMPC_DEMAND((s.u_min.array() <= s.u_max.array()).all(), "u_min must not exceed u_max");
-  UAVMPC_DEMAND((s.y_min.array() <= s.y_max.array()).all(), "y_min must not exceed y_max");
+  // Horizon lists may differ in length (the last row repeats): compared row by row as used.
+  auto ordered = [](const Matrix& lo, const Matrix& hi) {
+    for (int r = 0; r < static_cast<int>(std::max(lo.rows(), hi.rows())); ++r)
+      for (int c = 0; c < static_cast<int>(lo.cols()); ++c)
+        if (RowValue(lo, r, c) > RowValue(hi, r, c)) return false;
+    return true;
+  };
+  UAVMPC_DEMAND(ordered(s.u_min, s.u_max), "u_min must not exceed u_max");
+  UAVMPC_DEMAND(ordered(s.y_min, s.y_max), "y_min must not exceed y_max");
   if (s.noise_filter_time_constant.size() == 0) s.noise_filter_time_constant = Vector::Zero(ny);
   if (s.disturbance_time_constant.size() == 0) s.disturbance_time_constant = Vector::Zero(ny);
   if (s.integrating_outputs.empty()) s.integrating_outputs.assign(static_cast<std::size_t>(ny), false);

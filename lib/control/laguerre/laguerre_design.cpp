@@ -7,10 +7,12 @@
 #include "control/conditioning.hpp"
 #include "core/error.hpp"
 #include "core/linalg.hpp"
+#include "core/text.hpp"
 #include "estimation/riccati.hpp"
 
 namespace uavmpc::control::laguerre {
 namespace {
+constexpr double kMaxQuadratureIntervals = 1e5;  ///< automatic Gauss–Legendre sub-intervals over [0, Tp]
 
 /// Gauss–Legendre nodes and weights on [−1, 1] by Golub–Welsch (eigenvalues of the Jacobi matrix).
 struct GaussLegendre {
@@ -146,8 +148,13 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
 
   // Gauss–Legendre over sub-intervals: e^{A_d τ} and L(τ) by running products, φ by Sylvester.
   const double scale = std::max({SpectralRadius(d.A_design), *std::max_element(s.poles.begin(), s.poles.end()), 1.0});
-  const int S = s.quadrature_intervals > 0 ? s.quadrature_intervals
-                                           : std::max(4, static_cast<int>(std::ceil(s.horizon * scale / 2.0)));
+  // Two intervals per unit of Tp·max(|λ(A)|, p): bounded, since it sets the design time and the
+  // node count must fit an int (a pole of 1e12 1/s asked for more than 2^31).
+  const double intervals = std::ceil(s.horizon * scale / 2.0);
+  UAVMPC_DEMAND(s.quadrature_intervals > 0 || intervals <= kMaxQuadratureIntervals,
+                "the horizon Tp times the fastest pole or eigenvalue is " + MessageNumber(s.horizon * scale) +
+                    ": the quadrature would need more than 10^5 intervals; shorten Tp or slow the poles");
+  const int S = s.quadrature_intervals > 0 ? s.quadrature_intervals : std::max(4, static_cast<int>(intervals));
   const double h = s.horizon / S;
   const auto& gl = Gauss8();
   const int G = static_cast<int>(gl.nodes.size());

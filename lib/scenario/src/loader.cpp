@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -16,11 +17,14 @@
 #include "controllers/context.hpp"
 #include "core/error.hpp"
 #include "core/linalg.hpp"
+#include "core/text.hpp"
 #include "flight_mission_schema.hpp"
 #include "loader_detail.hpp"
 #include "models/continuous_lti.hpp"
 #include "scenario/build.hpp"
+#include "scenario/limits.hpp"
 #include "schema_blocks.hpp"
+#include "yaml_checks.hpp"
 #include "yaml_node.hpp"
 
 namespace uavmpc::scenario {
@@ -28,7 +32,8 @@ using detail::Context;
 using detail::Node;
 
 ScenarioError::ScenarioError(std::string location, std::string path, std::string message)
-    : std::runtime_error(location + ": " + (path.empty() ? "" : path + ": ") + message),
+    : std::runtime_error(Abbreviate(location, 400) + ": " + (path.empty() ? "" : Abbreviate(path, 400) + ": ") +
+                         Abbreviate(message, 4000)),
       location_(std::move(location)),
       path_(std::move(path)),
       message_(std::move(message)) {}
@@ -91,6 +96,9 @@ ModelSpec ParseModel(const Node& parent, const char* what) {
     for (double v : m.tf.denominator)
       if (!std::isfinite(v)) den.FailGot("coefficients must be finite");
     if (m.tf.numerator.empty()) num.Fail("must have at least one coefficient");
+    if (m.tf.denominator.size() > static_cast<std::size_t>(limits::kMaxStates) + 1)
+      den.Fail(fmt::format("has degree {}; a model has at most {} states (docs/reliability.md, Limits)",
+                           m.tf.denominator.size() - 1, limits::kMaxStates));
     if (m.tf.denominator.empty()) den.Fail("must have at least one coefficient");
     if (m.tf.denominator.front() == 0.0) den.FailGot("the leading coefficient must not be 0");
     std::size_t lead = 0;
@@ -112,6 +120,13 @@ ModelSpec ParseModel(const Node& parent, const char* what) {
     m.B = b.AsMatrix();
     m.C = c.AsMatrix();
     const Index n = m.A.rows();
+    if (n > limits::kMaxStates)
+      a.Fail(fmt::format("has {} states; a model has at most {} (docs/reliability.md, Limits)", n, limits::kMaxStates));
+    if (m.B.cols() > limits::kMaxSignals || m.C.rows() > limits::kMaxSignals)
+      (m.B.cols() > limits::kMaxSignals ? b : c)
+          .Fail(
+              fmt::format("has {} inputs and {} outputs; a model has at most {} of each (docs/reliability.md, Limits)",
+                          m.B.cols(), m.C.rows(), limits::kMaxSignals));
     if (m.A.cols() != n)
       a.Fail("must be square (got " + std::to_string(m.A.rows()) + "x" + std::to_string(m.A.cols()) + ")");
     if (m.B.rows() != n)
@@ -313,6 +328,28 @@ void Validate(const Scenario& s, const Node& root) {
                           std::to_string(s.plant.outputs.size()) + " are named");
 }
 
+/// Dead times and input delays are held as that many samples of history: bounded here, where the
+/// sample time is known (limits::kMaxDelaySamples), before any buffer of that length is made.
+void CheckDelays(const Node& root, const Scenario& s) {
+  const double dt = s.simulation.sample_time;
+  auto check = [dt](const Node& at, double delay) {
+    if (delay / dt > limits::kMaxDelaySamples)
+      at.Fail(
+          fmt::format("{} s is {:.3g} samples of {} s; a delay is at most {:.0f} samples (docs/reliability.md, "
+                      "Limits)",
+                      MessageNumber(delay), delay / dt, MessageNumber(dt), limits::kMaxDelaySamples));
+  };
+  auto model = [&](const Node& at, const ModelSpec& m) {
+    if (m.kind == ModelSpec::Kind::kTransferFunction)
+      check(at["transfer_function"]["dead_time"], m.tf.dead_time);
+    else
+      for (double d : m.input_delays) check(at["state_space"]["input_delays"], d);
+  };
+  model(root["plant"], s.plant.model);
+  for (std::size_t j = 0; j < s.disturbances.size(); ++j)
+    if (s.disturbances[j].has_filter) model(root["disturbances"].at(j)["filter"], s.disturbances[j].filter);
+}
+
 Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node root(yaml, "", &ctx, YAML::Mark());
   if (!root.is_map()) root.FailGot("the scenario must be a map of keys");
@@ -445,6 +482,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   // Simulation.
   schema::Key(schema::Map("simulation", [&](schema::Archive& a) { schema::Serialize(a, s.simulation); }).Required())
       .parse(root["simulation"]);
+  CheckDelays(root, s);
 
   // Controller.
   const Node ctrl = root.Required("controller");
@@ -486,6 +524,23 @@ std::vector<std::string> KeyParts(const std::string& key) {
   return parts;
 }
 
+/// yaml-cpp's message, with its depth guard's "bad file" said plainly.
+std::string YamlSyntaxMessage(const YAML::Exception& e) {
+  if (e.msg == "bad file")
+    return fmt::format("nested too deeply for the YAML reader (a scenario nests at most {} levels)",
+                       limits::kMaxNesting);
+  return "YAML syntax error: " + e.msg;
+}
+
+/// A key-path part that is a list index (digits only): its value, saturated at SIZE_MAX beyond nine
+/// digits (no list is that long; std::stoul would throw out_of_range). nullopt for a map key.
+std::optional<std::size_t> ListIndex(const std::string& part) {
+  if (part.empty() || !std::all_of(part.begin(), part.end(), [](unsigned char c) { return std::isdigit(c) != 0; }))
+    return std::nullopt;
+  if (part.size() > 9) return std::numeric_limits<std::size_t>::max();
+  return static_cast<std::size_t>(std::stoul(part));
+}
+
 /// Applies "a.b[0].c=value" (or a.b.0.c) to the tree; records the normalised path.
 void ApplyOverride(YAML::Node& root, const std::string& arg, Context& ctx) {
   const auto eq = arg.find('=');
@@ -493,11 +548,13 @@ void ApplyOverride(YAML::Node& root, const std::string& arg, Context& ctx) {
     throw ScenarioError("--set " + arg, "", "an override must read key.path=value");
   const std::string key = arg.substr(0, eq), value = arg.substr(eq + 1);
   YAML::Node parsed;
+  detail::CheckText(value, "--set " + arg);
   try {
     parsed = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw ScenarioError("--set " + arg, key, "the value is not valid YAML: " + e.msg);
+    throw ScenarioError("--set " + arg, key, "the value is not valid YAML: " + YamlSyntaxMessage(e));
   }
+  detail::CheckTree(parsed, "--set " + arg, "--set " + arg);
   const std::vector<std::string> parts = KeyParts(key);
   if (parts.empty()) throw ScenarioError("--set " + arg, "", "an override must read key.path=value");
   std::string norm;
@@ -505,17 +562,20 @@ void ApplyOverride(YAML::Node& root, const std::string& arg, Context& ctx) {
   node.reset(root);
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& p = parts[i];
-    const bool is_index = !p.empty() && std::all_of(p.begin(), p.end(), ::isdigit);
+    const std::optional<std::size_t> index = ListIndex(p);
     const bool last = i + 1 == parts.size();
-    if (is_index) {
-      if (!node.IsSequence() || std::stoul(p) >= node.size())
-        throw ScenarioError("--set " + arg, norm, "has no element " + p);
+    if (index) {
+      if (!node.IsSequence() || *index >= node.size())
+        throw ScenarioError("--set " + arg, norm,
+                            node.IsSequence()
+                                ? "has no element " + Abbreviate(p) + " (it has " + std::to_string(node.size()) + ")"
+                                : "is not a list, so it has no element " + Abbreviate(p));
       norm += "[" + p + "]";
       if (last) {
-        node[std::stoul(p)] = parsed;
+        node[*index] = parsed;
       } else {
         YAML::Node next;
-        next.reset(node[std::stoul(p)]);
+        next.reset(node[*index]);
         node.reset(next);
       }
     } else {
@@ -538,14 +598,16 @@ void ApplyOverride(YAML::Node& root, const std::string& arg, Context& ctx) {
 Scenario LoadFromText(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
   Context ctx;
   ctx.file = source;
+  detail::CheckText(text, source);
   YAML::Node yaml;
   try {
     yaml = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
-                        "YAML syntax error: " + e.msg);
+                        YamlSyntaxMessage(e));
   }
   if (!yaml.IsDefined() || yaml.IsNull()) throw ScenarioError(source + ":1:1", "", "the scenario is empty");
+  detail::CheckTree(yaml, source);
   for (const auto& o : overrides) ApplyOverride(yaml, o, ctx);
   try {
     return Parse(yaml, ctx);
@@ -595,11 +657,11 @@ std::optional<std::string> ScalarAtKeyPath(const std::string& yaml_text, const s
     return std::nullopt;
   }
   for (const auto& p : parts) {
-    const bool is_index = std::all_of(p.begin(), p.end(), ::isdigit);
+    const std::optional<std::size_t> index = ListIndex(p);
     YAML::Node next;
-    if (is_index) {
-      if (!node.IsSequence() || std::stoul(p) >= node.size()) return std::nullopt;
-      next.reset(node[std::stoul(p)]);
+    if (index) {
+      if (!node.IsSequence() || *index >= node.size()) return std::nullopt;
+      next.reset(node[*index]);
     } else {
       if (!node.IsMap() || !node[p].IsDefined()) return std::nullopt;
       next.reset(node[p]);
@@ -611,6 +673,14 @@ std::optional<std::string> ScalarAtKeyPath(const std::string& yaml_text, const s
 }
 
 std::string ReadScenarioText(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(path, "", "is a directory, not a scenario file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > limits::kMaxFileBytes)  // before reading it (a FIFO or device has no size: read, then checked)
+    throw ScenarioError(path, "",
+                        fmt::format("the file has {} bytes; a scenario file has at most {} (docs/reliability.md, "
+                                    "Limits)",
+                                    size, limits::kMaxFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, "", "cannot open the scenario file");
   std::stringstream buffer;

@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "core/text.hpp"
 #include "loader_detail.hpp"
+#include "scenario/limits.hpp"
 #include "scenario/loader.hpp"
 
 namespace uavmpc::scenario::detail {
@@ -56,7 +59,7 @@ bool ToNumber(const std::string& s, double& v) {
   if (s.empty()) return false;
   char* end = nullptr;
   v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
+  return end == s.c_str() + s.size() && std::isfinite(v) && std::abs(v) <= limits::kMaxMagnitude;
 }
 }  // namespace
 
@@ -69,6 +72,12 @@ std::string ScenarioRelativePath(const Node& n, const std::string& path) {
 
 void ReadSignalTable(const Node& at, const std::string& path, const std::string& column, std::vector<double>& times,
                      std::vector<double>& values) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) at.Fail("'" + path + "' is a directory, not a CSV file");
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > limits::kMaxFileBytes)
+    at.Fail(fmt::format("the CSV file '{}' has {} bytes; a table file has at most {} (docs/reliability.md, Limits)",
+                        path, bytes, limits::kMaxFileBytes));
   std::ifstream in(path);
   if (!in) at.Fail("cannot open the CSV file '" + path + "'");
   at.NoteInput(path);
@@ -102,12 +111,15 @@ void ReadSignalTable(const Node& at, const std::string& path, const std::string&
       at.Fail(fmt::format("{}:{}: expected at least {} columns (got {})", path, line_no, col + 1, cells.size()));
     double tv = 0.0, vv = 0.0;
     if (!ToNumber(cells[0], tv))
-      at.Fail(fmt::format("{}:{}: the time '{}' is not a finite number", path, line_no, cells[0]));
+      at.Fail(fmt::format("{}:{}: the time '{}' is not a finite number", path, line_no, Abbreviate(cells[0])));
     if (!ToNumber(cells[col], vv))
-      at.Fail(fmt::format("{}:{}: the value '{}' is not a finite number", path, line_no, cells[col]));
+      at.Fail(fmt::format("{}:{}: the value '{}' is not a finite number", path, line_no, Abbreviate(cells[col])));
     if (!times.empty() && !(tv > times.back()))
       at.Fail(
           fmt::format("{}:{}: times must be strictly increasing (got {} after {})", path, line_no, tv, times.back()));
+    if (times.size() >= limits::kMaxTableRows)
+      at.Fail(fmt::format("{}:{}: a table file has at most {} rows (docs/reliability.md, Limits)", path, line_no,
+                          limits::kMaxTableRows));
     times.push_back(tv);
     values.push_back(vv);
   }

@@ -126,6 +126,9 @@ class Scalar : public KeyBuilder<Scalar<T>> {
   Scalar& AtLeast(T min, std::string message) {
     return Check([min](const T& v) { return v >= min; }, std::move(message));
   }
+  Scalar& AtMost(T max, std::string message) {
+    return Check([max](const T& v) { return v <= max; }, std::move(message));
+  }
   Scalar& Positive(std::string message) {
     return Check([](const T& v) { return v > 0; }, std::move(message));
   }

@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include "core/text.hpp"
+#include "scenario/limits.hpp"
+
 namespace uavmpc::scenario::schema {
 
 void Serialize(Archive& a, QpSpec& qp) {
@@ -54,7 +57,11 @@ void Serialize(Archive& a, SimulationSpec& sim) {
               .Check([&sim](const Node& n, const double& dt) {
                 if (dt > sim.duration)
                   n.Fail(fmt::format("must not exceed the duration {} s (got {})", sim.duration, dt));
-                if (sim.duration / dt > 1e7) n.Fail("gives more than 10^7 samples");
+                if (sim.duration / dt > limits::kMaxSamples)
+                  n.Fail(
+                      fmt::format("gives {:.3g} samples of the duration {} s; a run has at most {:.0f} samples "
+                                  "(docs/reliability.md, Limits)",
+                                  sim.duration / dt, MessageNumber(sim.duration), limits::kMaxSamples));
               })
               .Doc("Δt [s] > 0, ≤ T: the controller's sample period"));
   a.Visit(Map("integrator", [&](Archive& b) { Serialize(b, sim.integrator); }));

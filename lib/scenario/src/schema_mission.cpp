@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -146,8 +147,18 @@ void Serialize(Archive& a, MissionSpec& m, const Scenario& s) {
               "seed",
               [&m](const Node& seed) {
                 if (!seed.defined()) return;
-                const double v = seed.AsFinite();
-                if (!(v >= 0 && v <= 9007199254740992.0 && std::floor(v) == v))
+                constexpr std::uint64_t kMax = std::uint64_t{1} << 53;  // exact in a double (JSON, CSV)
+                const std::string text = seed.is_scalar() ? seed.AsString() : std::string();
+                if (!text.empty() && text.size() <= 20 &&
+                    std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
+                  // Integers are read exactly: as a double, 2^53 + 1 would silently become 2^53.
+                  const unsigned long long v = text.size() <= 19 ? std::stoull(text) : kMax + 1;
+                  if (v > kMax) seed.FailGot("must be an integer between 0 and 2^53");
+                  m.seed = v;
+                  return;
+                }
+                const double v = seed.AsFinite();  // 1e6 and the like
+                if (!(v >= 0 && v < 9007199254740992.0 && std::floor(v) == v))
                   seed.FailGot("must be an integer between 0 and 2^53");
                 m.seed = static_cast<std::uint64_t>(v);
               },

@@ -1,10 +1,14 @@
 #include "yaml_node.hpp"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 
+#include "core/text.hpp"
+#include "scenario/limits.hpp"
 #include "scenario/loader.hpp"
 
 namespace uavmpc::scenario::detail {
@@ -38,7 +42,11 @@ std::string Node::Location() const {
   for (const auto& [p, arg] : context_->overrides) {
     if (path_ == p || path_.rfind(p + ".", 0) == 0 || path_.rfind(p + "[", 0) == 0) return "--set " + arg;
   }
-  YAML::Mark mark = (node_.IsDefined() && node_.Mark().line >= 0) ? node_.Mark() : parent_mark_;
+  const bool from_file = node_.IsDefined() && node_.Mark().line >= 0;
+  if (!from_file)  // a node an override created (e.g. an unknown constraint signal): located at it
+    for (const auto& [p, arg] : context_->overrides)
+      if (p.rfind(path_ + ".", 0) == 0 || p.rfind(path_ + "[", 0) == 0) return "--set " + arg;
+  YAML::Mark mark = from_file ? node_.Mark() : parent_mark_;
   if (mark.line < 0) return context_->file;
   return context_->file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
@@ -46,7 +54,7 @@ std::string Node::Location() const {
 std::string Node::Got() const {
   if (!node_.IsDefined()) return "nothing";
   if (node_.IsNull()) return "null";
-  if (node_.IsScalar()) return "'" + node_.Scalar() + "'";
+  if (node_.IsScalar()) return "'" + Abbreviate(node_.Scalar()) + "'";
   if (node_.IsSequence()) return "a list of " + std::to_string(node_.size());
   if (node_.IsMap()) return "a map";
   return "?";
@@ -104,9 +112,13 @@ double Node::AsDouble() const {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || std::isnan(v) || std::isinf(v))
-    FailGot("must be a number");
-  return v;
+  if (s.empty() || end != s.c_str() + s.size() || std::isnan(v) || (errno == ERANGE && v != 0.0) || std::isinf(v))
+    FailGot(errno == ERANGE && v != 0.0 ? "is out of the range of a double" : "must be a number");
+  // Larger finite numbers overflow the design's products (1e308 became NaN in the QP): use .inf
+  // where a key allows it ("no limit").
+  if (std::abs(v) > limits::kMaxMagnitude)
+    FailGot(fmt::format("must not exceed {:g} in magnitude (docs/reliability.md, Limits)", limits::kMaxMagnitude));
+  return v;  // an underflow (1e-400) reads as the nearest double (0 or subnormal)
 }
 
 double Node::AsFinite() const {

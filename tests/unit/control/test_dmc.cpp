@@ -244,3 +244,27 @@ TEST_CASE("Invalid DMC settings are rejected", "[dmc]") {
   s.u_max(0, 0) = 4;
   CHECK_THROWS_AS(DmcController(PaperModel(), s), InvalidArgument);
 }
+
+TEST_CASE("Horizon limit lists of different lengths are compared row by row", "[dmc]") {
+  // min: [-4, -3] with max: 4 (a form the scenario accepts: the last entry repeats). The lists were
+  // compared element by element out of bounds (Eigen's size assertion in a checked build).
+  auto s = PaperSettings();
+  s.u_min = Matrix(2, 1);
+  s.u_min << -4.0, -3.0;
+  s.u_max = Matrix::Constant(1, 1, 4.0);
+  DmcController c(PaperModel(), s);
+  REQUIRE(c.design().has_constraints);
+  const Run run = CloseLoop(c, 61, 5.0);
+  for (std::size_t k = 0; k < run.u.size(); ++k) {
+    CHECK(run.info[k].status == StepStatus::kSolved);
+    CHECK(run.u[k] <= 4.0 + 1e-9);
+    CHECK(run.u[k] >= -3.0 - 1e-9);  // the applied move is the first: row 0 allows -4, the rows after -3
+  }
+  CHECK(run.u.back() == Approx(4.0).epsilon(1e-8));  // 5 / K = 4.18 is above the limit
+  // A second row that crosses the other list's single row is caught, whichever list is longer.
+  auto crossing = PaperSettings();
+  crossing.u_min = Matrix::Constant(1, 1, -3.0);
+  crossing.u_max = Matrix(2, 1);
+  crossing.u_max << 4.0, -3.5;
+  CHECK_THROWS_AS(DmcController(PaperModel(), crossing), InvalidArgument);
+}

@@ -3,6 +3,7 @@
 
 #include "models/continuous_lti.hpp"
 #include "scenario/build.hpp"
+#include "scenario/limits.hpp"
 #include "scenario/loader.hpp"
 
 using namespace uavmpc;
@@ -121,15 +122,22 @@ TEST_CASE("The effective configuration writes a diagonal weight matrix by its di
 
 TEST_CASE("Signal names are checked by a loop, not a recursive regex", "[scenario]") {
   // A 100 000-character name: std::regex recursed once per character and overflowed the stack.
+  // Names are now at most limits::kMaxStringBytes long, and checked by a loop up to that length.
   std::string text = kMinimal;
-  const std::string huge(100000, 'a');
-  text.replace(text.find("name: delta_a"), 13, "name: " + huge);
+  const std::string longest(limits::kMaxStringBytes, 'a');
+  text.replace(text.find("name: delta_a"), 13, "name: " + longest);
   const Scenario s = LoadScenarioText(text, "s.yaml");
-  CHECK(s.plant.inputs.at(0).name == huge);
+  CHECK(s.plant.inputs.at(0).name == longest);
   std::string bad = kMinimal;
-  bad.replace(bad.find("name: delta_a"), 13, "name: " + huge + "-");
-  CHECK(ErrorOf(bad).find("plant.inputs[0].name: must be an identifier (letters, digits, _) (got '" + huge + "-')") !=
+  bad.replace(bad.find("name: delta_a"), 13, "name: " + longest.substr(1) + "-");
+  const std::string message = ErrorOf(bad);
+  CHECK(message.find("plant.inputs[0].name: must be an identifier (letters, digits, _) (got 'aaaa") !=
         std::string::npos);
+  CHECK(message.find("(4096 bytes)") != std::string::npos);  // the echo is abbreviated
+  CHECK(message.size() < 400);
+  std::string huge = kMinimal;
+  huge.replace(huge.find("name: delta_a"), 13, "name: " + std::string(100000, 'a'));
+  CHECK(ErrorOf(huge).find("a value of 100000 bytes; a string has at most 4096") != std::string::npos);
   CHECK(ErrorOf(kMinimal, {"plant.outputs[0].name=9p"}) ==
         "--set plant.outputs[0].name=9p: plant.outputs[0].name: must be an identifier (letters, digits, _) (got '9p')");
 }

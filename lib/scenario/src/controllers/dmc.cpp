@@ -10,17 +10,27 @@
 #include "core/error.hpp"
 #include "loader_detail.hpp"
 #include "scenario/build.hpp"
+#include "scenario/limits.hpp"
 #include "schema_blocks.hpp"
 
 namespace uavmpc::scenario {
+namespace {
+const std::string kHorizonLimit =
+    "must be <= " + std::to_string(limits::kMaxHorizon) + " samples (docs/reliability.md, Limits)";
+}  // namespace
+
 void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
   using namespace schema;
   const Node block = a.node();
   a.Visit(Int("model_horizon", &d.model_horizon)
               .Required()
               .AtLeast(1, "must be >= 1")
+              .AtMost(limits::kMaxHorizon, kHorizonLimit)
               .Doc("N: step-response coefficients S_1…S_N of the model, ZOH at Δt"));
-  a.Visit(Int("prediction_horizon", &d.prediction_horizon).AtLeast(1, "must be >= 1").Doc("P ≥ 1"));
+  a.Visit(Int("prediction_horizon", &d.prediction_horizon)
+              .AtLeast(1, "must be >= 1")
+              .AtMost(limits::kMaxHorizon, kHorizonLimit)
+              .Doc("P ≥ 1"));
   a.Visit(Custom(
               "control_horizon",
               [&d](const Node& M) {
@@ -106,6 +116,18 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
                 if (!model.defined()) return;
                 model.CheckKeys({"transfer_function", "state_space"});
                 d.model = detail::ParseModelSpec(model, "controller.model");
+                const double dt = c.s.simulation.sample_time;
+                const double delay =
+                    d.model->kind == ModelSpec::Kind::kTransferFunction
+                        ? d.model->tf.dead_time
+                        : (d.model->input_delays.empty()
+                               ? 0.0
+                               : *std::max_element(d.model->input_delays.begin(), d.model->input_delays.end()));
+                if (delay / dt > limits::kMaxDelaySamples)
+                  model.Fail(
+                      fmt::format("a delay of {:.3g} samples; a delay is at most {:.0f} samples "
+                                  "(docs/reliability.md, Limits)",
+                                  delay / dt, limits::kMaxDelaySamples));
                 if (detail::ModelInputs(*d.model) != static_cast<Index>(c.ins.size()) ||
                     detail::ModelOutputs(*d.model) != static_cast<Index>(c.outs.size()))
                   model.Fail("must have the plant's " + std::to_string(c.ins.size()) + " inputs and " +

@@ -159,6 +159,7 @@ void Serialize(Archive& a, LaguerreSpec& l, const ControllerContext& c) {
           }).EmitIf(l.state == "observer"));
   a.Visit(Int("quadrature_intervals", &l.quadrature_intervals)
               .AtLeast(0, "must be >= 0 (0: automatic)")
+              .AtMost(100000, "must be <= 100000")
               .Doc("Gauss–Legendre sub-intervals of [0, Tp] for Ω, Ψ; 0: automatic (h·max(ρ(A), p) ≤ 2)"));
   if (!a.parsing()) return;
   // −p_k ∈ eig(A − αI) makes the Sylvester equation of the prediction singular.
