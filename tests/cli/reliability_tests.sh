@@ -83,10 +83,58 @@ done
 # Sizes: a scenario file over the size limit is refused before it is read; so is a list over the
 # list limit (yaml-cpp took 1.45 GB for a 10^6-element list).
 { cat "$fig4"; printf '# %s\n' "$(head -c 4200000 /dev/zero | tr '\0' x)"; } >"$tmp/big.yaml"
-check file-too-large 2 "$uavmpc" validate "$tmp/big.yaml";   contains file-too-large "$tmp/err" "a scenario file has at most 4194304"
+check file-too-large 2 "$uavmpc" validate "$tmp/big.yaml";   contains file-too-large "$tmp/err" "the file has more than 4194304 bytes"
 { cat "$fig4"; printf 'extra: [%s0]\n' "$(yes 0, | head -n 100001 | tr -d '\n')"; } >"$tmp/list.yaml"
 check list-too-long 2 "$uavmpc" validate "$tmp/list.yaml";   contains list-too-long "$tmp/err" "a list has at most 100000"
 check scenario-is-dir 2 "$uavmpc" validate "$tmp";            contains scenario-is-dir "$tmp/err" "is a directory"
+
+# --- Determinism and crash safety --------------------------------------------------------------
+# strip_timing JSON: the summary without its documented wall-clock fields (controller_step_time_us).
+strip_timing() { python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); j.pop("controller_step_time_us",None); print(json.dumps(j,sort_keys=True))' "$1"; }
+# untimed CSV: summary.csv without the columns of those fields.
+untimed() { python3 -c '
+import csv,sys
+rows=list(csv.reader(open(sys.argv[1])))
+keep=[i for i,h in enumerate(rows[0]) if "time_us" not in h]
+for r in rows: print(",".join(r[i] for i in keep))' "$1"; }
+turb=$src/configs/mission_route_mpc_turbulent.yaml   # turbulence + sensor noise from the seed
+for k in 1 2; do  # the same command line in two directories (the summary records it)
+  mkdir "$tmp/det$k"
+  (cd "$tmp/det$k" && "$uavmpc" run "$turb" --set seed=7 --set simulation.duration=30 -o det.csv --summary det.json) >/dev/null 2>&1
+done
+[ -s "$tmp/det1/det.csv" ] && cmp -s "$tmp/det1/det.csv" "$tmp/det2/det.csv" && ok || bad "determinism: two runs of seed 7 differ"
+[ "$(strip_timing "$tmp/det1/det.json")" = "$(strip_timing "$tmp/det2/det.json")" ] && ok || bad "determinism: two summaries differ"
+"$uavmpc" run "$turb" --set seed=8 --set simulation.duration=30 -o "$tmp/det8.csv" >/dev/null 2>&1
+cmp -s "$tmp/det1/det.csv" "$tmp/det8.csv" && bad "determinism: seeds 7 and 8 gave the same trace" || ok
+# Across -j levels: the same traces byte for byte, the same summary table.
+grid=(--grid seed=1,2,3,4 --set simulation.duration=10)
+check sweep-j1 0 "$uavmpc" sweep "$turb" "${grid[@]}" -j 1 -o "$tmp/j1"
+check sweep-j2 0 "$uavmpc" sweep "$turb" "${grid[@]}" -j 2 -o "$tmp/j2"
+for p in 0000 0001 0002 0003; do
+  cmp -s "$tmp/j1/points/$p/trace.csv" "$tmp/j2/points/$p/trace.csv" && ok || bad "determinism: point $p differs between -j 1 and -j 2"
+done
+[ "$(untimed "$tmp/j1/summary.csv")" = "$(untimed "$tmp/j2/summary.csv")" ] && ok || bad "determinism: summary.csv differs between -j 1 and -j 2"
+# kill -9 of a run: the outputs are either absent or whole (never truncated under the final name).
+long=$src/configs/long/trainer60_bank_mpc_600s.yaml
+slow=(--set simulation.integrator.method=bdf)   # about 6 s: the kill lands mid-run
+"$uavmpc" run "$long" "${slow[@]}" --set simulation.duration=60 -o "$tmp/ref60.csv" >/dev/null 2>&1
+"$uavmpc" run "$long" "${slow[@]}" --set simulation.duration=60 -o "$tmp/k.csv" --summary "$tmp/k.json" >/dev/null 2>&1 &
+victim=$!
+sleep 0.3; kill -9 $victim 2>/dev/null; wait $victim 2>/dev/null
+if [ -e "$tmp/k.csv" ]; then cmp -s "$tmp/k.csv" "$tmp/ref60.csv" && ok || bad "kill -9: a truncated trace under its final name"; else ok; fi
+[ -e "$tmp/k.json" ] && [ ! -e "$tmp/k.csv" ] && bad "kill -9: the summary without the trace" || ok
+# kill -9 of a sweep, then --resume: the same summary as the sweep that was never interrupted.
+sgrid=(--grid seed=1:1:6 --set simulation.duration=10 --set simulation.integrator.method=bdf)
+check sweep-whole 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/whole"
+"$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/cut" >/dev/null 2>&1 &
+victim=$!
+sleep 1.2; kill -9 $victim 2>/dev/null; wait $victim 2>/dev/null
+for f in "$tmp"/cut/points/*/trace.csv; do
+  [ -e "$f" ] || continue
+  cmp -s "$f" "$tmp/whole/points/$(basename "$(dirname "$f")")/trace.csv" && ok || bad "kill -9 sweep: a truncated $f"
+done
+check sweep-resume-after-kill 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/cut" --resume
+[ "$(untimed "$tmp/cut/summary.csv")" = "$(untimed "$tmp/whole/summary.csv")" ] && ok || bad "kill -9 sweep: --resume gave another summary"
 
 echo "reliability: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

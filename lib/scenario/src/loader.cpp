@@ -675,17 +675,14 @@ std::optional<std::string> ScalarAtKeyPath(const std::string& yaml_text, const s
 std::string ReadScenarioText(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw ScenarioError(path, "", "is a directory, not a scenario file");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > limits::kMaxFileBytes)  // before reading it (a FIFO or device has no size: read, then checked)
+  const std::optional<std::string> text = detail::ReadBounded(path, limits::kMaxFileBytes);
+  if (!text) throw ScenarioError(path, "", "cannot open the scenario file");
+  if (text->size() > limits::kMaxFileBytes)  // read no further than that (a FIFO or a device has no size)
     throw ScenarioError(path, "",
-                        fmt::format("the file has {} bytes; a scenario file has at most {} (docs/reliability.md, "
-                                    "Limits)",
-                                    size, limits::kMaxFileBytes));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path, "", "cannot open the scenario file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+                        fmt::format("the file has more than {} bytes, the limit of a scenario file "
+                                    "(docs/reliability.md, Limits)",
+                                    limits::kMaxFileBytes));
+  return *text;
 }
 
 Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {

@@ -11,6 +11,7 @@
 #include "loader_detail.hpp"
 #include "scenario/limits.hpp"
 #include "scenario/loader.hpp"
+#include "yaml_checks.hpp"
 
 namespace uavmpc::scenario::detail {
 namespace {
@@ -74,13 +75,15 @@ void ReadSignalTable(const Node& at, const std::string& path, const std::string&
                      std::vector<double>& values) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) at.Fail("'" + path + "' is a directory, not a CSV file");
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > limits::kMaxFileBytes)
-    at.Fail(fmt::format("the CSV file '{}' has {} bytes; a table file has at most {} (docs/reliability.md, Limits)",
-                        path, bytes, limits::kMaxFileBytes));
-  std::ifstream in(path);
-  if (!in) at.Fail("cannot open the CSV file '" + path + "'");
+  const std::optional<std::string> text = ReadBounded(path, limits::kMaxFileBytes);
+  if (!text) at.Fail("cannot open the CSV file '" + path + "'");
+  if (text->size() > limits::kMaxFileBytes)
+    at.Fail(
+        fmt::format("the CSV file '{}' has more than {} bytes, the limit of a table file (docs/reliability.md, "
+                    "Limits)",
+                    path, limits::kMaxFileBytes));
   at.NoteInput(path);
+  std::istringstream in(*text);
   std::string line;
   int line_no = 0;
   std::size_t col = 1;

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdio>
 #include <map>
 #include <utility>
 #include <vector>
@@ -46,6 +48,20 @@ std::string Kind(const YAML::Node& n) {
 }
 
 }  // namespace
+
+std::optional<std::string> ReadBounded(const std::string& path, std::size_t limit) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return std::nullopt;
+  std::string text;
+  char buffer[1 << 16];
+  std::size_t n = 0;
+  while (text.size() <= limit && (n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+    text.append(buffer, std::min(n, limit + 1 - text.size()));
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) return std::nullopt;  // e.g. a directory
+  return text;
+}
 
 void CheckText(const std::string& text, const std::string& source) {
   if (text.size() > limits::kMaxFileBytes)

@@ -4,9 +4,14 @@
 /// duplicate and non-scalar mapping keys. Each failure is a ScenarioError at file:line:column.
 #include <yaml-cpp/yaml.h>
 
+#include <optional>
 #include <string>
 
 namespace uavmpc::scenario::detail {
+
+/// The first limit + 1 bytes of a file (so that "more than limit" is known without reading a
+/// device like /dev/zero forever); nullopt when it cannot be opened. FIFOs (a shell's <(...)) work.
+std::optional<std::string> ReadBounded(const std::string& path, std::size_t limit);
 
 /// The text of a scenario (or of a table file): at most limits::kMaxFileBytes, valid UTF-8, and
 /// no control characters other than tab, line feed and carriage return.
