@@ -49,8 +49,8 @@ Matrix Solve(char dico, const Matrix& A, const Matrix& G, const Matrix& Q, doubl
                                     "the matrix A is singular (discrete case)",
                                     "the Hamiltonian or symplectic matrix could not be reduced to Schur form",
                                     "the Schur form could not be ordered",
-                                    "the Hamiltonian or symplectic matrix has fewer than n stable eigenvalues "
-                                    "(the pair is not stabilisable/detectable, or eigenvalues lie on the boundary)",
+                                    ("the Hamiltonian or symplectic matrix has fewer than n stable eigenvalues "
+                                     "(the pair is not stabilisable/detectable, or eigenvalues lie on the boundary)"),
                                     "the solution's linear system is singular"};
     const std::string why = (info > 0 && info <= 5) ? reasons[info] : "illegal argument " + std::to_string(-info);
     throw NumericalError(std::string("SB02MD (") + (dico == 'C' ? "CARE" : "DARE") + ") failed: " + why);

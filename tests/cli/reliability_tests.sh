@@ -88,6 +88,16 @@ check file-too-large 2 "$uavmpc" validate "$tmp/big.yaml";   contains file-too-l
 check list-too-long 2 "$uavmpc" validate "$tmp/list.yaml";   contains list-too-long "$tmp/err" "a list has at most 100000"
 check scenario-is-dir 2 "$uavmpc" validate "$tmp";            contains scenario-is-dir "$tmp/err" "is a directory"
 
+# --- --print-config is idempotent for every shipped scenario (the fuzzer's first finding: an output
+# without a reference was emitted as 0, which reads back as a constant and is emitted otherwise).
+cp -r "$src/configs" "$tmp/configs"   # a copy: table paths are relative to the scenario
+for f in "$tmp"/configs/*.yaml "$tmp"/configs/long/*.yaml; do
+  "$uavmpc" run "$f" --print-config >"$tmp/e1.yaml" 2>/dev/null || { bad "print-config: $f"; continue; }
+  cp "$tmp/e1.yaml" "$(dirname "$f")/.roundtrip.yaml"
+  "$uavmpc" run "$(dirname "$f")/.roundtrip.yaml" --print-config >"$tmp/e2.yaml" 2>/dev/null
+  cmp -s "$tmp/e1.yaml" "$tmp/e2.yaml" && ok || { bad "print-config is not idempotent for $f"; diff "$tmp/e1.yaml" "$tmp/e2.yaml" | head -5; }
+done
+
 # --- Determinism and crash safety --------------------------------------------------------------
 # strip_timing JSON: the summary without its documented wall-clock fields (controller_step_time_us).
 strip_timing() { python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); j.pop("controller_step_time_us",None); print(json.dumps(j,sort_keys=True))' "$1"; }

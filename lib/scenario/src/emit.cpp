@@ -144,8 +144,9 @@ void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
     e << YAML::EndMap;
   };
   const auto& parts = s.components();
-  if (parts.empty()) {
-    e << "0";
+  if (parts.empty()) {  // zero: written as the constant it reads back as (--print-config is idempotent)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value << "constant" << YAML::Key << "value"
+      << YAML::Value << 0 << YAML::EndMap;
   } else if (parts.size() == 1) {
     one(parts[0]);
   } else {
