@@ -35,8 +35,8 @@ schema::Key StateName(const char* name, std::string* field, const ControllerCont
                .Doc(std::move(meaning));
   if (required)
     k.Required();
-  else
-    k.DefaultText("none");
+  else  // not emitted when unset: "" reads back as an unknown state (a finding of the fuzzer)
+    k.DefaultText("none").EmitIf(!field->empty());
   return k;
 }
 
