@@ -17,6 +17,13 @@ struct Context {
 /// Writes content to path atomically, or to stdout for "-".
 void Emit(const std::string& path, const std::string& content);
 
+/// --timeout SECONDS (run, sweep, tune): the command ends with exit 124 and writes nothing once the
+/// limit has passed (core/deadline.hpp). 0: no limit.
+inline void AddTimeoutOption(CLI::App* command, double& seconds) {
+  command->add_option("--timeout", seconds, "Stop with exit code 124 and write nothing after this many seconds")
+      ->check(CLI::NonNegativeNumber);
+}
+
 void RegisterRun(CLI::App& app, Context& context);
 void RegisterValidate(CLI::App& app, Context& context);
 void RegisterInfo(CLI::App& app, Context& context);

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "app.hpp"
+#include "core/deadline.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
 #include "io/runner.hpp"
@@ -21,6 +22,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string trace_path, summary_path;
   bool print_config = false, verbose = false, json_lines = false;
+  double timeout = 0.0;
 };
 
 void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nlohmann::json& json) {
@@ -41,6 +43,7 @@ void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nl
 }
 
 int Run(const RunOptions& o, const Context& ctx) {
+  SetDeadline(o.timeout);
   const scenario::Scenario s = scenario::LoadScenarioFile(o.scenario, o.overrides);
   if (o.print_config) {
     Emit("-", scenario::ToYaml(s));
@@ -86,6 +89,7 @@ void RegisterRun(CLI::App& app, Context& ctx) {
   run->add_flag("--print-config", opt->print_config, "Print the effective scenario (every default filled in) and exit");
   run->add_flag("--json-lines", opt->json_lines, "Write the summary as one line of JSON");
   run->add_flag("-v,--verbose", opt->verbose, "Print a short report on stderr");
+  AddTimeoutOption(run, opt->timeout);
   run->callback([opt, &ctx] { ctx.action = [opt, &ctx] { return Run(*opt, ctx); }; });
 }
 

@@ -15,6 +15,7 @@
 #include "app.hpp"
 #include "batch/grid.hpp"
 #include "batch/sweep.hpp"
+#include "core/deadline.hpp"
 #include "exit_codes.hpp"
 
 namespace uavmpc::app {
@@ -24,6 +25,7 @@ struct SweepCliOptions {
   std::string scenario, dir, sweep_file;
   std::vector<std::string> grids, overrides;
   int jobs = 0;
+  double timeout = 0.0;
   bool resume = false, quiet = false, verbose = false, no_traces = false, emit_jobs = false;
 };
 
@@ -59,6 +61,7 @@ std::string SelfExecutable() {
 }
 
 int Sweep(const SweepCliOptions& o, const Context& ctx) {
+  SetDeadline(o.timeout);
   batch::SweepOptions so;
   so.scenario_path = o.scenario;
   so.fixed_overrides = o.overrides;
@@ -91,13 +94,21 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
 
   const bool bar = !o.quiet && ::isatty(STDERR_FILENO);
   bool drew = false;
-  const auto report = batch::RunSweep(so, [&](const batch::SweepProgress& p) {
-    if (!bar) return;
-    const bool final = p.done == p.total && drew;
-    if (p.done == p.total && !drew && p.elapsed_s < 0.2) return;  // too quick to be worth a bar
-    DrawProgress(p, final);
-    drew = !final;
-  });
+  batch::SweepReport report;
+  try {
+    report = batch::RunSweep(so, [&](const batch::SweepProgress& p) {
+      if (!bar) return;
+      const bool final = p.done == p.total && drew;
+      if (p.done == p.total && !drew && p.elapsed_s < 0.2) return;  // too quick to be worth a bar
+      DrawProgress(p, final);
+      drew = !final;
+    });
+  } catch (const TimeLimitExceeded& e) {
+    if (drew) fmt::print(stderr, "\n");
+    fmt::print(stderr, "error: {}; the finished points are kept in {}: --resume continues the sweep\n", e.what(),
+               o.dir);
+    return kTimeLimit;
+  }
   if (drew) DrawProgress({report.points, report.points, report.failed, report.skipped, report.wall_s}, true);
   if (!o.quiet) {
     if (report.failed)
@@ -131,6 +142,7 @@ void RegisterSweep(CLI::App& app, Context& ctx) {
       ->take_all();
   cmd->add_option("-o,--output", opt->dir, "Sweep directory (must be new or empty, unless --resume)")->required();
   cmd->add_option("-j,--jobs", opt->jobs, "Parallel runs (threads); 0: one per core")->check(CLI::NonNegativeNumber);
+  AddTimeoutOption(cmd, opt->timeout);
   cmd->add_flag("--resume", opt->resume,
                 "Continue the sweep in DIR: skip finished points (ok, or failed for the scenario or numerically)");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress bar, no warnings");

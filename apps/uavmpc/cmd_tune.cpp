@@ -14,6 +14,7 @@
 #include "batch/grid.hpp"
 #include "batch/optimize.hpp"
 #include "batch/tune.hpp"
+#include "core/deadline.hpp"
 #include "exit_codes.hpp"
 #include "io/staged_file.hpp"
 
@@ -25,6 +26,7 @@ struct TuneCliOptions {
   std::vector<std::string> params, requirement_specs, overrides;
   int max_evals = 60;
   double xtol = 1e-6;
+  double timeout = 0.0;
   bool quiet = false;
 };
 
@@ -35,6 +37,7 @@ std::string Show(const nlohmann::json& v) {
 }
 
 int Tune(const TuneCliOptions& c, const Context& ctx) {
+  SetDeadline(c.timeout);
   batch::TuneOptions o;
   o.scenario_path = c.scenario;
   o.fixed_overrides = c.overrides;
@@ -113,6 +116,7 @@ void RegisterTune(CLI::App& app, Context& ctx) {
                   "cobyla (NLOPT_LN_COBYLA, takes requirements), bobyqa, neldermead, sbplx (bounds only)")
       ->capture_default_str();
   cmd->add_option("--max-evals", opt->max_evals, "Maximum number of evaluations (runs)")->capture_default_str();
+  AddTimeoutOption(cmd, opt->timeout);
   cmd->add_option("--xtol", opt->xtol, "Stop when a step is below XTOL times each parameter's range (in its scale)")
       ->capture_default_str();
   cmd->add_option("-o,--output", opt->output,

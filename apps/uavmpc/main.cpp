@@ -14,6 +14,7 @@
 #include "app.hpp"
 #include "batch/grid.hpp"
 #include "batch/plot.hpp"
+#include "core/deadline.hpp"
 #include "core/error.hpp"
 #include "exit_codes.hpp"
 #include "io/staged_file.hpp"
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune), 64 usage "
       "error,\n"
-      "69 gnuplot missing (plot), 70 internal error.");
+      "69 gnuplot missing (plot), 70 internal error, 124 --timeout reached.");
 
   app::Context ctx;
   for (int i = 0; i < argc; ++i) ctx.command_line += (i ? " " : "") + std::string(argv[i]);
@@ -78,6 +79,9 @@ int main(int argc, char** argv) {
   } catch (const batch::PlotFailed& e) {
     fmt::print(stderr, "internal error (please report): {}\n", e.what());
     return app::kInternalError;
+  } catch (const TimeLimitExceeded& e) {
+    fmt::print(stderr, "error: {}; no output was written\n", e.what());
+    return app::kTimeLimit;
   } catch (const io::OutputConflict& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return app::kScenarioError;

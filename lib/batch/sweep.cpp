@@ -17,6 +17,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "core/deadline.hpp"
 #include "core/error.hpp"
 #include "io/csv.hpp"
 #include "io/runner.hpp"
@@ -297,6 +298,8 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
     st.warnings = static_cast<int>(out.warnings.size());
     st.kpis = FlattenSummary(out.summary_json);
     return st;
+  } catch (const TimeLimitExceeded&) {
+    throw;  // ends the sweep (--timeout); the finished points stay for --resume
   } catch (...) {
     auto [code, msg] = Classify(std::current_exception());
     st = {"failed", code, msg, 0, {}};
@@ -397,7 +400,17 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
         st = ReadPointStatus((fs::path(o.dir) / "points" / PointName(i, n)).string());
         skipped = ResumeSkips(st);
       }
-      if (!skipped) st = RunPoint(o, base_text, grid, i);
+      if (!skipped) {
+        try {
+          st = RunPoint(o, base_text, grid, i);
+        } catch (...) {  // --timeout
+          std::lock_guard<std::mutex> lock(mu);
+          if (!fatal) fatal = std::current_exception();
+          stop = true;
+          cv.notify_one();
+          return;
+        }
+      }
       std::lock_guard<std::mutex> lock(mu);
       ++done;
       if (skipped) ++report.skipped;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "actuator_bank.hpp"
+#include "core/deadline.hpp"
 #include "core/error.hpp"
 #include "dense_recorder.hpp"
 #include "input_schedule.hpp"
@@ -418,6 +419,7 @@ SimulationResult Simulate(const PlantSetup& setup, control::Controller& controll
   // measure → estimate → control → record → integrate, at every sample t_k.
   ClosedLoop loop(setup, controller, references, disturbances, measured, names, settings);
   for (Index k = 0; k < loop.num_samples(); ++k) {
+    CheckDeadline();  // --timeout
     loop.Measure(k);
     loop.RunHooks(k);
     loop.Estimate();

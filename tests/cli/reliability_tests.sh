@@ -88,9 +88,11 @@ check file-too-large 2 "$uavmpc" validate "$tmp/big.yaml";   contains file-too-l
 check list-too-long 2 "$uavmpc" validate "$tmp/list.yaml";   contains list-too-long "$tmp/err" "a list has at most 100000"
 check scenario-is-dir 2 "$uavmpc" validate "$tmp";            contains scenario-is-dir "$tmp/err" "is a directory"
 
-# --- --print-config is idempotent for every shipped scenario (the fuzzer's first finding: an output
-# without a reference was emitted as 0, which reads back as a constant and is emitted otherwise).
+# --- --print-config is idempotent for every shipped scenario and the fuzzer's regression inputs
+# (its first findings: an output without a reference was emitted as 0, which reads back as a
+# constant and is emitted otherwise; an unset optional state name was emitted as "").
 cp -r "$src/configs" "$tmp/configs"   # a copy: table paths are relative to the scenario
+cp "$src"/tests/fuzz/regressions/*.yaml "$tmp/configs/long/"   # and the fuzzer's round-trip findings
 for f in "$tmp"/configs/*.yaml "$tmp"/configs/long/*.yaml; do
   "$uavmpc" run "$f" --print-config >"$tmp/e1.yaml" 2>/dev/null || { bad "print-config: $f"; continue; }
   cp "$tmp/e1.yaml" "$(dirname "$f")/.roundtrip.yaml"
@@ -145,6 +147,21 @@ for f in "$tmp"/cut/points/*/trace.csv; do
 done
 check sweep-resume-after-kill 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/cut" --resume
 [ "$(untimed "$tmp/cut/summary.csv")" = "$(untimed "$tmp/whole/summary.csv")" ] && ok || bad "kill -9 sweep: --resume gave another summary"
+
+# --- --timeout: exit 124, nothing under a final name, no temporary left -------------------------
+check timeout-run 124 "$uavmpc" run "$long" "${slow[@]}" -o "$tmp/to.csv" --summary "$tmp/to.json" --timeout 0.3
+contains timeout-run "$tmp/err" "the time limit of 0.3 s (--timeout) was reached; no output was written"
+[ -e "$tmp/to.csv" ] || [ -e "$tmp/to.json" ] && bad "timeout-run: an output was written" || ok
+check timeout-tune 124 "$uavmpc" tune "$long" "${slow[@]}" --param controller.move_weight=0.01:10:log --minimize phi.iae \
+  --report "$tmp/tr.json" -o "$tmp/tuned.yaml" --timeout 0.3
+[ -e "$tmp/tr.json" ] || [ -e "$tmp/tuned.yaml" ] && bad "timeout-tune: an output was written" || ok
+check timeout-sweep 124 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/tcut" --timeout 1
+contains timeout-sweep "$tmp/err" "--resume continues the sweep"
+check timeout-sweep-resume 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/tcut" --resume
+[ "$(untimed "$tmp/tcut/summary.csv")" = "$(untimed "$tmp/whole/summary.csv")" ] && ok || bad "timeout-sweep: --resume gave another summary"
+# (kill -9 above may leave k.*.tmp-PID: a killed process cannot clean up; never a final name)
+left=$(find "$tmp" -name '*.tmp-*' ! -name 'k.*')
+[ -n "$left" ] && bad "temporary files left: $left" || ok
 
 echo "reliability: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "control/conditioning.hpp"
+#include "core/deadline.hpp"
 #include "core/error.hpp"
 #include "core/linalg.hpp"
 #include "core/text.hpp"
@@ -182,6 +183,7 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   Matrix E_start = I, E(n, n), QphiT(n, d.n_eta), phi_t(n, d.n_eta), tmp(n, n);
   Vector EBk(n), rhs(n), acc(n), next(n);
   for (int sub = 0; sub < S; ++sub) {
+    CheckDeadline();  // --timeout (up to 10^5 intervals)
     for (int g = 0; g < G; ++g) {
       E.noalias() = E_start * E_node[static_cast<std::size_t>(g)];
       for (int k = 0; k < m; ++k) {
