@@ -4,6 +4,8 @@
 /// and sets a callback returning an exit code; main.cpp calls them all and maps exceptions to the
 /// exit codes of exit_codes.hpp.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstddef>
 #include <functional>
 #include <string>
 
@@ -22,6 +24,17 @@ void Emit(const std::string& path, const std::string& content);
 inline void AddTimeoutOption(CLI::App* command, double& seconds) {
   command->add_option("--timeout", seconds, "Stop with exit code 124 and write nothing after this many seconds")
       ->check(CLI::NonNegativeNumber);
+}
+
+/// --max-memory MB (run, sweep): the budget of a run's record (io::RunParts::max_record_bytes).
+inline void AddMaxMemoryOption(CLI::App* command, double& megabytes) {
+  command
+      ->add_option("--max-memory", megabytes,
+                   "Refuse a run whose trace and dense record would exceed this many MB (default 4295)")
+      ->check(CLI::PositiveNumber);
+}
+inline std::size_t RecordBudgetBytes(double megabytes) {
+  return megabytes > 0 ? static_cast<std::size_t>(std::min(megabytes, 1e12) * 1e6) : std::size_t{4} << 30;
 }
 
 void RegisterRun(CLI::App& app, Context& context);

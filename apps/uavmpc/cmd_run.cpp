@@ -22,7 +22,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string trace_path, summary_path;
   bool print_config = false, verbose = false, json_lines = false;
-  double timeout = 0.0;
+  double timeout = 0.0, max_memory_mb = 0.0;
 };
 
 void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nlohmann::json& json) {
@@ -63,6 +63,7 @@ int Run(const RunOptions& o, const Context& ctx) {
 
   io::RunParts parts;
   parts.summary = summary_file.has_value() || o.verbose;  // else only the trace (and geometry) is written
+  parts.max_record_bytes = RecordBudgetBytes(o.max_memory_mb);
   const io::RunOutput out = io::RunScenario(s, ctx.command_line, parts);
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
   // The trace is streamed into its staging file (no 10 MB string for a 30 000-row trace).
@@ -90,6 +91,7 @@ void RegisterRun(CLI::App& app, Context& ctx) {
   run->add_flag("--json-lines", opt->json_lines, "Write the summary as one line of JSON");
   run->add_flag("-v,--verbose", opt->verbose, "Print a short report on stderr");
   AddTimeoutOption(run, opt->timeout);
+  AddMaxMemoryOption(run, opt->max_memory_mb);
   run->callback([opt, &ctx] { ctx.action = [opt, &ctx] { return Run(*opt, ctx); }; });
 }
 

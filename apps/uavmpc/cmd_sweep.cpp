@@ -25,7 +25,7 @@ struct SweepCliOptions {
   std::string scenario, dir, sweep_file;
   std::vector<std::string> grids, overrides;
   int jobs = 0;
-  double timeout = 0.0;
+  double timeout = 0.0, max_memory_mb = 0.0;
   bool resume = false, quiet = false, verbose = false, no_traces = false, emit_jobs = false;
 };
 
@@ -67,6 +67,7 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
   so.fixed_overrides = o.overrides;
   so.dir = o.dir;
   so.resume = o.resume;
+  so.max_record_bytes = RecordBudgetBytes(o.max_memory_mb);
   so.write_traces = !o.no_traces;
   so.command_line = ctx.command_line;
   so.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -143,6 +144,7 @@ void RegisterSweep(CLI::App& app, Context& ctx) {
   cmd->add_option("-o,--output", opt->dir, "Sweep directory (must be new or empty, unless --resume)")->required();
   cmd->add_option("-j,--jobs", opt->jobs, "Parallel runs (threads); 0: one per core")->check(CLI::NonNegativeNumber);
   AddTimeoutOption(cmd, opt->timeout);
+  AddMaxMemoryOption(cmd, opt->max_memory_mb);
   cmd->add_flag("--resume", opt->resume,
                 "Continue the sweep in DIR: skip finished points (ok, or failed for the scenario or numerically)");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress bar, no warnings");

@@ -282,7 +282,10 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
   std::string effective_yaml;
   try {
     const scenario::Scenario s = scenario::LoadScenarioText(base_text, o.scenario_path, overrides);
-    io::RunOutput out = io::RunScenario(s, o.command_line + "  # point " + std::to_string(i) + ":" + point_label);
+    io::RunParts parts;
+    parts.max_record_bytes = o.max_record_bytes;
+    io::RunOutput out =
+        io::RunScenario(s, o.command_line + "  # point " + std::to_string(i) + ":" + point_label, parts);
     effective_yaml = std::move(out.effective_yaml);
     io::WriteFileAtomic((dir / "scenario.yaml").string(), effective_yaml);
     if (o.write_traces) io::WriteTraceCsv(out.result.trace, (dir / "trace.csv").string());

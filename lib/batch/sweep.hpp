@@ -48,6 +48,7 @@ struct SweepOptions {
   int jobs = 1;         ///< worker threads (≥ 1)
   bool resume = false;  ///< continue the sweep in a non-empty dir (it must be the same sweep)
   bool write_traces = true;
+  std::size_t max_record_bytes = std::size_t{4} << 30;  ///< per point (io::RunParts, --max-memory)
   std::string command_line;  ///< for sweep.json and each point's provenance
 };
 

@@ -1,5 +1,7 @@
 #include "io/runner.hpp"
 
+#include <fmt/format.h>
+
 #include "io/summary.hpp"
 #include "mission/path_mpc_loop.hpp"
 #include "scenario/build.hpp"
@@ -26,6 +28,21 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
   auto setup = scenario::BuildRun(s);
   out.warnings = setup.warnings;
   setup.settings.dense_states_and_inputs = false;  // the summary reads the dense t and y only
+  {
+    const bool flight = setup.flight.plant != nullptr;
+    const Index nx = flight ? setup.flight.plant->num_states() : setup.plant.model.num_states();
+    const Index nu = flight ? setup.flight.plant->num_control_inputs() : setup.plant.num_control_inputs;
+    const Index ny = flight ? setup.flight.plant->num_outputs() : setup.plant.model.num_outputs();
+    const std::size_t recorded = flight ? setup.flight.plant->recorded_names().size() : 0;
+    const std::size_t bytes = sim::RecordBytes(nx, nu, ny, recorded, setup.names, setup.settings);
+    if (bytes > parts.max_record_bytes)
+      throw scenario::ScenarioError(
+          s.source, "simulation",
+          fmt::format("the run would hold {:.0f} MB of trace and dense record in memory, above the budget of {:.0f} "
+                      "MB (--max-memory MB; docs/reliability.md): shorten the duration, lengthen the sample time "
+                      "or lower output.dense_subdivisions",
+                      static_cast<double>(bytes) / 1e6, static_cast<double>(parts.max_record_bytes) / 1e6));
+  }
   out.result = setup.flight.plant ? sim::Simulate(setup.flight, *setup.controller, setup.references, setup.disturbances,
                                                   setup.measured, setup.names, setup.settings)
                                   : sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,

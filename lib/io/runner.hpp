@@ -28,6 +28,9 @@ struct RunParts {
   /// The effective scenario (its text and hash are the summary's provenance) and the summary: a
   /// third of a short run's instructions, skipped by `uavmpc run -o FILE` without --summary or -v.
   bool summary = true;
+  /// The run is refused (ScenarioError) before it starts when its record (sim::RecordBytes) would
+  /// exceed this; `--max-memory MB`. The default, 4 GiB, is far above a ten-minute mission (30 MB).
+  std::size_t max_record_bytes = std::size_t{4} << 30;
 };
 /// Throws ScenarioError (design failures), NumericalError (integrator failures).
 RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line, const RunParts& parts = {});

@@ -349,6 +349,19 @@ Index NumSamples(double duration, double sample_period) {
   return static_cast<Index>(std::floor(duration / sample_period + 1e-9)) + 1;
 }
 
+std::size_t RecordBytes(Index num_states, Index num_inputs, Index num_outputs, std::size_t recorded_columns,
+                        const SignalNames& names, const SimulationSettings& settings) {
+  const double K = static_cast<double>(NumSamples(settings.duration, settings.sample_period));
+  const std::vector<std::string> recorded(recorded_columns, "r");
+  const double columns = static_cast<double>(
+      TraceLayout(names, settings.estimated_states, recorded, HookColumns(settings.hooks)).columns.size());
+  const double points = (K - 1.0) * std::max(settings.dense_subdivisions, 1) + 1.0;
+  const double dense_columns = 1.0 + static_cast<double>(num_outputs) +
+                               (settings.dense_states_and_inputs ? static_cast<double>(num_states + num_inputs) : 0.0);
+  const double bytes = 8.0 * (K * columns + points * dense_columns);
+  return bytes >= 1e18 ? static_cast<std::size_t>(1e18) : static_cast<std::size_t>(bytes);
+}
+
 std::vector<std::string> TraceColumns(const SignalNames& names, const std::vector<std::string>& estimated_states) {
   return TraceLayout(names, estimated_states).columns;
 }

@@ -129,6 +129,13 @@ double SampleTime(Index k, double sample_period);
 /// Number of rows for a run: fix(T/Δt) + 1 (with a 1e-9 tolerance so that 6/0.1 gives 61 rows).
 Index NumSamples(double duration, double sample_period);
 
+/// The bytes a run holds in its record: the trace (samples × columns, TraceLayout with the plant's
+/// recorded columns and the hooks' columns) and the dense record ((K−1)·n + 1 points of t and y,
+/// and x, u unless dense_states_and_inputs is false), 8 bytes a value. For a budget check before
+/// Simulate (io::RunScenario, `--max-memory`).
+std::size_t RecordBytes(Index num_states, Index num_inputs, Index num_outputs, std::size_t recorded_columns,
+                        const SignalNames& names, const SimulationSettings& settings);
+
 /// Runs the closed loop. references: one Signal per output; disturbances: one per disturbance
 /// input; measured: indices (into disturbances) passed to the controller. Throws NumericalError if
 /// the integrator fails, InvalidArgument for inconsistent sizes.

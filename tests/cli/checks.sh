@@ -14,3 +14,6 @@ contains() {  # contains NAME FILE TEXT
 lacks() {  # lacks NAME FILE TEXT
   if grep -qF -- "$3" "$2"; then bad "$1: $2 has '$3'"; else ok; fi
 }
+csv_col() {  # csv_col FILE COLUMN: the column's values (rows after the header; no quoted commas before it)
+  awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } { print $c }' "$1"
+}

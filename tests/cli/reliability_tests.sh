@@ -163,5 +163,13 @@ check timeout-sweep-resume 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp
 left=$(find "$tmp" -name '*.tmp-*' ! -name 'k.*')
 [ -n "$left" ] && bad "temporary files left: $left" || ok
 
+# --- --max-memory: a run whose record would exceed the budget is refused before it starts -------
+check max-memory 2 "$uavmpc" run "$long" -o "$tmp/mm.csv" --max-memory 5
+contains max-memory "$tmp/err" "the run would hold 12 MB of trace and dense record in memory, above the budget of 5 MB"
+[ -e "$tmp/mm.csv" ] && bad "max-memory: an output was written" || ok
+check max-memory-enough 0 "$uavmpc" run "$long" --set simulation.duration=60 -o "$tmp/mm.csv" --max-memory 50
+check max-memory-sweep 0 "$uavmpc" sweep "$fig4" --grid simulation.duration=6,60000 --max-memory 1 -o "$tmp/mms"
+[ "$(csv_col "$tmp/mms/summary.csv" exit_code | tr '\n' ' ')" = "0 2 " ] && ok || bad "max-memory-sweep: exit codes $(csv_col "$tmp/mms/summary.csv" exit_code | tr '\n' ' ')"
+
 echo "reliability: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -7,9 +7,6 @@ uavmpc=$1; src=$2
 fig4=$src/configs/paper_fig4.yaml
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/checks.sh"  # pass/fail counters, check, contains, lacks
-csv_col() {  # csv_col FILE COLUMN: the column's values (rows after the header; no quoted commas before it)
-  awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } { print $c }' "$1"
-}
 rows() { echo $(( $(wc -l < "$1") - 1 )); }
 
 # --- sweep ------------------------------------------------------------------------------------
