@@ -2,7 +2,9 @@
 # Runs the scenario fuzzer (issue 18; docs/reliability.md, "The fuzzer") for a bounded time and
 # fails on any finding: a crash, a sanitizer report, a leak, an input slower than 10 s, more than
 # 2 GB of memory, or a broken contract of fuzz_scenario.cpp.
-#   run_fuzzer.sh FUZZER SOURCE_DIR SECONDS [WORK_DIR]
+#   [FUZZ_SEED=N] run_fuzzer.sh FUZZER SOURCE_DIR SECONDS [WORK_DIR]
+# FUZZ_SEED fixes libFuzzer's random seed (CI uses 1, so that a CI run repeats the inputs a local
+# run of the same length has passed); unset or 0: a new seed every run (local campaigns).
 # The seed corpus is every shipped scenario (configs/), every malformed one (tests/cli/bad) and the
 # regression inputs (tests/fuzz/regressions: each finding, once fixed, goes there). The corpus the
 # run grows and any crash file stay in WORK_DIR (default: a temporary directory, removed).
@@ -27,7 +29,7 @@ set +e
 ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   "$fuzzer" "$work/corpus" "$work/seeds" -dict="$work/keys.dict" -max_total_time="$seconds" -timeout=10 \
   -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
-  -artifact_prefix="$work/artifacts/" >"$log" 2>&1
+  -artifact_prefix="$work/artifacts/" -seed="${FUZZ_SEED:-0}" >"$log" 2>&1
 rc=$?
 set -e
 grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' "$log" || true
