@@ -9,7 +9,10 @@
 //   * a scenario that loads is emitted (ToYaml), and the emitted text loads again to the same text
 //     (the --print-config round trip);
 //   * its design (BuildRun: step responses, gains, Riccati equations, Laguerre matrices, Kalman
-//     filter) succeeds or throws ScenarioError.
+//     filter) succeeds or throws ScenarioError;
+//   * a short one (at most kMaxRunSamples samples) runs in closed loop with its summary
+//     (io::RunScenario, what `uavmpc run --summary` does) and succeeds or throws ScenarioError or
+//     NumericalError (exit 2 or 3), never another exception (exit 70).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -17,10 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
+#include "io/runner.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
 
 namespace {
+
+constexpr double kMaxRunSamples = 400;  ///< longer runs are designed, not simulated (executions/s)
 
 /// Splits the leading "#set k=v" lines off the scenario text.
 std::vector<std::string> TakeOverrides(std::string& text) {
@@ -60,6 +67,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     (void)BuildRun(s);
   } catch (const ScenarioError&) {
+    return 0;
+  }
+  if (s.simulation.duration / s.simulation.sample_time > kMaxRunSamples) return 0;
+  try {
+    (void)uavmpc::io::RunScenario(s, "fuzz");
+  } catch (const ScenarioError&) {
+  } catch (const uavmpc::NumericalError&) {
   }
   return 0;
 }

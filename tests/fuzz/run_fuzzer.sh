@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the scenario fuzzer (issue 18; docs/reliability.md, "The fuzzer") for a bounded time and
-# fails on any finding: a crash, a sanitizer report, a leak, an input slower than 10 s, more than
+# fails on any finding: a crash, a sanitizer report, a leak, an input slower than 30 s, more than
 # 2 GB of memory, or a broken contract of fuzz_scenario.cpp.
 #   [FUZZ_SEED=N] run_fuzzer.sh FUZZER SOURCE_DIR SECONDS [WORK_DIR]
 # FUZZ_SEED fixes libFuzzer's random seed (CI uses 1, so that a CI run repeats the inputs a local
@@ -27,7 +27,7 @@ cd "$src/configs"
 log=$work/fuzz.log
 set +e
 ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  "$fuzzer" "$work/corpus" "$work/seeds" -dict="$work/keys.dict" -max_total_time="$seconds" -timeout=10 \
+  "$fuzzer" "$work/corpus" "$work/seeds" -dict="$work/keys.dict" -max_total_time="$seconds" -timeout=30 -report_slow_units=30 \
   -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
   -artifact_prefix="$work/artifacts/" -seed="${FUZZ_SEED:-0}" >"$log" 2>&1
 rc=$?
