@@ -49,7 +49,7 @@ struct SweepOptions {
   bool resume = false;  ///< continue the sweep in a non-empty dir (it must be the same sweep)
   bool write_traces = true;
   std::size_t max_record_bytes = std::size_t{4} << 30;  ///< per point (io::RunParts, --max-memory)
-  std::string command_line;  ///< for sweep.json and each point's provenance
+  std::string command_line;                             ///< for sweep.json and each point's provenance
 };
 
 struct SweepProgress {
