@@ -332,22 +332,10 @@ void Validate(const Scenario& s, const Node& root) {
 /// sample time is known (limits::kMaxDelaySamples), before any buffer of that length is made.
 void CheckDelays(const Node& root, const Scenario& s) {
   const double dt = s.simulation.sample_time;
-  auto check = [dt](const Node& at, double delay) {
-    if (delay / dt > limits::kMaxDelaySamples)
-      at.Fail(
-          fmt::format("{} s is {:.3g} samples of {} s; a delay is at most {:.0f} samples (docs/reliability.md, "
-                      "Limits)",
-                      MessageNumber(delay), delay / dt, MessageNumber(dt), limits::kMaxDelaySamples));
-  };
-  auto model = [&](const Node& at, const ModelSpec& m) {
-    if (m.kind == ModelSpec::Kind::kTransferFunction)
-      check(at["transfer_function"]["dead_time"], m.tf.dead_time);
-    else
-      for (double d : m.input_delays) check(at["state_space"]["input_delays"], d);
-  };
-  model(root["plant"], s.plant.model);
+  detail::CheckModelDelays(root["plant"], s.plant.model, dt);
   for (std::size_t j = 0; j < s.disturbances.size(); ++j)
-    if (s.disturbances[j].has_filter) model(root["disturbances"].at(j)["filter"], s.disturbances[j].filter);
+    if (s.disturbances[j].has_filter)
+      detail::CheckModelDelays(root["disturbances"].at(j)["filter"], s.disturbances[j].filter, dt);
 }
 
 Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
@@ -619,6 +607,20 @@ Scenario LoadFromText(const std::string& text, const std::string& source, const 
 }  // namespace
 
 namespace detail {  // the shared helpers for the schema files (loader_detail.hpp; SuggestName above)
+void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time) {
+  auto check = [sample_time](const Node& key, double delay) {
+    if (delay / sample_time > limits::kMaxDelaySamples)
+      key.Fail(
+          fmt::format("{} s is {:.3g} samples of {} s; a delay is at most {:.0f} samples (docs/reliability.md, "
+                      "Limits)",
+                      MessageNumber(delay), delay / sample_time, MessageNumber(sample_time), limits::kMaxDelaySamples));
+  };
+  if (m.kind == ModelSpec::Kind::kTransferFunction)
+    check(at["transfer_function"]["dead_time"], m.tf.dead_time);
+  else
+    for (double d : m.input_delays) check(at["state_space"]["input_delays"], d);
+}
+
 std::vector<std::string> Names(const std::vector<SignalInfo>& signals) {
   std::vector<std::string> out;
   for (const auto& x : signals) out.push_back(x.name);

@@ -69,6 +69,10 @@ void EmitEstimator(YAML::Emitter& e, const Scenario& s);  ///< nothing without a
 bool ParseExtraComponent(const Node& n, const std::string& type, signals::SignalComponent& c,
                          std::vector<signals::SignalComponent>& extra);
 
+/// Dead times and input delays of the model read at node at: at most limits::kMaxDelaySamples
+/// samples of sample_time (they are held as that many samples of history). Fails at the key.
+void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time);
+
 /// A data file named in the scenario at node n: a relative path is relative to the scenario file.
 std::string ScenarioRelativePath(const Node& n, const std::string& path);
 

@@ -116,18 +116,7 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
                 if (!model.defined()) return;
                 model.CheckKeys({"transfer_function", "state_space"});
                 d.model = detail::ParseModelSpec(model, "controller.model");
-                const double dt = c.s.simulation.sample_time;
-                const double delay =
-                    d.model->kind == ModelSpec::Kind::kTransferFunction
-                        ? d.model->tf.dead_time
-                        : (d.model->input_delays.empty()
-                               ? 0.0
-                               : *std::max_element(d.model->input_delays.begin(), d.model->input_delays.end()));
-                if (delay / dt > limits::kMaxDelaySamples)
-                  model.Fail(
-                      fmt::format("a delay of {:.3g} samples; a delay is at most {:.0f} samples "
-                                  "(docs/reliability.md, Limits)",
-                                  delay / dt, limits::kMaxDelaySamples));
+                detail::CheckModelDelays(model, *d.model, c.s.simulation.sample_time);
                 if (detail::ModelInputs(*d.model) != static_cast<Index>(c.ins.size()) ||
                     detail::ModelOutputs(*d.model) != static_cast<Index>(c.outs.size()))
                   model.Fail("must have the plant's " + std::to_string(c.ins.size()) + " inputs and " +
