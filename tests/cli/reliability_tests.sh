@@ -159,8 +159,9 @@ check timeout-sweep 124 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/tcut
 contains timeout-sweep "$tmp/err" "--resume continues the sweep"
 check timeout-sweep-resume 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/tcut" --resume
 [ "$(untimed "$tmp/tcut/summary.csv")" = "$(untimed "$tmp/whole/summary.csv")" ] && ok || bad "timeout-sweep: --resume gave another summary"
-# (kill -9 above may leave k.*.tmp-PID: a killed process cannot clean up; never a final name)
-left=$(find "$tmp" -name '*.tmp-*' ! -name 'k.*')
+# (kill -9 above may leave k.*.tmp-PID and cut/points/*/*.tmp-PID: a killed process cannot clean
+# up; never a final name)
+left=$(find "$tmp" -name '*.tmp-*' ! -name 'k.*' ! -path "$tmp/cut/*")
 [ -n "$left" ] && bad "temporary files left: $left" || ok
 
 # --- --max-memory: a run whose record would exceed the budget is refused before it starts -------
