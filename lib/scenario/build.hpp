@@ -23,6 +23,10 @@ struct LtiWithDelays {
 };
 LtiWithDelays ToLti(const ModelSpec& spec);
 
+/// The model the controller and the top-level estimator are designed on: `controller.model` when
+/// given, else the plant's model (no mismatch).
+const ModelSpec& DesignModel(const Scenario& s);
+
 /// The plant as one LTI ODE with inputs [u; d]: the model plus every disturbance filter, each
 /// filter's output added to the output it enters (a missing filter is a static gain 1).
 sim::PlantModel BuildPlant(const Scenario& s);

@@ -70,6 +70,11 @@ struct Scenario {
   std::map<std::string, signals::Signal> references;  ///< per output (all outputs present)
   SimulationSpec simulation;
   ControllerSpec controller;
+  /// `controller.model`: the model the controller and the top-level estimator are designed on,
+  /// when it differs from the plant (plant/model mismatch, issue 13); empty: the plant's model.
+  /// Same inputs and outputs as the plant; for a controller or estimator that reads the plant's
+  /// states, also the same states (build.hpp: DesignModel).
+  std::optional<ModelSpec> controller_model;
   OutputSpec output;
   AnalysisSpec analysis;
   MissionSpec mission;      ///< seed, actuators, sensors, turbulence (scenario/mission_spec.hpp)

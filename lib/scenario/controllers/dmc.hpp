@@ -2,7 +2,6 @@
 /// `controller.type: dmc`: the step-response (DMC) controller of the legacy cmpc toolbox
 /// (lib/control/dmc). Keys, units and defaults: docs/scenario-reference.md.
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +22,6 @@ struct DmcSpec {
   std::map<std::string, double> disturbance_time_constant;   ///< per output [s]
   std::vector<std::string> integrating_outputs;
   bool preview = true;
-  std::optional<ModelSpec> model;  ///< controller's model; empty: the plant's (no mismatch)
   QpSpec qp;
 };
 

@@ -60,6 +60,8 @@ LtiWithDelays ToLti(const ModelSpec& spec) {
   return {models::ContinuousLti(spec.A, spec.B, spec.C, spec.D), spec.input_delays};
 }
 
+const ModelSpec& DesignModel(const Scenario& s) { return s.controller_model ? *s.controller_model : s.plant.model; }
+
 sim::PlantModel BuildPlant(const Scenario& s) {
   const auto base = ToLti(s.plant.model);
   models::ContinuousLti big = base.model;

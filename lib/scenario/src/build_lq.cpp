@@ -12,7 +12,7 @@ namespace uavmpc::scenario {
 std::shared_ptr<estimation::KalmanFilter> BuildEstimator(const Scenario& s) {
   const auto& e = s.estimator;
   if (!e.enabled) return nullptr;
-  const auto plant = ToLti(s.plant.model).model;
+  const auto plant = ToLti(DesignModel(s)).model;  // controller.model, else the plant's
   const double dt = s.simulation.sample_time;
   const auto d = models::DiscretizeZoh(plant, dt);
   estimation::KalmanSettings k;

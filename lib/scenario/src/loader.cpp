@@ -338,6 +338,48 @@ void CheckDelays(const Node& root, const Scenario& s) {
       detail::CheckModelDelays(root["disturbances"].at(j)["filter"], s.disturbances[j].filter, dt);
 }
 
+/// controller.model (every type but pid): the design model, read before the controller's block so
+/// that the type's checks and design see it (ControllerContext::model; DesignModelKey emits it).
+void ParseDesignModel(const Node& ctrl, const std::string& type, Scenario& s) {
+  const Node model = ctrl["model"];
+  if (!model.defined()) return;
+  if (type == PidSpec::kType)
+    model.Fail("is not used by pid: its gains are given, it is designed from no model (remove it)");
+  if (!model.is_map()) model.FailGot("must be a map with transfer_function or state_space");
+  model.CheckKeys({"transfer_function", "state_space"});
+  ModelSpec m = ParseModel(model, "controller.model");
+  detail::CheckModelDelays(model, m, s.simulation.sample_time);
+  const Index nu = static_cast<Index>(s.plant.inputs.size()), ny = static_cast<Index>(s.plant.outputs.size());
+  if (ModelInputs(m) != nu || ModelOutputs(m) != ny)
+    model.Fail(fmt::format("must have the plant's {} input(s) and {} output(s) (got {} and {})", nu, ny, ModelInputs(m),
+                           ModelOutputs(m)));
+  s.controller_model = std::move(m);
+}
+
+/// A design model apart from the plant, for a controller or estimator that reads the plant's
+/// states (x_m fed back, or x̂ named by plant.states): its states must be the plant's.
+void CheckDesignStates(const Node& root, const Scenario& s) {
+  if (!s.controller_model) return;
+  const auto* laguerre = std::get_if<LaguerreSpec>(&s.controller);
+  const bool feeds_back =
+      std::holds_alternative<LqrSpec>(s.controller) || std::holds_alternative<RhlqSpec>(s.controller) ||
+      std::holds_alternative<MpcSpec>(s.controller) || std::holds_alternative<PathMpcSpec>(s.controller) ||
+      (laguerre && laguerre->state == "measured");
+  const Node at = root["controller"]["model"];
+  const Index n_plant = ToLti(s.plant.model).model.num_states();
+  const Index n_model = ToLti(*s.controller_model).model.num_states();
+  if (feeds_back && n_model != n_plant)
+    at.Fail(fmt::format(
+        "has {} state(s) but the plant has {}: the {} controller feeds back the plant's states, so its model "
+        "must have the same states (a state-feedback design on other states needs state: observer or a dmc)",
+        n_model, n_plant, ControllerType(s.controller)));
+  if (s.estimator.enabled && (s.controller_model->kind != ModelSpec::Kind::kStateSpace || n_model != n_plant))
+    at.Fail(
+        fmt::format("the estimator is designed on it and estimates the plant's {} named state(s): it must be a "
+                    "state_space model with {} states",
+                    n_plant, n_plant));
+}
+
 Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node root(yaml, "", &ctx, YAML::Mark());
   if (!root.is_map()) root.FailGot("the scenario must be a map of keys");
@@ -476,9 +518,11 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node ctrl = root.Required("controller");
   if (!ctrl.is_map()) ctrl.FailGot("must be a map");
   const Node type = ctrl.Required("type");
+  ParseDesignModel(ctrl, type.AsString(), s);
   if (!ParseControllerOfType<0>(type.AsString(), ctrl, s, root))
     type.FailGot("unknown controller type; available: " + ControllerTypeList<0>());
   detail::ParseEstimator(root["estimator"], s, root);  // top-level estimator: schema_estimator.cpp
+  CheckDesignStates(root, s);
 
   // Output and analysis options.
   const auto output_names = detail::Names(s.plant.outputs);
@@ -629,17 +673,6 @@ std::vector<std::string> Names(const std::vector<SignalInfo>& signals) {
 ModelSpec ParseModelSpec(const Node& parent, const char* what) { return ParseModel(parent, what); }
 Index ModelInputs(const ModelSpec& m) { return scenario::ModelInputs(m); }
 Index ModelOutputs(const ModelSpec& m) { return scenario::ModelOutputs(m); }
-void RejectDeadTimeAndFeedForward(const Scenario& s, const Node& root, const char* who) {
-  const auto& pm = s.plant.model;
-  if (pm.kind == ModelSpec::Kind::kTransferFunction
-          ? pm.tf.dead_time > 0
-          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
-    root["plant"].Fail(fmt::format("the {} controller does not support plant dead time (use type: dmc)", who));
-  for (std::size_t i = 0; i < s.disturbances.size(); ++i)
-    if (s.disturbances[i].measured)
-      root["disturbances"].at(i)["measured"].Fail(
-          fmt::format("the {} controller has no feed-forward: measured must be false", who));
-}
 
 Matrix ParseSquareMatrix(const Node& n, Index size, const char* what) { return ParseSquare(n, size, what); }
 }  // namespace detail

@@ -52,10 +52,6 @@ int SignalIndex(const std::vector<SignalInfo>& signals, const std::string& name)
 void InputLimitVectors(const Scenario& s, const std::map<std::string, double>& lo,
                        const std::map<std::string, double>& hi, Vector& u_min, Vector& u_max);
 
-/// The lqr, rhlq and pid controllers need a plant without dead time and no measured disturbance
-/// (`who` names the controller in the message; loader.cpp).
-void RejectDeadTimeAndFeedForward(const Scenario& s, const Node& root, const char* who);
-
 // ---- the top-level estimator (schema_estimator.cpp) ----
 
 /// root["estimator"] (may be undefined: no estimator).

@@ -25,6 +25,7 @@ Block Controller() {
             Spec spec;
             a.Visit(schema::ControllerTypeKey(Spec::kType));
             Serialize(a, spec, MakeControllerContext(none, NoNode()));
+            if (std::string_view(Spec::kType) != PidSpec::kType) a.Visit(schema::DesignModelKey(none));
           }};
 }
 

@@ -1,26 +1,60 @@
 // What the controllers' schemas share: the context and the predictive controllers' constraints.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <limits>
 #include <memory>
 
 #include "controllers/context.hpp"
 #include "core/constants.hpp"
 #include "loader_detail.hpp"
+#include "scenario/build.hpp"
 
 namespace uavmpc::scenario {
 
 ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root) {
-  ControllerContext c{s, root, detail::Names(s.plant.inputs), detail::Names(s.plant.outputs), {}};
+  const detail::Node at = !root.defined() ? root : s.controller_model ? root["controller"]["model"] : root["plant"];
+  ControllerContext c{s, root, DesignModel(s), at, detail::Names(s.plant.inputs), detail::Names(s.plant.outputs), {}};
   c.all = c.ins;
   c.all.insert(c.all.end(), c.outs.begin(), c.outs.end());
   return c;
+}
+
+bool ControllerContext::model_has_dead_time() const {
+  return model.kind == ModelSpec::Kind::kTransferFunction
+             ? model.tf.dead_time > 0
+             : std::any_of(model.input_delays.begin(), model.input_delays.end(), [](double d) { return d > 0; });
+}
+
+void RejectDeadTimeAndFeedForward(const ControllerContext& c, const char* who) {
+  if (c.model_has_dead_time())
+    c.model_node.Fail(
+        fmt::format("the {} controller does not support {} dead time (use type: dmc)", who, c.model_word()));
+  for (std::size_t i = 0; i < c.s.disturbances.size(); ++i)
+    if (c.s.disturbances[i].measured)
+      c.root["disturbances"].at(i)["measured"].Fail(
+          fmt::format("the {} controller has no feed-forward: measured must be false", who));
 }
 
 namespace schema {
 const detail::Context* root_context() {
   static const detail::Context none;
   return &none;
+}
+
+Key DesignModelKey(const Scenario& s) {
+  return Custom(
+             "model", [](const Node&) {},  // read before the block: loader.cpp, ParseDesignModel
+             [&s](YAML::Emitter& e) {
+               e << YAML::BeginMap;
+               detail::EmitModel(e, *s.controller_model);
+               e << YAML::EndMap;
+             })
+      .EmitIf(s.controller_model.has_value())
+      .Doc(
+          "the design model (`transfer_function` or `state_space`) if it differs from the plant: the controller "
+          "and the top-level `estimator` are designed on it, the plant is simulated (docs/robustness.md)")
+      .DefaultText("the plant's model");
 }
 
 namespace {

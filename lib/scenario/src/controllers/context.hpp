@@ -12,11 +12,21 @@ namespace uavmpc::scenario {
 struct ControllerContext {
   const Scenario& s;             ///< plant, disturbances, references, simulation (parsed before)
   detail::Node root;             ///< the scenario's root node while parsing (undefined otherwise)
+  const ModelSpec& model;        ///< the design model: controller.model, else the plant's (DesignModel)
+  detail::Node model_node;       ///< where it was given: controller.model, else plant (parsing only)
   std::vector<std::string> ins;  ///< the plant's input names
   std::vector<std::string> outs;
   std::vector<std::string> all;  ///< inputs, then outputs
   bool parsing() const { return root.defined(); }
+  /// "model" when controller.model is given, else "plant": the word for messages at model_node.
+  const char* model_word() const { return s.controller_model ? "model" : "plant"; }
+  /// Dead time in the design model (a transfer function's dead_time, a state space's input_delays).
+  bool model_has_dead_time() const;
 };
+
+/// The lqr, rhlq and pid controllers need a design model without dead time and no measured
+/// disturbance (`who` names the controller in the message; common.cpp).
+void RejectDeadTimeAndFeedForward(const ControllerContext& c, const char* who);
 
 /// The context of s (root: undefined for emitting and documenting).
 ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root);
@@ -42,14 +52,20 @@ inline Key ControllerTypeKey(const char* type) {
   return Custom("type", [](const Node&) {}, {}).Doc("`" + std::string(type) + "`").DefaultText("(required)");
 }
 
+/// `controller.model`, common to every type: read by the loader before the block (the types'
+/// checks and designs use it: ControllerContext::model); here it is emitted and documented.
+/// pid, designed from no model, refuses it (loader.cpp, ParseDesignModel).
+Key DesignModelKey(const Scenario& s);
+
 /// The controller block c (its type already read) by the spec's schema: unknown keys, then
-/// Serialize's keys.
+/// Serialize's keys, then `model`.
 template <typename Spec>
 void ParseController(const Node& c, Spec& spec, const Scenario& s, const Node& root) {
   const auto context = MakeControllerContext(s, root);
   ParseArchive::Parse(c, [&](Archive& a) {
     a.Visit(ControllerTypeKey(Spec::kType));
     Serialize(a, spec, context);
+    a.Visit(DesignModelKey(s));
   });
 }
 
@@ -58,7 +74,10 @@ template <typename Spec>
 void EmitController(YAML::Emitter& e, const Spec& spec, const Scenario& s) {
   const auto context = MakeControllerContext(s, Node(YAML::Node(), "", root_context(), YAML::Mark()));
   auto& mutable_spec = const_cast<Spec&>(spec);  // the archives visit mutable fields; emitting only reads
-  EmitArchive::EmitKeys(e, [&](Archive& a) { Serialize(a, mutable_spec, context); });
+  EmitArchive::EmitKeys(e, [&](Archive& a) {
+    Serialize(a, mutable_spec, context);
+    a.Visit(DesignModelKey(s));
+  });
 }
 }  // namespace schema
 

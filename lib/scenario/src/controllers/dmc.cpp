@@ -110,26 +110,6 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
               .Doc("outputs whose step response is extrapolated linearly beyond N")
               .DefaultText("none"));
   a.Visit(Bool("preview", &d.preview).Doc("use future reference samples r(k+j) over the horizon; otherwise r(k)"));
-  a.Visit(Custom(
-              "model",
-              [&d, &c](const Node& model) {
-                if (!model.defined()) return;
-                model.CheckKeys({"transfer_function", "state_space"});
-                d.model = detail::ParseModelSpec(model, "controller.model");
-                detail::CheckModelDelays(model, *d.model, c.s.simulation.sample_time);
-                if (detail::ModelInputs(*d.model) != static_cast<Index>(c.ins.size()) ||
-                    detail::ModelOutputs(*d.model) != static_cast<Index>(c.outs.size()))
-                  model.Fail("must have the plant's " + std::to_string(c.ins.size()) + " inputs and " +
-                             std::to_string(c.outs.size()) + " outputs");
-              },
-              [&d](YAML::Emitter& e) {
-                e << YAML::BeginMap;
-                detail::EmitModel(e, *d.model);
-                e << YAML::EndMap;
-              })
-              .EmitIf(d.model.has_value())
-              .Doc("the controller's model (`transfer_function` or `state_space`) if it differs from the plant")
-              .DefaultText("the plant's model"));
   a.Visit(Map("qp", [&](Archive& b) { Serialize(b, d.qp); }));
 }
 
@@ -182,8 +162,8 @@ std::vector<std::string> ReviewStepModel(const DmcSpec& spec, const control::Dmc
 }  // namespace
 
 control::DmcModel BuildDmcModel(const Scenario& s) {
-  const auto& d = Spec(s);
-  const auto lti = ToLti(d.model ? *d.model : s.plant.model);
+  (void)Spec(s);
+  const auto lti = ToLti(DesignModel(s));
   control::DmcModel m{lti.model, lti.input_delays, {}};
   for (const auto& dist : s.disturbances)
     if (dist.measured) m.measured.push_back(detail::PlacedDisturbanceFilter(s, dist));

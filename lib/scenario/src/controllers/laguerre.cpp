@@ -23,11 +23,9 @@ using schema::Node;
 /// No plant dead time, no feed-forward.
 void CheckLaguerrePlant(const ControllerContext& c) {
   const auto& s = c.s;
-  const auto& pm = s.plant.model;
-  if (pm.kind == ModelSpec::Kind::kTransferFunction
-          ? pm.tf.dead_time > 0
-          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
-    c.root["plant"].Fail("the Laguerre controller does not support plant dead time (use type: dmc)");
+  if (c.model_has_dead_time())
+    c.model_node.Fail(
+        fmt::format("the Laguerre controller does not support {} dead time (use type: dmc)", c.model_word()));
   for (std::size_t i = 0; i < s.disturbances.size(); ++i)
     if (s.disturbances[i].measured)
       c.root["disturbances"].at(i)["measured"].Fail(
@@ -43,7 +41,7 @@ void Serialize(Archive& a, LaguerreSpec& l, const ControllerContext& c) {
   Index n = 0, q = 0;
   std::optional<models::ContinuousLti> lti;
   if (a.parsing()) {
-    lti = ToLti(c.s.plant.model).model;
+    lti = ToLti(c.model).model;
     n = lti->num_states() + lti->num_outputs();
     q = lti->num_outputs();
   }
@@ -180,7 +178,7 @@ control::LaguerreSettings BuildLaguerreSettings(const Scenario& s) {
   const Index m = static_cast<Index>(ins.size()), q = static_cast<Index>(outs.size());
   control::LaguerreSettings c;
   c.sample_period = s.simulation.sample_time;
-  const auto plant = ToLti(s.plant.model).model;
+  const auto plant = ToLti(DesignModel(s)).model;
   const Index nm = plant.num_states(), n = nm + q;
   for (const auto& i : ins) {
     c.design.poles.push_back(l.pole.at(i.name));
@@ -237,7 +235,7 @@ control::LaguerreSettings BuildLaguerreSettings(const Scenario& s) {
 }
 
 BuiltController BuildController(const LaguerreSpec&, const Scenario& s) {
-  return {std::make_unique<control::LaguerreController>(ToLti(s.plant.model).model, BuildLaguerreSettings(s)), {}, {}};
+  return {std::make_unique<control::LaguerreController>(ToLti(DesignModel(s)).model, BuildLaguerreSettings(s)), {}, {}};
 }
 
 const SignalLimitsMap* EnforcedLimits(const LaguerreSpec& spec) { return &spec.constraints; }

@@ -30,7 +30,7 @@ void SerializeLq(Archive& a, LqSpec& l, const ControllerContext& c) {
   a.Visit(Bool("integral_action", &l.integral_action).Doc("integrators on the tracked outputs"));
   a.Visit(Bool("reference_feedforward", &l.reference_feedforward)
               .Doc("the N_x, N_u feed-forward (an error if the tracked outputs admit no steady state)"));
-  const Index n = c.parsing() ? ToLti(c.s.plant.model).model.num_states() : 0;
+  const Index n = c.parsing() ? ToLti(c.model).model.num_states() : 0;
   a.Visit(SquareMatrix("state_weight", &l.state_weight, n, "state_weight (n = plant states)")
               .Doc("Q_x on the plant states (n×n; number ·I, diagonal list or matrix, symmetric ≥ 0)")
               .DefaultText("none (0)"));
@@ -67,7 +67,7 @@ void SerializeLq(Archive& a, LqSpec& l, const ControllerContext& c) {
 
 void Serialize(Archive& a, LqrSpec& q, const ControllerContext& c) {
   using namespace schema;
-  if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "lqr");
+  if (a.parsing()) RejectDeadTimeAndFeedForward(c, "lqr");
   a.Visit(String("design", &q.design)
               .OneOf({"discrete", "continuous"}, "must be 'discrete' (DARE) or 'continuous' (CARE)")
               .Doc("`discrete` (DARE on the ZOH-sampled augmented model, the integrator as implemented: cost Σ "
@@ -77,7 +77,7 @@ void Serialize(Archive& a, LqrSpec& q, const ControllerContext& c) {
 
 void Serialize(Archive& a, RhlqSpec& r, const ControllerContext& c) {
   using namespace schema;
-  if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "rhlq");
+  if (a.parsing()) RejectDeadTimeAndFeedForward(c, "rhlq");
   SerializeLq(a, r, c);
   a.Visit(Double("horizon", &r.horizon)
               .Required()
@@ -91,7 +91,7 @@ void Serialize(Archive& a, RhlqSpec& r, const ControllerContext& c) {
               .Doc("`receding` (F(0; T_p) at every sample: constant for this LTI plant, computed once) or "
                    "`finite_horizon` (the time-varying F(t_k) over one manoeuvre of length T_p, tabulated at the "
                    "samples; the horizon restarts every T_p)"));
-  const Index na = c.parsing() ? ToLti(c.s.plant.model).model.num_states() +
+  const Index na = c.parsing() ? ToLti(c.model).model.num_states() +
                                      (r.integral_action ? static_cast<Index>(r.tracked_outputs.size()) : 0)
                                : 0;
   a.Visit(SquareMatrix("terminal_weight", &r.terminal_weight, na, "terminal_weight S (na = plant states + integrators)")
@@ -104,7 +104,7 @@ control::LqSettings BuildLqSettings(const Scenario& s) {
   const auto* rhlq = std::get_if<RhlqSpec>(&s.controller);
   if (!lqr && !rhlq) throw InvalidArgument("the scenario's controller is not of type lqr or rhlq");
   const LqSpec& l = lqr ? static_cast<const LqSpec&>(*lqr) : *rhlq;
-  const auto plant = ToLti(s.plant.model).model;
+  const auto plant = ToLti(DesignModel(s)).model;
   std::vector<int> tracked;
   for (const auto& o : l.tracked_outputs) tracked.push_back(detail::SignalIndex(s.plant.outputs, o));
   control::LqSettings c;

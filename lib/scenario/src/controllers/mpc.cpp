@@ -36,14 +36,13 @@ int PositiveInt(const Node& n, int fallback, int min, const char* what) {
 /// What the augmented [Δx; y] model needs: no direct feedthrough, no dead time, no feed-forward.
 void CheckMpcPlant(const ControllerContext& c) {
   const auto& s = c.s;
-  const auto& pm = s.plant.model;
-  const auto lti = ToLti(pm).model;
+  const auto lti = ToLti(c.model).model;
   if (!lti.D().isZero(0.0))
-    c.root["plant"].Fail("the discrete state-space MPC (type: mpc) needs a strictly proper plant (D = 0)");
-  if (pm.kind == ModelSpec::Kind::kTransferFunction
-          ? pm.tf.dead_time > 0
-          : std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
-    c.root["plant"].Fail("the discrete state-space MPC (type: mpc) does not support plant dead time (use type: dmc)");
+    c.model_node.Fail(
+        fmt::format("the discrete state-space MPC (type: mpc) needs a strictly proper {} (D = 0)", c.model_word()));
+  if (c.model_has_dead_time())
+    c.model_node.Fail(fmt::format(
+        "the discrete state-space MPC (type: mpc) does not support {} dead time (use type: dmc)", c.model_word()));
   for (std::size_t i = 0; i < s.disturbances.size(); ++i)
     if (s.disturbances[i].measured)
       c.root["disturbances"].at(i)["measured"].Fail(
@@ -181,7 +180,7 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
   const auto& ins = s.plant.inputs;
   const auto& outs = s.plant.outputs;
   const Index nu = static_cast<Index>(ins.size()), ny = static_cast<Index>(outs.size());
-  const auto plant = ToLti(s.plant.model).model;
+  const auto plant = ToLti(DesignModel(s)).model;
   const Index nm = plant.num_states(), n = nm + ny;
   control::DiscreteMpcSettings c;
   c.sample_period = s.simulation.sample_time;
@@ -230,7 +229,7 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
 }
 
 BuiltController BuildController(const MpcSpec&, const Scenario& s) {
-  return {std::make_unique<control::DiscreteMpcController>(ToLti(s.plant.model).model, BuildDiscreteMpcSettings(s)),
+  return {std::make_unique<control::DiscreteMpcController>(ToLti(DesignModel(s)).model, BuildDiscreteMpcSettings(s)),
           {},
           {}};
 }

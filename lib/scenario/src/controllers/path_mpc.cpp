@@ -68,11 +68,11 @@ schema::Key Samples(const char* name, std::vector<int>* field, const PathMpcSpec
 
 /// What the path follower needs of the plant: a state-space model without dead time.
 void CheckPathMpcPlant(const ControllerContext& c) {
-  const auto& pm = c.s.plant.model;
-  if (pm.kind != ModelSpec::Kind::kStateSpace)
-    c.root["plant"].Fail("the path MPC (type: path_mpc) needs a state-space plant (it feeds back its states)");
-  if (std::any_of(pm.input_delays.begin(), pm.input_delays.end(), [](double d) { return d > 0; }))
-    c.root["plant"].Fail("the path MPC (type: path_mpc) does not support plant dead time");
+  if (c.model.kind != ModelSpec::Kind::kStateSpace)
+    c.model_node.Fail(
+        fmt::format("the path MPC (type: path_mpc) needs a state-space {} (it feeds back its states)", c.model_word()));
+  if (c.model_has_dead_time())
+    c.model_node.Fail(fmt::format("the path MPC (type: path_mpc) does not support {} dead time", c.model_word()));
 }
 }  // namespace
 
@@ -192,7 +192,7 @@ void Serialize(Archive& a, PathMpcSpec& m, const ControllerContext& c) {
 BuiltController BuildController(const PathMpcSpec& m, const Scenario& s) {
   const auto& fm = s.flight_mission;
   if (!fm.enabled) throw InvalidArgument("the path MPC (type: path_mpc) needs a mission: block");
-  const auto lateral = ToLti(s.plant.model).model;
+  const auto lateral = ToLti(DesignModel(s)).model;
   const Index nu = static_cast<Index>(s.plant.inputs.size());
   control::PathMpcSettings p;
   p.sample_period = s.simulation.sample_time;

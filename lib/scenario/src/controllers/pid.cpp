@@ -80,7 +80,7 @@ void Serialize(Archive& a, PidLoopSpec& L, LoopKind kind, const PidSpec& p, cons
 
 void Serialize(Archive& a, PidSpec& p, const ControllerContext& c) {
   using namespace schema;
-  if (a.parsing()) detail::RejectDeadTimeAndFeedForward(c.s, c.root, "pid");  // (both passes: a pure check)
+  if (a.parsing()) RejectDeadTimeAndFeedForward(c, "pid");  // (both passes: a pure check)
   a.Visit(Map("outer", [&](Archive& b) { Serialize(b, p.outer, LoopKind::kOuter, p, c); })
               .Optional(&p.outer.enabled)
               .Flow());
