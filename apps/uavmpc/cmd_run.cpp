@@ -74,6 +74,10 @@ int Run(const RunOptions& o, const Context& ctx) {
   for (auto* f : {&trace_file, &geometry_file, &summary_file})
     if (f->has_value()) (*f)->Commit();
   if (o.verbose) PrintReport(s, out, summary_doc);
+  if (out.result.health.diverged) {  // the record up to the divergence is written: it shows how
+    fmt::print(stderr, "diverged: {}: {}\n", s.source, out.result.health.message);
+    return kDiverged;
+  }
   return kOk;
 }
 

@@ -112,17 +112,18 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
   }
   if (drew) DrawProgress({report.points, report.points, report.failed, report.skipped, report.wall_s}, true);
   if (!o.quiet) {
-    if (report.failed)
-      fmt::print(stderr, "warning: {} of {} point(s) failed (marked in {}); the first: {}\n", report.failed,
-                 report.points, report.summary_csv, report.first_failure);
+    if (report.failed || report.diverged)
+      fmt::print(stderr, "warning: of {} point(s), {} failed and {} diverged (marked in {}); the first: {}\n",
+                 report.points, report.failed, report.diverged, report.summary_csv, report.first_failure);
     if (report.with_warnings)
       fmt::print(stderr, "warning: {} point(s) have design warnings ({}/points/*/warnings.txt)\n", report.with_warnings,
                  o.dir);
   }
   if (o.verbose)
     fmt::print(stderr,
-               "sweep: {} point(s), {} ok, {} failed, {} resumed, in {:.3f} s ({:.0f} runs/s, {} thread(s)): {}\n",
-               report.points, report.ok, report.failed, report.skipped, report.wall_s,
+               "sweep: {} point(s), {} ok, {} failed, {} diverged, {} resumed, in {:.3f} s ({:.0f} runs/s, {} "
+               "thread(s)): {}\n",
+               report.points, report.ok, report.failed, report.diverged, report.skipped, report.wall_s,
                (report.points - report.skipped) / std::max(report.wall_s, 1e-9), so.jobs, report.summary_csv);
   return kOk;
 }

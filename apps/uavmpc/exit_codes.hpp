@@ -7,6 +7,7 @@ enum ExitCode : int {
   kNumericalError = 3,   ///< a computation failed at run time (integrator failure, …)
   kIoError = 4,          ///< an output file could not be written, or an input file read
   kNoFeasiblePoint = 5,  ///< tune: no evaluated point meets every requirement (the report is still written)
+  kDiverged = 6,         ///< run: the closed loop diverged (trace and summary up to then are written)
   kUsageError = 64,      ///< bad command-line usage (EX_USAGE)
   kTimeLimit = 124,      ///< --timeout reached (as timeout(1)); nothing written
   kInternalError = 70,   ///< a bug: please report it (EX_SOFTWARE)

@@ -31,9 +31,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("uavmpc ") + UAVMPC_VERSION + " (" + UAVMPC_GIT_REVISION + ")");
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune), 64 usage "
-      "error,\n"
-      "69 gnuplot missing (plot), 70 internal error, 124 --timeout reached.");
+      "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune),\n"
+      "6 the closed loop diverged (run; trace and summary written), 64 usage error, 69 gnuplot missing (plot),\n"
+      "70 internal error, 124 --timeout reached.");
 
   app::Context ctx;
   for (int i = 0; i < argc; ++i) ctx.command_line += (i ? " " : "") + std::string(argv[i]);

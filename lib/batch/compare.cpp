@@ -213,7 +213,11 @@ CompareResult RunCompare(const CompareOptions& o) {
     try {
       const io::RunOutput out = io::RunScenario(scenarios[i], o.command_line);
       e.status = "ok";
-      e.kpis = FlattenSummary(out.summary_json);
+      if (out.result.health.diverged) {  // its indices cover a run cut short: not comparable
+        e.status = "diverged", e.exit_code = 6, e.error = "diverged: " + out.result.health.message;
+      } else {
+        e.kpis = FlattenSummary(out.summary_json);
+      }
       if (!o.dir.empty()) {
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -284,7 +288,8 @@ std::string FormatCompareTable(const CompareResult& r, const std::vector<std::st
   for (const auto& e : r.entries) header.push_back(e.label);
   rows.push_back(header);
   std::vector<std::string> status{"status"};
-  for (const auto& e : r.entries) status.push_back(e.status == "ok" ? "ok" : fmt::format("failed ({})", e.exit_code));
+  for (const auto& e : r.entries)
+    status.push_back(e.status == "ok" || e.status == "diverged" ? e.status : fmt::format("failed ({})", e.exit_code));
   rows.push_back(status);
   std::vector<std::unordered_map<std::string, double>> maps;
   for (const auto& e : r.entries) maps.emplace_back(e.kpis.begin(), e.kpis.end());

@@ -294,12 +294,20 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
       for (const auto& x : out.warnings) w += "warning: " + x + "\n";
       io::WriteFileAtomic((dir / "warnings.txt").string(), w);
     }
+    st.warnings = static_cast<int>(out.warnings.size());
+    if (out.result.health.diverged) {  // never "ok": the status, the exit code and the message first
+      st.status = "diverged";
+      st.exit_code = kPointDiverged;
+      st.message = "diverged: " + out.result.health.message;
+      io::WriteFileAtomic((dir / "error.txt").string(), st.message + "\n");
+      io::WriteFileAtomic((dir / "exit_code").string(), std::to_string(st.exit_code) + "\n");
+    } else {
+      st.status = "ok";
+      st.exit_code = kPointOk;
+      st.kpis = FlattenSummary(out.summary_json);
+    }
     io::WriteFileAtomic((dir / "summary.json").string(),
                         nlohmann::json::parse(out.summary_json).dump(2) + "\n");  // last: "finished"
-    st.status = "ok";
-    st.exit_code = kPointOk;
-    st.warnings = static_cast<int>(out.warnings.size());
-    st.kpis = FlattenSummary(out.summary_json);
     return st;
   } catch (const TimeLimitExceeded&) {
     throw;  // ends the sweep (--timeout); the finished points stay for --resume
@@ -343,12 +351,21 @@ PointStatus ReadPointStatus(const std::string& point_dir) {
   }
   if (fs::exists(dir / "summary.json", ec)) {
     try {
-      st.kpis = FlattenSummary(ReadText((dir / "summary.json").string()));
+      const std::string text = ReadText((dir / "summary.json").string());
+      const auto summary = nlohmann::json::parse(text);
+      if (summary.value("run_status", "ok") == "diverged") {
+        st.status = "diverged";
+        st.exit_code = kPointDiverged;
+        st.message = "diverged: " + summary["divergence"].value("message", std::string());
+        return st;
+      }
+      st.kpis = FlattenSummary(text);
       st.status = "ok";
       st.exit_code = kPointOk;
       return st;
-    } catch (const InvalidArgument&) {
+    } catch (const nlohmann::json::exception&) {
       // a truncated file (an external job killed while writing): treat as not finished
+    } catch (const InvalidArgument&) {
     }
   }
   if (fs::exists(dir / "exit_code", ec)) {
@@ -371,7 +388,7 @@ PointStatus ReadPointStatus(const std::string& point_dir) {
 }
 
 bool ResumeSkips(const PointStatus& s) {
-  return s.status == "ok" ||
+  return s.status == "ok" || s.status == "diverged" ||
          (s.status == "failed" && (s.exit_code == kPointScenario || s.exit_code == kPointNumerical));
 }
 
@@ -419,6 +436,8 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
       if (skipped) ++report.skipped;
       if (st.status == "ok")
         ++report.ok;
+      else if (st.status == "diverged")
+        ++report.diverged;
       else
         ++report.failed;
       if (st.warnings > 0) ++report.with_warnings;
@@ -533,6 +552,7 @@ CollectReport Collect(const std::string& dir, const std::string& output,
     report.ok += st.status == "ok";
     report.failed += st.status == "failed";
     report.missing += st.status == "missing";
+    report.diverged += st.status == "diverged";
     line(CsvRow(RowCells(i, grid, st, names, column, nullptr)));
   }
   if (file) file->Commit();

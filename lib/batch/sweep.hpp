@@ -38,7 +38,14 @@
 namespace uavmpc::batch {
 
 /// Exit codes recorded for points: those of `uavmpc run` (README "Exit codes").
-enum PointExitCode : int { kPointOk = 0, kPointScenario = 2, kPointNumerical = 3, kPointIo = 4, kPointInternal = 70 };
+enum PointExitCode : int {
+  kPointOk = 0,
+  kPointScenario = 2,
+  kPointNumerical = 3,
+  kPointIo = 4,
+  kPointDiverged = 6,  ///< the run ended diverged (status "diverged"; its summary.json is kept)
+  kPointInternal = 70
+};
 
 struct SweepOptions {
   std::string scenario_path;
@@ -59,11 +66,12 @@ struct SweepProgress {
 
 struct SweepReport {
   std::size_t points = 0, ok = 0, failed = 0, skipped = 0;  ///< skipped: finished earlier (--resume)
+  std::size_t diverged = 0;  ///< ran to a divergence (sim::RunHealth): neither ok nor failed
   std::size_t with_warnings = 0;
   double wall_s = 0.0;
   bool rebuilt = false;       ///< summary.csv rebuilt because KPI columns differed between points
   std::string summary_csv;    ///< its path
-  std::string first_failure;  ///< "point 3 (key=v): message" of the lowest failed index
+  std::string first_failure;  ///< "point 3 (key=v): message" of the lowest failed or diverged index
 };
 
 /// Runs the sweep. `progress` (may be empty) is called from the calling thread about every 100 ms
@@ -80,7 +88,7 @@ std::size_t EmitJobs(const SweepOptions& options, const std::string& executable,
                      const std::function<void(const std::string&)>& emit);
 
 struct CollectReport {
-  std::size_t points = 0, ok = 0, failed = 0, missing = 0;
+  std::size_t points = 0, ok = 0, failed = 0, missing = 0, diverged = 0;
   std::string output;
 };
 /// Builds the summary table from the point directories: two streaming passes (KPI names, then

@@ -28,7 +28,9 @@ void Walk(const nlohmann::json& node, const std::string& path, Kpis& out) {
   }  // strings: descriptive, not KPIs
 }
 
-bool IsMetadata(const std::string& key) { return key == "scenario" || key == "provenance"; }
+bool IsMetadata(const std::string& key) {
+  return key == "scenario" || key == "provenance" || key == "divergence";  // run health: the status column
+}
 
 nlohmann::json ParseSummary(const std::string& text) {
   try {

@@ -148,9 +148,10 @@ Requirement ParseRequirement(const std::string& spec) {
 }
 
 Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source,
-                     const std::vector<std::string>& overrides, bool with_margins) {
+                     const std::vector<std::string>& overrides, bool with_margins, std::string* diverged) {
   const scenario::Scenario s = scenario::LoadScenarioText(scenario_text, source, overrides);
   const io::RunOutput run = io::RunScenario(s, "");
+  if (diverged && run.result.health.diverged) *diverged = run.result.health.message;
   Kpis metrics = FlattenSummary(run.summary_json);
   if (with_margins) {
     std::vector<std::string> warnings;
@@ -184,8 +185,10 @@ TuneResult RunTune(const TuneOptions& o) {
     std::optional<std::string> current_text;
     for (const auto& ov : o.fixed_overrides)
       if (ov.rfind(p.key + "=", 0) == 0) current_text = ov.substr(p.key.size() + 1);
-    if (!current_text) current_text = scenario::ScalarAtKeyPath(text, p.key);
+    // The effective scenario first: a fixed --set of a parent key (plant...numerator=[-0.5]) wins
+    // over the file's value; the file's text only for what the emitter does not spell out.
     if (!current_text) current_text = scenario::ScalarAtKeyPath(base_yaml, p.key);
+    if (!current_text) current_text = scenario::ScalarAtKeyPath(text, p.key);
     const double midpoint = p.log ? std::sqrt(p.lower * p.upper) : 0.5 * (p.lower + p.upper);
     std::optional<double> current;
     if (current_text) {
@@ -260,7 +263,8 @@ TuneResult RunTune(const TuneOptions& o) {
     rec.requirement_values.assign(o.requirements.size(), std::nan(""));
     Evaluation e;
     try {
-      const Kpis m = EvaluateMetrics(text, o.scenario_path, overrides_of(rec.values), needs_margins);
+      std::string diverged;
+      const Kpis m = EvaluateMetrics(text, o.scenario_path, overrides_of(rec.values), needs_margins, &diverged);
       auto value = [&](const std::string& name) {
         for (const auto& kv : m)
           if (kv.first == name) return kv.second;
@@ -269,7 +273,9 @@ TuneResult RunTune(const TuneOptions& o) {
       rec.objective = value(o.objective);
       for (std::size_t k = 0; k < o.requirements.size(); ++k)
         rec.requirement_values[k] = value(o.requirements[k].metric);
-      if (std::isnan(rec.objective)) {
+      if (!diverged.empty()) {
+        rec.error = "diverged: " + diverged;
+      } else if (std::isnan(rec.objective)) {
         rec.error = "the objective " + o.objective + " is undefined at this point";
       } else if (std::isinf(rec.objective)) {
         rec.error = "the objective " + o.objective + " is infinite at this point";

@@ -73,9 +73,11 @@ struct TuneOptions {
 };
 
 /// The metrics of one scenario run (see above); with_margins adds the margins.* names (nothing if
-/// the controller has no linear model). Throws what RunScenario / AnalyzeScenario throw.
+/// the controller has no linear model). Throws what RunScenario / AnalyzeScenario throw. A run that
+/// diverged (sim::RunHealth) sets *diverged to its message when given (its metrics cover the run up
+/// to the divergence only: never a result to optimise).
 Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source,
-                     const std::vector<std::string>& overrides, bool with_margins);
+                     const std::vector<std::string>& overrides, bool with_margins, std::string* diverged = nullptr);
 
 /// Whether a metric name needs the analysis (margins.*).
 bool IsMarginMetric(const std::string& name);

@@ -162,6 +162,22 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
   const Vector t = trace.Column("t");
   j["samples"] = trace.num_rows();
   j["sample_time"] = s.simulation.sample_time;
+  // Run health (sim::RunHealth): a diverged run's indices cover its samples up to the divergence.
+  const auto& health = result.health;
+  j["run_status"] = health.diverged ? "diverged" : "ok";
+  if (health.diverged) {
+    const double v = health.value;
+    j["divergence"] = {{"time", health.time},
+                       {"signal", health.signal},
+                       {"value", std::isfinite(v) ? json(v)
+                                                  : json(std::isnan(v) ? "nan"
+                                                         : v > 0       ? "inf"
+                                                                       : "-inf")},
+                       {"bound", health.bound},
+                       {"message", health.message}};
+  } else {
+    j["divergence"] = nullptr;
+  }
   j["seed"] = s.mission.seed;  // sensor noise and turbulence (issue 5)
   if (s.mission.turbulence) {
     const auto& tc = s.mission.turbulence->conditions;

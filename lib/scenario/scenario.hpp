@@ -39,6 +39,9 @@ struct SimulationSpec {
   /// method auto by default: the exact ZOH for an LTI plant without actuator states, CVODE's BDF
   /// otherwise (sim::SimulationStats::integrator_method says which ran).
   ode::IntegratorSettings integrator{ode::Method::kAuto};
+  /// The run-health guard (sim::SimulationSettings::divergence_bound): a plant state beyond this in
+  /// magnitude ends the run as diverged.
+  double divergence_bound = 1e8;
 };
 
 struct OutputSpec {

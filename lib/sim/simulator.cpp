@@ -58,7 +58,8 @@ std::vector<std::vector<std::string>> HookColumns(const std::vector<std::shared_
 
 /// One closed-loop run (simulator.hpp): the loop's state between samples and its phases, called
 /// in this order at every sample t_k: Measure, RunHooks, Estimate, Control, Record, Integrate.
-/// Everything is sized in the constructor; the phases do not allocate.
+/// Everything is sized in the constructor; the phases do not allocate (the run-health guard's
+/// message, made once when the run ends diverged, does).
 class ClosedLoop {
  public:
   ClosedLoop(const PlantSetup& setup, control::Controller& controller, const std::vector<signals::Signal>& references,
@@ -67,6 +68,7 @@ class ClosedLoop {
       : plant_(*setup.plant),
         controller_(controller),
         settings_(settings),
+        names_(names),
         measured_(measured),
         nx_(plant_.num_states()),
         nu_(plant_.num_control_inputs()),
@@ -124,6 +126,8 @@ class ClosedLoop {
   }
 
   Index num_samples() const { return K_; }
+  /// False once the run-health guard has tripped (RunHealth; the phases then stop).
+  bool healthy() const { return !result_.health.diverged; }
 
   /// y(t_k) = g(t_k, x(t_k), w_eff(t_k)) with the measurement convention (simulator.hpp): control
   /// inputs applied just before t_k, disturbances d(t_k); then the sensors, the measured
@@ -137,6 +141,7 @@ class ClosedLoop {
       meas_d_(static_cast<Index>(i)) = schedule_.SampleDisturbance(measured_[i], k);
     sensors_.Measure(y_, ym_);
     dense_.Add(tk_, y_, z_, weff_);
+    if (!y_.allFinite()) return Diverge(tk_, "output", names_.outputs, y_);
     if (recorded_.size() > 0) {
       plant_.Record(tk_, x(), weff_, recorded_);
       for (Index i = 0; i < recorded_.size(); ++i) result_.trace.at(k, layout_.recorded + i) = recorded_(i);
@@ -159,6 +164,7 @@ class ClosedLoop {
     const bool wants_state = controller_.wants_plant_state();
     if (estimator) {
       const Vector& xhat = estimator->Update(ym_, u_prev_);
+      if (!xhat.allFinite()) return Diverge(tk_, "estimate of", settings_.state_names, xhat);
       if (wants_state) controller_.ObservePlantState(xhat);
     } else if (wants_state) {
       controller_.ObservePlantState(z_.head(model_states_));
@@ -173,6 +179,7 @@ class ClosedLoop {
     result_.stats.step_time_us[static_cast<std::size_t>(k)] =
         std::chrono::duration<double, std::micro>(stop - start).count();
     Count(controller_.last_step(), result_.stats);
+    if (!u_->allFinite()) Diverge(tk_, "controller input", names_.inputs, *u_);
   }
 
   /// Trace row k (trace_layout.hpp); then u(t_k) enters the input schedule.
@@ -219,15 +226,44 @@ class ClosedLoop {
     CheckBounded(SampleTime(k + 1, dt_));
   }
 
-  /// SimulationSettings::divergence_bound on the plant states at t.
-  void CheckBounded(double t) const {
-    for (Index i = 0; i < nx_; ++i)
-      if (!(std::abs(z_(i)) <= settings_.divergence_bound))
-        throw NumericalError(
-            fmt::format("the closed loop diverges: at t = {} s plant state {} of {} is {:.6g} (the bound is {:g}); the "
-                        "plant or the "
-                        "loop is unstable, or the scenario's numbers are too large for it",
-                        t, i + 1, nx_, z_(i), settings_.divergence_bound));
+  /// SimulationSettings::divergence_bound on the plant states (and the actuators') at t.
+  void CheckBounded(double t) {
+    for (Index i = 0; i < z_.size(); ++i)
+      if (!(std::abs(z_(i)) <= settings_.divergence_bound)) {
+        const auto& names = settings_.state_names;
+        const std::string what = static_cast<std::size_t>(i) < names.size() ? "plant state " + names[i]
+                                 : i < model_states_ ? fmt::format("plant state {} of {}", i + 1, model_states_)
+                                 : i < nx_           ? fmt::format(
+                                                           "state {} of {} (a disturbance filter's or the "
+                                                                     "mission's)",
+                                                           i + 1, nx_)
+                                           : fmt::format("actuator state {}", i - nx_ + 1);
+        return Fail(t, what, z_(i));
+      }
+  }
+
+  /// The first non-finite entry of v, named by names (else by its index).
+  void Diverge(double t, const char* kind, const std::vector<std::string>& names, const Vector& v) {
+    for (Index i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v(i)))
+        return Fail(t,
+                    static_cast<std::size_t>(i) < names.size() ? std::string(kind) + " " + names[i]
+                                                               : fmt::format("{} {}", kind, i + 1),
+                    v(i));
+  }
+
+  void Fail(double t, const std::string& what, double value) {
+    auto& h = result_.health;
+    h.diverged = true;
+    h.time = t;
+    h.signal = what;
+    h.value = value;
+    h.bound = settings_.divergence_bound;
+    h.message = fmt::format(
+        "the closed loop diverged at t = {} s: {} is {:.6g} ({}); the plant or the loop is unstable, or the "
+        "scenario's numbers are too large for it",
+        t, what, value,
+        std::isfinite(value) ? fmt::format("|value| > simulation.divergence_bound = {:g}", h.bound) : "not finite");
   }
 
   /// z over [t_k, t_{k+1}] with the plant's own propagator (method zoh): one Advance per piece
@@ -293,6 +329,14 @@ class ClosedLoop {
     }
   }
 
+  /// The run ends with the first `rows` samples healthy (the guard tripped after them).
+  void EndAt(Index rows) {
+    if (rows == 0) throw NumericalError(result_.health.message + " (at the first sample: there is nothing to record)");
+    result_.trace.Truncate(rows);
+    result_.stats.step_time_us.resize(static_cast<std::size_t>(rows));
+    dense_.Truncate(rows);
+  }
+
   SimulationResult Finish() {
     UAVMPC_DEMAND(dense_.complete(), "internal: dense record size");
     if (zoh()) {
@@ -313,6 +357,7 @@ class ClosedLoop {
   const Plant& plant_;
   control::Controller& controller_;
   const SimulationSettings& settings_;
+  const SignalNames& names_;
   const std::vector<int>& measured_;
   const Index nx_, nu_, ny_, model_states_;
   const double dt_;
@@ -434,11 +479,21 @@ SimulationResult Simulate(const PlantSetup& setup, control::Controller& controll
   for (Index k = 0; k < loop.num_samples(); ++k) {
     CheckDeadline();  // --timeout
     loop.Measure(k);
-    loop.RunHooks(k);
-    loop.Estimate();
-    loop.Control(k);
+    if (loop.healthy()) loop.RunHooks(k);
+    if (loop.healthy()) loop.Estimate();
+    if (loop.healthy()) loop.Control(k);
+    if (!loop.healthy()) {  // a NaN or inf in this step: samples 0 … k−1 stand
+      loop.EndAt(k);
+      break;
+    }
     loop.Record(k);
-    if (k + 1 < loop.num_samples()) loop.Integrate(k);
+    if (k + 1 < loop.num_samples()) {
+      loop.Integrate(k);
+      if (!loop.healthy()) {  // the state at t_{k+1} is out of bounds: samples 0 … k stand
+        loop.EndAt(k + 1);
+        break;
+      }
+    }
   }
   return loop.Finish();
 }

@@ -81,11 +81,14 @@ struct SimulationSettings {
   /// Called at every sample after the measurement and before the controller (sim/plant.hpp), in
   /// this order; Reset at the start of every simulation. Their columns() come last in the trace.
   std::vector<std::shared_ptr<SampleHook>> hooks;
-  /// The run-health guard: the run ends with a NumericalError ("the closed loop diverges", the time
-  /// and the state) when after a sample a plant state is not finite or exceeds this in magnitude —
-  /// before inf or NaN reach the controller's QP. The default is the scenario's magnitude limit of
-  /// its inputs (scenario/limits.hpp); +inf disables the bound (non-finite states still end it).
-  double divergence_bound = 1e15;
+  /// The run-health guard (RunHealth): the run ends, diverged, when after a sample a plant state
+  /// exceeds this in magnitude, or when anything in a step is not finite (a plant state or output,
+  /// the estimate, the controller's input) — before inf or NaN reach the next QP. The scenario's
+  /// `simulation.divergence_bound` (default 1e8); +inf disables the bound (NaN and inf still end it).
+  double divergence_bound = 1e8;
+  /// The plant model's state names, for the guard's message (may be empty or shorter than the
+  /// plant's states: the others are named by their index).
+  std::vector<std::string> state_names;
 };
 
 /// The plant recorded on the fine grid t = t_k + jΔt/n, j = 0 … n−1 (and the last sample):
@@ -117,10 +120,22 @@ struct SimulationStats {
   ode::Method integrator_method = ode::Method::kBdf;
 };
 
+/// How a run ended. A diverged run keeps its record up to the last sample at which everything was
+/// finite and bounded (the trace's rows, the dense record's points up to that sample).
+struct RunHealth {
+  bool diverged = false;
+  double time = 0.0;    ///< [s] where the guard tripped: the sample after the integration, or the step's
+  std::string signal;   ///< what: "plant state p", "output phi", "estimate of v", "controller input delta_a"
+  double value = 0.0;   ///< its value there (beyond the bound, inf or NaN)
+  double bound = 0.0;   ///< SimulationSettings::divergence_bound
+  std::string message;  ///< one sentence naming the time, the signal and the value
+};
+
 struct SimulationResult {
   Trace trace;
   SimulationStats stats;
   DenseRecord dense;  ///< the fine-grid record (SimulationSettings::dense_subdivisions)
+  RunHealth health;   ///< ok, or diverged (then trace and dense end early)
 };
 
 /// t_k = k·Δt rounded to 1e-12 s (the trace's time column and the signals' sample instants).
@@ -137,8 +152,10 @@ std::size_t RecordBytes(Index num_states, Index num_inputs, Index num_outputs, s
                         const SignalNames& names, const SimulationSettings& settings);
 
 /// Runs the closed loop. references: one Signal per output; disturbances: one per disturbance
-/// input; measured: indices (into disturbances) passed to the controller. Throws NumericalError if
-/// the integrator fails, InvalidArgument for inconsistent sizes.
+/// input; measured: indices (into disturbances) passed to the controller. A run whose state
+/// diverges, or in which a step yields NaN or inf, ends early with result.health.diverged (no
+/// throw; only when not even the first sample is healthy it throws NumericalError). Throws
+/// NumericalError if the integrator fails, InvalidArgument for inconsistent sizes.
 SimulationResult Simulate(const PlantModel& plant, control::Controller& controller,
                           const std::vector<signals::Signal>& references,
                           const std::vector<signals::Signal>& disturbances, const std::vector<int>& measured,

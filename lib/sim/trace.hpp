@@ -22,6 +22,8 @@ class Trace {
   double at(Index row, Index col) const { return data_(row, col); }
   const Matrix& data() const { return data_; }
   Vector Column(const std::string& name) const { return data_.col(column(name)); }
+  /// Keeps the first `rows` rows (a run that ended early: RunHealth).
+  void Truncate(Index rows) { data_.conservativeResize(rows, Eigen::NoChange); }
 
  private:
   std::vector<std::string> columns_;

@@ -72,14 +72,34 @@ done
 # A huge Laguerre pole: the quadrature count overflowed an int; now a design error.
 check laguerre-huge-pole 2 "$uavmpc" run "$src/configs/laguerre_roll_angle.yaml" --set controller.pole=1e14 -o "$tmp/x.csv"
 contains laguerre-huge-pole "$tmp/err" "the quadrature would need more than 10^5 intervals"
-# A diverging loop ends with exit 3 (numerical failure) and says so, on both integrators, before
-# inf or NaN reach the numerics; no output file.
+# A diverging loop (run health, docs/robustness.md) ends with exit 6 and says when and where, on
+# both integrators, before inf or NaN reach the numerics; the trace and summary up to then are
+# written, the summary says "diverged".
 for m in zoh bdf; do
-  check diverges-$m 3 "$uavmpc" run "$fig4" --set simulation.duration=200 --set "plant.transfer_function.denominator=[-0.0502, 1]" \
-    --set simulation.integrator.method=$m -o "$tmp/div.csv" --summary "$tmp/div.json"
-  contains diverges-$m "$tmp/err" "the closed loop diverges: at t = "
+  check diverges-$m 6 "$uavmpc" run "$fig4" --set simulation.duration=200 --set "plant.transfer_function.denominator=[-0.0502, 1]" \
+    --set simulation.integrator.method=$m -o "$tmp/div-$m.csv" --summary "$tmp/div-$m.json"
+  contains diverges-$m "$tmp/err" "diverged: $fig4: the closed loop diverged at t = "
+  contains diverges-$m "$tmp/err" "simulation.divergence_bound = 1e+08"
+  contains diverges-$m "$tmp/div-$m.json" '"run_status": "diverged"'
+  last=$(tail -n 1 "$tmp/div-$m.csv" | cut -d, -f1)
+  awk -v t="$last" 'BEGIN { exit !(t > 0 && t < 10) }' && ok || bad "diverges-$m: the trace ends at t = $last, expected early"
 done
-[ -e "$tmp/div.csv" ] || [ -e "$tmp/div.json" ] && bad "diverges: an output was written" || ok
+# The bound is the scenario's: a lower one trips earlier; a healthy run says "ok".
+check diverges-bound 6 "$uavmpc" run "$fig4" --set "plant.transfer_function.denominator=[-0.0502, 1]" \
+  --set simulation.divergence_bound=100 -o "$tmp/div-b.csv"
+contains diverges-bound "$tmp/err" "|value| > simulation.divergence_bound = 100"
+check healthy 0 "$uavmpc" run "$fig4" -o "$tmp/ok.csv" --summary "$tmp/ok.json"
+contains healthy "$tmp/ok.json" '"run_status": "ok"'
+# A sweep records a diverged point as "diverged", never "ok", with its message; --resume keeps it.
+# (the controller's model fixed, the plant's gain sign swept: the second point is unstable)
+check sweep-diverged 0 "$uavmpc" sweep "$fig4" --set "controller.model={transfer_function: {numerator: [1.1965], denominator: [0.0502, 1]}}" \
+  --grid "plant.transfer_function.numerator=[1.1965];[-1.1965]" -o "$tmp/divsweep"
+[ "$(csv_col "$tmp/divsweep/summary.csv" status | tr '\n' ' ')" = "ok diverged " ] && ok || bad "sweep-diverged: statuses $(csv_col "$tmp/divsweep/summary.csv" status | tr '\n' ' ')"
+[ "$(csv_col "$tmp/divsweep/summary.csv" exit_code | tr '\n' ' ')" = "0 6 " ] && ok || bad "sweep-diverged: exit codes"
+grep -q "diverged: the closed loop diverged at t = " "$tmp/divsweep/summary.csv" && ok || bad "sweep-diverged: no message in the table"
+contains sweep-diverged "$tmp/err" "0 failed and 1 diverged"
+check collect-diverged 0 "$uavmpc" collect "$tmp/divsweep" -o "$tmp/divsweep/again.csv"
+[ "$(csv_col "$tmp/divsweep/again.csv" status | tr '\n' ' ')" = "ok diverged " ] && ok || bad "collect-diverged: statuses"
 # Sizes: a scenario file over the size limit is refused before it is read; so is a list over the
 # list limit (yaml-cpp took 1.45 GB for a 10^6-element list).
 { cat "$fig4"; printf '# %s\n' "$(head -c 4200000 /dev/zero | tr '\0' x)"; } >"$tmp/big.yaml"

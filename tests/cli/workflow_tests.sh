@@ -44,7 +44,7 @@ contains sweep-resume "$tmp/err" "5 resumed"
 
 # failing points are marked, the sweep goes on (exit 0, a warning)
 check sweep-fail 0 "$uavmpc" sweep "$fig4" --grid controller.prediction_horizon=0,10 --set simulation.integrator.method=bdf --grid simulation.integrator.max_steps=1,100000 -o "$tmp/s2"
-contains sweep-fail "$tmp/err" "warning: 3 of 4 point(s) failed"
+contains sweep-fail "$tmp/err" "warning: of 4 point(s), 3 failed and 0 diverged"
 [ "$(csv_col "$tmp/s2/summary.csv" exit_code | tr '\n' ' ')" = "2 2 3 0 " ] && ok || { bad "sweep-fail: exit codes"; cat "$tmp/s2/summary.csv" | cut -c1-100; }
 contains sweep-fail "$tmp/s2/summary.csv" "CV_TOO_MUCH_WORK"
 contains sweep-fail "$tmp/s2/points/0000/error.txt" "must be >= 1"

@@ -114,6 +114,8 @@ RunSetup BuildRun(const Scenario& s) {
   r.settings.duration = s.simulation.duration;
   r.settings.sample_period = s.simulation.sample_time;
   r.settings.integrator = s.simulation.integrator;
+  r.settings.divergence_bound = s.simulation.divergence_bound;
+  for (const auto& x : s.plant.states) r.settings.state_names.push_back(x.name);
   r.settings.dense_subdivisions = s.output.dense_subdivisions;  // indices on the continuous output
   detail::ApplyMission(s, r);  // sensors, seed, trace columns, turbulence: build_mission.cpp
   if (s.flight_mission.enabled) ApplyFlightMission(s, r);                     // build_flight_mission.cpp

@@ -65,6 +65,11 @@ void Serialize(Archive& a, SimulationSpec& sim) {
               })
               .Doc("Δt [s] > 0, ≤ T: the controller's sample period"));
   a.Visit(Map("integrator", [&](Archive& b) { Serialize(b, sim.integrator); }));
+  a.Visit(Double("divergence_bound", &sim.divergence_bound)
+              .Positive("must be > 0")
+              .EmitIf(sim.divergence_bound != 1e8)
+              .Doc("run-health guard: a plant state (any unit) beyond this in magnitude ends the run as "
+                   "`diverged` (summary `run_status`, exit 6, docs/robustness.md); NaN or inf in a step always does"));
 }
 
 namespace {

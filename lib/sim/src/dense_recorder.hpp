@@ -32,6 +32,15 @@ class DenseRecorder {
     ++point_;
   }
   bool complete() const { return point_ == record_.t.size(); }
+  /// Keeps the points of the first `samples` samples, (samples − 1)·n + 1 (a run that ended early).
+  void Truncate(Index samples) {
+    const Index points = samples > 0 ? (samples - 1) * record_.subdivisions + 1 : 0;
+    record_.t.conservativeResize(points);
+    record_.y.conservativeResize(points, Eigen::NoChange);
+    record_.x.conservativeResize(points, Eigen::NoChange);
+    record_.u.conservativeResize(points, Eigen::NoChange);
+    point_ = points;
+  }
 
  private:
   DenseRecord& record_;

@@ -284,3 +284,35 @@ TEST_CASE("Tune rejects unknown keys, non-numeric keys, unknown metrics and cons
     CHECK(p == std::round(p));
   }
 }
+
+TEST_CASE("Tune records a diverged run as a failed evaluation, never as a result", "[batch][tune]") {
+  // The controller's model fixed, the plant's gain negative: the loop is unstable and the run ends
+  // early (its metrics cover the run up to the divergence only), so it must count as failed.
+  const std::string model = "controller.model={transfer_function: {numerator: [1.1965], denominator: [0.0502, 1]}}";
+  std::string diverged;
+  const std::string text = scenario::ReadScenarioText(kFig4);
+  (void)EvaluateMetrics(text, kFig4, {model, "plant.transfer_function.numerator=[-1]"}, false, &diverged);
+  CHECK(diverged.find("the closed loop diverged at t = ") != std::string::npos);
+  diverged.clear();
+  (void)EvaluateMetrics(text, kFig4, {model, "plant.transfer_function.numerator=[1]"}, false, &diverged);
+  CHECK(diverged.empty());
+
+  TuneOptions o;
+  o.scenario_path = kFig4;
+  o.fixed_overrides = {model};
+  o.parameters = {ParseTuneParameter("plant.transfer_function.numerator[0]=-1.2:-1")};  // all unstable
+  o.objective = "p.iae";
+  o.max_evals = 8;
+  const TuneResult t = RunTune(o);
+  INFO(t.history_csv);
+  CHECK_FALSE(t.feasible);
+  CHECK(t.best_overrides.empty());
+  CHECK(t.tuned_yaml.empty());
+  std::istringstream rows(t.history_csv);
+  std::string row;
+  std::getline(rows, row);  // header
+  int n = 0;
+  for (; std::getline(rows, row); ++n)
+    CHECK(row.find(",0,\"diverged: the closed loop diverged at t = ") != std::string::npos);
+  CHECK(n >= 2);
+}

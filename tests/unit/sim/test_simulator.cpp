@@ -2,6 +2,7 @@
 // disturbance inputs, the trace layout.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "control/controller.hpp"
 #include "core/error.hpp"
@@ -249,4 +250,61 @@ TEST_CASE("Method auto: zoh for an LTI plant, bdf once an actuator has a state",
   const auto servo = run({lagged});
   CHECK(servo.stats.integrator_method == ode::Method::kBdf);
   CHECK(servo.stats.integrator.rhs_evaluations > 0);
+}
+
+TEST_CASE("Run health: an unstable plant ends diverged at the first sample beyond the bound", "[sim][health]") {
+  // ẋ = x + u, u = 0, x(0) = 1: x(t_k) = e^{t_k}. With the bound 1e3 the first sample beyond it is
+  // k* = ceil(ln(1e3)/Δt); the integration to t_k* trips the guard, samples 0 … k*−1 stand.
+  const double dt = 0.1, bound = 1e3;
+  const models::ContinuousLti m(Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1));
+  for (auto method : {ode::Method::kZoh, ode::Method::kBdf}) {
+    sim::PlantModel plant{m, 1, -1, {}, Vector::Ones(1), Vector(), {}};
+    Playback ctrl(dt, 1, 1, [](int, int) { return 0.0; });
+    auto settings = Settings(20.0, dt);
+    settings.integrator.method = method;
+    settings.divergence_bound = bound;
+    settings.dense_subdivisions = 4;
+    settings.state_names = {"roll"};
+    const auto r = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, settings);
+    const Index k_star = static_cast<Index>(std::ceil(std::log(bound) / dt));
+    REQUIRE(r.health.diverged);
+    CHECK(r.health.time == Approx(k_star * dt));
+    CHECK(r.health.signal == "plant state roll");
+    CHECK(r.health.value == Approx(std::exp(k_star * dt)).epsilon(1e-6));
+    CHECK(r.health.bound == bound);
+    CHECK(r.health.message.find("diverged at t = 7 s: plant state roll is 1096.63") != std::string::npos);
+    REQUIRE(r.trace.num_rows() == k_star);
+    CHECK(r.trace.at(k_star - 1, r.trace.column("y_y")) == Approx(std::exp((k_star - 1) * dt)).epsilon(1e-6));
+    CHECK(r.stats.step_time_us.size() == static_cast<std::size_t>(k_star));
+    // The dense record ends at the last sample that stands.
+    REQUIRE(r.dense.t.size() == (k_star - 1) * 4 + 1);
+    CHECK(r.dense.t(r.dense.t.size() - 1) == Approx((k_star - 1) * dt));
+  }
+  // A healthy run of the same plant, under the default bound, is not touched.
+  sim::PlantModel plant{m, 1, -1, {}, Vector::Ones(1), Vector(), {}};
+  Playback ctrl(dt, 1, 1, [](int, int) { return 0.0; });
+  const auto r = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, Settings(5.0, dt));
+  CHECK_FALSE(r.health.diverged);
+  CHECK(r.trace.num_rows() == 51);
+}
+
+TEST_CASE("Run health: a NaN from the controller ends the run at that step, never reaching the plant",
+          "[sim][health]") {
+  const double dt = 0.1;
+  const auto m = models::ToStateSpace({{1.0}, {1.0, 1.0}, 0.0});
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    Playback ctrl(dt, 1, 1, [bad](int k, int) { return k == 6 ? bad : 1.0; });
+    const auto r = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"delta_a"}, {}}, Settings(2.0, dt));
+    REQUIRE(r.health.diverged);
+    CHECK(r.health.signal == "controller input delta_a");
+    CHECK(r.health.time == Approx(0.6));
+    CHECK(r.health.message.find("not finite") != std::string::npos);
+    REQUIRE(r.trace.num_rows() == 6);  // samples 0 … 5
+    CHECK(r.trace.data().allFinite());
+  }
+  // At the very first sample there is nothing to record: a NumericalError, as before.
+  Playback first(dt, 1, 1, [](int, int) { return std::nan(""); });
+  CHECK_THROWS_AS(sim::Simulate(plant, first, {signals::Signal()}, {}, {}, {{"y"}, {"delta_a"}, {}}, Settings(2.0, dt)),
+                  NumericalError);
 }
