@@ -26,7 +26,10 @@ struct PlantSpec {
 
 struct DisturbanceSpec {
   std::string name, unit;
-  std::string output;       ///< the output it enters
+  /// Where it enters: exactly one of these is set (docs/scenario-reference.md, `disturbances[]`).
+  std::string output;       ///< adds (through the filter) to this output
+  std::string input;        ///< adds to this input as applied to the plant (e.g. an aileron bias)
+  std::string state;        ///< adds to the derivative of this state (state space; e.g. a rolling moment into ṗ)
   bool has_filter = false;  ///< false: static gain 1 (an output step disturbance)
   ModelSpec filter;         ///< SISO, e.g. Y_d(s) = 0.1/(0.01 s + 1)
   bool measured = false;    ///< fed forward to the controller

@@ -29,12 +29,72 @@ models::ContinuousLti FilterModel(const DisturbanceSpec& d) {
 
 }  // namespace
 
-models::ContinuousLti detail::PlacedDisturbanceFilter(const Scenario& s, const DisturbanceSpec& d) {
+namespace {
+/// Where disturbance d's filter output f enters a model (A n×n, B n×m, C q×n, D q×m): ẋ += E f,
+/// y += F f, with E n×1 and F q×1 (docs/scenario-reference.md, `disturbances[]`):
+///   output o:  E = 0,        F = e_o
+///   input i:   E = B[:, i],  F = D[:, i]   (u_i as applied to the plant, after the actuators)
+///   state j:   E = e_j,      F = 0
+/// n may exceed the model's states (filters appended before): E is zero there.
+void EntryColumns(const Scenario& s, const DisturbanceSpec& d, const models::ContinuousLti& model, Index n, Matrix& E,
+                  Matrix& F) {
+  const Index q = model.num_outputs();
+  E = Matrix::Zero(n, 1);
+  F = Matrix::Zero(q, 1);
+  if (!d.output.empty()) {
+    F(OutputIndex(s, d.output), 0) = 1.0;
+  } else if (!d.input.empty()) {
+    const int i = detail::SignalIndex(s.plant.inputs, d.input);
+    E.topRows(model.num_states()) = model.B().col(i);
+    F = model.D().col(i);
+  } else {
+    E(detail::SignalIndex(s.plant.states, d.state), 0) = 1.0;
+  }
+}
+
+/// The model with disturbance d's filter appended as states and one more input:
+///   [ẋ; ẋ_f] = [A, E C_f; 0, A_f] [x; x_f] + [B, E D_f; 0, B_f] [u; w],  y = [C, F C_f] [x; x_f] + [D, F D_f] [u; w]
+/// (for an output disturbance E = 0: the block-diagonal append with the filter's output summed
+/// into y, as the paper's Y_d).
+models::ContinuousLti WithDisturbance(const Scenario& s, const DisturbanceSpec& d, const models::ContinuousLti& base,
+                                      const models::ContinuousLti& big) {
   const auto f = FilterModel(d);
-  const Index ny = static_cast<Index>(s.plant.outputs.size());
-  Matrix E = Matrix::Zero(ny, 1);
-  E(OutputIndex(s, d.output), 0) = 1.0;
-  return models::ContinuousLti(f.A(), f.B(), E * f.C(), E * f.D());
+  const Index n = big.num_states(), nf = f.num_states(), m = big.num_inputs(), q = big.num_outputs();
+  Matrix E, F;
+  EntryColumns(s, d, base, n, E, F);
+  Matrix A = Matrix::Zero(n + nf, n + nf), B = Matrix::Zero(n + nf, m + 1), C(q, n + nf), D(q, m + 1);
+  A.topLeftCorner(n, n) = big.A();
+  A.topRightCorner(n, nf) = E * f.C();
+  A.bottomRightCorner(nf, nf) = f.A();
+  B.topLeftCorner(n, m) = big.B();
+  B.topRightCorner(n, 1) = E * f.D();
+  B.bottomRightCorner(nf, 1) = f.B();
+  C << big.C(), F * f.C();
+  D << big.D(), F * f.D();
+  return models::ContinuousLti(A, B, C, D);
+}
+}  // namespace
+
+models::ContinuousLti detail::PlacedDisturbanceFilter(const Scenario& s, const DisturbanceSpec& d) {
+  // d → y: the filter, then (input, state) the design model's path from where it enters.
+  const auto f = FilterModel(d);
+  if (!d.output.empty()) {
+    const Index ny = static_cast<Index>(s.plant.outputs.size());
+    Matrix F = Matrix::Zero(ny, 1);
+    F(OutputIndex(s, d.output), 0) = 1.0;
+    return models::ContinuousLti(f.A(), f.B(), F * f.C(), F * f.D());
+  }
+  const auto model = ToLti(DesignModel(s)).model;
+  const Index n = model.num_states(), nf = f.num_states(), q = model.num_outputs();
+  Matrix E, F;
+  EntryColumns(s, d, model, n, E, F);
+  Matrix A = Matrix::Zero(n + nf, n + nf), B(n + nf, 1), C(q, n + nf);
+  A.topLeftCorner(n, n) = model.A();
+  A.topRightCorner(n, nf) = E * f.C();
+  A.bottomRightCorner(nf, nf) = f.A();
+  B << E * f.D(), f.B();
+  C << model.C(), F * f.C();
+  return models::ContinuousLti(A, B, C, F * f.D());
 }
 
 int detail::SignalIndex(const std::vector<SignalInfo>& signals, const std::string& name) {
@@ -67,13 +127,7 @@ sim::PlantModel BuildPlant(const Scenario& s) {
   models::ContinuousLti big = base.model;
   std::vector<double> delays = base.input_delays;
   for (const auto& d : s.disturbances) {
-    const auto placed = detail::PlacedDisturbanceFilter(s, d);
-    // Append the filter as extra states and one extra input; its output adds to y.
-    const auto appended = models::Append(big, placed);
-    const Index ny = big.num_outputs();
-    Matrix T(ny, 2 * ny);
-    T << Matrix::Identity(ny, ny), Matrix::Identity(ny, ny);
-    big = models::ContinuousLti(appended.A(), appended.B(), T * appended.C(), T * appended.D());
+    big = WithDisturbance(s, d, base.model, big);  // its filter as extra states, one extra input
     delays.push_back(d.has_filter && d.filter.kind == ModelSpec::Kind::kTransferFunction ? d.filter.tf.dead_time
                      : d.has_filter                                                      ? d.filter.input_delays.front()
                                                                                          : 0.0);

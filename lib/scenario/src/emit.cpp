@@ -185,7 +185,9 @@ std::string ToYaml(const Scenario& s) {
   for (const auto& d : s.disturbances) {
     e << YAML::BeginMap;
     e << YAML::Key << "name" << YAML::Value << d.name << YAML::Key << "unit" << YAML::Value << d.unit;
-    e << YAML::Key << "output" << YAML::Value << d.output;
+    if (!d.output.empty()) e << YAML::Key << "output" << YAML::Value << d.output;
+    if (!d.input.empty()) e << YAML::Key << "input" << YAML::Value << d.input;
+    if (!d.state.empty()) e << YAML::Key << "state" << YAML::Value << d.state;
     if (d.has_filter) {
       e << YAML::Key << "filter" << YAML::Value << YAML::BeginMap;
       EmitModel(e, d.filter);

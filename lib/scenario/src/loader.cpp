@@ -465,7 +465,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
     for (std::size_t i = 0; i < dist.size(); ++i) {
       const Node dn = dist.at(i);
       if (!dn.is_map()) dn.FailGot("must be a map");
-      dn.CheckKeys({"name", "unit", "output", "filter", "measured", "signal"});
+      dn.CheckKeys({"name", "unit", "output", "input", "state", "filter", "measured", "signal"});
       DisturbanceSpec d;
       const Node name = dn.Required("name");
       d.name = name.AsString();
@@ -474,10 +474,27 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
         name.FailGot("names must be unique across inputs, outputs and disturbances");
       names.push_back(d.name);
       d.unit = dn.Required("unit").AsString();
-      const Node out = dn.Required("output");
-      d.output = out.AsString();
-      if (std::find(outs.begin(), outs.end(), d.output) == outs.end())
-        out.Fail("unknown output '" + d.output + "'" + Suggest(d.output, outs));
+      // Where it enters: an output (through the filter), an input, or a state's derivative.
+      const Node out = dn["output"], in = dn["input"], st = dn["state"];
+      if (out.defined() + in.defined() + st.defined() != 1)
+        dn.Fail("needs exactly one of 'output', 'input' or 'state' (where the disturbance enters)");
+      if (out.defined()) {
+        d.output = out.AsString();
+        if (std::find(outs.begin(), outs.end(), d.output) == outs.end())
+          out.Fail("unknown output '" + d.output + "'" + Suggest(d.output, outs));
+      } else if (in.defined()) {
+        d.input = in.AsString();
+        const auto ins = detail::Names(s.plant.inputs);
+        if (std::find(ins.begin(), ins.end(), d.input) == ins.end())
+          in.Fail("unknown input '" + d.input + "'" + Suggest(d.input, ins));
+      } else {
+        d.state = st.AsString();
+        if (s.plant.model.kind != ModelSpec::Kind::kStateSpace)
+          st.Fail("needs a state_space plant (named states); for a transfer function use input or output");
+        const auto states = detail::Names(s.plant.states);
+        if (std::find(states.begin(), states.end(), d.state) == states.end())
+          st.Fail("unknown state '" + d.state + "'" + Suggest(d.state, states));
+      }
       const Node filter = dn["filter"];
       if (filter.defined()) {
         filter.CheckKeys({"transfer_function", "state_space"});

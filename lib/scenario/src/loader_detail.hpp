@@ -42,8 +42,8 @@ void EmitMatrix(YAML::Emitter& e, const Matrix& m);
 void EmitSquare(YAML::Emitter& e, const Matrix& m);  ///< a diagonal matrix as its diagonal
 void EmitModel(YAML::Emitter& e, const ModelSpec& m);
 
-/// The filter of disturbance d as an ny-output model, its output placed at the output it enters
-/// (build.cpp).
+/// Disturbance d's path to the outputs (d → y, ny outputs): its filter placed at the output it
+/// enters, or (input, state) its filter in series with the design model from there (build.cpp).
 models::ContinuousLti PlacedDisturbanceFilter(const Scenario& s, const DisturbanceSpec& d);
 
 /// The index of name in signals; throws InvalidArgument if absent (build.cpp).
