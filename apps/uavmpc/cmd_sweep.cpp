@@ -5,10 +5,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -22,8 +24,8 @@ namespace uavmpc::app {
 namespace {
 
 struct SweepCliOptions {
-  std::string scenario, dir, sweep_file;
-  std::vector<std::string> grids, overrides;
+  std::string scenario, dir, sweep_file, seeds;
+  std::vector<std::string> grids, overrides, uncertain;
   int jobs = 0;
   double timeout = 0.0, max_memory_mb = 0.0;
   bool resume = false, quiet = false, verbose = false, no_traces = false, emit_jobs = false;
@@ -79,7 +81,21 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
     so.axes = batch::ParseSweepFile(ss.str(), o.sweep_file);
   }
   for (const auto& g : o.grids) so.axes.push_back(batch::ParseGridSpec(g));
-  if (so.axes.empty()) throw batch::UsageError("sweep: give at least one --grid key=values or a --sweep-file");
+  if (!o.seeds.empty()) {  // a Monte Carlo campaign: the seed axis last (fastest), statistics.csv over it
+    for (const auto& a : so.axes)
+      if (a.key == "seed") throw batch::UsageError("--seeds: the grid already has a seed axis");
+    const auto colon = o.seeds.find(':');
+    const auto lo = batch::ParseNumber(o.seeds.substr(0, colon)),
+               hi =
+                   colon == std::string::npos ? std::optional<double>() : batch::ParseNumber(o.seeds.substr(colon + 1));
+    if (!lo || !hi || *lo < 0 || *hi < *lo || *lo != std::floor(*lo) || *hi != std::floor(*hi))
+      throw batch::UsageError("--seeds " + o.seeds + ": expected FIRST:LAST, whole numbers 0 <= FIRST <= LAST");
+    so.axes.push_back(batch::ParseGridSpec(fmt::format("seed={:.0f}:1:{:.0f}", *lo, *hi)));
+  }
+  for (const auto& u : o.uncertain) so.uncertain.push_back(batch::ParseUncertainParameter(u));
+  if (!so.uncertain.empty() && o.seeds.empty())
+    throw batch::UsageError("--uncertain needs --seeds FIRST:LAST (one draw of every parameter per seed)");
+  if (so.axes.empty()) throw batch::UsageError("sweep: give at least one --grid key=values, a --sweep-file or --seeds");
 
   if (o.emit_jobs) {
     const std::size_t n = batch::EmitJobs(so, SelfExecutable(), [](const std::string& line) {
@@ -140,6 +156,13 @@ void RegisterSweep(CLI::App& app, Context& ctx) {
                   "values that contain commas; repeatable (Cartesian product, the last varies fastest)")
       ->take_all();
   cmd->add_option("--sweep-file", opt->sweep_file, "File with one grid spec per line ('#' comments)");
+  cmd->add_option("--seeds", opt->seeds,
+                  "FIRST:LAST: a Monte Carlo campaign, every grid point once per seed (the last axis); "
+                  "statistics.csv holds mean, std, p5, p50, p95, max of every KPI over the seeds");
+  cmd->add_option("--uncertain", opt->uncertain,
+                  "KEY=normal:MEAN:STD or KEY=uniform:LO:HI: a scenario key drawn once per seed (with --seeds); "
+                  "repeatable")
+      ->take_all();
   cmd->add_option("--set", opt->overrides, "Override a scenario key for every point: key.path=value; repeatable")
       ->take_all();
   cmd->add_option("-o,--output", opt->dir, "Sweep directory (must be new or empty, unless --resume)")->required();

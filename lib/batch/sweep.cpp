@@ -1,10 +1,13 @@
 #include "batch/sweep.hpp"
 
+#include "batch/montecarlo.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <exception>
@@ -61,10 +64,36 @@ std::pair<int, std::string> Classify(std::exception_ptr e) {
   }
 }
 
+/// The values drawn for point i's seed, one per uncertain parameter, as the text its override and
+/// its summary.csv cell carry (montecarlo.hpp; the seed axis is required with --uncertain).
+std::vector<std::string> UncertainValues(const Grid& grid, const std::vector<UncertainParameter>& uncertain,
+                                         std::size_t i) {
+  std::vector<std::string> out;
+  if (uncertain.empty()) return out;
+  const auto& axes = grid.axes();
+  const auto it = std::find_if(axes.begin(), axes.end(), [](const GridAxis& a) { return a.key == "seed"; });
+  if (it == axes.end()) throw UsageError("--uncertain needs --seeds (one draw of every parameter per seed)");
+  const std::string seed_text = grid.Values(i)[static_cast<std::size_t>(it - axes.begin())];
+  const auto seed = ParseNumber(seed_text);
+  if (!seed || *seed < 0 || *seed != std::floor(*seed) || *seed > 9.007199254740992e15)
+    throw UsageError("--uncertain: the seed '" + seed_text + "' is not a whole number >= 0");
+  for (std::size_t j = 0; j < uncertain.size(); ++j)
+    out.push_back(CsvNumber(DrawUncertain(uncertain[j], j, static_cast<std::uint64_t>(*seed))));
+  return out;
+}
+
 std::vector<std::string> PointOverrides(const SweepOptions& o, const Grid& grid, std::size_t i) {
   std::vector<std::string> v = o.fixed_overrides;
   for (auto& s : grid.Overrides(i)) v.push_back(std::move(s));
+  const auto drawn = UncertainValues(grid, o.uncertain, i);
+  for (std::size_t j = 0; j < drawn.size(); ++j) v.push_back(o.uncertain[j].key + "=" + drawn[j]);
   return v;
+}
+
+std::vector<std::string> UncertainSpecs(const std::vector<UncertainParameter>& uncertain) {
+  std::vector<std::string> specs;
+  for (const auto& u : uncertain) specs.push_back(u.spec);
+  return specs;
 }
 
 nlohmann::json SweepJson(const SweepOptions& o, const std::string& base_text, const Grid& grid) {
@@ -76,6 +105,7 @@ nlohmann::json SweepJson(const SweepOptions& o, const std::string& base_text, co
   j["grid"] = nlohmann::json::array();
   for (const auto& a : grid.axes()) j["grid"].push_back({{"key", a.key}, {"values", a.values}});
   j["points"] = grid.num_points();
+  j["uncertain"] = UncertainSpecs(o.uncertain);
   j["traces"] = o.write_traces;
   j["command_line"] = o.command_line;
   return j;
@@ -118,8 +148,9 @@ void PrepareDir(const SweepOptions& o, const std::string& base_text, const Grid&
     throw UsageError(o.dir + ": not empty (an earlier sweep?); use --resume to continue it, or another directory");
   if (!empty) {
     const nlohmann::json have = ReadSweepJson(o.dir);
-    for (const char* key : {"scenario_fnv1a64", "set", "grid", "points"}) {
-      if (have.value(key, nlohmann::json()) == want[key]) continue;
+    for (const char* key : {"scenario_fnv1a64", "set", "grid", "points", "uncertain"}) {
+      const nlohmann::json none = std::string(key) == "uncertain" ? nlohmann::json::array() : nlohmann::json();
+      if (have.value(key, none) == want[key]) continue;
       const std::string what = std::string(key) == "scenario_fnv1a64"
                                    ? fmt::format("the scenario {} has changed since the sweep started", o.scenario_path)
                                    : fmt::format("{} differs (sweep: {}, now: {})", key,
@@ -181,18 +212,33 @@ class StreamFile {
   std::FILE* file_ = nullptr;
 };
 
-std::vector<std::string> FixedHeader(const Grid& grid) {
+/// A campaign (a seed axis): DIR/statistics.csv over the seeds of each point of the other axes.
+void WriteCampaignStatistics(const std::string& dir, const Grid& grid, const std::string& summary_csv) {
+  std::vector<std::string> groups;
+  bool seeds = false;
+  for (const auto& a : grid.axes()) {
+    if (a.key == "seed")
+      seeds = true;
+    else
+      groups.push_back(a.key);
+  }
+  if (seeds) WriteStatistics(summary_csv, groups, (fs::path(dir) / "statistics.csv").string());
+}
+
+std::vector<std::string> FixedHeader(const Grid& grid, const std::vector<UncertainParameter>& uncertain) {
   std::vector<std::string> h{"index", "point"};
   for (const auto& a : grid.axes()) h.push_back(a.key);
+  for (const auto& u : uncertain) h.push_back(u.key);
   h.insert(h.end(), {"status", "exit_code", "warnings"});
   return h;
 }
 
-std::vector<std::string> RowCells(std::size_t index, const Grid& grid, const PointStatus& p,
-                                  const std::vector<std::string>& kpi_names,
+std::vector<std::string> RowCells(std::size_t index, const Grid& grid, const std::vector<UncertainParameter>& uncertain,
+                                  const PointStatus& p, const std::vector<std::string>& kpi_names,
                                   const std::unordered_map<std::string, std::size_t>& kpi_column, bool* extra) {
   std::vector<std::string> cells{std::to_string(index), PointName(index, grid.num_points())};
   for (auto& v : grid.Values(index)) cells.push_back(std::move(v));
+  for (auto& v : UncertainValues(grid, uncertain, index)) cells.push_back(std::move(v));
   cells.push_back(p.status);
   cells.push_back(p.exit_code >= 0 ? std::to_string(p.exit_code) : "");
   cells.push_back(std::to_string(p.warnings));
@@ -216,7 +262,8 @@ std::vector<std::string> RowCells(std::size_t index, const Grid& grid, const Poi
 /// first ok point to arrive; rows are held back until they are known.
 class SummaryWriter {
  public:
-  SummaryWriter(const std::string& path, const Grid& grid) : file_(path), grid_(grid) {}
+  SummaryWriter(const std::string& path, const Grid& grid, const std::vector<UncertainParameter>& uncertain)
+      : file_(path), grid_(grid), uncertain_(uncertain) {}
 
   void Add(std::size_t index, PointStatus p) {
     if (!header_ && p.status == "ok") WriteHeader(p.kpis);
@@ -233,7 +280,7 @@ class SummaryWriter {
 
  private:
   void WriteHeader(const Kpis& kpis) {
-    auto h = FixedHeader(grid_);
+    auto h = FixedHeader(grid_, uncertain_);
     for (const auto& kv : kpis) {
       kpi_column_.emplace(kv.first, names_.size());
       names_.push_back(kv.first);
@@ -246,7 +293,7 @@ class SummaryWriter {
   void Drain() {
     bool wrote = false;
     for (auto it = pending_.find(next_); it != pending_.end(); it = pending_.find(next_)) {
-      file_.Line(CsvRow(RowCells(next_, grid_, it->second, names_, kpi_column_, &extra_)));
+      file_.Line(CsvRow(RowCells(next_, grid_, uncertain_, it->second, names_, kpi_column_, &extra_)));
       pending_.erase(it);
       ++next_;
       wrote = true;
@@ -256,6 +303,7 @@ class SummaryWriter {
 
   StreamFile file_;
   const Grid& grid_;
+  const std::vector<UncertainParameter>& uncertain_;
   bool header_ = false, extra_ = false;
   std::size_t next_ = 0;
   std::map<std::size_t, PointStatus> pending_;
@@ -403,7 +451,7 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
   SweepReport report;
   report.points = n;
   report.summary_csv = (fs::path(o.dir) / "summary.csv").string();
-  SummaryWriter writer(report.summary_csv, grid);
+  SummaryWriter writer(report.summary_csv, grid, o.uncertain);
 
   std::mutex mu;
   std::condition_variable cv;
@@ -477,8 +525,10 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
   for (auto& t : threads) t.join();
   if (fatal) std::rethrow_exception(fatal);
   if (writer.Finish()) {
-    Collect(o.dir, report.summary_csv);
+    Collect(o.dir, report.summary_csv);  // (it writes statistics.csv too)
     report.rebuilt = true;
+  } else {
+    WriteCampaignStatistics(o.dir, grid, report.summary_csv);
   }
   report.wall_s = elapsed();
   if (progress) progress({done, n, report.failed, report.skipped, report.wall_s});
@@ -523,6 +573,9 @@ CollectReport Collect(const std::string& dir, const std::string& output,
                       const std::function<void(const std::string&)>& sink) {
   const nlohmann::json spec = ReadSweepJson(dir);
   const Grid grid = GridFromJson(spec, (fs::path(dir) / "sweep.json").string());
+  std::vector<UncertainParameter> uncertain;
+  for (const auto& u : spec.value("uncertain", std::vector<std::string>()))
+    uncertain.push_back(ParseUncertainParameter(u));
   const std::size_t n = grid.num_points();
   auto point_dir = [&](std::size_t i) { return (fs::path(dir) / "points" / PointName(i, n)).string(); };
   // Pass 1: the union of KPI names, in order of first appearance.
@@ -543,7 +596,7 @@ CollectReport Collect(const std::string& dir, const std::string& output,
     else
       file->Line(s);
   };
-  auto header = FixedHeader(grid);
+  auto header = FixedHeader(grid, uncertain);
   header.insert(header.end(), names.begin(), names.end());
   header.push_back("error");
   line(CsvRow(header));
@@ -553,9 +606,12 @@ CollectReport Collect(const std::string& dir, const std::string& output,
     report.failed += st.status == "failed";
     report.missing += st.status == "missing";
     report.diverged += st.status == "diverged";
-    line(CsvRow(RowCells(i, grid, st, names, column, nullptr)));
+    line(CsvRow(RowCells(i, grid, uncertain, st, names, column, nullptr)));
   }
-  if (file) file->Commit();
+  if (file) {
+    file->Commit();
+    if (fs::path(report.output) == fs::path(dir) / "summary.csv") WriteCampaignStatistics(dir, grid, report.output);
+  }
   return report;
 }
 

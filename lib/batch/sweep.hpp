@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "batch/grid.hpp"
+#include "batch/montecarlo.hpp"
 #include "batch/table.hpp"
 
 namespace uavmpc::batch {
@@ -51,6 +52,8 @@ struct SweepOptions {
   std::string scenario_path;
   std::vector<std::string> fixed_overrides;  ///< `--set`, applied to every point before the grid's
   std::vector<GridAxis> axes;
+  /// `--uncertain`: drawn once per seed (montecarlo.hpp); needs a `seed` axis (`--seeds`).
+  std::vector<UncertainParameter> uncertain;
   std::string dir;
   int jobs = 1;         ///< worker threads (≥ 1)
   bool resume = false;  ///< continue the sweep in a non-empty dir (it must be the same sweep)

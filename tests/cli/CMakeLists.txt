@@ -23,3 +23,4 @@ add_test(NAME "cli: flight-path missions (L1)" COMMAND bash ${CMAKE_CURRENT_SOUR
 add_test(NAME "cli: flight-path missions (path MPC)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_mpc_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
 # Reliability (issue 18): special files and inputs never overwritten, hostile inputs a clear error.
 add_test(NAME "cli: reliability (outputs, hostile inputs)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+add_test(NAME "cli: Monte Carlo campaigns (seeds, uncertain parameters, statistics)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/montecarlo_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})

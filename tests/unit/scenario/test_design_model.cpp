@@ -18,14 +18,14 @@
 using namespace uavmpc;
 using Approx = Catch::Detail::Approx;
 
-namespace {
+namespace design_model_test {
 
-sim::SimulationResult Run(const scenario::Scenario& s) {
+sim::SimulationResult RunOf(const scenario::Scenario& s) {
   auto r = scenario::BuildRun(s);
   return sim::Simulate(r.plant, *r.controller, r.references, r.disturbances, r.measured, r.names, r.settings);
 }
 
-std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides) {
+std::string DesignModelError(const std::string& text, const std::vector<std::string>& overrides) {
   try {
     (void)scenario::LoadScenarioText(text, "s.yaml", overrides);
   } catch (const scenario::ScenarioError& e) {
@@ -58,7 +58,8 @@ controller:
   return text;
 }
 
-}  // namespace
+}  // namespace design_model_test
+using namespace design_model_test;
 
 TEST_CASE("Design model: a scalar LQR designed on the wrong model follows the closed form", "[design_model]") {
   // CARE of (a_m, b_m, q = 4, r = 0.25): K = (a_m + sqrt(a_m² + b_m² q/r)) / b_m. The true plant
@@ -67,8 +68,8 @@ TEST_CASE("Design model: a scalar LQR designed on the wrong model follows the cl
   auto gain = [&](double am, double bm) { return (am + std::sqrt(am * am + bm * bm * q / r)) / bm; };
   const double K = gain(a_m, b_m), K_plant = gain(a, b);
   const double phi = std::exp(a * dt), gamma = b * (phi - 1) / a;
-  const auto res = Run(scenario::LoadScenarioText(ScalarLqr(a, b, a_m, b_m, true), "s.yaml"));
-  const auto nominal = Run(scenario::LoadScenarioText(ScalarLqr(a, b, a_m, b_m, false), "s.yaml"));
+  const auto res = RunOf(scenario::LoadScenarioText(ScalarLqr(a, b, a_m, b_m, true), "s.yaml"));
+  const auto nominal = RunOf(scenario::LoadScenarioText(ScalarLqr(a, b, a_m, b_m, false), "s.yaml"));
   const Vector t = res.trace.Column("t"), y = res.trace.Column("y_y"), u = res.trace.Column("u_u");
   const Vector y_nominal = nominal.trace.Column("y_y");
   double largest_difference = 0.0;
@@ -84,7 +85,7 @@ TEST_CASE("Design model: a scalar LQR designed on the wrong model follows the cl
   CHECK(largest_difference > 0.05);  // the model is not ignored: the two loops differ visibly
 }
 
-namespace {
+namespace design_model_test {
 
 /// The Trainer-60 lateral model (paper eq. 48) as plant, its roll damping L_p and aileron power
 /// L_δa 30 % off in the design model (given by --set controller.model=…); a bank step.
@@ -116,7 +117,8 @@ std::string ModelAsPlant(std::string text) {
   return text;
 }
 
-}  // namespace
+}  // namespace design_model_test
+using namespace design_model_test;
 
 TEST_CASE("Design model: every model-based controller is designed on it and flies the plant", "[design_model]") {
   const std::vector<std::pair<const char*, std::string>> controllers = {
@@ -155,7 +157,7 @@ TEST_CASE("Design model: every model-based controller is designed on it and flie
     // plant with the controller's linear model, against the simulated trace.
     const auto plant = scenario::ToLti(s.plant.model).model;
     const auto d = models::DiscretizeZoh(plant, s.simulation.sample_time);
-    const auto res = Run(s);
+    const auto res = RunOf(s);
     const Vector t = res.trace.Column("t"), ua = res.trace.Column("u_delta_a"), phi = res.trace.Column("y_phi");
     Vector x = Vector::Zero(4), xi = Vector::Zero(L->A.rows());
     Vector r = Vector::Zero(L->Br.cols());
@@ -184,25 +186,26 @@ TEST_CASE("Design model: the loader refuses a model that cannot stand for the pl
     CHECK(e.find(what) != std::string::npos);
   };
   // Other inputs or outputs.
-  located(ErrorOf(lqr, {"controller.model={transfer_function: {numerator: [1], denominator: [1, 1]}}"}),
+  located(DesignModelError(lqr, {"controller.model={transfer_function: {numerator: [1], denominator: [1, 1]}}"}),
           "must have the plant's 2 input(s) and 4 output(s) (got 1 and 1)");
   // Other states, for a controller that feeds back the plant's states.
-  located(ErrorOf(lqr, {"controller.model={state_space: {A: [[-1, 0], [0, -2]], B: [[1, 0], [0, 1]], C: [[1, 0], [0, "
-                        "1], [1, 1], [0, 0]]}}"}),
+  located(DesignModelError(
+              lqr, {"controller.model={state_space: {A: [[-1, 0], [0, -2]], B: [[1, 0], [0, 1]], C: [[1, 0], [0, "
+                    "1], [1, 1], [0, 0]]}}"}),
           "has 2 state(s) but the plant has 4: the lqr controller feeds back the plant's states");
   // pid has no model.
   const std::string pid = std::string(kLateralPlant) +
                           "controller: {type: pid, outer: {output: phi, kp: 3}, inner: {output: p, input: delta_a, kp: "
                           "0.2}}\n";
-  CHECK(ErrorOf(pid, {}).empty());
-  located(ErrorOf(pid, {std::string("controller.model=") + kLateralModel}), "is not used by pid");
+  CHECK(DesignModelError(pid, {}).empty());
+  located(DesignModelError(pid, {std::string("controller.model=") + kLateralModel}), "is not used by pid");
   // Dead time the controller cannot predict is refused in the model, located there.
   const std::string mpc = std::string(kLateralPlant) + "controller: {type: mpc}\n";
   std::string delayed = kLateralModel;
   delayed.insert(delayed.size() - 2, ", input_delays: [0.04, 0]");
-  located(ErrorOf(mpc, {"controller.model=" + delayed}), "does not support model dead time");
+  located(DesignModelError(mpc, {"controller.model=" + delayed}), "does not support model dead time");
   // A dmc model may be of another order (it is a step response), and the error names unknown keys.
-  located(ErrorOf(lqr, {"controller.model={state_spaces: {}}"}), "did you mean 'state_space'");
+  located(DesignModelError(lqr, {"controller.model={state_spaces: {}}"}), "did you mean 'state_space'");
 }
 
 TEST_CASE("Design model: --print-config writes it and loads back to the same scenario", "[design_model]") {
@@ -237,7 +240,8 @@ TEST_CASE("Design model: the top-level Kalman filter is designed on it", "[desig
   }
   CHECK(apart_from_plant > 1e-3);
   // It estimates the plant's named states: a model of other states is refused.
-  const auto e = ErrorOf(text, {"controller.model={state_space: {A: [[-1, 0], [0, -2]], B: [[1, 0], [0, 1]], C: [[1, "
-                                "0], [0, 1], [1, 1], [0, 0]]}}"});
+  const auto e =
+      DesignModelError(text, {"controller.model={state_space: {A: [[-1, 0], [0, -2]], B: [[1, 0], [0, 1]], C: [[1, "
+                              "0], [0, 1], [1, 1], [0, 0]]}}"});
   CHECK(e.find("controller.model") != std::string::npos);
 }

@@ -16,7 +16,7 @@
 using namespace uavmpc;
 using Approx = Catch::Detail::Approx;
 
-namespace {
+namespace disturbance_entry_test {
 
 /// The Trainer-60 lateral model (paper eq. 48), a bank step to 0.2 rad; `extra` follows.
 std::string Lateral(const std::string& controller, const std::string& disturbance) {
@@ -52,14 +52,14 @@ const char* kRollingMoment =
 const char* kAileronBias =
     "disturbances: [{name: bias, unit: rad, input: delta_a, signal: {type: step, time: 2, value: 0.0349}}]\n";
 
-struct Run {
+struct LoopRun {
   scenario::Scenario s;
   scenario::RunSetup setup;
   sim::SimulationResult result;
 };
 
-Run Simulate(const std::string& text) {
-  Run r{scenario::LoadScenarioText(text, "s.yaml"), {}, {}};
+LoopRun SimulateText(const std::string& text) {
+  LoopRun r{scenario::LoadScenarioText(text, "s.yaml"), {}, {}};
   r.setup = scenario::BuildRun(r.s);
   r.result = sim::Simulate(r.setup.plant, *r.setup.controller, r.setup.references, r.setup.disturbances,
                            r.setup.measured, r.setup.names, r.setup.settings);
@@ -74,7 +74,7 @@ double Final(const sim::SimulationResult& r, const std::string& column) {
 /// at rest, ẋ = 0 (so x is constant over a sample and the ZOH changes nothing), and the
 /// controller's linear model (Linearize) at its fixed point ξ = A_c ξ + B_y v + B_r r, u = C_c ξ +
 /// D_y v + D_r r, with v = x for a full-state controller, else v = y. Returns x.
-Vector FixedPoint(const Run& run, const Vector& r, double d) {
+Vector FixedPoint(const LoopRun& run, const Vector& r, double d) {
   const auto& P = run.setup.plant.model;
   const auto L = run.setup.controller->Linearize();
   REQUIRE(L);
@@ -91,7 +91,8 @@ Vector FixedPoint(const Run& run, const Vector& r, double d) {
   return z.head(n);
 }
 
-}  // namespace
+}  // namespace disturbance_entry_test
+using namespace disturbance_entry_test;
 
 TEST_CASE("Disturbance entry: an input and a state disturbance build the plant's columns", "[disturbance_entry]") {
   const auto bias = scenario::BuildPlant(scenario::LoadScenarioText(Lateral(kLqr, kAileronBias), "s.yaml"));
@@ -125,7 +126,7 @@ TEST_CASE("Disturbance entry: the closed loop settles at the linear loop's fixed
     for (const auto& [dist, d] :
          std::vector<std::pair<const char*, double>>{{kRollingMoment, 2.0}, {kAileronBias, 0.0349}}) {
       INFO(controller << dist);
-      const auto run = Simulate(Lateral(controller, dist));
+      const auto run = SimulateText(Lateral(controller, dist));
       REQUIRE_FALSE(run.result.health.diverged);
       Vector r = Vector::Zero(4);
       r(0) = 0.2;
@@ -146,11 +147,11 @@ TEST_CASE("Disturbance entry: the closed loop settles at the linear loop's fixed
 
 TEST_CASE("Disturbance entry: integral action and the augmented MPC model reject both without offset",
           "[disturbance_entry]") {
-  const auto nominal = Simulate(Lateral(kLqr, ""));
+  const auto nominal = SimulateText(Lateral(kLqr, ""));
   for (const char* controller : {kLqr, kMpc}) {
     for (const char* dist : {kRollingMoment, kAileronBias}) {
       INFO(controller << dist);
-      const auto run = Simulate(Lateral(controller, dist));
+      const auto run = SimulateText(Lateral(controller, dist));
       CHECK(Final(run.result, "y_phi") == Approx(0.2).margin(1e-6));
       CHECK(Final(run.result, "y_v") == Approx(0.0).margin(1e-6));
       // It did disturb: the bank left the reference after t = 2 s.
@@ -162,7 +163,7 @@ TEST_CASE("Disturbance entry: integral action and the augmented MPC model reject
     }
   }
   // The aileron bias is cancelled at the surface: the commanded aileron moves by −bias.
-  const auto biased = Simulate(Lateral(kLqr, kAileronBias));
+  const auto biased = SimulateText(Lateral(kLqr, kAileronBias));
   CHECK(Final(biased.result, "u_delta_a") == Approx(Final(nominal.result, "u_delta_a") - 0.0349).margin(1e-7));
   CHECK(Final(biased.result, "u_delta_r") == Approx(Final(nominal.result, "u_delta_r")).margin(1e-7));
 }
