@@ -19,6 +19,7 @@
 #include "batch/sweep.hpp"
 #include "core/deadline.hpp"
 #include "exit_codes.hpp"
+#include "io/staged_file.hpp"
 
 namespace uavmpc::app {
 namespace {
@@ -28,7 +29,7 @@ struct SweepCliOptions {
   std::vector<std::string> grids, overrides, uncertain;
   int jobs = 0;
   double timeout = 0.0, max_memory_mb = 0.0;
-  bool resume = false, quiet = false, verbose = false, no_traces = false, emit_jobs = false;
+  bool resume = false, quiet = false, verbose = false, no_traces = false, emit_jobs = false, slurm = false;
 };
 
 std::string Duration(double s) {
@@ -54,6 +55,32 @@ void DrawProgress(const batch::SweepProgress& p, bool final) {
   if (final) line += "\n";
   std::fputs(line.c_str(), stderr);
   std::fflush(stderr);
+}
+
+/// A Slurm job array over the n lines of jobs_path (docs/batch.md, "Campaigns on a cluster"): at
+/// most 1000 array tasks (Slurm's default MaxArraySize is 1001), each running a chunk of
+/// consecutive lines; the collect step as a dependent job.
+std::string SlurmScript(const std::string& dir, const std::string& jobs_path, std::size_t n, const std::string& exe) {
+  const std::size_t chunk = std::max<std::size_t>(1, (n + 999) / 1000);
+  const std::size_t tasks = (n + chunk - 1) / chunk;
+  const std::string q = batch::ShellQuote(jobs_path);
+  std::string s = "#!/bin/bash\n";
+  s += fmt::format("# uavmpc sweep {}: {} run(s) as a Slurm job array of {} task(s), {} run(s) each.\n", dir, n, tasks,
+                   chunk);
+  s += "# Submit and collect when every task has ended (whatever its outcome):\n";
+  s += "#   id=$(sbatch --parsable THIS_SCRIPT)\n";
+  s += fmt::format("#   sbatch --dependency=afterany:$id --wrap {}\n",
+                   batch::ShellQuote(batch::ShellQuote(exe) + " collect --require-complete " + batch::ShellQuote(dir)));
+  s += "# A point that did not finish is named by collect; rerun the sweep command with --resume --emit-jobs.\n";
+  s += "#SBATCH --job-name=uavmpc-sweep\n";
+  if (tasks > 0) s += fmt::format("#SBATCH --array=1-{}\n", tasks);
+  s += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
+  s += fmt::format("#SBATCH --output={}\n", batch::ShellQuote(dir + "/slurm-%A_%a.out"));
+  s += "set -u\n";
+  s += fmt::format("first=$(( (SLURM_ARRAY_TASK_ID - 1) * {} + 1 )); last=$(( SLURM_ARRAY_TASK_ID * {} ))\n", chunk,
+                   chunk);
+  s += fmt::format("sed -n \"${{first}},${{last}}p\" {} | while IFS= read -r job; do eval \"$job\" || true; done\n", q);
+  return s;
 }
 
 std::string SelfExecutable() {
@@ -97,6 +124,23 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
     throw batch::UsageError("--uncertain needs --seeds FIRST:LAST (one draw of every parameter per seed)");
   if (so.axes.empty()) throw batch::UsageError("sweep: give at least one --grid key=values, a --sweep-file or --seeds");
 
+  if (o.slurm && !o.emit_jobs) throw batch::UsageError("--slurm goes with --emit-jobs");
+  if (o.emit_jobs && o.slurm) {  // the job lines into DIR/jobs.txt, the sbatch script on stdout
+    std::string jobs;
+    const std::size_t n = batch::EmitJobs(so, SelfExecutable(), [&jobs](const std::string& line) {
+      jobs += line;
+      jobs += '\n';
+    });
+    const std::string dir = std::filesystem::absolute(o.dir).string();
+    const std::string jobs_path = (std::filesystem::path(dir) / "jobs.txt").string();
+    io::WriteFileAtomic(jobs_path, jobs);
+    const std::string script = SlurmScript(dir, jobs_path, n, SelfExecutable());
+    std::fwrite(script.data(), 1, script.size(), stdout);
+    std::fflush(stdout);
+    if (!o.quiet)
+      fmt::print(stderr, "{} job(s) in {}; submit the script printed (sbatch), then its collect step\n", n, jobs_path);
+    return kOk;
+  }
   if (o.emit_jobs) {
     const std::size_t n = batch::EmitJobs(so, SelfExecutable(), [](const std::string& line) {
       std::fwrite(line.data(), 1, line.size(), stdout);
@@ -174,6 +218,9 @@ void RegisterSweep(CLI::App& app, Context& ctx) {
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress bar, no warnings");
   cmd->add_flag("-v,--verbose", opt->verbose, "Report counts, time and rate at the end");
   cmd->add_flag("--no-traces", opt->no_traces, "Do not write trace.csv per point (summaries only)");
+  cmd->add_flag("--slurm", opt->slurm,
+                "With --emit-jobs: write the job lines to DIR/jobs.txt and print a Slurm job-array script (sbatch) "
+                "with its collect step");
   cmd->add_flag("--emit-jobs", opt->emit_jobs,
                 "Prepare DIR and print one `uavmpc run` command per point (GNU parallel, Slurm arrays) instead of "
                 "running; then `uavmpc collect DIR`");

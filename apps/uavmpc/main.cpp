@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune),\n"
-      "6 the closed loop diverged (run; trace and summary written), 64 usage error, 69 gnuplot missing (plot),\n"
+      "6 the closed loop diverged (run; trace and summary written), 7 points missing (collect --require-complete),\n"
+      "64 usage error, 69 gnuplot missing (plot), "
       "70 internal error, 124 --timeout reached.");
 
   app::Context ctx;

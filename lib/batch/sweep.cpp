@@ -606,6 +606,7 @@ CollectReport Collect(const std::string& dir, const std::string& output,
     report.failed += st.status == "failed";
     report.missing += st.status == "missing";
     report.diverged += st.status == "diverged";
+    if (st.status == "missing") report.missing_points.push_back(PointName(i, n));
     line(CsvRow(RowCells(i, grid, uncertain, st, names, column, nullptr)));
   }
   if (file) {

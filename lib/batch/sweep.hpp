@@ -92,6 +92,7 @@ std::size_t EmitJobs(const SweepOptions& options, const std::string& executable,
 
 struct CollectReport {
   std::size_t points = 0, ok = 0, failed = 0, missing = 0, diverged = 0;
+  std::vector<std::string> missing_points;  ///< their directory names, in index order
   std::string output;
 };
 /// Builds the summary table from the point directories: two streaming passes (KPI names, then

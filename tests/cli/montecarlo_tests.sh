@@ -32,6 +32,36 @@ got=$(awk -F, '$2 == "p.iae" && $1 == "0.5" { printf "%.9g", $9 }' "$tmp/j1/stat
 cp "$tmp/j1/statistics.csv" "$tmp/stats.orig"; rm "$tmp/j1/statistics.csv"
 check collect 0 "$uavmpc" collect "$tmp/j1"
 cmp -s "$tmp/j1/statistics.csv" "$tmp/stats.orig" && ok || bad "collect: statistics.csv differs"  # same table: same bytes
+# --- Campaigns beyond one machine (item 6): the same campaign as jobs -------------------------
+# Under GNU parallel (README command 2 installs it): the same statistics as the direct sweep.
+if command -v parallel >/dev/null; then
+  "$uavmpc" sweep "$turb" "${mc[@]}" -o "$tmp/gp" --emit-jobs >"$tmp/gp.jobs" 2>"$tmp/err"
+  [ "$(grep -c . "$tmp/gp.jobs")" = 24 ] && ok || bad "parallel: $(grep -c . "$tmp/gp.jobs") job lines, expected 24"
+  parallel -j 2 <"$tmp/gp.jobs" >/dev/null 2>&1
+  check parallel-collect 0 "$uavmpc" collect --require-complete "$tmp/gp"
+  [ "$(grep -v time_us "$tmp/gp/statistics.csv")" = "$(grep -v time_us "$tmp/j1/statistics.csv")" ] && ok || bad "parallel: statistics differ from the direct sweep"
+else
+  bad "GNU parallel is not installed (README command 2 installs it)"
+fi
+# As a Slurm job array: the script's tasks, run here one by one as Slurm would, then collect.
+"$uavmpc" sweep "$turb" "${mc[@]}" -o "$tmp/sl" --emit-jobs --slurm >"$tmp/sl.sh" 2>"$tmp/err"
+grep -q '^#SBATCH --array=1-24$' "$tmp/sl.sh" && ok || bad "slurm: no array directive for 24 tasks"
+grep -q 'collect --require-complete' "$tmp/sl.sh" && ok || bad "slurm: no collect step"
+for i in $(seq 1 24); do SLURM_ARRAY_TASK_ID=$i bash "$tmp/sl.sh" >/dev/null 2>&1; done
+check slurm-collect 0 "$uavmpc" collect --require-complete "$tmp/sl"
+[ "$(grep -v time_us "$tmp/sl/statistics.csv")" = "$(grep -v time_us "$tmp/j1/statistics.csv")" ] && ok || bad "slurm: statistics differ from the direct sweep"
+# A job that never ran: collect names it, --require-complete exits 7, --resume --emit-jobs lists it.
+rm "$tmp/sl/points/0005/summary.json"
+check collect-missing 7 "$uavmpc" collect --require-complete "$tmp/sl"
+contains collect-missing "$tmp/err" "missing: $tmp/sl/points/{0005}"
+check collect-missing-lenient 0 "$uavmpc" collect "$tmp/sl"
+"$uavmpc" sweep "$turb" "${mc[@]}" -o "$tmp/sl" --resume --emit-jobs >"$tmp/rerun.jobs" 2>/dev/null
+[ "$(grep -c . "$tmp/rerun.jobs")" = 1 ] && grep -q "points/0005/scenario.yaml" "$tmp/rerun.jobs" && ok || bad "resume --emit-jobs: $(cat "$tmp/rerun.jobs")"
+# A Slurm array is at most 1000 tasks: 2500 runs are 834 tasks of 3.
+"$uavmpc" sweep "$turb" --seeds 1:2500 --no-traces -o "$tmp/big" --emit-jobs --slurm >"$tmp/big.sh" 2>/dev/null
+grep -q '^#SBATCH --array=1-834$' "$tmp/big.sh" && ok || bad "slurm: $(grep array "$tmp/big.sh")"
+check slurm-without-jobs 64 "$uavmpc" sweep "$turb" --seeds 1:3 --slurm -o "$tmp/x5"
+
 # The 1000-run campaign of issue 13 item 7 completes (its timing is in docs/performance.md).
 check campaign-1000 0 "$uavmpc" sweep "$turb" --seeds 1:1000 --no-traces -j 2 -q -o "$tmp/k"
 [ "$(csv_col "$tmp/k/statistics.csv" ok | sort -u)" = "1000" ] && ok || bad "campaign-1000: ok count"
@@ -50,7 +80,7 @@ check bad-seeds 64 "$uavmpc" sweep "$turb" --seeds 5:1 -o "$tmp/x3"
 contains bad-seeds "$tmp/err" "--seeds 5:1: expected FIRST:LAST"
 check seed-twice 64 "$uavmpc" sweep "$turb" --seeds 1:3 --grid seed=1,2 -o "$tmp/x4"
 contains seed-twice "$tmp/err" "the grid already has a seed axis"
-[ -e "$tmp/x1" ] || [ -e "$tmp/x2" ] || [ -e "$tmp/x3" ] || [ -e "$tmp/x4" ] && bad "bad options: a directory was made" || ok
+[ -e "$tmp/x1" ] || [ -e "$tmp/x2" ] || [ -e "$tmp/x3" ] || [ -e "$tmp/x4" ] || [ -e "$tmp/x5" ] && bad "bad options: a directory was made" || ok
 # --resume of a campaign with other uncertain parameters is another sweep.
 check resume-other 64 "$uavmpc" sweep "$turb" "${mc[@]:0:2}" --uncertain "plant.transfer_function.numerator[0]=normal:1.1965:0.2" \
   --grid controller.move_weight=0.5,2 --no-traces --resume -o "$tmp/j1"
