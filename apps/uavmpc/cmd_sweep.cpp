@@ -111,13 +111,8 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
   if (!o.seeds.empty()) {  // a Monte Carlo campaign: the seed axis last (fastest), statistics.csv over it
     for (const auto& a : so.axes)
       if (a.key == "seed") throw batch::UsageError("--seeds: the grid already has a seed axis");
-    const auto colon = o.seeds.find(':');
-    const auto lo = batch::ParseNumber(o.seeds.substr(0, colon)),
-               hi =
-                   colon == std::string::npos ? std::optional<double>() : batch::ParseNumber(o.seeds.substr(colon + 1));
-    if (!lo || !hi || *lo < 0 || *hi < *lo || *lo != std::floor(*lo) || *hi != std::floor(*hi))
-      throw batch::UsageError("--seeds " + o.seeds + ": expected FIRST:LAST, whole numbers 0 <= FIRST <= LAST");
-    so.axes.push_back(batch::ParseGridSpec(fmt::format("seed={:.0f}:1:{:.0f}", *lo, *hi)));
+    const auto seeds = batch::ParseSeedRange(o.seeds);
+    so.axes.push_back(batch::ParseGridSpec(fmt::format("seed={}:1:{}", seeds.front(), seeds.back())));
   }
   for (const auto& u : o.uncertain) so.uncertain.push_back(batch::ParseUncertainParameter(u));
   if (!so.uncertain.empty() && o.seeds.empty())

@@ -22,8 +22,8 @@ namespace uavmpc::app {
 namespace {
 
 struct TuneCliOptions {
-  std::string scenario, minimize, maximize, algorithm = "cobyla", output, report, history;
-  std::vector<std::string> params, requirement_specs, overrides;
+  std::string scenario, minimize, maximize, algorithm = "cobyla", output, report, history, seeds;
+  std::vector<std::string> params, requirement_specs, overrides, uncertain;
   int max_evals = 60;
   double xtol = 1e-6;
   double timeout = 0.0;
@@ -41,6 +41,10 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
   batch::TuneOptions o;
   o.scenario_path = c.scenario;
   o.fixed_overrides = c.overrides;
+  if (!c.seeds.empty()) o.seeds = batch::ParseSeedRange(c.seeds);
+  for (const auto& u : c.uncertain) o.uncertain.push_back(batch::ParseUncertainParameter(u));
+  if (!o.uncertain.empty() && o.seeds.empty())
+    throw batch::UsageError("--uncertain needs --seeds FIRST:LAST (one draw of every parameter per seed)");
   for (const auto& p : c.params) o.parameters.push_back(batch::ParseTuneParameter(p));
   for (const auto& r : c.requirement_specs) o.requirements.push_back(batch::ParseRequirement(r));
   if (c.minimize.empty() == c.maximize.empty())
@@ -123,6 +127,13 @@ void RegisterTune(CLI::App& app, Context& ctx) {
                   "Write the best point's scenario (effective YAML; `uavmpc run` reproduces it)");
   cmd->add_option("--report", opt->report, "Write the report JSON (parameters, best point, requirements, history)");
   cmd->add_option("--history", opt->history, "Write every evaluation as CSV");
+  cmd->add_option("--seeds", opt->seeds,
+                  "FIRST:LAST: every evaluation runs once per seed; the metrics become KPI:mean, KPI:std, KPI:min, "
+                  "KPI:p5, KPI:p50, KPI:p95, KPI:max (e.g. --minimize p.iae:p95); a failed or diverged seed fails "
+                  "the evaluation");
+  cmd->add_option("--uncertain", opt->uncertain,
+                  "KEY=normal:MEAN:STD or KEY=uniform:LO:HI, drawn per seed as in sweep (with --seeds); repeatable")
+      ->take_all();
   cmd->add_option("--set", opt->overrides, "Override a scenario key for every evaluation: key.path=value; repeatable")
       ->take_all();
   cmd->add_flag("-q,--quiet", opt->quiet, "No report on stdout");

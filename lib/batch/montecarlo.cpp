@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "batch/grid.hpp"
 #include "batch/table.hpp"
@@ -65,6 +66,18 @@ UncertainParameter ParseUncertainParameter(const std::string& spec) {
     return fail("unknown distribution '" + parts[0] + "'");
   }
   return p;
+}
+
+std::vector<std::uint64_t> ParseSeedRange(const std::string& text) {
+  const auto colon = text.find(':');
+  const auto lo = ParseNumber(text.substr(0, colon));
+  const auto hi = colon == std::string::npos ? std::optional<double>() : ParseNumber(text.substr(colon + 1));
+  if (!lo || !hi || *lo < 0 || *hi < *lo || *lo != std::floor(*lo) || *hi != std::floor(*hi) || *hi > 9e15)
+    throw UsageError("--seeds " + text + ": expected FIRST:LAST, whole numbers 0 <= FIRST <= LAST");
+  if (*hi - *lo + 1 > 1e6) throw UsageError("--seeds " + text + ": at most 1000000 seeds");
+  std::vector<std::uint64_t> seeds;
+  for (auto s = static_cast<std::uint64_t>(*lo); s <= static_cast<std::uint64_t>(*hi); ++s) seeds.push_back(s);
+  return seeds;
 }
 
 double DrawUncertain(const UncertainParameter& p, std::size_t index, std::uint64_t seed) {

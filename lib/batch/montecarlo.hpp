@@ -26,6 +26,10 @@ struct UncertainParameter {
 /// Throws UsageError naming the spec.
 UncertainParameter ParseUncertainParameter(const std::string& spec);
 
+/// `--seeds FIRST:LAST` (whole numbers, 0 ≤ FIRST ≤ LAST, at most 10^6 seeds): the seeds in order.
+/// Throws UsageError.
+std::vector<std::uint64_t> ParseSeedRange(const std::string& text);
+
 /// The value of parameter `index` (its position in the list) drawn for `seed`: a pure function of
 /// (seed, index, key), so the same for any -j, any order of the points and any machine
 /// (splitmix64 to two uniforms, then Box–Muller for a Gaussian; no std:: distribution, whose

@@ -161,6 +161,54 @@ Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source
   return metrics;
 }
 
+Kpis EvaluateCampaignMetrics(const std::string& scenario_text, const std::string& source,
+                             const std::vector<std::string>& overrides, const std::vector<std::uint64_t>& seeds,
+                             const std::vector<UncertainParameter>& uncertain, bool with_margins, std::string* error) {
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<double>> values;
+  for (const std::uint64_t seed : seeds) {
+    std::vector<std::string> ov = overrides;
+    ov.push_back("seed=" + std::to_string(seed));
+    for (std::size_t j = 0; j < uncertain.size(); ++j)
+      ov.push_back(uncertain[j].key + "=" + CsvNumber(DrawUncertain(uncertain[j], j, seed)));
+    std::string diverged;
+    Kpis run;
+    try {
+      run = EvaluateMetrics(scenario_text, source, ov, with_margins, &diverged);
+    } catch (const scenario::ScenarioError& x) {
+      if (error) *error = fmt::format("seed {}: error: {}", seed, x.what());
+      return {};
+    } catch (const NumericalError& x) {
+      if (error) *error = fmt::format("seed {}: numerical error: {}", seed, x.what());
+      return {};
+    }
+    if (!diverged.empty()) {
+      if (error) *error = fmt::format("diverged at seed {}: {}", seed, diverged);
+      return {};
+    }
+    for (const auto& [name, v] : run) {
+      auto [it, fresh] = values.emplace(name, std::vector<double>());
+      if (fresh) names.push_back(name);
+      if (!std::isnan(v)) it->second.push_back(v);
+    }
+  }
+  Kpis out;
+  const double nan = std::nan("");
+  for (const auto& name : names) {
+    const KpiStatistics s = ComputeStatistics(values[name]);
+    const bool any = s.n > 0;
+    for (const auto& [stat, v] : std::vector<std::pair<const char*, double>>{{"mean", s.mean},
+                                                                             {"std", s.std},
+                                                                             {"min", s.min},
+                                                                             {"p5", s.p5},
+                                                                             {"p50", s.p50},
+                                                                             {"p95", s.p95},
+                                                                             {"max", s.max}})
+      out.emplace_back(name + ":" + stat, any ? v : nan);
+  }
+  return out;
+}
+
 TuneResult RunTune(const TuneOptions& o) {
   // --- validation: nothing is optimised before every input is known to be good ---
   const std::string text = scenario::ReadScenarioText(o.scenario_path);
@@ -227,7 +275,12 @@ TuneResult RunTune(const TuneOptions& o) {
   {
     // The names, from a run of the base scenario (with the analysis only if a margin is asked for:
     // it costs far more than the run).
-    const Kpis names = EvaluateMetrics(text, o.scenario_path, o.fixed_overrides, needs_margins);
+    std::string base_error;
+    const Kpis names = o.seeds.empty() ? EvaluateMetrics(text, o.scenario_path, o.fixed_overrides, needs_margins)
+                                       : EvaluateCampaignMetrics(text, o.scenario_path, o.fixed_overrides, o.seeds,
+                                                                 o.uncertain, needs_margins, &base_error);
+    if (!base_error.empty())
+      throw UsageError("--seeds: the scenario as given fails, so its metric names are unknown: " + base_error);
     auto check = [&](const std::string& name, const std::string& where) {
       for (const auto& m : names)
         if (m.first == name) return;
@@ -264,7 +317,10 @@ TuneResult RunTune(const TuneOptions& o) {
     Evaluation e;
     try {
       std::string diverged;
-      const Kpis m = EvaluateMetrics(text, o.scenario_path, overrides_of(rec.values), needs_margins, &diverged);
+      const Kpis m = o.seeds.empty()
+                         ? EvaluateMetrics(text, o.scenario_path, overrides_of(rec.values), needs_margins, &diverged)
+                         : EvaluateCampaignMetrics(text, o.scenario_path, overrides_of(rec.values), o.seeds,
+                                                   o.uncertain, needs_margins, &diverged);
       auto value = [&](const std::string& name) {
         for (const auto& kv : m)
           if (kv.first == name) return kv.second;
@@ -274,7 +330,7 @@ TuneResult RunTune(const TuneOptions& o) {
       for (std::size_t k = 0; k < o.requirements.size(); ++k)
         rec.requirement_values[k] = value(o.requirements[k].metric);
       if (!diverged.empty()) {
-        rec.error = "diverged: " + diverged;
+        rec.error = o.seeds.empty() ? "diverged: " + diverged : diverged;
       } else if (std::isnan(rec.objective)) {
         rec.error = "the objective " + o.objective + " is undefined at this point";
       } else if (std::isinf(rec.objective)) {
@@ -323,6 +379,12 @@ TuneResult RunTune(const TuneOptions& o) {
                      {"git_revision", UAVMPC_GIT_REVISION},
                      {"command_line", o.command_line}};
   j["fixed_overrides"] = o.fixed_overrides;
+  if (!o.seeds.empty()) {
+    j["seeds"] = {{"first", o.seeds.front()}, {"last", o.seeds.back()}, {"count", o.seeds.size()}};
+    json u = json::array();
+    for (const auto& p : o.uncertain) u.push_back(p.spec);
+    j["uncertain"] = u;
+  }
   j["algorithm"] = {{"name", AlgorithmName(o.algorithm)},
                     {"nlopt", AlgorithmNloptName(o.algorithm)},
                     {"max_evals", o.max_evals},

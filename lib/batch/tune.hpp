@@ -25,10 +25,12 @@
 /// A point is infeasible when its run fails (ScenarioError, NumericalError) or the objective or a
 /// requirement's metric is undefined (NaN, e.g. a settling time of a run that never settles) or the
 /// objective is infinite; NLopt then sees a large finite penalty (OptimizeOptions::penalty).
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "batch/montecarlo.hpp"
 #include "batch/optimize.hpp"
 #include "batch/table.hpp"
 
@@ -62,6 +64,10 @@ Requirement ParseRequirement(const std::string& spec);
 struct TuneOptions {
   std::string scenario_path;
   std::vector<std::string> fixed_overrides;  ///< `--set`, before the parameters
+  /// `--seeds`: each evaluation runs once per seed (with `uncertain` drawn per seed) and the
+  /// metrics are statistics over the runs, named KPI:STAT (EvaluateCampaignMetrics); empty: one run.
+  std::vector<std::uint64_t> seeds;
+  std::vector<UncertainParameter> uncertain;
   std::vector<TuneParameter> parameters;
   std::string objective;  ///< metric to minimise (or maximise)
   bool maximize = false;  ///< maximise the objective (NLopt minimises its negative)
@@ -78,6 +84,14 @@ struct TuneOptions {
 /// to the divergence only: never a result to optimise).
 Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source,
                      const std::vector<std::string>& overrides, bool with_margins, std::string* diverged = nullptr);
+
+/// The statistics of a campaign evaluation: for every KPI of EvaluateMetrics, KPI:mean, KPI:std,
+/// KPI:min, KPI:p5, KPI:p50, KPI:p95, KPI:max over one run per seed (scenario key `seed` set to
+/// it, each uncertain parameter drawn for it as in `sweep --seeds --uncertain`). A run that fails
+/// or diverges makes the evaluation fail: *error names the seed (then the result is empty).
+Kpis EvaluateCampaignMetrics(const std::string& scenario_text, const std::string& source,
+                             const std::vector<std::string>& overrides, const std::vector<std::uint64_t>& seeds,
+                             const std::vector<UncertainParameter>& uncertain, bool with_margins, std::string* error);
 
 /// Whether a metric name needs the analysis (margins.*).
 bool IsMarginMetric(const std::string& name);

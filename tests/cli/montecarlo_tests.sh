@@ -71,6 +71,15 @@ check campaign-diverged 0 "$uavmpc" sweep "$src/configs/paper_fig4.yaml" --seeds
   --uncertain "plant.transfer_function.numerator[0]=uniform:-1.5:1.5" -q -o "$tmp/div"
 d=$(awk -F, 'NR == 2 { print $5 }' "$tmp/div/statistics.csv"); o=$(awk -F, 'NR == 2 { print $3 }' "$tmp/div/statistics.csv")
 [ "$d" -gt 0 ] && [ "$o" -gt 0 ] && ok || bad "campaign-diverged: $o ok, $d diverged"
+# tune over seeds: a statistic of the runs as the objective, the seeds in the report.
+check tune-seeds 0 "$uavmpc" tune "$turb" --param controller.move_weight=0.01:10:log --seeds 1:5 \
+  --uncertain "plant.transfer_function.numerator[0]=normal:1.1965:0.1" --minimize p.iae:p95 --max-evals 8 \
+  --report "$tmp/tune.json" -q
+contains tune-seeds "$tmp/tune.json" '"count": 5'
+check tune-bad-metric 64 "$uavmpc" tune "$turb" --param controller.move_weight=0.01:10:log --seeds 1:3 --minimize p.iae:p99 -q
+contains tune-bad-metric "$tmp/err" "unknown metric 'p.iae:p99'"
+check tune-uncertain-alone 64 "$uavmpc" tune "$turb" --param controller.move_weight=0.01:10:log --minimize p.iae \
+  --uncertain "controller.move_weight=uniform:1:2" -q
 # Bad options: exit 64 and a message naming them.
 check no-seeds 64 "$uavmpc" sweep "$turb" --uncertain "controller.move_weight=uniform:1:2" --grid seed=1,2 -o "$tmp/x1"
 contains no-seeds "$tmp/err" "--uncertain needs --seeds"

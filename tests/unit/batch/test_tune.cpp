@@ -1,5 +1,6 @@
 // The NLopt wrapper (batch/optimize.hpp) on closed-form problems, and `tune` (batch/tune.hpp) on the
 // paper's Fig. 4 scenario against an independent dense sweep of the same parameter.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -315,4 +316,42 @@ TEST_CASE("Tune records a diverged run as a failed evaluation, never as a result
   for (; std::getline(rows, row); ++n)
     CHECK(row.find(",0,\"diverged: the closed loop diverged at t = ") != std::string::npos);
   CHECK(n >= 2);
+}
+
+TEST_CASE("Tune over seeds: the campaign metrics are the statistics of the single runs", "[batch][tune]") {
+  const std::string turb = std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_turbulence.yaml";
+  const std::string text = scenario::ReadScenarioText(turb);
+  const std::vector<std::uint64_t> seeds{3, 4, 5, 6, 7};
+  const auto gain = ParseUncertainParameter("plant.transfer_function.numerator[0]=normal:1.1965:0.1");
+  std::string error;
+  const Kpis m = EvaluateCampaignMetrics(text, turb, {}, seeds, {gain}, false, &error);
+  REQUIRE(error.empty());
+  auto get = [](const Kpis& k, const std::string& name) {
+    for (const auto& kv : k)
+      if (kv.first == name) return kv.second;
+    FAIL("no metric " << name);
+    return 0.0;
+  };
+  // Independent: each seed run alone with its draw, then the statistics by hand.
+  std::vector<double> iae;
+  for (const auto seed : seeds) {
+    const Kpis one = EvaluateMetrics(text, turb,
+                                     {"seed=" + std::to_string(seed), "plant.transfer_function.numerator[0]=" +
+                                                                          CsvNumber(DrawUncertain(gain, 0, seed))},
+                                     false);
+    iae.push_back(get(one, "p.iae"));
+  }
+  double mean = 0.0;
+  for (double v : iae) mean += v / iae.size();
+  CHECK(get(m, "p.iae:mean") == Approx(mean).epsilon(1e-12));
+  CHECK(get(m, "p.iae:max") == *std::max_element(iae.begin(), iae.end()));
+  CHECK(get(m, "p.iae:p50") == Approx(ComputeStatistics(iae).p50).epsilon(1e-12));
+  CHECK(get(m, "p.iae:std") > 0.0);  // the seeds differ
+  // A seed that diverges fails the whole evaluation and is named.
+  const std::string model = "controller.model={transfer_function: {numerator: [1.1965], denominator: [0.0502, 1]}}";
+  const auto wild = ParseUncertainParameter("plant.transfer_function.numerator[0]=uniform:-1.5:1.5");
+  const Kpis bad = EvaluateCampaignMetrics(scenario::ReadScenarioText(kFig4), kFig4, {model}, {1, 2, 3, 4, 5, 6, 7, 8},
+                                           {wild}, false, &error);
+  CHECK(bad.empty());
+  CHECK(error.rfind("diverged at seed ", 0) == 0);
 }
