@@ -19,6 +19,10 @@ struct Context {
 /// Writes content to path atomically, or to stdout for "-".
 void Emit(const std::string& path, const std::string& content);
 
+/// The text of a file named by an option (--sweep-file, --uncertain-file); a usage error (exit 64)
+/// naming the option if it cannot be read (main.cpp).
+std::string ReadOptionFile(const std::string& path, const char* option);
+
 /// --timeout SECONDS (run, sweep, tune): the command ends with exit 124 and writes nothing once the
 /// limit has passed (core/deadline.hpp). 0: no limit.
 inline void AddTimeoutOption(CLI::App* command, double& seconds) {

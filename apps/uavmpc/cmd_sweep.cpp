@@ -27,6 +27,7 @@ namespace {
 struct SweepCliOptions {
   std::string scenario, dir, sweep_file, seeds;
   std::vector<std::string> grids, overrides, uncertain;
+  std::string uncertain_file;
   int jobs = 0;
   double timeout = 0.0, max_memory_mb = 0.0;
   bool resume = false, quiet = false, verbose = false, no_traces = false, emit_jobs = false, slurm = false;
@@ -100,13 +101,8 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
   so.write_traces = !o.no_traces;
   so.command_line = ctx.command_line;
   so.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!o.sweep_file.empty()) {
-    std::ifstream in(o.sweep_file, std::ios::binary);
-    if (!in) throw batch::UsageError("--sweep-file " + o.sweep_file + ": cannot read");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    so.axes = batch::ParseSweepFile(ss.str(), o.sweep_file);
-  }
+  if (!o.sweep_file.empty())
+    so.axes = batch::ParseSweepFile(ReadOptionFile(o.sweep_file, "--sweep-file"), o.sweep_file);
   for (const auto& g : o.grids) so.axes.push_back(batch::ParseGridSpec(g));
   if (!o.seeds.empty()) {  // a Monte Carlo campaign: the seed axis last (fastest), statistics.csv over it
     for (const auto& a : so.axes)
@@ -115,7 +111,10 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
     so.axes.push_back(batch::ParseGridSpec(fmt::format("seed={}:1:{}", seeds.front(), seeds.back())));
   }
   for (const auto& u : o.uncertain) so.uncertain.push_back(batch::ParseUncertainParameter(u));
-  if (!so.uncertain.empty() && o.seeds.empty())
+  if (!o.uncertain_file.empty())
+    for (auto& u : batch::ParseUncertainFile(ReadOptionFile(o.uncertain_file, "--uncertain-file"), o.uncertain_file))
+      so.uncertain.push_back(std::move(u));
+  if (!so.uncertain.empty() && o.seeds.empty())  // (from --uncertain or --uncertain-file)
     throw batch::UsageError("--uncertain needs --seeds FIRST:LAST (one draw of every parameter per seed)");
   if (so.axes.empty()) throw batch::UsageError("sweep: give at least one --grid key=values, a --sweep-file or --seeds");
 
@@ -198,6 +197,9 @@ void RegisterSweep(CLI::App& app, Context& ctx) {
   cmd->add_option("--seeds", opt->seeds,
                   "FIRST:LAST: a Monte Carlo campaign, every grid point once per seed (the last axis); "
                   "statistics.csv holds mean, std, p5, p50, p95, max of every KPI over the seeds");
+  cmd->add_option("--uncertain-file", opt->uncertain_file,
+                  "YAML list of {key, distribution: normal, mean, std} or {key, distribution: uniform, min, max}, "
+                  "drawn per seed as --uncertain");
   cmd->add_option("--uncertain", opt->uncertain,
                   "KEY=normal:MEAN:STD or KEY=uniform:LO:HI: a scenario key drawn once per seed (with --seeds); "
                   "repeatable")

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -23,6 +25,14 @@
 
 namespace uavmpc::app {
 void Emit(const std::string& path, const std::string& content) { io::WriteFileAtomic(path, content); }
+
+std::string ReadOptionFile(const std::string& path, const char* option) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw batch::UsageError(std::string(option) + " " + path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 }  // namespace uavmpc::app
 
 int main(int argc, char** argv) {

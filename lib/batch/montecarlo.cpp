@@ -1,5 +1,8 @@
 #include "batch/montecarlo.hpp"
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +69,43 @@ UncertainParameter ParseUncertainParameter(const std::string& spec) {
     return fail("unknown distribution '" + parts[0] + "'");
   }
   return p;
+}
+
+std::vector<UncertainParameter> ParseUncertainFile(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw UsageError(fmt::format("{}:{}: YAML error: {}", source, e.mark.line + 1, e.msg));
+  }
+  if (!root.IsSequence())
+    throw UsageError(source + ": must be a YAML list of {key, distribution, mean, std | min, max}");
+  std::vector<UncertainParameter> out;
+  for (std::size_t i = 0; i < root.size(); ++i) {
+    const YAML::Node e = root[i];
+    const std::string at = fmt::format("{}:{}: [{}]", source, e.Mark().line + 1, i);
+    if (!e.IsMap()) throw UsageError(at + ": must be a map {key, distribution, ...}");
+    auto scalar = [&](const char* name) {
+      const YAML::Node v = e[name];
+      if (!v || !v.IsScalar()) throw UsageError(at + "." + name + ": required (a scalar)");
+      return v.as<std::string>();
+    };
+    const std::string dist = scalar("distribution");
+    const char* a = dist == "uniform" ? "min" : "mean";
+    const char* b = dist == "uniform" ? "max" : "std";
+    for (auto it = e.begin(); it != e.end(); ++it) {
+      const std::string k = it->first.as<std::string>();
+      if (k != "key" && k != "distribution" && k != a && k != b)
+        throw UsageError(
+            fmt::format("{}.{}: unknown key (a {} entry has key, distribution, {}, {})", at, k, dist, a, b));
+    }
+    try {
+      out.push_back(ParseUncertainParameter(scalar("key") + "=" + dist + ":" + scalar(a) + ":" + scalar(b)));
+    } catch (const UsageError& x) {
+      throw UsageError(at + ": " + x.what());
+    }
+  }
+  return out;
 }
 
 std::vector<std::uint64_t> ParseSeedRange(const std::string& text) {

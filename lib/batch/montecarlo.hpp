@@ -26,6 +26,11 @@ struct UncertainParameter {
 /// Throws UsageError naming the spec.
 UncertainParameter ParseUncertainParameter(const std::string& spec);
 
+/// `--uncertain-file FILE`: a YAML list of {key, distribution: normal, mean, std} or {key,
+/// distribution: uniform, min, max} (docs/batch.md). Errors name source:line and the entry's key;
+/// throws UsageError.
+std::vector<UncertainParameter> ParseUncertainFile(const std::string& text, const std::string& source);
+
 /// `--seeds FIRST:LAST` (whole numbers, 0 ≤ FIRST ≤ LAST, at most 10^6 seeds): the seeds in order.
 /// Throws UsageError.
 std::vector<std::uint64_t> ParseSeedRange(const std::string& text);

@@ -71,6 +71,16 @@ check campaign-diverged 0 "$uavmpc" sweep "$src/configs/paper_fig4.yaml" --seeds
   --uncertain "plant.transfer_function.numerator[0]=uniform:-1.5:1.5" -q -o "$tmp/div"
 d=$(awk -F, 'NR == 2 { print $5 }' "$tmp/div/statistics.csv"); o=$(awk -F, 'NR == 2 { print $3 }' "$tmp/div/statistics.csv")
 [ "$d" -gt 0 ] && [ "$o" -gt 0 ] && ok || bad "campaign-diverged: $o ok, $d diverged"
+# The same parameters from a YAML file: the same draws as on the command line.
+cat >"$tmp/unc.yaml" <<'YAML'
+# one draw per seed
+- {key: "plant.transfer_function.numerator[0]", distribution: normal, mean: 1.1965, std: 0.1}
+YAML
+check uncertain-file 0 "$uavmpc" sweep "$turb" --seeds 1:12 --uncertain-file "$tmp/unc.yaml" --grid controller.move_weight=0.5,2 --no-traces -o "$tmp/uf"
+[ "$(csv_col "$tmp/uf/summary.csv" 'plant.transfer_function.numerator[0]')" = "$(csv_col "$tmp/j1/summary.csv" 'plant.transfer_function.numerator[0]')" ] && ok || bad "uncertain-file: other draws than --uncertain"
+printf -- '- {key: a, distribution: normal, mean: 1, sd: 2}\n' >"$tmp/unc-bad.yaml"
+check uncertain-file-bad 64 "$uavmpc" sweep "$turb" --seeds 1:2 --uncertain-file "$tmp/unc-bad.yaml" -o "$tmp/x6"
+contains uncertain-file-bad "$tmp/err" "unc-bad.yaml:1: [0].sd: unknown key"
 # tune over seeds: a statistic of the runs as the objective, the seeds in the report.
 check tune-seeds 0 "$uavmpc" tune "$turb" --param controller.move_weight=0.01:10:log --seeds 1:5 \
   --uncertain "plant.transfer_function.numerator[0]=normal:1.1965:0.1" --minimize p.iae:p95 --max-evals 8 \
@@ -89,7 +99,7 @@ check bad-seeds 64 "$uavmpc" sweep "$turb" --seeds 5:1 -o "$tmp/x3"
 contains bad-seeds "$tmp/err" "--seeds 5:1: expected FIRST:LAST"
 check seed-twice 64 "$uavmpc" sweep "$turb" --seeds 1:3 --grid seed=1,2 -o "$tmp/x4"
 contains seed-twice "$tmp/err" "the grid already has a seed axis"
-[ -e "$tmp/x1" ] || [ -e "$tmp/x2" ] || [ -e "$tmp/x3" ] || [ -e "$tmp/x4" ] || [ -e "$tmp/x5" ] && bad "bad options: a directory was made" || ok
+[ -e "$tmp/x1" ] || [ -e "$tmp/x2" ] || [ -e "$tmp/x3" ] || [ -e "$tmp/x4" ] || [ -e "$tmp/x5" ] || [ -e "$tmp/x6" ] && bad "bad options: a directory was made" || ok
 # --resume of a campaign with other uncertain parameters is another sweep.
 check resume-other 64 "$uavmpc" sweep "$turb" "${mc[@]:0:2}" --uncertain "plant.transfer_function.numerator[0]=normal:1.1965:0.2" \
   --grid controller.move_weight=0.5,2 --no-traces --resume -o "$tmp/j1"
