@@ -1,0 +1,12 @@
+# expect: controller.model: must be a map with transfer_function or state_space
+plant:
+  transfer_function: {numerator: [1], denominator: [1, 3]}
+  inputs: [{name: delta_a, unit: rad}]
+  outputs: [{name: p, unit: rad/s}]
+references:
+  p: 1
+simulation: {duration: 1, sample_time: 0.01}
+controller:
+  type: dmc
+  model_horizon: 20
+  model: [1, 3]

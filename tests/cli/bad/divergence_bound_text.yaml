@@ -1,0 +1,11 @@
+# expect: simulation.divergence_bound: must be a number
+plant:
+  transfer_function: {numerator: [1], denominator: [1, 3]}
+  inputs: [{name: delta_a, unit: rad}]
+  outputs: [{name: p, unit: rad/s}]
+references:
+  p: 1
+simulation: {duration: 1, sample_time: 0.01, divergence_bound: huge}
+controller:
+  type: dmc
+  model_horizon: 20

@@ -1,0 +1,11 @@
+# expect: simulation.divergence_bound: must be > 0 (got '0')
+plant:
+  transfer_function: {numerator: [1], denominator: [1, 3]}
+  inputs: [{name: delta_a, unit: rad}]
+  outputs: [{name: p, unit: rad/s}]
+references:
+  p: 1
+simulation: {duration: 1, sample_time: 0.01, divergence_bound: 0}
+controller:
+  type: dmc
+  model_horizon: 20
