@@ -81,6 +81,15 @@ void CheckText(const std::string& text, const std::string& source) {
   }
 }
 
+namespace {
+/// No tag, the non-specific ones ("?" plain, "!" quoted) or a standard one (!!str, !!int, …):
+/// a local tag such as `!/s` makes yaml-cpp read the value as empty while it looks like text
+/// (a fuzzer finding: `unit: !/s` loaded as "" and the emitted scenario did not load back).
+bool IsPlainTag(const std::string& tag) {
+  return tag.empty() || tag == "?" || tag == "!" || tag.rfind("tag:yaml.org,2002:", 0) == 0;
+}
+}  // namespace
+
 void CheckTree(const YAML::Node& root, const std::string& source, const std::string& location) {
   auto where = [&](const YAML::Node& n, const YAML::Mark& fallback) {
     const YAML::Mark m = n.Mark().line >= 0 ? n.Mark() : fallback;
@@ -103,6 +112,10 @@ void CheckTree(const YAML::Node& root, const std::string& source, const std::str
       throw ScenarioError(
           where(n, it.parent), Abbreviate(it.path, 200),
           fmt::format("nested more than {} levels deep (docs/reliability.md, Limits)", limits::kMaxNesting));
+    if (!IsPlainTag(n.Tag()))
+      throw ScenarioError(where(n, it.parent), Abbreviate(it.path, 200),
+                          "a YAML tag (" + Abbreviate(n.Tag(), 40) +
+                              ") is not supported: remove it, or quote a value that starts with '!'");
     if (n.IsScalar()) {
       if (n.Scalar().size() > limits::kMaxStringBytes)
         throw ScenarioError(where(n, it.parent), Abbreviate(it.path, 200),
@@ -127,6 +140,9 @@ void CheckTree(const YAML::Node& root, const std::string& source, const std::str
         if (!key.IsScalar())
           throw ScenarioError(where(key, n.Mark()), Abbreviate(shown, 200),
                               "a key must be a plain name, not " + Kind(key) + " (a list or map used as a key)");
+        if (!IsPlainTag(key.Tag()))
+          throw ScenarioError(where(key, n.Mark()), Abbreviate(shown, 200),
+                              "a YAML tag (" + Abbreviate(key.Tag(), 40) + ") on a key is not supported: remove it");
         const std::string& name = key.Scalar();
         if (name.size() > limits::kMaxStringBytes)
           throw ScenarioError(where(key, n.Mark()), Abbreviate(shown, 200),
