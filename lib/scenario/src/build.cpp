@@ -84,17 +84,10 @@ models::ContinuousLti detail::PlacedDisturbanceFilter(const Scenario& s, const D
     F(OutputIndex(s, d.output), 0) = 1.0;
     return models::ContinuousLti(f.A(), f.B(), F * f.C(), F * f.D());
   }
+  // The design model with d appended: its last input column is the path d → y.
   const auto model = ToLti(DesignModel(s)).model;
-  const Index n = model.num_states(), nf = f.num_states(), q = model.num_outputs();
-  Matrix E, F;
-  EntryColumns(s, d, model, n, E, F);
-  Matrix A = Matrix::Zero(n + nf, n + nf), B(n + nf, 1), C(q, n + nf);
-  A.topLeftCorner(n, n) = model.A();
-  A.topRightCorner(n, nf) = E * f.C();
-  A.bottomRightCorner(nf, nf) = f.A();
-  B << E * f.D(), f.B();
-  C << model.C(), F * f.C();
-  return models::ContinuousLti(A, B, C, F * f.D());
+  const auto w = WithDisturbance(s, d, model, model);
+  return models::ContinuousLti(w.A(), w.B().rightCols(1), w.C(), w.D().rightCols(1));
 }
 
 int detail::SignalIndex(const std::vector<SignalInfo>& signals, const std::string& name) {
