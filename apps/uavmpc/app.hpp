@@ -8,6 +8,9 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
+
+#include "batch/montecarlo.hpp"
 
 namespace uavmpc::app {
 
@@ -22,6 +25,21 @@ void Emit(const std::string& path, const std::string& content);
 /// The text of a file named by an option (--sweep-file, --uncertain-file); a usage error (exit 64)
 /// naming the option if it cannot be read (main.cpp).
 std::string ReadOptionFile(const std::string& path, const char* option);
+
+/// --uncertain-file FILE and --uncertain SPEC... (sweep, tune; batch/montecarlo.hpp).
+inline void AddUncertainOptions(CLI::App* command, std::string& file, std::vector<std::string>& specs) {
+  command->add_option("--uncertain-file", file,
+                      "YAML list of {key, distribution: normal, mean, std} or {key, distribution: uniform, min, max}, "
+                      "drawn per seed as --uncertain");
+  command
+      ->add_option("--uncertain", specs,
+                   "KEY=normal:MEAN:STD or KEY=uniform:LO:HI: a scenario key drawn once per seed (with --seeds); "
+                   "repeatable")
+      ->take_all();
+}
+/// The parameters of those options (the specs, then the file's entries); a usage error without --seeds.
+std::vector<batch::UncertainParameter> UncertainParameters(const std::vector<std::string>& specs,
+                                                           const std::string& file, bool have_seeds);
 
 /// --timeout SECONDS (run, sweep, tune): the command ends with exit 124 and writes nothing once the
 /// limit has passed (core/deadline.hpp). 0: no limit.

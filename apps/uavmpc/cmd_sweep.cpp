@@ -110,12 +110,7 @@ int Sweep(const SweepCliOptions& o, const Context& ctx) {
     const auto seeds = batch::ParseSeedRange(o.seeds);
     so.axes.push_back(batch::ParseGridSpec(fmt::format("seed={}:1:{}", seeds.front(), seeds.back())));
   }
-  for (const auto& u : o.uncertain) so.uncertain.push_back(batch::ParseUncertainParameter(u));
-  if (!o.uncertain_file.empty())
-    for (auto& u : batch::ParseUncertainFile(ReadOptionFile(o.uncertain_file, "--uncertain-file"), o.uncertain_file))
-      so.uncertain.push_back(std::move(u));
-  if (!so.uncertain.empty() && o.seeds.empty())  // (from --uncertain or --uncertain-file)
-    throw batch::UsageError("--uncertain needs --seeds FIRST:LAST (one draw of every parameter per seed)");
+  so.uncertain = UncertainParameters(o.uncertain, o.uncertain_file, !o.seeds.empty());
   if (so.axes.empty()) throw batch::UsageError("sweep: give at least one --grid key=values, a --sweep-file or --seeds");
 
   if (o.slurm && !o.emit_jobs) throw batch::UsageError("--slurm goes with --emit-jobs");
@@ -197,13 +192,7 @@ void RegisterSweep(CLI::App& app, Context& ctx) {
   cmd->add_option("--seeds", opt->seeds,
                   "FIRST:LAST: a Monte Carlo campaign, every grid point once per seed (the last axis); "
                   "statistics.csv holds mean, std, p5, p50, p95, max of every KPI over the seeds");
-  cmd->add_option("--uncertain-file", opt->uncertain_file,
-                  "YAML list of {key, distribution: normal, mean, std} or {key, distribution: uniform, min, max}, "
-                  "drawn per seed as --uncertain");
-  cmd->add_option("--uncertain", opt->uncertain,
-                  "KEY=normal:MEAN:STD or KEY=uniform:LO:HI: a scenario key drawn once per seed (with --seeds); "
-                  "repeatable")
-      ->take_all();
+  AddUncertainOptions(cmd, opt->uncertain_file, opt->uncertain);
   cmd->add_option("--set", opt->overrides, "Override a scenario key for every point: key.path=value; repeatable")
       ->take_all();
   cmd->add_option("-o,--output", opt->dir, "Sweep directory (must be new or empty, unless --resume)")->required();

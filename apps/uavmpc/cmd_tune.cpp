@@ -43,12 +43,7 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
   o.scenario_path = c.scenario;
   o.fixed_overrides = c.overrides;
   if (!c.seeds.empty()) o.seeds = batch::ParseSeedRange(c.seeds);
-  for (const auto& u : c.uncertain) o.uncertain.push_back(batch::ParseUncertainParameter(u));
-  if (!c.uncertain_file.empty())
-    for (auto& u : batch::ParseUncertainFile(ReadOptionFile(c.uncertain_file, "--uncertain-file"), c.uncertain_file))
-      o.uncertain.push_back(std::move(u));
-  if (!o.uncertain.empty() && o.seeds.empty())
-    throw batch::UsageError("--uncertain needs --seeds FIRST:LAST (one draw of every parameter per seed)");
+  o.uncertain = UncertainParameters(c.uncertain, c.uncertain_file, !o.seeds.empty());
   for (const auto& p : c.params) o.parameters.push_back(batch::ParseTuneParameter(p));
   for (const auto& r : c.requirement_specs) o.requirements.push_back(batch::ParseRequirement(r));
   if (c.minimize.empty() == c.maximize.empty())
@@ -135,12 +130,7 @@ void RegisterTune(CLI::App& app, Context& ctx) {
                   "FIRST:LAST: every evaluation runs once per seed; the metrics become KPI:mean, KPI:std, KPI:min, "
                   "KPI:p5, KPI:p50, KPI:p95, KPI:max (e.g. --minimize p.iae:p95); a failed or diverged seed fails "
                   "the evaluation");
-  cmd->add_option("--uncertain-file", opt->uncertain_file,
-                  "YAML list of {key, distribution: normal, mean, std} or {key, distribution: uniform, min, max}, "
-                  "drawn per seed as --uncertain");
-  cmd->add_option("--uncertain", opt->uncertain,
-                  "KEY=normal:MEAN:STD or KEY=uniform:LO:HI, drawn per seed as in sweep (with --seeds); repeatable")
-      ->take_all();
+  AddUncertainOptions(cmd, opt->uncertain_file, opt->uncertain);
   cmd->add_option("--set", opt->overrides, "Override a scenario key for every evaluation: key.path=value; repeatable")
       ->take_all();
   cmd->add_flag("-q,--quiet", opt->quiet, "No report on stdout");

@@ -33,6 +33,18 @@ std::string ReadOptionFile(const std::string& path, const char* option) {
   ss << in.rdbuf();
   return ss.str();
 }
+
+std::vector<batch::UncertainParameter> UncertainParameters(const std::vector<std::string>& specs,
+                                                           const std::string& file, bool have_seeds) {
+  std::vector<batch::UncertainParameter> out;
+  for (const auto& u : specs) out.push_back(batch::ParseUncertainParameter(u));
+  if (!file.empty())
+    for (auto& u : batch::ParseUncertainFile(ReadOptionFile(file, "--uncertain-file"), file))
+      out.push_back(std::move(u));
+  if (!out.empty() && !have_seeds)
+    throw batch::UsageError("--uncertain needs --seeds FIRST:LAST (one draw of every parameter per seed)");
+  return out;
+}
 }  // namespace uavmpc::app
 
 int main(int argc, char** argv) {
