@@ -61,6 +61,17 @@ class Controller {
 
   /// The equivalent linear controller when no constraint is active; empty if not available.
   virtual std::optional<LinearControllerModel> Linearize() const { return std::nullopt; }
+
+  /// Reconfiguration after a detected actuator fault (sim/fault.hpp). At design time: a variant of
+  /// the design for the input effectiveness `input_gains` (nu; 1 healthy, 0 lost, k ∈ (0, 1)
+  /// reduced), its index returned, or −1 when the controller cannot reconfigure (the default).
+  virtual int PrepareReconfiguration(const Vector& input_gains) {
+    (void)input_gains;
+    return -1;
+  }
+  /// At a sample, before ObservePlantState and Step: the variant `index` takes over bumplessly (the
+  /// last input and the controller's memory carry over). Allocation-free.
+  virtual void Reconfigure(int index) { (void)index; }
 };
 
 }  // namespace uavmpc::control

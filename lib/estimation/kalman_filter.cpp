@@ -92,6 +92,31 @@ void KalmanFilter::Reset() {
   first_ = true;
 }
 
+void KalmanFilter::TakeOver(const KalmanFilter& from) {
+  UAVMPC_DEMAND(from.n_ == n_, "a filter can only take over from one of the same plant states");
+  const Index na = Phi_.rows();
+  // The source state of each of this filter's states (−1: none).
+  std::vector<Index> source(static_cast<std::size_t>(na), -1);
+  for (Index i = 0; i < n_; ++i) source[static_cast<std::size_t>(i)] = i;
+  if (s_.output_disturbance)
+    for (std::size_t j = 0; j < s_.measured.size(); ++j)
+      for (std::size_t i = 0; from.s_.output_disturbance && i < from.s_.measured.size(); ++i)
+        if (from.s_.measured[i] == s_.measured[j])
+          source[static_cast<std::size_t>(n_) + j] = n_ + static_cast<Index>(i);
+  const Matrix& P = from.s_.time_varying ? from.Ppost_ : from.Xpost_;
+  for (Index i = 0; i < na; ++i) {
+    const Index a = source[static_cast<std::size_t>(i)];
+    xpost_(i) = a >= 0 ? from.xpost_(a) : 0.0;
+    for (Index j = 0; j < na; ++j) {
+      const Index b = source[static_cast<std::size_t>(j)];
+      Ppost_(i, j) = a >= 0 && b >= 0 ? P(a, b) : (i == j ? Xpost_(i, i) : 0.0);
+    }
+  }
+  xprior_ = xpost_;
+  xhat_out_ = xpost_.head(n_);
+  first_ = from.first_;
+}
+
 const Vector& KalmanFilter::Update(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Vector>& u_prev) {
   if (!first_) {
     xprior_.noalias() = Phi_ * xpost_;

@@ -51,6 +51,11 @@ class KalmanFilter {
   /// The step above; y holds every plant output (the measured ones are picked by `measured`).
   /// Returns x̂(k|k) of the plant states (n; without the disturbance states). Allocation-free.
   const Vector& Update(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Vector>& u_prev);
+  /// Continues where `from` stands (a filter on the same plant model, possibly another measured set:
+  /// the reconfiguration after a sensor fault, sim/fault.hpp): x̂(k−1|k−1) and P(k−1|k−1) are copied,
+  /// the plant states one to one and each output-disturbance state from `from`'s state of the same
+  /// output (0, with the steady posterior variance, for an output `from` did not measure).
+  void TakeOver(const KalmanFilter& from);
 
   Index num_states() const { return n_; }                  ///< n (plant states)
   Index num_filter_states() const { return Phi_.rows(); }  ///< n (+ p)

@@ -82,7 +82,7 @@ class ClosedLoop {
                   setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_), disturbances),
         layout_(names, settings.estimated_states, plant_.recorded_names(), HookColumns(settings.hooks)),
         actuators_(setup.actuators, nu_),
-        sensors_(settings.sensors, settings.seed),
+        sensors_(settings.sensors, settings.seed, settings.faults.sensors),
         ode_(plant_, actuators_),
         method_(settings.integrator.method),
         propagator_(method_ == ode::Method::kZoh || method_ == ode::Method::kAuto
@@ -98,15 +98,26 @@ class ClosedLoop {
         weff_(plant_.num_inputs()),
         meas_d_(static_cast<Index>(measured.size())),
         recorded_(static_cast<Index>(plant_.recorded_names().size())),
-        y_dense_(ny_) {
+        y_dense_(ny_),
+        ymc_(ny_),
+        u_est_(nu_),
+        held_(plant_.num_inputs()),
+        estimator_(settings.estimator.get()),
+        actuator_fault_active_(settings.faults.actuators.size(), false),
+        known_input_(static_cast<std::size_t>(nu_), false),
+        reconstructed_(static_cast<std::size_t>(ny_), false) {
     result_.trace = Trace(layout_.columns, K_);
     result_.stats.step_time_us.resize(static_cast<std::size_t>(K_));
     for (const auto& hook : settings.hooks)
       hook_out_.push_back(Vector::Zero(static_cast<Index>(hook->columns().size())));
-    events_.reserve(schedule_.reserve_events());
+    events_.reserve(schedule_.reserve_events() + settings.faults.actuators.size());
+    ode_.input().setZero();
+    ode_.input().head(nu_) = u_prev_;  // the input before t = 0, for a fault that holds it
     z_.head(nx_) = setup.initial_state.size() ? setup.initial_state : Vector::Zero(nx_);
     actuators_.Initialize(u_prev_, z_.tail(actuators_.num_states()));
     if (settings.estimator) settings.estimator->Reset();
+    for (const auto& d : settings.faults.detections)
+      if (d.estimator) d.estimator->Reset();
     for (const auto& hook : settings.hooks) hook->Reset();
     if (method_ == ode::Method::kAuto)  // zoh where it is exact, CVODE's BDF otherwise
       method_ =
@@ -139,7 +150,7 @@ class ClosedLoop {
     plant_.Output(tk_, x(), weff_, y_);
     for (std::size_t i = 0; i < measured_.size(); ++i)
       meas_d_(static_cast<Index>(i)) = schedule_.SampleDisturbance(measured_[i], k);
-    sensors_.Measure(y_, ym_);
+    sensors_.Measure(tk_, y_, ym_);
     dense_.Add(tk_, y_, z_, weff_);
     if (!y_.allFinite()) return Diverge(tk_, "output", names_.outputs, y_);
     if (recorded_.size() > 0) {
@@ -160,21 +171,86 @@ class ClosedLoop {
   /// x̂(k|k) from the measurement the controller sees, y_m(t_k), and u(t_{k−1}); a full-state
   /// controller receives it (or, without an estimator, the plant model's true states).
   void Estimate() {
-    estimation::KalmanFilter* estimator = settings_.estimator.get();
+    estimation::KalmanFilter* estimator = estimator_;
     const bool wants_state = controller_.wants_plant_state();
+    ymc_ = ym_;
     if (estimator) {
-      const Vector& xhat = estimator->Update(ym_, u_prev_);
+      // After a detected actuator fault the filter is fed what the surface does (g_c·u_c + o_c).
+      u_est_ = u_prev_;
+      for (Index c = 0; c < nu_; ++c)
+        if (known_input_[static_cast<std::size_t>(c)])
+          u_est_(c) = actuators_.fault_gain(c) * u_prev_(c) + actuators_.fault_offset(c);
+      const Vector& xhat = estimator->Update(ym_, u_est_);
       if (!xhat.allFinite()) return Diverge(tk_, "estimate of", settings_.state_names, xhat);
       if (wants_state) controller_.ObservePlantState(xhat);
+      const auto& plan = settings_.faults;
+      for (Index o = 0; o < ny_; ++o)  // a lost sensor: the controller sees the estimate's output
+        if (reconstructed_[static_cast<std::size_t>(o)])
+          ymc_(o) = plan.output_C.row(o).dot(xhat) + plan.output_D.row(o).dot(u_est_);
     } else if (wants_state) {
       controller_.ObservePlantState(z_.head(model_states_));
     }
   }
 
+  /// The detections due at t_k (sim/fault.hpp), in order: the controller's variant, the estimator
+  /// on the remaining sensors (taking over the current one's state), the inputs it is fed as applied
+  /// and the outputs the controller receives from it.
+  void Reconfigure() {
+    const auto& detections = settings_.faults.detections;
+    for (; next_detection_ < detections.size() && !Before(tk_, detections[next_detection_].time); ++next_detection_) {
+      const FaultDetection& d = detections[next_detection_];
+      if (d.controller_variant >= 0) controller_.Reconfigure(d.controller_variant);
+      if (d.estimator) {
+        UAVMPC_DEMAND(estimator_ != nullptr, "a detection replaces an estimator the run does not have");
+        d.estimator->TakeOver(*estimator_);
+        estimator_ = d.estimator.get();
+      }
+      for (Index c : d.known_inputs) known_input_[static_cast<std::size_t>(c)] = true;
+      for (Index o : d.reconstructed_outputs) reconstructed_[static_cast<std::size_t>(o)] = true;
+    }
+  }
+
+  /// The actuator faults that struck at or before t (sim/fault.hpp): each sets its affine map on its
+  /// channel; a hold keeps the input applied just before t (ode_.input() still holds the previous
+  /// piece's input).
+  void ActivateFaults(double t) {
+    const auto& faults = settings_.faults.actuators;
+    for (std::size_t f = 0; f < faults.size(); ++f) {
+      const ActuatorFault& fault = faults[f];
+      if (actuator_fault_active_[f] || Before(t, fault.time)) continue;
+      double gain = 0.0, offset = 0.0;
+      switch (fault.kind) {
+        case ActuatorFaultKind::kStuck:
+          offset = fault.value;
+          break;
+        case ActuatorFaultKind::kHold:
+          actuators_.Applied(ode_.input(), a(), held_);
+          offset = held_(fault.channel);
+          break;
+        case ActuatorFaultKind::kFloat:
+          break;
+        case ActuatorFaultKind::kEffectiveness:
+          gain = fault.value;
+          break;
+      }
+      actuators_.SetFault(fault.channel, gain, offset);
+      actuator_fault_active_[f] = true;
+    }
+  }
+
+  /// The switching instants of [t_k, t_{k+1}] (input_schedule.hpp) and the actuator faults' t_f
+  /// inside it, sorted, t_{k+1} last.
+  void Events(double tnext) {
+    schedule_.SwitchingInstants(tk_, tnext, events_);
+    for (const ActuatorFault& fault : settings_.faults.actuators)
+      if (Before(tk_, fault.time) && Before(fault.time, tnext))
+        events_.insert(std::upper_bound(events_.begin(), events_.end() - 1, fault.time), fault.time);
+  }
+
   /// u(t_k) from y_m(t_k), the reference window r(t_k … t_{k+P}) and the measured disturbances.
   void Control(Index k) {
     const auto start = std::chrono::steady_clock::now();
-    u_ = &controller_.Step(ym_, R_.middleCols(k, preview_ + 1), meas_d_);
+    u_ = &controller_.Step(ymc_, R_.middleCols(k, preview_ + 1), meas_d_);
     const auto stop = std::chrono::steady_clock::now();
     result_.stats.step_time_us[static_cast<std::size_t>(k)] =
         std::chrono::duration<double, std::micro>(stop - start).count();
@@ -207,11 +283,12 @@ class ClosedLoop {
     if (c.x >= 0)
       for (Index i = 0; i < model_states_; ++i) {
         trace.at(k, c.x + i) = z_(i);
-        trace.at(k, c.xhat + i) = settings_.estimator->estimate()(i);
+        trace.at(k, c.xhat + i) = estimator_->estimate()(i);
       }
     schedule_.Store(k, u);
     u_prev_ = u;
-    if (c.ua >= 0) {  // applied at t_k⁺
+    ActivateFaults(tk_);  // a fault at t_k acts on the input applied from t_k⁺
+    if (c.ua >= 0) {      // applied at t_k⁺
       schedule_.CommandsAfter(k, tk_, w_);
       actuators_.Applied(w_, a(), weff_);
       for (Index i = 0; i < nu_; ++i) trace.at(k, c.ua + i) = weff_(i);
@@ -271,12 +348,13 @@ class ClosedLoop {
   /// actuator states here (checked at construction): a position limit only clips the held input.
   void Propagate(Index k) {
     const double tnext = SampleTime(k + 1, dt_);
-    schedule_.SwitchingInstants(tk_, tnext, events_);
+    Events(tnext);
     Vector& w = ode_.input();
     double tstart = tk_;
     int sub = 1;
     for (double te : events_) {
       if (!Before(tstart, te)) continue;
+      ActivateFaults(tstart);
       schedule_.Held(k, tstart, te, w);
       weff_ = w;
       actuators_.Substitute(nullptr, weff_);
@@ -299,13 +377,14 @@ class ClosedLoop {
   /// from CVODE's interpolant on the way.
   void IntegrateCvode(Index k) {
     const double tnext = SampleTime(k + 1, dt_);
-    schedule_.SwitchingInstants(tk_, tnext, events_);
+    Events(tnext);
     Vector& w = ode_.input();
     const Index na = actuators_.num_states();
     double tstart = tk_;
     int sub = 1;  // the next interior dense point is t_k + sub·Δt/n
     for (double te : events_) {
       if (!Before(tstart, te)) continue;
+      ActivateFaults(tstart);
       schedule_.Held(k, tstart, te, w);
       while (Before(tstart, te)) {  // pieces on which every actuator's rate is linear
         const double tend = na > 0 ? std::min(te, actuators_.SetModes(tstart, w, a())) : te;
@@ -376,6 +455,12 @@ class ClosedLoop {
   detail::DenseRecorder dense_;
   Vector z_;  ///< [x; a]
   Vector u_prev_, y_, ym_, w_, weff_, meas_d_, recorded_, y_dense_;
+  Vector ymc_;    ///< what the controller receives: y_m, a lost sensor's output reconstructed (Estimate)
+  Vector u_est_;  ///< the input the estimator is fed: u(t_{k−1}), detected faulty channels as applied
+  Vector held_;   ///< scratch: the applied input when a hold fault strikes
+  estimation::KalmanFilter* estimator_;  ///< the estimator now (settings', or a detection's)
+  std::vector<bool> actuator_fault_active_, known_input_, reconstructed_;
+  std::size_t next_detection_ = 0;
   const Vector* u_ = nullptr;  ///< u(t_k), owned by the controller
   std::vector<Vector> hook_out_;
   std::vector<double> events_;
@@ -460,6 +545,30 @@ SimulationResult Simulate(const PlantSetup& setup, control::Controller& controll
     UAVMPC_DEMAND(a.min <= a.max && a.rate_max > 0 && a.time_constant >= 0, "invalid actuator model");
   NumSamples(settings.duration, settings.sample_period);
   for (const auto& hook : settings.hooks) UAVMPC_DEMAND(hook != nullptr, "a sample hook is null");
+  const FaultPlan& plan = settings.faults;
+  for (const auto& f : plan.actuators) {
+    UAVMPC_DEMAND(f.channel >= 0 && f.channel < nu, "an actuator fault's channel is out of range");
+    UAVMPC_DEMAND(std::isfinite(f.time) && f.time >= 0 && std::isfinite(f.value), "an actuator fault needs t_f >= 0");
+    UAVMPC_DEMAND(f.kind != ActuatorFaultKind::kEffectiveness || (f.value >= 0 && f.value <= 1),
+                  "an effectiveness must lie in [0, 1]");
+  }
+  for (const auto& f : plan.sensors) {
+    UAVMPC_DEMAND(f.output >= 0 && f.output < ny, "a sensor fault's output is out of range");
+    UAVMPC_DEMAND(std::isfinite(f.time) && f.time >= 0 && std::isfinite(f.value), "a sensor fault needs t_f >= 0");
+  }
+  for (std::size_t i = 0; i < plan.detections.size(); ++i) {
+    const auto& d = plan.detections[i];
+    UAVMPC_DEMAND(i == 0 || plan.detections[i - 1].time <= d.time, "fault detections must be sorted by time");
+    UAVMPC_DEMAND(!d.estimator || (settings.estimator && d.estimator->num_states() == settings.estimator->num_states()),
+                  "a reconfigured estimator needs the run's estimator, with the same states");
+    for (Index c : d.known_inputs) UAVMPC_DEMAND(c >= 0 && c < nu, "a known input is out of range");
+    for (Index o : d.reconstructed_outputs) {
+      UAVMPC_DEMAND(o >= 0 && o < ny && settings.estimator, "a reconstructed output needs an estimator");
+      UAVMPC_DEMAND(plan.output_C.rows() == ny && plan.output_C.cols() == settings.estimator->num_states() &&
+                        plan.output_D.rows() == ny && plan.output_D.cols() == nu,
+                    "reconstructed outputs need the design model's C (ny x n) and D (ny x nu)");
+    }
+  }
   ode::Validate(settings.integrator);
   UAVMPC_DEMAND(setup.initial_state.size() == 0 || setup.initial_state.size() == nx,
                 "initial_state must have one entry per plant state");
@@ -480,6 +589,7 @@ SimulationResult Simulate(const PlantSetup& setup, control::Controller& controll
     CheckDeadline();  // --timeout
     loop.Measure(k);
     if (loop.healthy()) loop.RunHooks(k);
+    if (loop.healthy()) loop.Reconfigure();
     if (loop.healthy()) loop.Estimate();
     if (loop.healthy()) loop.Control(k);
     if (!loop.healthy()) {  // a NaN or inf in this step: samples 0 … k−1 stand

@@ -25,6 +25,7 @@
 #include "models/continuous_lti.hpp"
 #include "ode/cvode_integrator.hpp"
 #include "signals/signal.hpp"
+#include "sim/fault.hpp"
 #include "sim/mission.hpp"
 #include "sim/plant.hpp"
 #include "sim/trace.hpp"
@@ -89,6 +90,9 @@ struct SimulationSettings {
   /// The plant model's state names, for the guard's message (may be empty or shorter than the
   /// plant's states: the others are named by their index).
   std::vector<std::string> state_names;
+  /// Actuator and sensor faults from a time t_f, and the reconfigurations of the loop when the
+  /// controller is told of them (sim/fault.hpp). Empty: a healthy run.
+  FaultPlan faults;
 };
 
 /// The plant recorded on the fine grid t = t_k + jΔt/n, j = 0 … n−1 (and the last sample):

@@ -8,8 +8,10 @@
 ///
 /// with ny outputs y, nu control inputs u, nd disturbance inputs d and ns estimated states s.
 /// u is the command held over [t_k, t_{k+1}), du = u(t_k) − u(t_{k−1}), ua the input applied at
-/// t_k⁺ (after the dead times and saturation, the actuator state a(t_k) where there is one), ym the
-/// measurement the controller sees, x the plant model's true states and xhat the estimate x̂(k|k).
+/// t_k⁺ (after the dead times and saturation, the actuator state a(t_k) where there is one, and an
+/// actuator fault), ym the sensor's reading (what the controller sees, unless a detected sensor
+/// fault has it receive the estimate instead: sim/fault.hpp), x the plant model's true states and
+/// xhat the estimate x̂(k|k).
 #include <string>
 #include <vector>
 

@@ -15,7 +15,7 @@ bool Finite(double v) { return std::isfinite(v); }
 }  // namespace
 
 DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant, DiscreteMpcSettings settings)
-    : settings_(std::move(settings)) {
+    : settings_(std::move(settings)), plant_(plant) {
   auto& s = settings_;
   UAVMPC_DEMAND(std::isfinite(s.sample_period) && s.sample_period > 0, "the sample period must be > 0");
   zoh_ = models::DiscretizeZoh(plant, s.sample_period);
@@ -165,8 +165,35 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
 
 DiscreteMpcController::~DiscreteMpcController() = default;
 
+int DiscreteMpcController::PrepareReconfiguration(const Vector& input_gains) {
+  UAVMPC_DEMAND(input_gains.size() == design_.model.nu, "one effectiveness per input is needed");
+  UAVMPC_DEMAND((input_gains.array() >= 0).all() && (input_gains.array() <= 1).all(),
+                "an input effectiveness must lie in [0, 1]");
+  Matrix B = plant_.B(), D = plant_.D();
+  for (Index c = 0; c < input_gains.size(); ++c) {
+    B.col(c) *= input_gains(c);
+    D.col(c) *= input_gains(c);
+  }
+  variants_.push_back(
+      std::make_unique<DiscreteMpcController>(models::ContinuousLti(plant_.A(), B, plant_.C(), D), settings_));
+  return static_cast<int>(variants_.size()) - 1;
+}
+
+void DiscreteMpcController::Reconfigure(int index) {
+  UAVMPC_DEMAND(index >= 0 && index < static_cast<int>(variants_.size()), "no such reconfiguration");
+  DiscreteMpcController& next = *variants_[static_cast<std::size_t>(index)];
+  const DiscreteMpcController& now = *active_;
+  next.xm_ = now.xm_;
+  next.xm_prev_ = now.xm_prev_;
+  next.u_prev_ = now.u_prev_;
+  next.u_ = now.u_;
+  next.first_ = now.first_;
+  active_ = &next;
+}
+
 const Vector& DiscreteMpcController::Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>& r,
-                                          const Eigen::Ref<const Vector>&) {
+                                          const Eigen::Ref<const Vector>& measured_disturbance) {
+  if (active_ != this) return active_->Step(y, r, measured_disturbance);
   const auto& d = design_;
   const int nm = d.model.nm, ny = d.model.ny, Np = d.Np;
   if (first_) {  // x_m(−1) = Φ⁻¹ (x_m(0) − Γ u(−1))

@@ -18,6 +18,11 @@
 /// and u limits) are the shared constrained step (constrained_step.hpp).
 /// x_m(−1) = Φ⁻¹(x_m(0) − Γ u(−1)): the state one sample earlier under the initial input, so that
 /// Δx_m(0) is the plant's own motion (0 at an equilibrium).
+/// Reconfiguration after an actuator fault (sim/fault.hpp): PrepareReconfiguration(g) designs, once,
+/// the same controller on the model with B_c, D_c scaled by g_c (a lost surface, g_c = 0, leaves the
+/// prediction: its moves change no predicted output and cost R, so the QP holds it; a constant
+/// position it is jammed at is an unmeasured input disturbance, which the embedded integrator
+/// rejects); Reconfigure hands x_m(k−1), u(k−1) over to that variant, which runs every later Step.
 /// Sizes: nm plant states, nu inputs, ny outputs, nz decision variables (+1 slack).
 #include <memory>
 #include <vector>
@@ -55,9 +60,11 @@ class DiscreteMpcController final : public Controller {
   int preview_length() const override { return settings_.preview ? design_.Np : 0; }
   const Vector& Step(const Eigen::Ref<const Vector>& measurement, const Eigen::Ref<const Matrix>& reference_preview,
                      const Eigen::Ref<const Vector>& measured_disturbance) override;
-  const StepInfo& last_step() const override { return info_; }
+  const StepInfo& last_step() const override { return active_->info_; }
   bool wants_plant_state() const override { return true; }
-  void ObservePlantState(const Eigen::Ref<const Vector>& model_state) override { xm_ = model_state; }
+  void ObservePlantState(const Eigen::Ref<const Vector>& model_state) override { active_->xm_ = model_state; }
+  int PrepareReconfiguration(const Vector& input_gains) override;
+  void Reconfigure(int index) override;
   /// Unconstrained law for the nominal loop (y = C_m x_m), ξ = [x_m(k−1); u(k−1)] (nm + nu), input
   /// the plant state x_m(k):
   ///   Δu = K_r0 r − K_dx (x_m − x_m(k−1)) − K_y C_m x_m,  u = u(k−1) + Δu,  ξ⁺ = [x_m; u].
@@ -75,6 +82,9 @@ class DiscreteMpcController final : public Controller {
  private:
   void SolveConstrained();
   DiscreteMpcSettings settings_;
+  models::ContinuousLti plant_;  ///< the design model (for the reconfigured variants)
+  std::vector<std::unique_ptr<DiscreteMpcController>> variants_;
+  DiscreteMpcController* active_ = this;  ///< the design that runs Step (this, or a variant)
   models::DiscreteLti zoh_;
   mpc::Design design_;
   Matrix Phi_inv_;    // Φ⁻¹ for x_m(−1)

@@ -9,7 +9,11 @@
 namespace uavmpc::sim::detail {
 
 ActuatorBank::ActuatorBank(std::vector<ActuatorModel> models, Index num_control_inputs)
-    : models_(std::move(models)), index_(static_cast<std::size_t>(num_control_inputs), -1) {
+    : models_(std::move(models)),
+      index_(static_cast<std::size_t>(num_control_inputs), -1),
+      gain_(static_cast<std::size_t>(num_control_inputs), 1.0),
+      offset_(static_cast<std::size_t>(num_control_inputs), 0.0) {
+  faulted_.reserve(static_cast<std::size_t>(num_control_inputs));
   for (Index c = 0; c < static_cast<Index>(models_.size()); ++c) {
     if (!models_[static_cast<std::size_t>(c)].has_state()) continue;
     index_[static_cast<std::size_t>(c)] = static_cast<int>(channel_.size());
@@ -37,16 +41,25 @@ void ActuatorBank::Initialize(const Vector& u_before, Eigen::Ref<Vector> a) cons
 
 void ActuatorBank::Applied(const Vector& w, const Eigen::Ref<const Vector>& a, Vector& out) const {
   out = w;
-  if (models_.empty()) return;
-  for (Index c = 0; c < static_cast<Index>(index_.size()); ++c) {
-    const int i = index_[static_cast<std::size_t>(c)];
-    out(c) = Clip(c, i >= 0 ? a(i) : w(c));  // (a state stays within the limits up to rounding)
-  }
+  if (!models_.empty())
+    for (Index c = 0; c < static_cast<Index>(index_.size()); ++c) {
+      const int i = index_[static_cast<std::size_t>(c)];
+      out(c) = Clip(c, i >= 0 ? a(i) : w(c));  // (a state stays within the limits up to rounding)
+    }
+  ApplyFaults(out);
 }
 
 void ActuatorBank::Substitute(const double* a, Vector& w) const {
   for (Index i = 0; i < num_states(); ++i) w(channel(i)) = a[i];
   for (Index c : clipped_) w(c) = Clip(c, w(c));
+  ApplyFaults(w);
+}
+
+void ActuatorBank::SetFault(Index c, double gain, double offset) {
+  const auto k = static_cast<std::size_t>(c);
+  if (std::find(faulted_.begin(), faulted_.end(), c) == faulted_.end()) faulted_.push_back(c);
+  gain_[k] = gain;
+  offset_[k] = offset;
 }
 
 double ActuatorBank::SetModes(double t0, const Vector& w, Eigen::Ref<Vector> a) {

@@ -45,6 +45,12 @@ class ActuatorBank {
   /// ∂ȧ_i/∂a_i in the current mode: −1/τ_i (kLag) or 0.
   double RateJacobian(Index i) const;
 
+  /// An actuator fault on control channel c from now on (sim/fault.hpp): the input the plant sees
+  /// becomes gain·a_c + offset, a_c the clipped command or the actuator state (Applied, Substitute).
+  void SetFault(Index c, double gain, double offset);
+  double fault_gain(Index c) const { return gain_[static_cast<std::size_t>(c)]; }      ///< g_c (1: healthy)
+  double fault_offset(Index c) const { return offset_[static_cast<std::size_t>(c)]; }  ///< o_c (0: healthy)
+
  private:
   enum class Mode { kHold, kSlope, kLag };
   std::vector<ActuatorModel> models_;  ///< per control channel, or empty
@@ -53,6 +59,11 @@ class ActuatorBank {
   std::vector<Index> clipped_;         ///< control channels with position limits and no state
   std::vector<Mode> mode_;
   std::vector<double> slope_, target_, switch_time_;
+  std::vector<double> gain_, offset_;  ///< per control channel: the fault map (1, 0 when healthy)
+  std::vector<Index> faulted_;         ///< control channels with a fault
+  void ApplyFaults(Vector& w) const {
+    for (Index c : faulted_) w(c) = gain_[static_cast<std::size_t>(c)] * w(c) + offset_[static_cast<std::size_t>(c)];
+  }
 };
 
 }  // namespace uavmpc::sim::detail

@@ -8,10 +8,11 @@
 /// state replaced by it, and every position-limited one without a state clipped. Jacobian (n = nx + na), when the plant
 /// gives ∂f/∂x and ∂f/∂w:
 ///
-///   [ ∂f/∂x   ∂f/∂w_{c(1)} … ∂f/∂w_{c(na)} ]
+///   [ ∂f/∂x   g_{c(1)}∂f/∂w_{c(1)} … g_{c(na)}∂f/∂w_{c(na)} ]
 ///   [   0     diag(∂ȧ_i/∂a_i)              ]
 ///
-/// c(i): the control channel of actuator state i; otherwise CVODE's difference quotients.
+/// c(i): the control channel of actuator state i, g_c its fault gain (1 when healthy, sim/fault.hpp);
+/// otherwise CVODE's difference quotients.
 #include "actuator_bank.hpp"
 #include "ode/cvode_integrator.hpp"
 #include "sim/plant.hpp"
@@ -48,7 +49,8 @@ class PlantOde final : public ode::OdeSystem {
     dfdw_.setZero();
     plant_.Jacobian(t, x, weff_, J.topLeftCorner(nx_, nx_), dfdw_);
     for (Index i = 0; i < actuators_.num_states(); ++i) {
-      J.block(0, nx_ + i, nx_, 1) = dfdw_.col(actuators_.channel(i));
+      // A faulty channel's applied input is g_c·a_i + o_c (sim/fault.hpp).
+      J.block(0, nx_ + i, nx_, 1) = actuators_.fault_gain(actuators_.channel(i)) * dfdw_.col(actuators_.channel(i));
       J(nx_ + i, nx_ + i) = actuators_.RateJacobian(i);
     }
   }
