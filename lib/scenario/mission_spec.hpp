@@ -1,6 +1,6 @@
 #pragma once
 /// Scenario blocks of realistic missions (issue 5; docs/scenario-reference.md): `seed`,
-/// `actuators:` (per input), `sensors:` (per output) and `turbulence:`.
+/// `actuators:` (per input), `sensors:` (per output), `turbulence:` and `faults:` (per input or output).
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -42,11 +42,25 @@ struct TurbulenceSpec {
   std::map<std::string, GustCoupling> coupling;  ///< by gust name u, v, w, p, r
 };
 
+/// `faults.<signal>`: a fault of an actuator (keyed by input) or a sensor (keyed by output) from
+/// `time` on (issue 13, item 4; sim/fault.hpp, docs/robustness.md "Faults").
+struct FaultSpec {
+  std::string type;              ///< input: stuck, hold, float, effectiveness; output: dropout, freeze, bias
+  double time = 0.0;             ///< t_f [s] ≥ 0
+  double position = 0.0;         ///< stuck: the jammed position [input unit]
+  double factor = 0.0;           ///< effectiveness: k ∈ [0, 1]
+  double bias = 0.0;             ///< bias: the jump [output unit]
+  double reading = 0.0;          ///< dropout: what the lost sensor reads [output unit]
+  bool detected = false;         ///< the controller is told and reconfigures
+  double detection_delay = 0.0;  ///< [s] ≥ 0, from t_f to the reconfiguration
+};
+
 struct MissionSpec {
   std::uint64_t seed = 1;
   std::map<std::string, ActuatorSpec> actuators;  ///< by input name (only those given)
   std::map<std::string, SensorSpec> sensors;      ///< by output name (only those given)
   std::optional<TurbulenceSpec> turbulence;
+  std::map<std::string, FaultSpec> faults;  ///< by input or output name (only those given)
 };
 
 }  // namespace uavmpc::scenario

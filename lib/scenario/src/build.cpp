@@ -175,6 +175,7 @@ RunSetup BuildRun(const Scenario& s) {
     }
     for (const auto& x : s.plant.states) r.settings.estimated_states.push_back(x.name);
   }
+  detail::ApplyFaults(s, r);  // after the controller and the estimator it reconfigures: build_faults.cpp
   return r;
 }
 

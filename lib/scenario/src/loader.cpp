@@ -384,7 +384,8 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node root(yaml, "", &ctx, YAML::Mark());
   if (!root.is_map()) root.FailGot("the scenario must be a map of keys");
   root.CheckKeys({"name", "description", "plant", "disturbances", "references", "simulation", "controller", "output",
-                  "analysis", "seed", "actuators", "sensors", "turbulence", "estimator", "mission", "guidance"});
+                  "analysis", "seed", "actuators", "sensors", "turbulence", "faults", "estimator", "mission",
+                  "guidance"});
   Scenario s;
   s.source = ctx.file;
   s.name = root.String("name", "");

@@ -76,13 +76,16 @@ std::string ScenarioRelativePath(const Node& n, const std::string& path);
 void ReadSignalTable(const Node& at, const std::string& path, const std::string& column, std::vector<double>& times,
                      std::vector<double>& values);
 
-/// The top-level `seed`, `actuators:`, `sensors:` and `turbulence:` blocks into s.mission.
+/// The top-level `seed`, `actuators:`, `sensors:`, `turbulence:` and `faults:` blocks into s.mission.
 void ParseMission(const Node& root, Scenario& s);
 
 /// BuildPlant hook: the actuator models and the computation delays (build_mission.cpp).
 void ApplyActuators(const Scenario& s, sim::PlantModel& plant);
 /// BuildRun hook: sensors, seed and the extra trace columns.
 void ApplyMission(const Scenario& s, RunSetup& run);
+/// BuildRun hook, after the controller and the estimator: the `faults:` block (build_faults.cpp).
+/// Throws ScenarioError located at faults.<signal> if a reconfigured design fails.
+void ApplyFaults(const Scenario& s, RunSetup& run);
 
 /// --print-config of the mission blocks (keys of the root map), every default filled in.
 void EmitMission(YAML::Emitter& e, const Scenario& s);

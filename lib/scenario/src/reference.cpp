@@ -67,6 +67,12 @@ const std::vector<Block>& Blocks() {
            TurbulenceSpec t;
            schema::Serialize(a, t, none);
          }},
+        {"faults",
+         [](Archive& a) {
+           static const Scenario none;
+           FaultSpec f;
+           schema::Serialize(a, f, "", none);
+         }},
         {"output",
          [](Archive& a) {
            OutputSpec o;

@@ -29,6 +29,8 @@ void Serialize(Archive& a, MissionSpec& m, const Scenario& s);
 /// actuators.<input>: input names the entry (its initial input is checked against the limits).
 void Serialize(Archive& a, ActuatorSpec& act, const std::string& input, const Scenario& s);
 void Serialize(Archive& a, SensorSpec& sn);  ///< sensors.<output>
+/// faults.<signal>: the keys of an actuator fault (signal an input) or a sensor fault (an output).
+void Serialize(Archive& a, FaultSpec& f, const std::string& signal, const Scenario& s);
 void Serialize(Archive& a, TurbulenceSpec& t, const Scenario& s);
 
 }  // namespace uavmpc::scenario::schema

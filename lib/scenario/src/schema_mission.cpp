@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <string_view>
+#include <variant>
 
 #include "core/constants.hpp"
 #include "loader_detail.hpp"
@@ -14,6 +16,24 @@
 namespace uavmpc::scenario {
 namespace schema {
 namespace {
+
+/// What a fault the controller is told of needs (sim/fault.hpp): an mpc controller for an actuator,
+/// an estimator for a sensor.
+void CheckDetection(const Node& entry, const FaultSpec& f, const std::string& name, const Scenario& s) {
+  if (!f.detected) return;
+  const auto ins = detail::Names(s.plant.inputs);
+  const bool input = std::find(ins.begin(), ins.end(), name) != ins.end();
+  const std::string type(std::visit([](const auto& c) { return std::string_view(c.kType); }, s.controller));
+  if (input && type != "mpc")
+    entry["detected"].Fail(fmt::format(
+        "a detected actuator fault reconfigures the controller, which type mpc does and type {} cannot (set "
+        "detected: false to fly the fault unannounced)",
+        type));
+  if (!input && !s.estimator.enabled)
+    entry["detected"].Fail(
+        "a detected sensor fault runs the estimator on the remaining sensors: the scenario needs an `estimator:` "
+        "block");
+}
 
 /// A finite number >= 0 ("must be >= 0 <unit>").
 Double NonNegative(const char* name, double* field, const std::string& unit) {
@@ -60,6 +80,65 @@ void Serialize(Archive& a, SensorSpec& sn) {
   a.Visit(Double("bias", &sn.bias).Doc("constant bias [output unit]"));
   a.Visit(NonNegative("quantization", &sn.quantization, "(output unit; 0: none)")
               .Doc("resolution q > 0: y_m = q·round(·/q) [output unit]; 0: none"));
+}
+
+void Serialize(Archive& a, FaultSpec& f, const std::string& signal, const Scenario& s) {
+  const auto ins = detail::Names(s.plant.inputs), outs = detail::Names(s.plant.outputs);
+  const bool input = std::find(ins.begin(), ins.end(), signal) != ins.end();
+  const bool output = !input && std::find(outs.begin(), outs.end(), signal) != outs.end();
+  std::vector<std::string> types;  // what this signal can suffer (both kinds for the reference table)
+  if (!output) types.insert(types.end(), {"stuck", "hold", "float", "effectiveness"});
+  if (!input) types.insert(types.end(), {"dropout", "freeze", "bias"});
+  a.Visit(String("type", &f.type)
+              .Required()
+              .ParseFirst()
+              .Check([types, input, output](const Node& t, const std::string& v) {
+                if (std::find(types.begin(), types.end(), v) != types.end()) return;
+                t.Fail(fmt::format("unknown {}fault '{}'{}",
+                                   input    ? "actuator "
+                                   : output ? "sensor "
+                                            : "",
+                                   v, Suggest(v, types)));
+              })
+              .Doc("an input's: `stuck` (at `position`), `hold` (at its position when it fails), `float` (no "
+                   "control moment), `effectiveness` (scaled by `factor`); an output's: `dropout` (reads "
+                   "`reading`), `freeze` (keeps its last reading), `bias` (jumps by `bias`)"));
+  a.Visit(Double("time", &f.time).Required().AtLeast(0.0, "must be >= 0 s").Doc("t_f [s] ≥ 0: when it strikes"));
+  // A value key belongs to one type: required there, refused with another.
+  auto only = [&f](const char* type, bool required) {
+    return [&f, type, required](const Node& n) {
+      if (f.type.empty()) return;  // the type's own error comes first
+      if (n.defined() && f.type != type)
+        n.Fail(fmt::format("is only used with type {} (this fault is {})", type, f.type));
+      if (required && !n.defined() && f.type == type) n.Fail(fmt::format("is required with type {}", type));
+    };
+  };
+  a.Visit(Double("position", &f.position)
+              .Before(only("stuck", true))
+              .EmitIf(f.type == "stuck")
+              .Doc("stuck: the jammed position [input unit]")
+              .DefaultText("required with stuck"));
+  a.Visit(Double("factor", &f.factor)
+              .Before(only("effectiveness", true))
+              .Check([](const double& v) { return v >= 0.0 && v <= 1.0; }, "must lie in [0, 1]")
+              .EmitIf(f.type == "effectiveness")
+              .Doc("effectiveness: k ∈ [0, 1], the applied input is k times the servo's (0: lost)")
+              .DefaultText("required with effectiveness"));
+  a.Visit(Double("bias", &f.bias)
+              .Before(only("bias", true))
+              .EmitIf(f.type == "bias")
+              .Doc("bias: the jump of the reading [output unit]")
+              .DefaultText("required with bias"));
+  a.Visit(Double("reading", &f.reading)
+              .Before(only("dropout", false))
+              .EmitIf(f.type == "dropout")
+              .Doc("dropout: what the lost sensor reads [output unit]"));
+  a.Visit(Bool("detected", &f.detected)
+              .Doc("the controller is told: an actuator's reconfigures the MPC (type mpc), a sensor's runs the "
+                   "estimator on the remaining sensors and feeds the controller its estimate of the output"));
+  a.Visit(NonNegative("detection_delay", &f.detection_delay, "s")
+              .Doc("[s] ≥ 0 from t_f to the reconfiguration (at the first sample at or after t_f + delay); "
+                   "ignored when not detected, so that a sweep can switch `detected` alone"));
 }
 
 namespace {
@@ -191,6 +270,33 @@ void Serialize(Archive& a, MissionSpec& m, const Scenario& s) {
               .Doc("Dryden / von Kármán turbulence field")
               .DefaultText("none"));
   if (a.parsing() && turbulence) m.turbulence = t;
+  std::vector<std::string> signals = detail::Names(s.plant.inputs);
+  for (const auto& o : detail::Names(s.plant.outputs)) signals.push_back(o);
+  const Node root = a.node();
+  a.Visit(
+      NamedMaps<FaultSpec>("faults", &m.faults, signals,
+                           [&s](Archive& b, FaultSpec& f, const std::string& name) { Serialize(b, f, name, s); })
+          .Unknown("unknown input or output")
+          .NotMap("must be a map input or output name -> fault")
+          .EntryNotMap("must be a map of settings")
+          .OmitEmpty()
+          .Check([&s](const Node& entry, FaultSpec& f, const std::string& name) { CheckDetection(entry, f, name, s); })
+          .DocEntries({{"<input>", s.plant.inputs.empty() ? "u" : s.plant.inputs.front().name},
+                       {"<output>", s.plant.outputs.empty() ? "y" : s.plant.outputs.front().name}})
+          .Doc("map input or output name → a fault from a time t_f (actuator: stuck, hold, float, "
+               "effectiveness; sensor: dropout, freeze, bias), told to the controller or not")
+          .DefaultText("none"));
+  if (!a.parsing() || !s.estimator.enabled) return;
+  // The estimator must keep a sensor after every detected sensor fault.
+  std::size_t left = s.estimator.measured.size();
+  for (const auto& [name, f] : m.faults) {
+    const auto& measured = s.estimator.measured;
+    if (!f.detected || std::find(measured.begin(), measured.end(), name) == measured.end()) continue;
+    if (--left == 0)
+      root["faults"][name]["detected"].Fail(
+          "the estimator would have no sensor left after this detected fault (estimator.measured lists only "
+          "failed outputs)");
+  }
 }
 
 }  // namespace schema

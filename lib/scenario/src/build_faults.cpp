@@ -1,0 +1,157 @@
+// From the scenario's `faults:` block to the simulator's fault plan (sim/fault.hpp): the faults,
+// the reconfigured controller variants and estimators of every detection (designed here, once),
+// and the trace's fault_<signal> columns.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "loader_detail.hpp"
+#include "scenario/loader.hpp"
+
+namespace uavmpc::scenario::detail {
+namespace {
+
+Index IndexOf(const std::vector<std::string>& names, const std::string& name) {
+  return static_cast<Index>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+sim::ActuatorFaultKind ActuatorKind(const std::string& type) {
+  if (type == "stuck") return sim::ActuatorFaultKind::kStuck;
+  if (type == "hold") return sim::ActuatorFaultKind::kHold;
+  if (type == "float") return sim::ActuatorFaultKind::kFloat;
+  return sim::ActuatorFaultKind::kEffectiveness;
+}
+
+sim::SensorFaultKind SensorKind(const std::string& type) {
+  if (type == "dropout") return sim::SensorFaultKind::kDropout;
+  if (type == "freeze") return sim::SensorFaultKind::kFreeze;
+  return sim::SensorFaultKind::kBias;
+}
+
+/// The trace's fault_<signal> columns: 0 before t_f, 1 from the first sample at or after t_f, 2 from
+/// its detection (the simulator's rule: the first sample at or after t_f + delay).
+class FaultMonitor final : public sim::SampleHook {
+ public:
+  struct Entry {
+    std::string column;
+    double time, detection;  ///< t_f; t_f + delay (+inf: not detected)
+  };
+  explicit FaultMonitor(std::vector<Entry> entries) : entries_(std::move(entries)) {}
+  std::vector<std::string> columns() const override {
+    std::vector<std::string> c;
+    for (const auto& e : entries_) c.push_back(e.column);
+    return c;
+  }
+  void OnSample(Index, double t, const Eigen::Ref<const Vector>&, Eigen::Ref<Matrix>, Eigen::Ref<Vector> out) override {
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+      const auto& e = entries_[i];
+      out(static_cast<Index>(i)) = Reached(t, e.detection) ? 2.0 : Reached(t, e.time) ? 1.0 : 0.0;
+    }
+  }
+
+ private:
+  static bool Reached(double t, double at) {
+    return std::isfinite(at) && !(t < at - 1e-12 * std::max(1.0, std::abs(at)));
+  }
+  std::vector<Entry> entries_;
+};
+
+/// The top-level estimator without the outputs in `lost` (their rows of V and their disturbance
+/// states dropped); the initial estimate and covariance are left to the hand-over (TakeOver).
+std::shared_ptr<estimation::KalmanFilter> EstimatorWithout(const Scenario& s, const std::vector<std::string>& lost) {
+  Scenario reduced = s;
+  auto& e = reduced.estimator;
+  std::vector<Index> keep;
+  std::vector<std::string> measured;
+  for (std::size_t i = 0; i < s.estimator.measured.size(); ++i)
+    if (std::find(lost.begin(), lost.end(), s.estimator.measured[i]) == lost.end()) {
+      keep.push_back(static_cast<Index>(i));
+      measured.push_back(s.estimator.measured[i]);
+    }
+  if (measured.empty()) throw InvalidArgument("the estimator would have no sensor left");
+  e.measured = measured;
+  e.measurement_noise = s.estimator.measurement_noise(keep, keep);
+  e.initial_estimate = Vector();
+  e.initial_covariance = Matrix();
+  return BuildEstimator(reduced);
+}
+
+}  // namespace
+
+void ApplyFaults(const Scenario& s, RunSetup& r) {
+  if (s.mission.faults.empty()) return;
+  auto& plan = r.settings.faults;
+  const auto ins = Names(s.plant.inputs), outs = Names(s.plant.outputs);
+  const Index nu = static_cast<Index>(ins.size());
+  struct Detected {
+    double time;
+    std::string name;
+    bool input;
+    Index index;
+    double effectiveness;
+  };
+  std::vector<Detected> detected;
+  std::vector<FaultMonitor::Entry> columns;
+  for (const auto& [name, f] : s.mission.faults) {
+    const bool input = IndexOf(ins, name) < nu;
+    const Index index = input ? IndexOf(ins, name) : IndexOf(outs, name);
+    double effectiveness = 0.0;
+    if (input) {
+      sim::ActuatorFault a{index, ActuatorKind(f.type), f.time,
+                           f.type == "stuck"           ? f.position
+                           : f.type == "effectiveness" ? f.factor
+                                                       : 0.0};
+      effectiveness = a.effectiveness();
+      plan.actuators.push_back(a);
+    } else {
+      plan.sensors.push_back({index, SensorKind(f.type), f.time,
+                              f.type == "dropout" ? f.reading
+                              : f.type == "bias"  ? f.bias
+                                                  : 0.0});
+    }
+    const double detection = f.detected ? f.time + f.detection_delay : std::numeric_limits<double>::infinity();
+    if (f.detected) detected.push_back({detection, name, input, index, effectiveness});
+    columns.push_back({"fault_" + name, f.time, detection});
+  }
+  std::stable_sort(detected.begin(), detected.end(),
+                   [](const Detected& a, const Detected& b) { return a.time < b.time; });
+  Vector gains = Vector::Ones(nu);
+  std::vector<std::string> lost;
+  bool reconstructs = false;
+  for (const auto& d : detected) {
+    sim::FaultDetection out;
+    out.time = d.time;
+    try {
+      if (d.input) {  // the MPC's variant for every actuator fault detected so far
+        gains(d.index) = d.effectiveness;
+        out.controller_variant = r.controller->PrepareReconfiguration(gains);
+        if (out.controller_variant < 0) throw InvalidArgument("the controller cannot reconfigure");
+        if (r.settings.estimator) out.known_inputs.push_back(d.index);
+      } else {  // the estimator on the sensors left, and the output reconstructed from it
+        const auto& measured = s.estimator.measured;
+        if (std::find(measured.begin(), measured.end(), d.name) != measured.end()) {
+          lost.push_back(d.name);
+          out.estimator = EstimatorWithout(s, lost);
+        }
+        out.reconstructed_outputs.push_back(d.index);
+        reconstructs = true;
+      }
+    } catch (const std::exception& e) {
+      throw ScenarioError(s.source, "faults." + d.name, std::string("the reconfiguration failed: ") + e.what());
+    }
+    plan.detections.push_back(std::move(out));
+  }
+  if (!plan.actuators.empty()) r.names.applied_inputs = true;  // ua_<u>: the surface as it is
+  if (!plan.sensors.empty()) r.names.measured_outputs = true;  // ym_<y>: the faulty reading
+  if (reconstructs) {
+    const auto model = ToLti(DesignModel(s)).model;
+    plan.output_C = model.C();
+    plan.output_D = model.D().leftCols(nu);
+  }
+  r.settings.hooks.push_back(std::make_shared<FaultMonitor>(std::move(columns)));
+}
+
+}  // namespace uavmpc::scenario::detail
