@@ -156,7 +156,9 @@ sleep 0.3; kill -9 $victim 2>/dev/null; wait $victim 2>/dev/null
 if [ -e "$tmp/k.csv" ]; then cmp -s "$tmp/k.csv" "$tmp/ref60.csv" && ok || bad "kill -9: a truncated trace under its final name"; else ok; fi
 [ -e "$tmp/k.json" ] && [ ! -e "$tmp/k.csv" ] && bad "kill -9: the summary without the trace" || ok
 # kill -9 of a sweep, then --resume: the same summary as the sweep that was never interrupted.
-sgrid=(--grid seed=1:1:6 --set simulation.duration=10 --set simulation.integrator.method=bdf)
+# Each point about 0.6 s (release build, 2 cores): the kill at 1.2 s and the --timeout of 1 s cut the
+# six-point sweep early on any machine this runs on (10 s points finished inside the limit).
+sgrid=(--grid seed=1:1:6 --set simulation.duration=60 --set simulation.integrator.method=bdf)
 check sweep-whole 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/whole"
 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/cut" >/dev/null 2>&1 &
 victim=$!
