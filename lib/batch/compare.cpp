@@ -44,8 +44,11 @@ std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> Section
 
 /// The sections that make the task. The controller is what is compared, and so is `guidance:`
 /// (the L1 outer loop is part of the cascade compared with, e.g., the path MPC, which has none).
+/// The sections that must agree; the controller, its outer loop and the faults (a failure-mode
+/// comparison: the nominal mission beside the degraded ones) may differ.
 bool Compared(const std::string& section) {
-  return section != "name" && section != "description" && section != "controller" && section != "guidance";
+  return section != "name" && section != "description" && section != "controller" && section != "guidance" &&
+         section != "faults";
 }
 
 /// The value on a line of emitted YAML: after "key: ", or the whole item for a "- " line.
@@ -191,7 +194,7 @@ CompareResult RunCompare(const CompareOptions& o) {
     throw scenario::ScenarioError(
         sources[i], d.substr(0, colon),
         fmt::format("differs from {} ({}); compare needs the same plant, disturbances, references, simulation and "
-                    "output options, only the controller may differ",
+                    "output options, only the controller (its guidance) and the faults may differ",
                     o.files[0], d.substr(colon + 2)));
   }
   CompareResult r;

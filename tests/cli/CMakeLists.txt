@@ -24,3 +24,4 @@ add_test(NAME "cli: flight-path missions (path MPC)" COMMAND bash ${CMAKE_CURREN
 # Reliability (issue 18): special files and inputs never overwritten, hostile inputs a clear error.
 add_test(NAME "cli: reliability (outputs, hostile inputs)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
 add_test(NAME "cli: Monte Carlo campaigns (seeds, uncertain parameters, statistics)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/montecarlo_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+add_test(NAME "cli: faults mid-run (compare, sweep, trace columns, --set)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
