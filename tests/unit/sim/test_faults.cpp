@@ -11,36 +11,13 @@
 #include "control/mpc/discrete_mpc_controller.hpp"
 #include "estimation/kalman_filter.hpp"
 #include "models/discretize.hpp"
+#include "playback_controller.hpp"
 #include "sim/simulator.hpp"
 
 using namespace uavmpc;
 
 namespace fault_test {
-/// Open loop: u_k = f(k) for every input; records what it receives.
-class Player final : public control::Controller {
- public:
-  Player(double dt, Index nu, Index ny, std::function<double(int)> f) : dt_(dt), ny_(ny), f_(std::move(f)), u_(nu) {}
-  double sample_period() const override { return dt_; }
-  Index num_inputs() const override { return u_.size(); }
-  Index num_outputs() const override { return ny_; }
-  int preview_length() const override { return 0; }
-  const Vector& Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>&,
-                     const Eigen::Ref<const Vector>&) override {
-    received.push_back(y);
-    u_.setConstant(f_(k_++));
-    return u_;
-  }
-  const control::StepInfo& last_step() const override { return info_; }
-  std::vector<Vector> received;
-
- private:
-  double dt_;
-  Index ny_;
-  std::function<double(int)> f_;
-  Vector u_;
-  int k_ = 0;
-  control::StepInfo info_;
-};
+using test_support::Playback;
 
 sim::SimulationSettings Run(double T, double dt) {
   sim::SimulationSettings s;
@@ -74,7 +51,7 @@ TEST_CASE("Actuator faults between samples: the exact piecewise solution, with C
   for (const auto& c : cases)
     for (auto method : {ode::Method::kBdf, ode::Method::kZoh}) {
       sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
-      Player ctrl(dt, 1, 1, u_of);
+      Playback ctrl(dt, 1, 1, [&u_of](int k, int) { return u_of(k); });
       auto settings = Run(1.0, dt);
       settings.integrator.method = method;
       settings.faults.actuators.push_back({0, c.kind, tf, c.value});
@@ -111,7 +88,7 @@ TEST_CASE("A loss of effectiveness behind a servo lag: CVODE with the Jacobian's
   servo.time_constant = tau;
   plant.actuators = {servo};
   auto u_of = [](int k) { return std::cos(0.4 * k); };
-  Player ctrl(dt, 1, 1, u_of);
+  Playback ctrl(dt, 1, 1, [&u_of](int k, int) { return u_of(k); });
   auto settings = Run(1.5, dt);
   settings.faults.actuators.push_back({0, sim::ActuatorFaultKind::kEffectiveness, tf, kf});
   const auto result = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, settings);
@@ -147,7 +124,7 @@ TEST_CASE("Sensor faults: dropout, freeze and bias on what the controller receiv
   const models::ContinuousLti m(Matrix::Constant(1, 1, -1.0), Matrix::Constant(1, 1, 1.0),
                                 (Matrix(3, 1) << 1, 2, 3).finished(), Matrix::Zero(3, 1));
   sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
-  Player ctrl(0.1, 1, 3, [](int) { return 1.0; });
+  Playback ctrl(0.1, 1, 3, [](int, int) { return 1.0; });
   auto settings = Run(1.0, 0.1);
   settings.faults.sensors = {{0, sim::SensorFaultKind::kDropout, 0.25, 0.7},
                              {1, sim::SensorFaultKind::kFreeze, 0.25, 0.0},
@@ -160,7 +137,7 @@ TEST_CASE("Sensor faults: dropout, freeze and bias on what the controller receiv
   const double frozen = Column(tr, 2, "y_b");
   for (Index k = 0; k < tr.num_rows(); ++k) {
     const bool on = k >= 3;
-    const Vector& seen = ctrl.received[static_cast<std::size_t>(k)];
+    const Vector& seen = ctrl.measured[static_cast<std::size_t>(k)];
     CHECK(seen(0) == (on ? 0.7 : Column(tr, k, "y_a")));
     CHECK(seen(1) == (on ? frozen : Column(tr, k, "y_b")));
     CHECK(seen(2) == Approx(Column(tr, k, "y_c") + (on ? 0.05 : 0.0)).margin(1e-15));
@@ -225,7 +202,7 @@ TEST_CASE("A detected sensor fault: the filter on the other sensors, the control
   const auto plant_model = Lateral();
   sim::PlantModel plant{plant_model, 2, -1, {}, Vector(), Vector(), {}};
   plant.initial_state = (Vector(4) << 0.5, 0.1, 0.05, 0.2).finished();
-  Player ctrl(dt, 2, 3, [](int k) { return 0.02 * std::sin(0.05 * k); });
+  Playback ctrl(dt, 2, 3, [](int k, int) { return 0.02 * std::sin(0.05 * k); });
   auto settings = Run(1.0, dt);
   settings.estimator = std::make_shared<estimation::KalmanFilter>(LateralFilter({0, 1, 2}, dt));
   settings.estimated_states = {"v", "p", "r", "phi"};
@@ -258,7 +235,7 @@ TEST_CASE("A detected sensor fault: the filter on the other sensors, the control
     for (int i = 0; i < 4; ++i)
       CHECK(Column(tr, k, "xhat_" + settings.estimated_states[static_cast<std::size_t>(i)]) ==
             Approx(xhat(i)).margin(1e-12));
-    const Vector& seen = ctrl.received[static_cast<std::size_t>(k)];
+    const Vector& seen = ctrl.measured[static_cast<std::size_t>(k)];
     CHECK(seen(0) == Approx(switched ? plant_model.C().row(0).dot(xhat) : y(0)).margin(1e-12));
     CHECK(seen(1) == y(1));
     u_prev << Column(tr, k, "u_delta_a"), Column(tr, k, "u_delta_r");
@@ -267,7 +244,7 @@ TEST_CASE("A detected sensor fault: the filter on the other sensors, the control
   // The filter on p and r keeps the bank angle; the one still fed the dead reading loses it.
   auto settings_undetected = settings;
   settings_undetected.faults.detections.clear();
-  Player again(dt, 2, 3, [](int k) { return 0.02 * std::sin(0.05 * k); });
+  Playback again(dt, 2, 3, [](int k, int) { return 0.02 * std::sin(0.05 * k); });
   const auto blind = sim::Simulate(plant, again, {signals::Signal(), signals::Signal(), signals::Signal()}, {}, {},
                                    names, settings_undetected);
   const Index last = tr.num_rows() - 1;

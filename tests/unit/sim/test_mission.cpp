@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "control/controller.hpp"
+#include "playback_controller.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
 #include "sim/simulator.hpp"
@@ -13,30 +14,7 @@ using namespace uavmpc;
 using Approx = Catch::Detail::Approx;
 
 namespace {
-class Playback final : public control::Controller {
- public:
-  Playback(double dt, Index ny, std::function<double(int)> f) : dt_(dt), ny_(ny), f_(std::move(f)), u_(1) {}
-  double sample_period() const override { return dt_; }
-  Index num_inputs() const override { return 1; }
-  Index num_outputs() const override { return ny_; }
-  int preview_length() const override { return 0; }
-  const Vector& Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>&,
-                     const Eigen::Ref<const Vector>&) override {
-    seen.push_back(y(0));
-    u_(0) = f_(k_++);
-    return u_;
-  }
-  const control::StepInfo& last_step() const override { return info_; }
-  std::vector<double> seen;
-
- private:
-  double dt_;
-  Index ny_;
-  std::function<double(int)> f_;
-  Vector u_;
-  int k_ = 0;
-  control::StepInfo info_;
-};
+using test_support::Playback;
 
 /// ẋ = −x + u, y = x.
 sim::PlantModel FirstOrder(sim::ActuatorModel act) {
@@ -49,7 +27,7 @@ sim::PlantModel FirstOrder(sim::ActuatorModel act) {
 sim::SimulationResult Run(const sim::PlantModel& plant, std::function<double(int)> f, double T, double dt, int dense,
                           std::vector<sim::SensorModel> sensors = {}, std::uint64_t seed = 1,
                           Playback* keep = nullptr) {
-  Playback local(dt, 1, f);
+  Playback local(dt, 1, 1, [f](int k, int) { return f(k); });
   Playback& ctrl = keep ? *keep : local;
   sim::SimulationSettings s;
   s.duration = T;
@@ -130,7 +108,7 @@ TEST_CASE("Sensor noise: same seed bit-identical, different seeds differ, mean a
   const auto plant = FirstOrder(ideal);
   const std::vector<sim::SensorModel> sensors{{0.3, 0.1, 0.0}};
   const double dt = 0.01, T = 400.0;  // N = 40001 independent samples
-  Playback seen(dt, 1, [](int) { return 0.0; });
+  Playback seen(dt, 1, 1, [](int, int) { return 0.0; });
   const auto a = Run(
       plant, [](int) { return 0.0; }, T, dt, 1, sensors, 42, &seen);
   const auto b = Run(
@@ -142,8 +120,8 @@ TEST_CASE("Sensor noise: same seed bit-identical, different seeds differ, mean a
   const Vector ym = a.trace.Column("ym_y");
   CHECK(a.trace.Column("y_y").cwiseAbs().maxCoeff() == 0.0);  // the true output is untouched
   // The controller saw the measurement.
-  REQUIRE(seen.seen.size() == static_cast<std::size_t>(ym.size()));
-  for (Index k = 0; k < ym.size(); ++k) CHECK(seen.seen[static_cast<std::size_t>(k)] == ym(k));
+  REQUIRE(seen.measured.size() == static_cast<std::size_t>(ym.size()));
+  for (Index k = 0; k < ym.size(); ++k) CHECK(seen.measured[static_cast<std::size_t>(k)](0) == ym(k));
   const double N = static_cast<double>(ym.size());
   const double mean = ym.mean();
   const double sd = std::sqrt((ym.array() - mean).square().sum() / (N - 1));

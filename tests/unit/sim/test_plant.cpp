@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "control/controller.hpp"
+#include "playback_controller.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
 #include "sim/lti_plant.hpp"
@@ -13,33 +14,7 @@
 using namespace uavmpc;
 
 namespace {
-/// Plays u_k = f(k); keeps every measurement and reference window it receives.
-class Playback final : public control::Controller {
- public:
-  Playback(double dt, int preview, std::function<double(int)> f) : dt_(dt), preview_(preview), f_(std::move(f)) {}
-  double sample_period() const override { return dt_; }
-  Index num_inputs() const override { return 1; }
-  Index num_outputs() const override { return 1; }
-  int preview_length() const override { return preview_; }
-  const Vector& Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>& r,
-                     const Eigen::Ref<const Vector>&) override {
-    measured.push_back(y(0));
-    windows.emplace_back(r);
-    u_(0) = f_(k_++);
-    return u_;
-  }
-  const control::StepInfo& last_step() const override { return info_; }
-  std::vector<double> measured;
-  std::vector<Matrix> windows;
-
- private:
-  double dt_;
-  int preview_;
-  std::function<double(int)> f_;
-  Vector u_ = Vector::Zero(1);
-  int k_ = 0;
-  control::StepInfo info_;
-};
+using test_support::Playback;
 
 /// ẋ = (u + d)(1 + x²), y = x + d/2: with u and d constant over [t0, t1],
 /// x(t1) = tan(atan x(t0) + (u + d)(t1 − t0)) (separation of variables).
@@ -90,7 +65,8 @@ sim::SimulationResult RunTan(bool jacobian, std::vector<sim::ActuatorModel> actu
   s.sample_period = 0.1;
   s.dense_subdivisions = dense;
   s.hooks = std::move(hooks);
-  Playback local(0.1, preview, U);
+  Playback local(
+      0.1, 1, 1, [](int k, int) { return U(k); }, preview);
   Playback& ctrl = keep ? *keep : local;
   sim::SignalNames names{{"y"}, {"u"}, {"d"}};
   names.applied_inputs = true;
@@ -171,7 +147,7 @@ TEST_CASE("Trace columns: the simulator's, then the plant's recorded names, then
                       Vector(),
                       Vector(),
                       {}};
-  Playback ctrl(0.1, 0, U);
+  Playback ctrl(0.1, 1, 1, [](int k, int) { return U(k); });
   sim::SimulationSettings s;
   s.duration = 1.0;
   s.sample_period = 0.1;
@@ -182,7 +158,8 @@ TEST_CASE("Trace columns: the simulator's, then the plant's recorded names, then
 TEST_CASE("A sample hook sees the true state, rewrites the reference the controller receives, is recorded",
           "[sim][plant]") {
   const auto hook = std::make_shared<RewriteReference>();
-  Playback ctrl(0.1, 2, U);
+  Playback ctrl(
+      0.1, 1, 1, [](int k, int) { return U(k); }, 2);
   const auto r = RunTan(true, {}, 1, {hook}, &ctrl, 2);
   const auto again = RunTan(true, {}, 1, {hook});  // Reset before every simulation
   CHECK(hook->resets == 2);
@@ -271,7 +248,7 @@ TEST_CASE("A position-limited actuator without a state clips the input the plant
                         Vector(),
                         Vector(),
                         {limit}};
-  Playback ctrl(0.1, 0, [](int) { return 5.0; });
+  Playback ctrl(0.1, 1, 1, [](int, int) { return 5.0; });
   sim::SimulationSettings s;
   s.duration = 2.0;
   s.sample_period = 0.1;

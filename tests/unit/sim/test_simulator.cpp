@@ -8,39 +8,14 @@
 #include "core/error.hpp"
 #include "models/discretize.hpp"
 #include "models/transfer_function.hpp"
+#include "playback_controller.hpp"
 #include "sim/simulator.hpp"
 
 using namespace uavmpc;
 using Approx = Catch::Detail::Approx;
 
 namespace {
-/// Open loop: plays a prescribed input sequence u_k = f(k).
-class Playback final : public control::Controller {
- public:
-  Playback(double dt, Index nu, Index ny, std::function<double(int, int)> f)
-      : dt_(dt), ny_(ny), f_(std::move(f)), u_(nu) {}
-  double sample_period() const override { return dt_; }
-  Index num_inputs() const override { return u_.size(); }
-  Index num_outputs() const override { return ny_; }
-  int preview_length() const override { return 0; }
-  const Vector& Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>&,
-                     const Eigen::Ref<const Vector>&) override {
-    measured.push_back(y);
-    for (Index i = 0; i < u_.size(); ++i) u_(i) = f_(k_, static_cast<int>(i));
-    ++k_;
-    return u_;
-  }
-  const control::StepInfo& last_step() const override { return info_; }
-  std::vector<Vector> measured;
-
- private:
-  double dt_;
-  Index ny_;
-  std::function<double(int, int)> f_;
-  Vector u_;
-  int k_ = 0;
-  control::StepInfo info_;
-};
+using test_support::Playback;
 
 /// The lateral roll model of eq. 49 plus a lightly damped Dutch-roll-like pair: 4 states, inputs
 /// [u; d], 2 outputs.
