@@ -29,6 +29,7 @@ void RegisterValidate(CLI::App& app, Context& ctx) {
                  sim::NumSamples(s.simulation.duration, s.simulation.sample_time), s.simulation.sample_time);
       for (const auto& line : scenario::ControllerDesignSummary(s.controller, *setup.controller))
         fmt::print("  {}\n", line);
+      for (const auto& line : scenario::FaultSummary(s)) fmt::print("  {}\n", line);
       return static_cast<int>(kOk);
     };
   });

@@ -62,6 +62,10 @@ struct RunSetup {
 /// Throws ScenarioError (located at the scenario file's controller) if the design fails.
 RunSetup BuildRun(const Scenario& s);
 
+/// One line per `faults:` entry for `uavmpc validate`, in the order of their detections: the fault,
+/// when it strikes, and what the loop does when it is told (src/build_faults.cpp).
+std::vector<std::string> FaultSummary(const Scenario& s);
+
 /// Lines describing the built controller's design for `uavmpc validate` (the row's DesignSummary;
 /// empty for most types).
 std::vector<std::string> ControllerDesignSummary(const ControllerSpec& spec, const control::Controller& controller);

@@ -50,5 +50,12 @@ check run-effective 0 "$uavmpc" run "$tmp/effective.yaml" -o "$tmp/e.csv"
 check run-dropout 0 "$uavmpc" run "$dropout" -o "$tmp/d.csv"
 cmp -s "$tmp/e.csv" "$tmp/d.csv" && ok || bad "print-config: the effective scenario flies another trace"
 
+# validate says what each fault does and what the detection reconfigures.
+check validate-stuck 0 "$uavmpc" validate "$stuck"
+contains validate-stuck "$tmp/out" "fault delta_a: hold from 3 s; detected at 3.1 s: the MPC switches to its variant designed with delta_a's effectiveness 0, the Kalman filter is fed the surface's position"
+check validate-dropout 0 "$uavmpc" validate "$dropout" --set faults.r.type=bias --set faults.r.bias=0.01 --set faults.r.time=5
+contains validate-dropout "$tmp/out" "fault phi: dropout (reads 0) from 3 s; detected at 3 s: the Kalman filter continues on r, p; the controller receives its estimate of phi"
+contains validate-dropout "$tmp/out" "fault r: bias +0.01 from 5 s; not detected (the loop flies it unannounced)"
+
 echo "faults: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -155,3 +155,45 @@ void ApplyFaults(const Scenario& s, RunSetup& r) {
 }
 
 }  // namespace uavmpc::scenario::detail
+
+namespace uavmpc::scenario {
+
+std::vector<std::string> FaultSummary(const Scenario& s) {
+  std::vector<std::string> lines;
+  const auto ins = detail::Names(s.plant.inputs);
+  std::vector<std::string> lost;  // the measured outputs lost so far, in detection order
+  std::vector<std::pair<double, std::string>> order;
+  for (const auto& [name, f] : s.mission.faults) order.push_back({f.time + f.detection_delay, name});
+  std::stable_sort(order.begin(), order.end());
+  for (const auto& [when, name] : order) {
+    const FaultSpec& f = s.mission.faults.at(name);
+    const bool input = std::find(ins.begin(), ins.end(), name) != ins.end();
+    std::string what = f.type;
+    if (f.type == "stuck") what += fmt::format(" at {}", f.position);
+    if (f.type == "effectiveness") what += fmt::format(" {}", f.factor);
+    if (f.type == "bias") what += fmt::format(" {:+}", f.bias);
+    if (f.type == "dropout") what += fmt::format(" (reads {})", f.reading);
+    std::string line = fmt::format("fault {}: {} from {} s; ", name, what, f.time);
+    if (!f.detected) {
+      lines.push_back(line + "not detected (the loop flies it unannounced)");
+      continue;
+    }
+    line += fmt::format("detected at {} s: ", when);
+    if (input) {
+      line += fmt::format("the MPC switches to its variant designed with {}'s effectiveness {}", name,
+                          f.type == "effectiveness" ? f.factor : 0.0);
+      if (s.estimator.enabled) line += ", the Kalman filter is fed the surface's position";
+    } else {
+      const auto& m = s.estimator.measured;
+      if (std::find(m.begin(), m.end(), name) != m.end()) lost.push_back(name);
+      std::string left;
+      for (const auto& o : m)
+        if (std::find(lost.begin(), lost.end(), o) == lost.end()) left += (left.empty() ? "" : ", ") + o;
+      line += fmt::format("the Kalman filter continues on {}; the controller receives its estimate of {}", left, name);
+    }
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+}  // namespace uavmpc::scenario
