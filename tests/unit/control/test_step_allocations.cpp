@@ -1,7 +1,8 @@
 // No heap allocation in any controller's Step() after the first sample, nor in any Kalman filter
 // Update(): the README's claim, proven for every configuration in configs/ (dmc, laguerre, mpc, lqr,
 // rhlq, pid) as written (constrained) and with its controller's constraints removed
-// (unconstrained), in the closed loop of sim::Simulate, with the counter of
+// (unconstrained), in the closed loop of sim::Simulate (after a detected fault too, in the MPC's
+// reconfigured variant), with the counter of
 // tests/support/allocation_counter.hpp (operator new and malloc: Eigen allocates with malloc).
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -37,6 +38,7 @@ class CountingController final : public control::Controller {
   bool wants_plant_state() const override { return inner_.wants_plant_state(); }
   void ObservePlantState(const Eigen::Ref<const Vector>& x) override { inner_.ObservePlantState(x); }
   const control::StepInfo& last_step() const override { return inner_.last_step(); }
+  void Reconfigure(int index) override { inner_.Reconfigure(index); }  // a detected fault (faults:)
 
   const Vector& Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>& r,
                      const Eigen::Ref<const Vector>& d) override {
@@ -124,8 +126,10 @@ TEST_CASE("control: no allocation in any Step() or Kalman Update() after the fir
     bool had_limits = false;
     for (bool strip : {false, true}) {
       if (strip && !had_limits) break;
-      // At most 3 s of each run: every configuration's reference steps (and its limits act) by then.
-      std::vector<std::string> overrides = {"simulation.duration=3"};
+      // At most 3 s of each run: every configuration's reference steps (and its limits act) by then;
+      // 4.5 s with faults, so that the MPC's reconfigured variant (detected at 3.1 s) runs too.
+      const bool faults = !scenario::LoadScenarioFile(path).mission.faults.empty();
+      std::vector<std::string> overrides = {faults ? "simulation.duration=4.5" : "simulation.duration=3"};
       if (strip) overrides.push_back("controller.constraints={}");
       const auto s = scenario::LoadScenarioFile(path, overrides);
       auto setup = scenario::BuildRun(s);
@@ -133,8 +137,16 @@ TEST_CASE("control: no allocation in any Step() or Kalman Update() after the fir
       had_limits = limits;
       if (strip && limits) break;  // limits that are not under controller.constraints
       CountingController counting(*setup.controller, FilterVariants(setup.settings.estimator));
-      sim::Simulate(setup.plant, counting, setup.references, setup.disturbances, setup.measured, setup.names,
-                    setup.settings);
+      const auto run = sim::Simulate(setup.plant, counting, setup.references, setup.disturbances, setup.measured,
+                                     setup.names, setup.settings);
+      if (faults) {  // the run reached the detection (fault_<signal> = 2 at the end)
+        const auto& tr = run.trace;
+        bool detected = false;
+        for (std::size_t c = 0; c < tr.columns().size(); ++c)
+          if (tr.columns()[c].rfind("fault_", 0) == 0)
+            detected = detected || tr.at(tr.num_rows() - 1, static_cast<Index>(c)) == 2.0;
+        CHECK(detected);
+      }
       const std::string type(scenario::ControllerType(s.controller));
       INFO(path << (strip ? " without its constraints" : "") << ": " << type << ", " << counting.samples()
                 << " samples, " << counting.qp_samples() << " with a QP");
