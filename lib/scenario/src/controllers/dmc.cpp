@@ -103,8 +103,8 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
                   .Doc("τd [s] ≥ 0 per output; 0: a step disturbance"));
   }));
   a.Visit(NameList("integrating_outputs", &d.integrating_outputs, c.outs, "output")
-              .Then([&d, block](const Node& n) {
-                if (n.defined() && d.model_horizon < 2)
+              .Then([&d, block](const Node&) {
+                if (!d.integrating_outputs.empty() && d.model_horizon < 2)  // (`[]`, as emitted: none)
                   block["model_horizon"].Fail("must be >= 2 when an output is integrating");
               })
               .Doc("outputs whose step response is extrapolated linearly beyond N")
