@@ -42,10 +42,9 @@ std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> Section
   return s;
 }
 
-/// The sections that make the task. The controller is what is compared, and so is `guidance:`
-/// (the L1 outer loop is part of the cascade compared with, e.g., the path MPC, which has none).
-/// The sections that must agree; the controller, its outer loop and the faults (a failure-mode
-/// comparison: the nominal mission beside the degraded ones) may differ.
+/// The sections that make the task. The controller is what is compared, and so are `guidance:`
+/// (the L1 outer loop is part of the cascade compared with, e.g., the path MPC, which has none) and
+/// `faults:` (a failure-mode comparison: the nominal mission beside the degraded ones).
 bool Compared(const std::string& section) {
   return section != "name" && section != "description" && section != "controller" && section != "guidance" &&
          section != "faults";

@@ -14,8 +14,9 @@
 namespace uavmpc::scenario::detail {
 namespace {
 
-Index IndexOf(const std::vector<std::string>& names, const std::string& name) {
-  return static_cast<Index>(std::find(names.begin(), names.end(), name) - names.begin());
+/// A fault's signal is an input (an actuator fault) or else an output (a sensor fault).
+bool IsInput(const Scenario& s, const std::string& name) {
+  return std::any_of(s.plant.inputs.begin(), s.plant.inputs.end(), [&](const SignalInfo& i) { return i.name == name; });
 }
 
 sim::ActuatorFaultKind ActuatorKind(const std::string& type) {
@@ -84,8 +85,7 @@ std::shared_ptr<estimation::KalmanFilter> EstimatorWithout(const Scenario& s, co
 void ApplyFaults(const Scenario& s, RunSetup& r) {
   if (s.mission.faults.empty()) return;
   auto& plan = r.settings.faults;
-  const auto ins = Names(s.plant.inputs), outs = Names(s.plant.outputs);
-  const Index nu = static_cast<Index>(ins.size());
+  const Index nu = static_cast<Index>(s.plant.inputs.size());
   struct Detected {
     double time;
     std::string name;
@@ -96,8 +96,8 @@ void ApplyFaults(const Scenario& s, RunSetup& r) {
   std::vector<Detected> detected;
   std::vector<FaultMonitor::Entry> columns;
   for (const auto& [name, f] : s.mission.faults) {
-    const bool input = IndexOf(ins, name) < nu;
-    const Index index = input ? IndexOf(ins, name) : IndexOf(outs, name);
+    const bool input = IsInput(s, name);
+    const Index index = SignalIndex(input ? s.plant.inputs : s.plant.outputs, name);
     double effectiveness = 0.0;
     if (input) {
       sim::ActuatorFault a{index, ActuatorKind(f.type), f.time,
@@ -160,14 +160,13 @@ namespace uavmpc::scenario {
 
 std::vector<std::string> FaultSummary(const Scenario& s) {
   std::vector<std::string> lines;
-  const auto ins = detail::Names(s.plant.inputs);
   std::vector<std::string> lost;  // the measured outputs lost so far, in detection order
   std::vector<std::pair<double, std::string>> order;
   for (const auto& [name, f] : s.mission.faults) order.push_back({f.time + f.detection_delay, name});
   std::stable_sort(order.begin(), order.end());
   for (const auto& [when, name] : order) {
     const FaultSpec& f = s.mission.faults.at(name);
-    const bool input = std::find(ins.begin(), ins.end(), name) != ins.end();
+    const bool input = detail::IsInput(s, name);
     std::string what = f.type;
     if (f.type == "stuck") what += fmt::format(" at {}", f.position);
     if (f.type == "effectiveness") what += fmt::format(" {}", f.factor);

@@ -6,8 +6,6 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <string_view>
-#include <variant>
 
 #include "core/constants.hpp"
 #include "loader_detail.hpp"
@@ -23,7 +21,7 @@ void CheckDetection(const Node& entry, const FaultSpec& f, const std::string& na
   if (!f.detected) return;
   const auto ins = detail::Names(s.plant.inputs);
   const bool input = std::find(ins.begin(), ins.end(), name) != ins.end();
-  const std::string type(std::visit([](const auto& c) { return std::string_view(c.kType); }, s.controller));
+  const std::string type(ControllerType(s.controller));
   if (input && type != "mpc")
     entry["detected"].Fail(fmt::format(
         "a detected actuator fault reconfigures the controller, which type mpc does and type {} cannot (set "
