@@ -34,121 +34,162 @@ void DemandSignal(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vect
   if (!s.allFinite()) throw InvalidArgument(who + ": " + name + " has non-finite entries");
 }
 
-/// First time (absolute) at which x reaches `level` going upward (x[k] >= level), linearly
-/// interpolated; index of the first sample at or above the level in *index (or -1). NaN if never.
-double FirstUpCrossing(const Eigen::Ref<const Vector>& t, const Vector& x, double level, Index* index) {
-  for (Index k = 0; k < x.size(); ++k) {
-    if (x[k] >= level) {
-      *index = k;
-      if (k == 0) return t[0];
-      const double s = (level - x[k - 1]) / (x[k] - x[k - 1]);  // x[k-1] < level <= x[k]
-      return t[k - 1] + s * (t[k] - t[k - 1]);
-    }
-  }
-  *index = -1;
-  return kNaN;
-}
-
-/// Time from t(0) after which |y - center| <= band for the rest of the record, interpolated at the
-/// last exit from the band. 0 if inside throughout; NaN if the last sample is outside.
-double LastBandExit(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double center, double band) {
-  const Index K = y.size();
-  if (std::abs(y[K - 1] - center) > band) return kNaN;
-  Index j = -1;
-  for (Index k = K - 2; k >= 0; --k) {
-    if (std::abs(y[k] - center) > band) {
-      j = k;
-      break;
-    }
-  }
-  if (j < 0) return 0.0;
-  // y[j] is outside, y[j+1] inside: the linear piece crosses the boundary on y[j]'s side once.
-  const double boundary = center + (y[j] > center ? band : -band);
-  const double s = (boundary - y[j]) / (y[j + 1] - y[j]);
-  return t[j] + s * (t[j + 1] - t[j]) - t[0];
-}
-
 /// Simpson's rule on [0, h]: exact for polynomials of degree <= 3.
 double Simpson(double f0, double fm, double f1, double h) { return h * (f0 + 4.0 * fm + f1) / 6.0; }
 
 }  // namespace
 
-StepInfo ComputeStepInfo(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double y_init,
-                         double y_final, const StepInfoOptions& options) {
-  DemandTimeVector(t, __func__);
-  DemandSignal(t, y, __func__, "y");
+void DemandNextSample(const char* who, Index count, double t_prev, double t, double value) {
+  if (!std::isfinite(t)) throw InvalidArgument(std::string(who) + ": the time vector has non-finite entries");
+  if (!std::isfinite(value)) throw InvalidArgument(std::string(who) + ": the signal has non-finite entries");
+  if (count > 0 && !(t > t_prev))
+    throw InvalidArgument(std::string(who) + ": the time vector is not strictly increasing at index " +
+                          std::to_string(count));
+}
+
+namespace {
+void DemandTwoSamples(const char* who, Index count) {
+  if (count < 2)
+    throw InvalidArgument(std::string(who) + ": the time vector needs at least 2 samples, got " +
+                          std::to_string(count));
+}
+}  // namespace
+
+StepInfoAccumulator::StepInfoAccumulator(double y_init, double y_final, const StepInfoOptions& options)
+    : y_init_(y_init), y_final_(y_final), delta_(y_final - y_init), opt_(options) {
   UAVMPC_DEMAND(std::isfinite(y_init) && std::isfinite(y_final), "y_init and y_final must be finite");
-  const double st = options.settling_threshold;
-  const double lo = options.rise_low;
-  const double hi = options.rise_high;
+  const double st = options.settling_threshold, lo = options.rise_low, hi = options.rise_high;
   UAVMPC_DEMAND(st > 0.0 && st < 1.0, "settling_threshold must lie in (0, 1), got " + std::to_string(st));
   UAVMPC_DEMAND(lo >= 0.0 && lo < hi && hi <= 1.0, "rise limits must satisfy 0 <= rise_low < rise_high <= 1, got [" +
                                                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
 
-  const Index K = y.size();
-  const double t0 = t[0];
-  const double delta = y_final - y_init;
+void StepInfoAccumulator::Mark(Exit& e, bool outside, double t, double y) {
+  if (outside) {
+    e.set = true;
+    e.have_next = false;
+    e.t = t;
+    e.y = y;
+  } else if (e.set && !e.have_next) {
+    e.have_next = true;
+    e.t_next = t;
+    e.y_next = y;
+  }
+}
 
+/// Time from t(0) after which |y − center| ≤ band for the rest of the record, interpolated at the
+/// last exit from the band: 0 if inside throughout, NaN if the last sample is outside.
+double StepInfoAccumulator::ExitTime(const Exit& e, double center, double band, bool last_outside, double t0) {
+  if (last_outside) return kNaN;
+  if (!e.set) return 0.0;
+  // y_j is outside, y_{j+1} inside: the linear piece crosses the boundary on y_j's side once.
+  const double boundary = center + (e.y > center ? band : -band);
+  const double s = (boundary - e.y) / (e.y_next - e.y);
+  return e.t + s * (e.t_next - e.t) - t0;
+}
+
+void StepInfoAccumulator::Add(double t, double y) {
+  DemandNextSample("ComputeStepInfo", count_, t_prev_, t, y);
+  if (count_ == 0) t0_ = t;
+  // Peak: max |y − y_init|, first occurrence.
+  const double dev = std::abs(y - y_init_);
+  if (dev > peak_) {
+    peak_ = dev;
+    peak_time_ = t - t0_;
+  }
+  // Transient band st·e_max with the running maximum (see the class comment).
+  const double e = std::abs(y - y_final_);
+  if (count_ == 0 || e > e_max_) e_max_ = e;
+  transient_last_out_ = e > opt_.settling_threshold * e_max_;
+  Mark(transient_, transient_last_out_, t, y);
+  if (delta_ != 0.0) {
+    const double yn = (y - y_init_) / delta_;
+    if (count_ == 0) {
+      yn_max_ = yn_min_ = yn;
+    } else {
+      yn_max_ = std::max(yn_max_, yn);
+      yn_min_ = std::min(yn_min_, yn);
+    }
+    settling_last_out_ = e > opt_.settling_threshold * std::abs(delta_);
+    Mark(settling_, settling_last_out_, t, y);
+    // First up-crossings of the rise limits, linearly interpolated (at the first sample: t(0)).
+    auto crossing = [&](double level) {
+      if (count_ == 0) return t;
+      const double s = (level - yn_prev_) / (yn - yn_prev_);  // yn_prev < level <= yn
+      return t_prev_ + s * (t - t_prev_);
+    };
+    if (!lo_reached_ && yn >= opt_.rise_low) {
+      lo_reached_ = true;
+      t_lo_ = crossing(opt_.rise_low);
+    }
+    if (hi_reached_) {
+      tail_min_ = std::min(tail_min_, y);
+      tail_max_ = std::max(tail_max_, y);
+    } else if (yn >= opt_.rise_high) {
+      hi_reached_ = true;
+      t_hi_ = crossing(opt_.rise_high);
+      // Settling min / max over t ≥ t_hi, with the interpolated point at t_hi.
+      double y_at_hi = y;
+      if (count_ > 0) {
+        const double s = (t_hi_ - t_prev_) / (t - t_prev_);
+        y_at_hi = y_prev_ + s * (y - y_prev_);
+      }
+      tail_min_ = std::min(y_at_hi, y);
+      tail_max_ = std::max(y_at_hi, y);
+    }
+    yn_prev_ = yn;
+  }
+  t_prev_ = t;
+  y_prev_ = y;
+  ++count_;
+}
+
+StepInfo StepInfoAccumulator::Result() const {
+  DemandTwoSamples("ComputeStepInfo", count_);
+  const double st = opt_.settling_threshold;
   StepInfo info{};
-  info.steady_state_error = y_final - y[K - 1];
-
-  // Peak: max |y - y_init|, first occurrence.
-  Index peak_index = 0;
-  (y.array() - y_init).abs().maxCoeff(&peak_index);
-  info.peak = std::abs(y[peak_index] - y_init);
-  info.peak_time = t[peak_index] - t0;
-
-  // Transient time: band relative to the peak error over the record.
-  const double e_max = (y.array() - y_final).abs().maxCoeff();
-  info.transient_time = LastBandExit(t, y, y_final, st * e_max);
-
-  if (delta == 0.0) {
+  info.steady_state_error = y_final_ - y_prev_;
+  info.peak = peak_;
+  info.peak_time = peak_time_;
+  info.transient_time = ExitTime(transient_, y_final_, st * e_max_, transient_last_out_, t0_);
+  if (delta_ == 0.0) {
     info.rise_time = info.settling_time = info.settling_min = info.settling_max = kNaN;
     info.overshoot = info.undershoot = kNaN;
     return info;
   }
-
-  const Vector ynorm = (y.array() - y_init) / delta;
-  info.overshoot = std::max(0.0, 100.0 * (ynorm.maxCoeff() - 1.0));
-  info.undershoot = std::max(0.0, -100.0 * ynorm.minCoeff());
-  info.settling_time = LastBandExit(t, y, y_final, st * std::abs(delta));
-
-  Index lo_index = -1;
-  Index hi_index = -1;
-  const double t_lo = FirstUpCrossing(t, ynorm, lo, &lo_index);
-  const double t_hi = FirstUpCrossing(t, ynorm, hi, &hi_index);
-  if (hi_index < 0) {
+  info.overshoot = std::max(0.0, 100.0 * (yn_max_ - 1.0));
+  info.undershoot = std::max(0.0, -100.0 * yn_min_);
+  info.settling_time = ExitTime(settling_, y_final_, st * std::abs(delta_), settling_last_out_, t0_);
+  if (!hi_reached_) {
     info.rise_time = info.settling_min = info.settling_max = kNaN;
     return info;
   }
-  info.rise_time = t_hi - t_lo;  // lo < hi, so ynorm reaches lo no later than hi
-
-  // Settling min / max over t >= t_hi, including the interpolated point at t_hi.
-  double y_at_hi = y[0];
-  if (hi_index > 0) {
-    const Index k = hi_index;
-    const double s = (t_hi - t[k - 1]) / (t[k] - t[k - 1]);
-    y_at_hi = y[k - 1] + s * (y[k] - y[k - 1]);
-  }
-  const auto tail = y.segment(hi_index, K - hi_index);
-  info.settling_min = std::min(y_at_hi, tail.minCoeff());
-  info.settling_max = std::max(y_at_hi, tail.maxCoeff());
+  info.rise_time = t_hi_ - t_lo_;  // lo < hi, so ynorm reaches lo no later than hi
+  info.settling_min = tail_min_;
+  info.settling_max = tail_max_;
   return info;
 }
 
-IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& r,
-                                       const Eigen::Ref<const Vector>& y) {
+StepInfo ComputeStepInfo(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double y_init,
+                         double y_final, const StepInfoOptions& options) {
   DemandTimeVector(t, __func__);
-  DemandSignal(t, r, __func__, "r");
   DemandSignal(t, y, __func__, "y");
+  StepInfoAccumulator acc(y_init, y_final, options);
+  for (Index k = 0; k < t.size(); ++k) acc.Add(t[k], y[k]);
+  return acc.Result();
+}
 
-  IntegralIndices out{0.0, 0.0, 0.0, 0.0};
-  const double t0 = t[0];
-  for (Index k = 0; k + 1 < t.size(); ++k) {
-    const double h = t[k + 1] - t[k];
-    const double a = t[k] - t0;  // tau at the left end
-    const double ea = r[k] - y[k];
-    const double eb = r[k + 1] - y[k + 1];
+void IntegralIndicesAccumulator::Add(double t, double r, double y) {
+  DemandNextSample("ComputeIntegralIndices", count_, t_prev_, t, r);
+  DemandNextSample("ComputeIntegralIndices", count_, t_prev_, t, y);
+  const double eb = r - y;
+  if (count_ == 0) {
+    t0_ = t;
+  } else {
+    IntegralIndices& out = sum_;
+    const double h = t - t_prev_;
+    const double a = t_prev_ - t0_;  // tau at the left end
+    const double ea = e_prev_;
     const double em = 0.5 * (ea + eb);
     const double am = a + 0.5 * h;
     // e^2 (degree 2) and tau e^2 (degree 3): Simpson is exact.
@@ -171,30 +212,67 @@ IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t, const 
       out.itae += Simpson(a * aa, am * 0.5 * (aa + ab), (a + h) * ab, h);
     }
   }
-  return out;
+  t_prev_ = t;
+  e_prev_ = eb;
+  ++count_;
+}
+
+IntegralIndices IntegralIndicesAccumulator::Result() const {
+  DemandTwoSamples("ComputeIntegralIndices", count_);
+  return sum_;
+}
+
+IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& r,
+                                       const Eigen::Ref<const Vector>& y) {
+  DemandTimeVector(t, __func__);
+  DemandSignal(t, r, __func__, "r");
+  DemandSignal(t, y, __func__, "y");
+  IntegralIndicesAccumulator acc;
+  for (Index k = 0; k < t.size(); ++k) acc.Add(t[k], r[k], y[k]);
+  return acc.Result();
+}
+
+void ControlEffortAccumulator::Add(double t, double u) {
+  DemandNextSample("ControlEffort", count_, t_prev_, t, u);
+  if (count_ > 0) {
+    const double h = t - t_prev_;
+    if (zoh_) {
+      sum_ += u_prev_ * u_prev_ * h;
+    } else {
+      sum_ += h * (u_prev_ * u_prev_ + u_prev_ * u + u * u) / 3.0;
+    }
+  }
+  t_prev_ = t;
+  u_prev_ = u;
+  ++count_;
+}
+
+double ControlEffortAccumulator::Result() const {
+  DemandTwoSamples("ControlEffort", count_);
+  return sum_;
 }
 
 double ControlEffort(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u, bool zero_order_hold) {
   DemandTimeVector(t, __func__);
   DemandSignal(t, u, __func__, "u");
-  double sum = 0.0;
-  for (Index k = 0; k + 1 < t.size(); ++k) {
-    const double h = t[k + 1] - t[k];
-    if (zero_order_hold) {
-      sum += u[k] * u[k] * h;
-    } else {
-      sum += h * (u[k] * u[k] + u[k] * u[k + 1] + u[k + 1] * u[k + 1]) / 3.0;
-    }
-  }
-  return sum;
+  ControlEffortAccumulator acc(zero_order_hold);
+  for (Index k = 0; k < t.size(); ++k) acc.Add(t[k], u[k]);
+  return acc.Result();
+}
+
+void TotalVariationAccumulator::Add(double u) {
+  UAVMPC_DEMAND(std::isfinite(u), "u has non-finite entries");
+  if (count_ > 0) sum_ += std::abs(u - u_prev_);
+  u_prev_ = u;
+  ++count_;
 }
 
 double TotalVariation(const Eigen::Ref<const Vector>& u) {
   UAVMPC_DEMAND(u.size() >= 1, "u needs at least 1 sample");
   UAVMPC_DEMAND(u.allFinite(), "u has non-finite entries");
-  double sum = 0.0;
-  for (Index k = 0; k + 1 < u.size(); ++k) sum += std::abs(u[k + 1] - u[k]);
-  return sum;
+  TotalVariationAccumulator acc;
+  for (Index k = 0; k < u.size(); ++k) acc.Add(u[k]);
+  return acc.Result();
 }
 
 }  // namespace uavmpc::analysis

@@ -67,6 +67,43 @@ struct StepInfo {
       peak_time, steady_state_error /* y_final - y(t_end) */;
 };
 
+/// The step characteristics in one pass over the record, sample by sample, in constant memory (a
+/// ten-minute mission's dense record is never held: io::BuildSummary). y_init and y_final are
+/// fixed up front. The transient band st·e_max depends on the maximum error over the whole record,
+/// yet one pass suffices: after the last sample at which the running maximum grows, the running
+/// band is the final one, and that sample is itself outside it, so the last exit from the final
+/// band is never earlier. Result() equals ComputeStepInfo on the same samples bit for bit.
+/// Add throws InvalidArgument on a non-finite sample or a time that does not increase; Result
+/// needs at least 2 samples.
+class StepInfoAccumulator {
+ public:
+  StepInfoAccumulator(double y_init, double y_final, const StepInfoOptions& options = {});
+  void Add(double t, double y);
+  Index size() const { return count_; }
+  StepInfo Result() const;
+
+ private:
+  /// The last sample outside a band and the sample after it (the exit's interpolation).
+  struct Exit {
+    bool set = false, have_next = false;
+    double t = 0, y = 0, t_next = 0, y_next = 0;
+  };
+  static void Mark(Exit& e, bool outside, double t, double y);
+  static double ExitTime(const Exit& e, double center, double band, bool last_outside, double t0);
+
+  double y_init_, y_final_, delta_;
+  StepInfoOptions opt_;
+  Index count_ = 0;
+  double t0_ = 0, t_prev_ = 0, y_prev_ = 0, yn_prev_ = 0;
+  double peak_ = -1, peak_time_ = 0;
+  double e_max_ = 0;
+  Exit transient_, settling_;
+  bool transient_last_out_ = false, settling_last_out_ = false;
+  double yn_max_ = 0, yn_min_ = 0;
+  bool lo_reached_ = false, hi_reached_ = false;
+  double t_lo_ = 0, t_hi_ = 0, tail_min_ = 0, tail_max_ = 0;
+};
+
 /// Step-response characteristics of the record (t, y), see StepInfo for the definitions.
 /// t: K >= 2 finite, strictly increasing samples; y: size K, finite; y_init, y_final finite.
 /// Throws InvalidArgument on bad sizes, non-increasing t, non-finite values or bad options.
@@ -91,6 +128,19 @@ struct IntegralIndices {
 IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& r,
                                        const Eigen::Ref<const Vector>& y);
 
+/// ComputeIntegralIndices in one pass, sample by sample (constant memory; the same sums).
+class IntegralIndicesAccumulator {
+ public:
+  void Add(double t, double r, double y);
+  Index size() const { return count_; }
+  IntegralIndices Result() const;  ///< needs at least 2 samples
+
+ private:
+  Index count_ = 0;
+  double t0_ = 0, t_prev_ = 0, e_prev_ = 0;
+  IntegralIndices sum_{0.0, 0.0, 0.0, 0.0};
+};
+
 /// Control effort int u^2 dt over [t(0), t(K-1)].
 ///  zero_order_hold = true : u_k is held over [t_k, t_{k+1}); result sum_{k<K-1} u_k^2
 ///  (t_{k+1}-t_k).
@@ -101,7 +151,35 @@ IntegralIndices ComputeIntegralIndices(const Eigen::Ref<const Vector>& t, const 
 /// t: K >= 2 finite, strictly increasing; u: size K, finite.
 double ControlEffort(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u, bool zero_order_hold);
 
+/// ControlEffort in one pass, sample by sample.
+class ControlEffortAccumulator {
+ public:
+  explicit ControlEffortAccumulator(bool zero_order_hold) : zoh_(zero_order_hold) {}
+  void Add(double t, double u);
+  double Result() const;  ///< needs at least 2 samples
+
+ private:
+  bool zoh_;
+  Index count_ = 0;
+  double t_prev_ = 0, u_prev_ = 0, sum_ = 0;
+};
+
 /// Total variation sum_{k=0}^{K-2} |u_{k+1} - u_k|. u: K >= 1 finite entries (K = 1 gives 0).
 double TotalVariation(const Eigen::Ref<const Vector>& u);
+
+/// TotalVariation in one pass.
+class TotalVariationAccumulator {
+ public:
+  void Add(double u);
+  double Result() const { return sum_; }  ///< 0 for a single sample; needs at least 1
+
+ private:
+  Index count_ = 0;
+  double u_prev_ = 0, sum_ = 0;
+};
+
+/// Checks the next sample of a record read one sample at a time (the accumulators here and in
+/// time_domain.hpp): t and every value finite, t above the previous time. count = samples so far.
+void DemandNextSample(const char* who, Index count, double t_prev, double t, double value);
 
 }  // namespace uavmpc::analysis

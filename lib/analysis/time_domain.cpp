@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "analysis/step_metrics.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 
@@ -25,69 +26,105 @@ void Demand(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y
 double Tolerance(double limit) { return 1e-9 * std::max(1.0, std::abs(limit)); }
 }  // namespace
 
+LimitViolationAccumulator::LimitViolationAccumulator(double limit, bool upper, bool held)
+    : limit_(limit), tol_(std::isinf(limit) ? 0.0 : Tolerance(limit)), upper_(upper), held_(held) {
+  UAVMPC_DEMAND(!std::isnan(limit), "the limit must not be NaN");
+  v_.first_time = kNaN;
+}
+
+void LimitViolationAccumulator::Add(double t, double y) {
+  DemandNextSample("ComputeLimitViolation", count_, t_prev_, t, y);
+  if (count_ == 0) t0_ = t;
+  if (!std::isinf(limit_)) {
+    const double excess = upper_ ? y - limit_ : limit_ - y;
+    largest_ = count_ == 0 ? excess : std::max(largest_, excess);
+    const double b = excess - tol_;  // beyond limit + tol (> 0: violated)
+    if (count_ > 0) {
+      const double h = t - t_prev_;
+      const double a = e_prev_;
+      if (held_) {
+        if (a > 0) {
+          v_.duration += h;
+          if (std::isnan(v_.first_time)) v_.first_time = t_prev_ - t0_;
+        }
+      } else if (a > 0 && b > 0) {
+        v_.duration += h;
+        if (std::isnan(v_.first_time)) v_.first_time = t_prev_ - t0_;
+      } else if (a > 0 || b > 0) {
+        const double s = a / (a - b);  // zero of the linear excess inside the interval
+        v_.duration += a > 0 ? s * h : (1.0 - s) * h;
+        if (std::isnan(v_.first_time)) v_.first_time = (a > 0 ? t_prev_ : t_prev_ + s * h) - t0_;
+      }
+    }
+    e_prev_ = b;
+  }
+  t_prev_ = t;
+  ++count_;
+}
+
+LimitViolation LimitViolationAccumulator::Result() const {
+  if (count_ < 2) throw InvalidArgument("ComputeLimitViolation: the time vector needs at least 2 samples");
+  LimitViolation v = v_;
+  if (std::isinf(limit_)) return v;
+  v.largest = largest_ > tol_ ? largest_ : 0.0;
+  // A held signal's last sample holds over nothing, but a violation there is still its first.
+  if (held_ && e_prev_ > 0 && std::isnan(v.first_time)) v.first_time = t_prev_ - t0_;
+  return v;
+}
+
 LimitViolation ComputeLimitViolation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double limit,
                                      bool upper, bool held) {
   Demand(t, y, "ComputeLimitViolation");
-  UAVMPC_DEMAND(!std::isnan(limit), "the limit must not be NaN");
-  LimitViolation v;
-  v.first_time = kNaN;
-  if (std::isinf(limit)) return v;
-  const double tol = Tolerance(limit);
-  const Index K = t.size();
-  Vector e(K);  // excess beyond limit + tol (> 0: violated)
-  for (Index k = 0; k < K; ++k) e(k) = (upper ? y(k) - limit : limit - y(k));
-  const double largest = e.maxCoeff();
-  v.largest = largest > tol ? largest : 0.0;
-  e.array() -= tol;
-  for (Index k = 0; k + 1 < K; ++k) {
-    const double h = t(k + 1) - t(k);
-    if (held) {
-      if (e(k) > 0) {
-        v.duration += h;
-        if (std::isnan(v.first_time)) v.first_time = t(k) - t(0);
-      }
-      continue;
-    }
-    const double a = e(k), b = e(k + 1);
-    if (a > 0 && b > 0) {
-      v.duration += h;
-      if (std::isnan(v.first_time)) v.first_time = t(k) - t(0);
-    } else if (a > 0 || b > 0) {
-      const double s = a / (a - b);  // zero of the linear excess inside the interval
-      v.duration += a > 0 ? s * h : (1.0 - s) * h;
-      if (std::isnan(v.first_time)) v.first_time = (a > 0 ? t(k) : t(k) + s * h) - t(0);
-    }
-  }
-  if (held && e(K - 1) > 0 && std::isnan(v.first_time)) v.first_time = t(K - 1) - t(0);
-  return v;
+  LimitViolationAccumulator acc(limit, upper, held);
+  for (Index k = 0; k < t.size(); ++k) acc.Add(t(k), y(k));
+  return acc.Result();
+}
+
+SaturationAccumulator::SaturationAccumulator(double lo, double hi) : lo_(lo), hi_(hi) {
+  UAVMPC_DEMAND(!(lo > hi), "the lower limit exceeds the upper one");
+}
+
+void SaturationAccumulator::Add(double t, double u) {
+  DemandNextSample("TimeInSaturation", count_, t_prev_, t, u);
+  if (count_ > 0 && prev_saturated_) total_ += t - t_prev_;  // u_{k−1} held over [t_{k−1}, t_k)
+  const bool at_lo = std::isfinite(lo_) && u <= lo_ + Tolerance(lo_);
+  const bool at_hi = std::isfinite(hi_) && u >= hi_ - Tolerance(hi_);
+  prev_saturated_ = at_lo || at_hi;
+  t_prev_ = t;
+  ++count_;
+}
+
+double SaturationAccumulator::Result() const {
+  if (count_ < 2) throw InvalidArgument("TimeInSaturation: the time vector needs at least 2 samples");
+  return total_;
 }
 
 double TimeInSaturation(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& u, double lo, double hi) {
   Demand(t, u, "TimeInSaturation");
-  UAVMPC_DEMAND(!(lo > hi), "the lower limit exceeds the upper one");
-  double total = 0.0;
-  for (Index k = 0; k + 1 < t.size(); ++k) {
-    const bool at_lo = std::isfinite(lo) && u(k) <= lo + Tolerance(lo);
-    const bool at_hi = std::isfinite(hi) && u(k) >= hi - Tolerance(hi);
-    if (at_lo || at_hi) total += t(k + 1) - t(k);
+  SaturationAccumulator acc(lo, hi);
+  for (Index k = 0; k < t.size(); ++k) acc.Add(t(k), u(k));
+  return acc.Result();
+}
+
+MoveViolationAccumulator::MoveViolationAccumulator(double move_max)
+    : move_max_(move_max), tol_(std::isinf(move_max) ? 0.0 : Tolerance(move_max)) {
+  UAVMPC_DEMAND(move_max >= 0.0, "the move limit must be >= 0");
+}
+
+void MoveViolationAccumulator::Add(double du) {
+  UAVMPC_DEMAND(std::isfinite(du), "the moves must be finite");
+  if (std::isinf(move_max_)) return;
+  const double excess = std::abs(du) - move_max_;
+  if (excess > tol_) {
+    ++v_.samples;
+    v_.largest = std::max(v_.largest, excess);
   }
-  return total;
 }
 
 MoveViolation ComputeMoveViolation(const Eigen::Ref<const Vector>& du, double move_max) {
-  UAVMPC_DEMAND(du.allFinite(), "the moves must be finite");
-  UAVMPC_DEMAND(move_max >= 0.0, "the move limit must be >= 0");
-  MoveViolation v;
-  if (std::isinf(move_max)) return v;
-  const double tol = Tolerance(move_max);
-  for (Index k = 0; k < du.size(); ++k) {
-    const double excess = std::abs(du(k)) - move_max;
-    if (excess > tol) {
-      ++v.samples;
-      v.largest = std::max(v.largest, excess);
-    }
-  }
-  return v;
+  MoveViolationAccumulator acc(move_max);
+  for (Index k = 0; k < du.size(); ++k) acc.Add(du(k));
+  return acc.Result();
 }
 
 double TimeToChange(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& y, double change) {
