@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -26,10 +27,10 @@ struct RunOptions {
 };
 
 void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nlohmann::json& json) {
-  const auto& trace = out.result.trace;
+  const auto& columns = out.result.trace.columns();  // the rows were streamed: out.last_row
   fmt::print(
       stderr, "{}: {} samples of {} s, QP solved {} / infeasible {} / fallbacks {}, controller step mean {:.3g} us\n",
-      s.name, trace.num_rows(), s.simulation.sample_time, out.result.stats.qp_solved, out.result.stats.qp_infeasible,
+      s.name, out.result.samples, s.simulation.sample_time, out.result.stats.qp_solved, out.result.stats.qp_infeasible,
       out.result.stats.fallbacks, json["controller_step_time_us"]["mean"].get<double>());
   for (const auto& o : s.plant.outputs) {
     const auto& m = json["outputs"][o.name];
@@ -38,7 +39,8 @@ void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nl
     };
     fmt::print(stderr, "  {} [{}]: rise {} s, settling {} s, overshoot {} %, final {:.4g}\n", o.name, o.unit,
                show("rise_time"), show("settling_time"), show("overshoot_percent"),
-               trace.at(trace.num_rows() - 1, trace.column("y_" + o.name)));
+               out.last_row.at(static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "y_" + o.name) -
+                                                        columns.begin())));
   }
 }
 
@@ -64,10 +66,12 @@ int Run(const RunOptions& o, const Context& ctx) {
   io::RunParts parts;
   parts.summary = summary_file.has_value() || o.verbose;  // else only the trace (and geometry) is written
   parts.max_record_bytes = RecordBudgetBytes(o.max_memory_mb);
+  // The trace goes into its staging file row by row as the run makes it, and the summary reads the
+  // record back from a spill: memory does not grow with the mission's length (docs/performance.md).
+  parts.stream = true;
+  if (trace_file) parts.trace_file = &*trace_file;
   const io::RunOutput out = io::RunScenario(s, ctx.command_line, parts);
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
-  // The trace is streamed into its staging file (no 10 MB string for a 30 000-row trace).
-  if (trace_file) io::WriteTraceCsv(out.result.trace, *trace_file);
   const nlohmann::json summary_doc = parts.summary ? nlohmann::json::parse(out.summary_json) : nlohmann::json();
   if (summary_file) summary_file->Write(summary_doc.dump(o.json_lines ? -1 : 2) + "\n");
   if (geometry_file && out.geometry) geometry_file->Write(io::GeometryJson(*out.geometry));

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -213,7 +214,18 @@ CompareResult RunCompare(const CompareOptions& o) {
     e.label = label;
     const fs::path dir = o.dir.empty() ? fs::path() : fs::path(o.dir) / label;
     try {
-      const io::RunOutput out = io::RunScenario(scenarios[i], o.command_line);
+      // The trace streams into its file when one is written (memory flat in the mission length).
+      io::RunParts parts;
+      parts.stream = true;
+      std::optional<io::StagedFile> trace_file;
+      if (!o.dir.empty()) {
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (ec) throw IoError(dir.string() + ": cannot create the directory: " + ec.message());
+        e.trace_path = (dir / "trace.csv").string();
+        parts.trace_file = &trace_file.emplace(e.trace_path);
+      }
+      const io::RunOutput out = io::RunScenario(scenarios[i], o.command_line, parts);
       e.status = "ok";
       if (out.result.health.diverged) {  // its indices cover a run cut short: not comparable
         e.status = "diverged", e.exit_code = 6, e.error = "diverged: " + out.result.health.message;
@@ -221,12 +233,8 @@ CompareResult RunCompare(const CompareOptions& o) {
         e.kpis = FlattenSummary(out.summary_json);
       }
       if (!o.dir.empty()) {
-        std::error_code ec;
-        fs::create_directories(dir, ec);
-        if (ec) throw IoError(dir.string() + ": cannot create the directory: " + ec.message());
         io::WriteFileAtomic((dir / "scenario.yaml").string(), out.effective_yaml);
-        e.trace_path = (dir / "trace.csv").string();
-        io::WriteTraceCsv(out.result.trace, e.trace_path);
+        trace_file->Commit();
         io::WriteFileAtomic((dir / "summary.json").string(), nlohmann::json::parse(out.summary_json).dump(2) + "\n");
       }
     } catch (const IoError&) {

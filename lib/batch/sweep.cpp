@@ -16,6 +16,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <unordered_map>
@@ -332,11 +333,14 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
     const scenario::Scenario s = scenario::LoadScenarioText(base_text, o.scenario_path, overrides);
     io::RunParts parts;
     parts.max_record_bytes = o.max_record_bytes;
+    parts.stream = true;  // the point's trace straight to its file: memory flat in the mission length
+    std::optional<io::StagedFile> trace_file;
+    if (o.write_traces) parts.trace_file = &trace_file.emplace((dir / "trace.csv").string());
     io::RunOutput out =
         io::RunScenario(s, o.command_line + "  # point " + std::to_string(i) + ":" + point_label, parts);
     effective_yaml = std::move(out.effective_yaml);
     io::WriteFileAtomic((dir / "scenario.yaml").string(), effective_yaml);
-    if (o.write_traces) io::WriteTraceCsv(out.result.trace, (dir / "trace.csv").string());
+    if (trace_file) trace_file->Commit();
     if (!out.warnings.empty()) {
       std::string w;
       for (const auto& x : out.warnings) w += "warning: " + x + "\n";

@@ -150,7 +150,9 @@ Requirement ParseRequirement(const std::string& spec) {
 Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source,
                      const std::vector<std::string>& overrides, bool with_margins, std::string* diverged) {
   const scenario::Scenario s = scenario::LoadScenarioText(scenario_text, source, overrides);
-  const io::RunOutput run = io::RunScenario(s, "");
+  io::RunParts parts;
+  parts.stream = true;  // only the summary is read
+  const io::RunOutput run = io::RunScenario(s, "", parts);
   if (diverged && run.result.health.diverged) *diverged = run.result.health.message;
   Kpis metrics = FlattenSummary(run.summary_json);
   if (with_margins) {

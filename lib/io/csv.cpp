@@ -18,15 +18,14 @@ namespace uavmpc::io {
 
 namespace {
 
-void AppendHeader(fmt::memory_buffer& out, const sim::Trace& trace) {
-  const auto& cols = trace.columns();
+void AppendHeader(fmt::memory_buffer& out, const std::vector<std::string>& cols) {
   for (std::size_t c = 0; c < cols.size(); ++c) fmt::format_to(std::back_inserter(out), "{}{}", c ? "," : "", cols[c]);
   out.push_back('\n');
 }
 
-void AppendRow(fmt::memory_buffer& out, const sim::Trace& trace, Index r) {
-  for (Index c = 0; c < trace.num_columns(); ++c) {
-    const double v = trace.at(r, c);
+void AppendRow(fmt::memory_buffer& out, const double* row, std::size_t n) {
+  for (std::size_t c = 0; c < n; ++c) {
+    const double v = row[c];
     if (c) out.push_back(',');
     if (v == 0.0)
       out.push_back('0');  // also folds −0 to 0
@@ -36,28 +35,66 @@ void AppendRow(fmt::memory_buffer& out, const sim::Trace& trace, Index r) {
   out.push_back('\n');
 }
 
+void AppendRow(fmt::memory_buffer& out, const sim::Trace& trace, Index r, std::vector<double>& row) {
+  for (Index c = 0; c < trace.num_columns(); ++c) row[static_cast<std::size_t>(c)] = trace.at(r, c);
+  AppendRow(out, row.data(), row.size());
+}
+
+constexpr std::size_t kPiece = 64 * 1024;
+
 }  // namespace
 
 std::string FormatTraceCsv(const sim::Trace& trace) {
   fmt::memory_buffer out;
-  AppendHeader(out, trace);
-  for (Index r = 0; r < trace.num_rows(); ++r) AppendRow(out, trace, r);
+  std::vector<double> row(static_cast<std::size_t>(trace.num_columns()));
+  AppendHeader(out, trace.columns());
+  for (Index r = 0; r < trace.num_rows(); ++r) AppendRow(out, trace, r, row);
   return fmt::to_string(out);
 }
 
 void WriteTraceCsv(const sim::Trace& trace, StagedFile& file) {
-  constexpr std::size_t kPiece = 64 * 1024;
   fmt::memory_buffer out;
   out.reserve(2 * kPiece);
-  AppendHeader(out, trace);
+  std::vector<double> row(static_cast<std::size_t>(trace.num_columns()));
+  AppendHeader(out, trace.columns());
   for (Index r = 0; r < trace.num_rows(); ++r) {
-    AppendRow(out, trace, r);
+    AppendRow(out, trace, r, row);
     if (out.size() >= kPiece) {
       file.Write(out.data(), out.size());
       out.clear();
     }
   }
   file.Write(out.data(), out.size());
+}
+
+struct TraceCsvSink::Buffer {
+  fmt::memory_buffer text;
+};
+
+TraceCsvSink::TraceCsvSink(StagedFile& file) : file_(file), buffer_(std::make_unique<Buffer>()) {
+  buffer_->text.reserve(2 * kPiece);
+}
+
+TraceCsvSink::~TraceCsvSink() = default;
+
+void TraceCsvSink::Begin(const std::vector<std::string>& columns, Index, const sim::DenseLayout&) {
+  width_ = columns.size();
+  AppendHeader(buffer_->text, columns);
+}
+
+void TraceCsvSink::Sample(Index, const double* row) {
+  auto& out = buffer_->text;
+  AppendRow(out, row, width_);
+  if (out.size() >= kPiece) {
+    file_.Write(out.data(), out.size());
+    out.clear();
+  }
+}
+
+void TraceCsvSink::End(Index) {
+  auto& out = buffer_->text;
+  file_.Write(out.data(), out.size());
+  out.clear();
 }
 
 void WriteTraceCsv(const sim::Trace& trace, const std::string& path) {

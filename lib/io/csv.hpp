@@ -3,10 +3,12 @@
 /// back to the same double. Files are written whole or not at all (io/staged_file.hpp).
 #include <cstddef>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "io/staged_file.hpp"
+#include "sim/record_sink.hpp"
 #include "sim/trace.hpp"
 
 namespace uavmpc::io {
@@ -15,6 +17,23 @@ std::string FormatTraceCsv(const sim::Trace& trace);
 /// The text of FormatTraceCsv streamed into out in pieces of about 64 kB (no copy of the whole
 /// text in memory: a 30 000-row trace is 10 MB of CSV).
 void WriteTraceCsv(const sim::Trace& trace, StagedFile& out);
+/// The same text written as the run goes (sim::RecordSink): the header at Begin, each row as it
+/// becomes final, in pieces of about 64 kB; the trace is never held. Not committed here.
+class TraceCsvSink final : public sim::RecordSink {
+ public:
+  explicit TraceCsvSink(StagedFile& file);
+  ~TraceCsvSink() override;
+  void Begin(const std::vector<std::string>& columns, Index samples, const sim::DenseLayout& dense) override;
+  void Dense(double, const double*, const double*, const double*) override {}
+  void Sample(Index k, const double* row) override;
+  void End(Index rows) override;
+
+ private:
+  struct Buffer;  ///< the text not yet written (a fmt buffer)
+  StagedFile& file_;
+  std::unique_ptr<Buffer> buffer_;
+  std::size_t width_ = 0;
+};
 /// WriteTraceCsv into a StagedFile on path, committed.
 void WriteTraceCsv(const sim::Trace& trace, const std::string& path);
 

@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <optional>
+
+#include "io/csv.hpp"
+#include "io/src/record_source.hpp"
+#include "io/src/report_json.hpp"
 #include "io/summary.hpp"
 #include "mission/path_mpc_loop.hpp"
 #include "scenario/build.hpp"
@@ -11,14 +16,17 @@
 
 namespace uavmpc::io {
 
-MissionGeometry MissionGeometryOf(const scenario::Scenario& s, const sim::Trace& trace) {
+MissionGeometry MissionGeometryOf(const scenario::Scenario& s, Index samples) {
   MissionGeometry g;
   g.path = PathGeometry(scenario::BuildFlightPath(s));
   for (const auto& o : scenario::BuildObstacles(s)) g.obstacles.push_back(ObstacleGeometry(o.name, o.region));
-  const Vector t = trace.num_rows() > 0 ? trace.Column("t") : Vector();
-  const std::vector<double> times(t.data(), t.data() + t.size());
-  for (const auto& i : scenario::BuildIntruders(s))
-    g.intruders.push_back(IntruderGeometry(i.name, i.intruder, times, i.margin));
+  const auto intruders = scenario::BuildIntruders(s);
+  if (intruders.empty()) return g;
+  // An intruder's track at every sample: the one part of a streamed run's output that is held
+  // whole (8 bytes per sample and coordinate) before it is written.
+  std::vector<double> times(static_cast<std::size_t>(samples));
+  for (Index k = 0; k < samples; ++k) times[static_cast<std::size_t>(k)] = sim::SampleTime(k, s.simulation.sample_time);
+  for (const auto& i : intruders) g.intruders.push_back(IntruderGeometry(i.name, i.intruder, times, i.margin));
   return g;
 }
 
@@ -28,6 +36,14 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
   auto setup = scenario::BuildRun(s);
   out.warnings = setup.warnings;
   setup.settings.dense_states_and_inputs = false;  // the summary reads the dense t and y only
+  // Streamed: the trace CSV and the summary's spill take the record as it is made.
+  std::optional<TraceCsvSink> csv;
+  std::optional<detail::RecordSpill> spill;
+  std::vector<sim::RecordSink*> sinks;
+  if (parts.stream && parts.trace_file) sinks.push_back(&csv.emplace(*parts.trace_file));
+  if (parts.stream && parts.summary) sinks.push_back(&spill.emplace());
+  detail::RecordTee tee(sinks);
+  if (parts.stream) setup.settings.sink = &tee;
   {
     const bool flight = setup.flight.plant != nullptr;
     const Index nx = flight ? setup.flight.plant->num_states() : setup.plant.model.num_states();
@@ -38,21 +54,27 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
     if (bytes > parts.max_record_bytes)
       throw scenario::ScenarioError(
           s.source, "simulation",
-          fmt::format("the run would hold {:.0f} MB of trace and dense record in memory, above the budget of {:.0f} "
-                      "MB (--max-memory MB; docs/reliability.md): shorten the duration, lengthen the sample time "
-                      "or lower output.dense_subdivisions",
-                      static_cast<double>(bytes) / 1e6, static_cast<double>(parts.max_record_bytes) / 1e6));
+          fmt::format("the run would hold {:.0f} MB of {} in memory, above the budget of {:.0f} MB (--max-memory "
+                      "MB; docs/reliability.md): shorten the duration{}",
+                      static_cast<double>(bytes) / 1e6,
+                      parts.stream ? "disturbance samples" : "trace, dense record and disturbance samples",
+                      static_cast<double>(parts.max_record_bytes) / 1e6,
+                      parts.stream ? " or lengthen the sample time"
+                                   : ", lengthen the sample time or lower output.dense_subdivisions"));
   }
   out.result = setup.flight.plant ? sim::Simulate(setup.flight, *setup.controller, setup.references, setup.disturbances,
                                                   setup.measured, setup.names, setup.settings)
                                   : sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,
                                                   setup.measured, setup.names, setup.settings);
+  const detail::MemoryRecord memory(out.result);
+  const detail::RecordSource& record = spill ? static_cast<const detail::RecordSource&>(*spill) : memory;
+  out.last_row = record.last_row();
   if (parts.summary) {
     const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
-    out.summary_json = BuildSummary(s, out.result, prov);
+    out.summary_json = BuildSummaryJson(s, out.result, record, prov).dump();
   }
   if (s.flight_mission.enabled) {
-    out.geometry = MissionGeometryOf(s, out.result.trace);
+    out.geometry = MissionGeometryOf(s, out.result.samples);
     // The path MPC's predicted paths at its `prediction_times`, for the top view.
     if (const auto* loop = dynamic_cast<const mission::PathMpcLoopController*>(setup.controller.get()))
       for (const auto& p : loop->predictions()) {

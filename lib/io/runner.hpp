@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "io/geometry.hpp"
+#include "io/staged_file.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 
@@ -13,7 +14,8 @@ namespace uavmpc::io {
 
 struct RunOutput {
   std::string effective_yaml;         ///< the scenario as run (scenario::ToYaml); empty without summary
-  sim::SimulationResult result;       ///< trace and statistics
+  sim::SimulationResult result;       ///< trace and statistics (with RunParts::stream: no trace rows)
+  std::vector<double> last_row;       ///< the trace's last row (empty when streamed without a summary)
   std::string summary_json;           ///< BuildSummary(...): the run summary as compact JSON text (or empty)
   std::vector<std::string> warnings;  ///< design review warnings (located)
   /// A flight-path mission's geometry (path, obstacles, intruder tracks at the trace's times), for
@@ -21,16 +23,26 @@ struct RunOutput {
   std::optional<MissionGeometry> geometry;
 };
 
-/// The geometry sidecar's content for a scenario with `mission:` (intruder tracks at the trace's times).
-MissionGeometry MissionGeometryOf(const scenario::Scenario& s, const sim::Trace& trace);
+/// The geometry sidecar's content for a scenario with `mission:` (intruder tracks at the times of
+/// the trace's `samples` rows, t_k = sim::SampleTime(k, Δt)).
+MissionGeometry MissionGeometryOf(const scenario::Scenario& s, Index samples);
 /// What RunScenario computes beyond the simulation and the geometry.
 struct RunParts {
   /// The effective scenario (its text and hash are the summary's provenance) and the summary: a
   /// third of a short run's instructions, skipped by `uavmpc run -o FILE` without --summary or -v.
   bool summary = true;
-  /// The run is refused (ScenarioError) before it starts when its record (sim::RecordBytes) would
-  /// exceed this; `--max-memory MB`. The default, 4 GiB, is far above a ten-minute mission (30 MB).
+  /// The run is refused (ScenarioError) before it starts when what it holds that grows with its
+  /// length (sim::RecordBytes: the disturbance samples, and the trace and dense record unless
+  /// streamed) would exceed this; `--max-memory MB`. The default, 4 GiB, is far above a ten-minute
+  /// mission held in memory (30 MB).
   std::size_t max_record_bytes = std::size_t{4} << 30;
+  /// false: the record is held in RunOutput::result (trace, dense), for a caller that reads it.
+  /// true: nothing grows with the run's length — the trace goes into `trace_file` (if given) row by
+  /// row as each becomes final, the summary reads the record back from a spill (memory, then an
+  /// anonymous temporary file beyond 1 MB: io/src/record_source.hpp), and result.trace keeps its
+  /// columns and no row.
+  bool stream = false;
+  StagedFile* trace_file = nullptr;  ///< with stream: where the trace CSV goes (not committed here)
 };
 /// Throws ScenarioError (design failures), NumericalError (integrator failures).
 RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line, const RunParts& parts = {});

@@ -7,10 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "analysis/step_metrics.hpp"
 #include "analysis/time_domain.hpp"
+#include "core/constants.hpp"
 #include "io/src/mission_summary.hpp"
+#include "io/src/record_source.hpp"
 #include "signals/turbulence.hpp"
 
 namespace uavmpc::io {
@@ -27,19 +30,15 @@ std::string Fnv1a64(const std::string& text) {
 namespace {
 nlohmann::json Num(double v) { return FiniteOrNull(v); }
 
-nlohmann::json Violation(const Vector& t, const Vector& y, double limit, bool upper, bool held) {
-  const auto v = analysis::ComputeLimitViolation(t, y, limit, upper, held);
+nlohmann::json ViolationJson(const analysis::LimitViolation& v, double limit) {
   return {{"limit", limit},
           {"largest_violation", v.largest},
           {"violation_duration", v.duration},
           {"first_violation_time", Num(v.first_time)}};
 }
-}  // namespace
 
-nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
-                               const analysis::StepInfoOptions& opt) {
+nlohmann::json IndicesJson(const analysis::StepInfo& si, const analysis::IntegralIndices& ii) {
   nlohmann::json out;
-  const auto si = analysis::ComputeStepInfo(t, y, y_init, y_final, opt);
   out["rise_time"] = Num(si.rise_time);
   out["transient_time"] = Num(si.transient_time);
   out["settling_time"] = Num(si.settling_time);
@@ -50,7 +49,6 @@ nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y
   out["peak"] = Num(si.peak);
   out["peak_time"] = Num(si.peak_time);
   out["steady_state_error"] = Num(si.steady_state_error);
-  const auto ii = analysis::ComputeIntegralIndices(t, r, y);
   out["iae"] = Num(ii.iae);
   out["ise"] = Num(ii.ise);
   out["itae"] = Num(ii.itae);
@@ -58,57 +56,163 @@ nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y
   return out;
 }
 
-nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::SimulationResult& result) {
+/// One output's indices on one record (the dense one or the samples), fed point by point; lo, hi
+/// the controller's limits on it (NaN: none).
+struct OutputIndices {
+  analysis::StepInfoAccumulator step;
+  analysis::IntegralIndicesAccumulator integral;
+  double lo, hi;
+  std::optional<analysis::LimitViolationAccumulator> min, max;
+  OutputIndices(double y_init, double y_final, const analysis::StepInfoOptions& opt, double lo_, double hi_)
+      : step(y_init, y_final, opt), lo(lo_), hi(hi_) {
+    if (std::isfinite(lo)) min.emplace(lo, false, false);
+    if (std::isfinite(hi)) max.emplace(hi, true, false);
+  }
+  void Add(double t, double r, double y) {
+    step.Add(t, y);
+    integral.Add(t, r, y);
+    if (min) min->Add(t, y);
+    if (max) max->Add(t, y);
+  }
+  nlohmann::json Json() const { return IndicesJson(step.Result(), integral.Result()); }
+  nlohmann::json Limits() const {
+    nlohmann::json lim = nlohmann::json::object();
+    if (min) lim["min"] = ViolationJson(min->Result(), lo);
+    if (max) lim["max"] = ViolationJson(max->Result(), hi);
+    return lim;
+  }
+};
+
+/// One input's effort, variation, saturation and limit indices on the samples (u held).
+struct InputIndices {
+  Index u = -1, du = -1;
+  double lo = kNaN, hi = kNaN, move_max = kInf;
+  double min = kInf, max = -kInf, largest_move = 0.0;
+  analysis::ControlEffortAccumulator effort{true};
+  analysis::TotalVariationAccumulator variation;
+  std::optional<analysis::SaturationAccumulator> saturation;
+  std::optional<analysis::LimitViolationAccumulator> below, above;
+  std::optional<analysis::MoveViolationAccumulator> moves;
+};
+}  // namespace
+
+nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
+                               const analysis::StepInfoOptions& opt) {
+  return IndicesJson(analysis::ComputeStepInfo(t, y, y_init, y_final, opt), analysis::ComputeIntegralIndices(t, r, y));
+}
+
+nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::RecordSource& rec) {
   using nlohmann::json;
-  const auto& trace = result.trace;
-  const auto& dense = result.dense;
-  const Vector t = trace.Column("t");
-  const bool use_dense = dense.t.size() == (t.size() - 1) * dense.subdivisions + 1 && dense.subdivisions > 1;
+  const Index K = rec.samples();
+  const Index tc = rec.Find("t");
+  const int n = rec.subdivisions();
+  const bool use_dense = K >= 1 && rec.dense_points() == (K - 1) * n + 1 && n > 1;
   json j;
   j["metrics_computed_on"] = use_dense ? "dense output" : "controller samples";
-  j["dense_output"] = {{"subdivisions", use_dense ? dense.subdivisions : 1},
-                       {"step", s.simulation.sample_time / (use_dense ? dense.subdivisions : 1)},
-                       {"points", use_dense ? dense.t.size() : t.size()}};
+  j["dense_output"] = {{"subdivisions", use_dense ? n : 1},
+                       {"step", s.simulation.sample_time / (use_dense ? n : 1)},
+                       {"points", use_dense ? rec.dense_points() : K}};
   analysis::StepInfoOptions opt;
   opt.settling_threshold = s.output.settling_band;
   opt.rise_low = s.output.rise_low;
   opt.rise_high = s.output.rise_high;
   const auto& limits = scenario::ControllerLimits(s.controller);
-  json outputs = json::object();
-  for (std::size_t oi = 0; oi < s.plant.outputs.size(); ++oi) {
+  auto limit_of = [&](const std::string& name, bool upper) {
+    const auto l = limits.find(name);
+    if (l == limits.end()) return kNaN;
+    const double v = upper ? l->second.max.front() : l->second.min.front();
+    return std::isfinite(v) ? v : kNaN;
+  };
+
+  // Outputs: the indices on the dense record (when the run has one) and on the samples, each from
+  // y_init = y(0) and y_final = the last reference value unless the scenario gives them.
+  const std::size_t ny = s.plant.outputs.size();
+  std::vector<Index> ycol(ny), rcol(ny);
+  std::vector<double> y_init(ny), y_final(ny);
+  std::vector<std::optional<OutputIndices>> dense(ny), at_samples(ny);
+  const std::vector<double>& first = rec.first_row();
+  const std::vector<double>& last = rec.last_row();
+  for (std::size_t oi = 0; oi < ny; ++oi) {
     const auto& o = s.plant.outputs[oi];
-    const Vector y = trace.Column("y_" + o.name);
-    const Vector r = trace.Column("r_" + o.name);
+    ycol[oi] = rec.Find("y_" + o.name);
+    rcol[oi] = rec.Find("r_" + o.name);
+    UAVMPC_DEMAND(ycol[oi] >= 0 && rcol[oi] >= 0, "the trace has no y_ or r_ column for output " + o.name);
     const auto iv = s.output.initial_value.find(o.name);
     const auto fv = s.output.final_value.find(o.name);
-    const double y_init = iv != s.output.initial_value.end() ? iv->second : y(0);
-    const double y_final = fv != s.output.final_value.end() ? fv->second : r(r.size() - 1);
-    // The dense record: y from the integrator, r the scenario's reference signal at each time.
-    Vector td = t, yd = y, rd = r;
-    if (use_dense) {
-      td = dense.t;
-      yd = dense.y.col(static_cast<Index>(oi));
-      rd.resize(td.size());
-      const auto ref = s.references.find(o.name);
-      for (Index k = 0; k < td.size(); ++k) rd(k) = ref != s.references.end() ? ref->second.Evaluate(td(k)) : 0.0;
+    y_init[oi] = iv != s.output.initial_value.end() ? iv->second : first[static_cast<std::size_t>(ycol[oi])];
+    y_final[oi] = fv != s.output.final_value.end() ? fv->second : last[static_cast<std::size_t>(rcol[oi])];
+    if (K < 2) continue;
+    const double lo = limit_of(o.name, false), hi = limit_of(o.name, true);
+    at_samples[oi].emplace(y_init[oi], y_final[oi], opt, lo, hi);
+    if (use_dense) dense[oi].emplace(y_init[oi], y_final[oi], opt, lo, hi);
+  }
+  if (use_dense) {  // y from the integrator, r the scenario's reference signal at each time
+    std::vector<const signals::Signal*> ref(ny, nullptr);
+    for (std::size_t oi = 0; oi < ny; ++oi) {
+      const auto it = s.references.find(s.plant.outputs[oi].name);
+      if (it != s.references.end()) ref[oi] = &it->second;
     }
+    rec.ForEachDense([&](double t, const double* y) {
+      for (std::size_t oi = 0; oi < ny; ++oi) dense[oi]->Add(t, ref[oi] ? ref[oi]->Evaluate(t) : 0.0, y[oi]);
+    });
+  }
+
+  // Inputs: effort, variation, saturation and limits of the held command.
+  std::vector<InputIndices> in;
+  for (const auto& i : s.plant.inputs) {
+    InputIndices x;
+    x.u = rec.Find("u_" + i.name);
+    x.du = rec.Find("du_" + i.name);
+    UAVMPC_DEMAND(x.u >= 0 && x.du >= 0, "the trace has no u_ or du_ column for input " + i.name);
+    const auto l = limits.find(i.name);
+    if (l != limits.end()) {
+      x.lo = l->second.min.front();
+      x.hi = l->second.max.front();
+      x.move_max = l->second.move_max.front();
+      if (std::isfinite(x.lo) || std::isfinite(x.hi)) x.saturation.emplace(x.lo, x.hi);
+      if (std::isfinite(x.lo)) x.below.emplace(x.lo, false, true);
+      if (std::isfinite(x.hi)) x.above.emplace(x.hi, true, true);
+      if (std::isfinite(x.move_max)) x.moves.emplace(x.move_max);
+    }
+    in.push_back(std::move(x));
+  }
+  rec.ForEachSample([&](const double* row) {
+    const double t = row[tc];
+    for (std::size_t oi = 0; oi < ny; ++oi)
+      if (at_samples[oi]) at_samples[oi]->Add(t, row[rcol[oi]], row[ycol[oi]]);
+    for (auto& x : in) {
+      const double u = row[x.u], du = row[x.du];
+      x.min = std::min(x.min, u);
+      x.max = std::max(x.max, u);
+      x.largest_move = std::max(x.largest_move, std::abs(du));
+      if (K >= 2) x.effort.Add(t, u);
+      x.variation.Add(u);
+      if (K >= 2) {
+        if (x.saturation) x.saturation->Add(t, u);
+        if (x.below) x.below->Add(t, u);
+        if (x.above) x.above->Add(t, u);
+      }
+      if (x.moves) x.moves->Add(du);
+    }
+  });
+
+  json outputs = json::object();
+  for (std::size_t oi = 0; oi < ny; ++oi) {
+    const auto& o = s.plant.outputs[oi];
+    const auto iv = s.output.initial_value.find(o.name);
+    const auto fv = s.output.final_value.find(o.name);
     json out;
     out["unit"] = o.unit;
-    out["initial_value"] = y_init;
-    out["final_value"] = y_final;
+    out["initial_value"] = y_init[oi];
+    out["final_value"] = y_final[oi];
     out["initial_value_source"] = iv != s.output.initial_value.end() ? "scenario" : "y(0)";
     out["final_value_source"] = fv != s.output.final_value.end() ? "scenario" : "reference";
-    if (t.size() >= 2) {
-      const json idx = StepIndicesJson(td, rd, yd, y_init, y_final, opt);
+    if (K >= 2) {
+      const OutputIndices& main = use_dense ? *dense[oi] : *at_samples[oi];
+      const json idx = main.Json();
       for (auto it = idx.begin(); it != idx.end(); ++it) out[it.key()] = it.value();
-      if (use_dense) out["at_samples"] = StepIndicesJson(t, r, y, y_init, y_final, opt);
-      json lim = json::object();
-      const auto l = limits.find(o.name);
-      if (l != limits.end()) {
-        if (std::isfinite(l->second.min.front())) lim["min"] = Violation(td, yd, l->second.min.front(), false, false);
-        if (std::isfinite(l->second.max.front())) lim["max"] = Violation(td, yd, l->second.max.front(), true, false);
-      }
-      out["limits"] = lim;
+      if (use_dense) out["at_samples"] = at_samples[oi]->Json();
+      out["limits"] = main.Limits();
     }
     out["settling_band"] = s.output.settling_band;
     outputs[o.name] = out;
@@ -116,42 +220,42 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::Simulat
   j["outputs"] = outputs;
 
   json inputs = json::object();
-  for (const auto& i : s.plant.inputs) {
-    const Vector u = trace.Column("u_" + i.name);
-    const Vector du = trace.Column("du_" + i.name);
-    json in;
-    in["unit"] = i.unit;
-    in["min"] = u.minCoeff();
-    in["max"] = u.maxCoeff();
-    in["final_value"] = u(u.size() - 1);
-    if (t.size() >= 2) in["control_effort"] = Num(analysis::ControlEffort(t, u, true));
-    in["total_variation"] = Num(analysis::TotalVariation(u));
-    in["largest_move"] = du.cwiseAbs().maxCoeff();
-    const auto l = limits.find(i.name);
+  for (std::size_t ii = 0; ii < in.size(); ++ii) {
+    const auto& i = s.plant.inputs[ii];
+    const InputIndices& x = in[ii];
+    json v;
+    v["unit"] = i.unit;
+    v["min"] = x.min;
+    v["max"] = x.max;
+    v["final_value"] = last[static_cast<std::size_t>(x.u)];
+    if (K >= 2) v["control_effort"] = Num(x.effort.Result());
+    v["total_variation"] = Num(x.variation.Result());
+    v["largest_move"] = x.largest_move;
     json lim = json::object();
-    in["time_in_saturation"] = nullptr;  // no limit on this input
-    if (l != limits.end() && t.size() >= 2) {
-      const double lo = l->second.min.front(), hi = l->second.max.front();
-      if (std::isfinite(lo) || std::isfinite(hi)) in["time_in_saturation"] = analysis::TimeInSaturation(t, u, lo, hi);
-      if (std::isfinite(lo)) lim["min"] = Violation(t, u, lo, false, true);
-      if (std::isfinite(hi)) lim["max"] = Violation(t, u, hi, true, true);
-      const double mm = l->second.move_max.front();
-      if (std::isfinite(mm)) {
-        const auto mv = analysis::ComputeMoveViolation(du, mm);
-        lim["move_max"] = {{"limit", mm}, {"largest_violation", mv.largest}, {"violation_samples", mv.samples}};
+    v["time_in_saturation"] = nullptr;  // no limit on this input
+    if (K >= 2) {
+      if (x.saturation) v["time_in_saturation"] = x.saturation->Result();
+      if (x.below) lim["min"] = ViolationJson(x.below->Result(), x.lo);
+      if (x.above) lim["max"] = ViolationJson(x.above->Result(), x.hi);
+      if (x.moves) {
+        const auto mv = x.moves->Result();
+        lim["move_max"] = {{"limit", x.move_max}, {"largest_violation", mv.largest}, {"violation_samples", mv.samples}};
       }
     }
-    in["limits"] = lim;
-    inputs[i.name] = in;
+    v["limits"] = lim;
+    inputs[i.name] = v;
   }
   j["inputs"] = inputs;
   return j;
 }
 
+nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::SimulationResult& result) {
+  return TimeDomainSummary(s, detail::MemoryRecord(result));
+}
+
 nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
-                                const Provenance& provenance) {
+                                const detail::RecordSource& record, const Provenance& provenance) {
   using nlohmann::json;
-  const auto& trace = result.trace;
   const auto& stats = result.stats;
   json j;
   j["scenario"] = {{"name", s.name}, {"file", s.source}, {"hash_fnv1a64", provenance.scenario_hash}};
@@ -159,8 +263,7 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
                      {"version", provenance.tool_version},
                      {"git_revision", provenance.git_revision},
                      {"command_line", provenance.command_line}};
-  const Vector t = trace.Column("t");
-  j["samples"] = trace.num_rows();
+  j["samples"] = record.samples();
   j["sample_time"] = s.simulation.sample_time;
   // Run health (sim::RunHealth): a diverged run's indices cover its samples up to the divergence.
   const auto& health = result.health;
@@ -188,11 +291,12 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
                        {"sigma_m_per_s", {{"u", ti.sigma_u}, {"v", ti.sigma_v}, {"w", ti.sigma_w}}},
                        {"scale_length_m", {{"u", ti.length_u}, {"v", ti.length_v}, {"w", ti.length_w}}}};
   }
-  const json td = TimeDomainSummary(s, result);
+  const json td = TimeDomainSummary(s, record);
   for (const char* key : {"metrics_computed_on", "dense_output", "outputs", "inputs"}) j[key] = td[key];
-  if (s.flight_mission.enabled) j["mission"] = MissionSummary(s, trace);  // io/src/mission_summary.hpp
+  if (s.flight_mission.enabled) j["mission"] = MissionSummary(s, record);  // io/src/mission_summary.hpp
 
-  const int steps = static_cast<int>(stats.step_time_us.size());
+  const auto& times = stats.step_time_us;
+  const auto steps = times.count();
   j["qp"] = {{"unconstrained", stats.unconstrained},
              {"solved", stats.qp_solved},
              {"max_iterations", stats.qp_max_iterations},
@@ -203,14 +307,10 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
              {"iterations_total", stats.qp_iterations_total},
              {"iterations_max", stats.qp_iterations_max},
              {"iterations_mean", steps ? static_cast<double>(stats.qp_iterations_total) / steps : 0.0}};
-
-  std::vector<double> times = stats.step_time_us;
-  std::sort(times.begin(), times.end());
-  const double mean = times.empty() ? 0.0 : std::accumulate(times.begin(), times.end(), 0.0) / times.size();
-  const double p95 = times.empty() ? 0.0 : times[static_cast<std::size_t>(std::ceil(0.95 * times.size())) - 1];
-  j["controller_step_time_us"] = {{"mean", mean},
-                                  {"p95", p95},
-                                  {"max", times.empty() ? 0.0 : times.back()},
+  // The p95 is read from sim::StepTimes' 1 % bins (the times themselves are not kept).
+  j["controller_step_time_us"] = {{"mean", times.mean()},
+                                  {"p95", times.Quantile(0.95)},
+                                  {"max", times.max()},
                                   {"sample_period_us", s.simulation.sample_time * 1e6}};
   const auto& is = stats.integrator;
   const auto& iset = s.simulation.integrator;
@@ -238,6 +338,11 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
                      {"error_test_failures", is.error_test_failures},
                      {"reinitialisations", is.reinitialisations}};
   return j;
+}
+
+nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
+                                const Provenance& provenance) {
+  return BuildSummaryJson(s, result, detail::MemoryRecord(result), provenance);
 }
 
 std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,

@@ -10,9 +10,9 @@
 #include "actuator_bank.hpp"
 #include "core/deadline.hpp"
 #include "core/error.hpp"
-#include "dense_recorder.hpp"
 #include "input_schedule.hpp"
 #include "plant_ode.hpp"
+#include "record_buffer.hpp"
 #include "sensor_bank.hpp"
 #include "sim/lti_plant.hpp"
 
@@ -22,12 +22,37 @@ namespace {
 using detail::Before;
 
 /// r(t_k) for k = 0 … columns − 1: ny × columns (the run and the controller's preview).
-Matrix ReferenceTable(const std::vector<signals::Signal>& references, Index columns, double dt) {
-  Matrix R(static_cast<Index>(references.size()), columns);
-  for (Index k = 0; k < R.cols(); ++k)
-    for (Index o = 0; o < R.rows(); ++o) R(o, k) = references[static_cast<std::size_t>(o)].Evaluate(SampleTime(k, dt));
-  return R;
-}
+/// The reference over the controller's window, r(t_k) … r(t_{k+P}) (ny × (P + 1)), sliding with
+/// k in a buffer of 2(P + 1) columns: each column is evaluated from the signals once, when it
+/// enters the window, and keeps what the sample hooks write into it until it leaves; every P + 1
+/// samples the window moves back to the buffer's start. Constant memory whatever the run's length.
+class ReferenceWindow {
+ public:
+  ReferenceWindow(const std::vector<signals::Signal>& references, int preview, double dt)
+      : refs_(references), width_(preview + 1), dt_(dt), buf_(static_cast<Index>(references.size()), 2 * width_) {}
+  /// The window of sample k (k = 0, 1, … in turn): columns t_k … t_{k+P}.
+  Eigen::Block<Matrix, Eigen::Dynamic, Eigen::Dynamic, true> At(Index k) {
+    if (k - base_ + width_ > buf_.cols()) {  // move the known columns k … filled_ to the start
+      const Index keep = filled_ - k + 1;
+      for (Index j = 0; j < keep; ++j) buf_.col(j) = buf_.col(k - base_ + j);
+      base_ = k;
+    }
+    for (; filled_ < k + width_ - 1;) {
+      ++filled_;
+      for (Index o = 0; o < buf_.rows(); ++o)
+        buf_(o, filled_ - base_) = refs_[static_cast<std::size_t>(o)].Evaluate(SampleTime(filled_, dt_));
+    }
+    return buf_.middleCols(k - base_, width_);
+  }
+
+ private:
+  const std::vector<signals::Signal>& refs_;
+  Index width_;
+  double dt_;
+  Matrix buf_;
+  Index base_ = 0;     ///< the sample of buffer column 0
+  Index filled_ = -1;  ///< the last sample evaluated
+};
 
 void Count(const control::StepInfo& info, SimulationStats& stats) {
   switch (info.status) {
@@ -77,7 +102,7 @@ class ClosedLoop {
         dt_(settings.sample_period),
         K_(NumSamples(settings.duration, dt_)),
         preview_(controller.preview_length()),
-        R_(ReferenceTable(references, K_ + preview_, dt_)),
+        R_(references, preview_, dt_),
         schedule_(nu_, setup.input_delays, dt_, settings.disturbance_substeps, K_,
                   setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_), disturbances),
         layout_(names, settings.estimated_states, plant_.recorded_names(), HookColumns(settings.hooks)),
@@ -88,8 +113,10 @@ class ClosedLoop {
         propagator_(method_ == ode::Method::kZoh || method_ == ode::Method::kAuto
                         ? plant_.MakeStepPropagator(settings.integrator.max_step_size)
                         : nullptr),
-        dense_(result_.dense, settings.dense_subdivisions, K_, settings.dense_states_and_inputs ? model_states_ : 0,
-               settings.dense_states_and_inputs ? nu_ : 0, ny_),
+        memory_(result_),
+        record_(settings.sink ? *settings.sink : memory_, layout_.columns, K_,
+                DenseLayout{settings.dense_subdivisions, ny_, settings.dense_states_and_inputs ? model_states_ : 0,
+                            settings.dense_states_and_inputs ? nu_ : 0}),
         z_(nx_ + actuators_.num_states()),
         u_prev_(setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_)),
         y_(ny_),
@@ -106,8 +133,7 @@ class ClosedLoop {
         actuator_fault_active_(settings.faults.actuators.size(), false),
         known_input_(static_cast<std::size_t>(nu_), false),
         reconstructed_(static_cast<std::size_t>(ny_), false) {
-    result_.trace = Trace(layout_.columns, K_);
-    result_.stats.step_time_us.resize(static_cast<std::size_t>(K_));
+    if (settings.sink) result_.trace = Trace(layout_.columns, 0);
     for (const auto& hook : settings.hooks)
       hook_out_.push_back(Vector::Zero(static_cast<Index>(hook->columns().size())));
     events_.reserve(schedule_.reserve_events() + settings.faults.actuators.size());
@@ -151,11 +177,11 @@ class ClosedLoop {
     for (std::size_t i = 0; i < measured_.size(); ++i)
       meas_d_(static_cast<Index>(i)) = schedule_.SampleDisturbance(measured_[i], k);
     sensors_.Measure(tk_, y_, ym_);
-    dense_.Add(tk_, y_, z_, weff_);
+    record_.Add(tk_, y_, z_, weff_);
     if (!y_.allFinite()) return Diverge(tk_, "output", names_.outputs, y_);
     if (recorded_.size() > 0) {
       plant_.Record(tk_, x(), weff_, recorded_);
-      for (Index i = 0; i < recorded_.size(); ++i) result_.trace.at(k, layout_.recorded + i) = recorded_(i);
+      for (Index i = 0; i < recorded_.size(); ++i) record_.at(layout_.recorded + i) = recorded_(i);
     }
   }
 
@@ -163,8 +189,8 @@ class ClosedLoop {
   void RunHooks(Index k) {
     for (std::size_t h = 0; h < settings_.hooks.size(); ++h) {
       Vector& out = hook_out_[h];
-      settings_.hooks[h]->OnSample(k, tk_, x(), R_.middleCols(k, preview_ + 1), out);
-      for (Index i = 0; i < out.size(); ++i) result_.trace.at(k, layout_.hooks[h] + i) = out(i);
+      settings_.hooks[h]->OnSample(k, tk_, x(), R_.At(k), out);
+      for (Index i = 0; i < out.size(); ++i) record_.at(layout_.hooks[h] + i) = out(i);
     }
   }
 
@@ -250,40 +276,38 @@ class ClosedLoop {
   /// u(t_k) from y_m(t_k), the reference window r(t_k … t_{k+P}) and the measured disturbances.
   void Control(Index k) {
     const auto start = std::chrono::steady_clock::now();
-    u_ = &controller_.Step(ymc_, R_.middleCols(k, preview_ + 1), meas_d_);
+    u_ = &controller_.Step(ymc_, R_.At(k), meas_d_);
     const auto stop = std::chrono::steady_clock::now();
-    result_.stats.step_time_us[static_cast<std::size_t>(k)] =
-        std::chrono::duration<double, std::micro>(stop - start).count();
+    step_us_ = std::chrono::duration<double, std::micro>(stop - start).count();  // counted with the row
     Count(controller_.last_step(), result_.stats);
     if (!u_->allFinite()) Diverge(tk_, "controller input", names_.inputs, *u_);
   }
 
   /// Trace row k (trace_layout.hpp); then u(t_k) enters the input schedule.
   void Record(Index k) {
-    Trace& trace = result_.trace;
+    detail::RecordBuffer& trace = record_;
     const TraceLayout& c = layout_;
     const Vector& u = *u_;
     const auto& info = controller_.last_step();
-    trace.at(k, c.t) = tk_;
+    trace.at(c.t) = tk_;
     for (Index o = 0; o < ny_; ++o) {
-      trace.at(k, c.r + o) = R_(o, k);
-      trace.at(k, c.y + o) = y_(o);
+      trace.at(c.r + o) = R_.At(k)(o, 0);
+      trace.at(c.y + o) = y_(o);
     }
     for (Index i = 0; i < nu_; ++i) {
-      trace.at(k, c.u + i) = u(i);
-      trace.at(k, c.du + i) = u(i) - u_prev_(i);
+      trace.at(c.u + i) = u(i);
+      trace.at(c.du + i) = u(i) - u_prev_(i);
     }
-    for (Index j = 0; j < plant_.num_disturbance_inputs(); ++j)
-      trace.at(k, c.d + j) = schedule_.SampleDisturbance(j, k);
-    trace.at(k, c.qp_status) = static_cast<double>(static_cast<int>(info.status));
-    trace.at(k, c.qp_iterations) = info.iterations;
-    trace.at(k, c.qp_active) = info.active;
+    for (Index j = 0; j < plant_.num_disturbance_inputs(); ++j) trace.at(c.d + j) = schedule_.SampleDisturbance(j, k);
+    trace.at(c.qp_status) = static_cast<double>(static_cast<int>(info.status));
+    trace.at(c.qp_iterations) = info.iterations;
+    trace.at(c.qp_active) = info.active;
     if (c.ym >= 0)
-      for (Index o = 0; o < ny_; ++o) trace.at(k, c.ym + o) = ym_(o);
+      for (Index o = 0; o < ny_; ++o) trace.at(c.ym + o) = ym_(o);
     if (c.x >= 0)
       for (Index i = 0; i < model_states_; ++i) {
-        trace.at(k, c.x + i) = z_(i);
-        trace.at(k, c.xhat + i) = estimator_->estimate()(i);
+        trace.at(c.x + i) = z_(i);
+        trace.at(c.xhat + i) = estimator_->estimate()(i);
       }
     schedule_.Store(k, u);
     u_prev_ = u;
@@ -291,8 +315,10 @@ class ClosedLoop {
     if (c.ua >= 0) {      // applied at t_k⁺
       schedule_.CommandsAfter(k, tk_, w_);
       actuators_.Applied(w_, a(), weff_);
-      for (Index i = 0; i < nu_; ++i) trace.at(k, c.ua + i) = weff_(i);
+      for (Index i = 0; i < nu_; ++i) trace.at(c.ua + i) = weff_(i);
     }
+    trace.Commit(k);  // row k stands: it and its dense points go to the record
+    result_.stats.step_time_us.Add(step_us_);
   }
 
   void Integrate(Index k) {
@@ -358,14 +384,14 @@ class ClosedLoop {
       schedule_.Held(k, tstart, te, w);
       weff_ = w;
       actuators_.Substitute(nullptr, weff_);
-      for (; sub < dense_.subdivisions() && !Before(te, dense_.Time(tk_, tnext, sub)); ++sub) {
-        const double tp = dense_.Time(tk_, tnext, sub);
+      for (; sub < record_.subdivisions() && !Before(te, record_.Time(tk_, tnext, sub)); ++sub) {
+        const double tp = record_.Time(tk_, tnext, sub);
         if (Before(tstart, tp)) {
           propagator_->Advance(tstart, tp - tstart, weff_, z_);
           tstart = tp;
         }
         plant_.Output(tp, z_, weff_, y_dense_);
-        dense_.Add(tp, y_dense_, z_, weff_);
+        record_.Add(tp, y_dense_, z_, weff_);
       }
       if (Before(tstart, te)) propagator_->Advance(tstart, te - tstart, weff_, z_);
       tstart = te;
@@ -394,12 +420,12 @@ class ClosedLoop {
           continue;
         }
         integrator_->Reset(tstart, z_);
-        for (; sub < dense_.subdivisions() && !Before(tend, dense_.Time(tk_, tnext, sub)); ++sub) {
-          const double tp = dense_.Time(tk_, tnext, sub);
+        for (; sub < record_.subdivisions() && !Before(tend, record_.Time(tk_, tnext, sub)); ++sub) {
+          const double tp = record_.Time(tk_, tnext, sub);
           const Vector& zp = Before(tstart, tp) ? integrator_->Interpolate(std::min(tp, tend), tend) : z_;
           actuators_.Applied(w, zp.tail(na), weff_);
           plant_.Output(tp, zp.head(nx_), weff_, y_dense_);
-          dense_.Add(tp, y_dense_, zp, weff_);
+          record_.Add(tp, y_dense_, zp, weff_);
         }
         z_ = integrator_->AdvanceTo(tend);
         if (na > 0) actuators_.Snap(tend, w, a());
@@ -411,13 +437,12 @@ class ClosedLoop {
   /// The run ends with the first `rows` samples healthy (the guard tripped after them).
   void EndAt(Index rows) {
     if (rows == 0) throw NumericalError(result_.health.message + " (at the first sample: there is nothing to record)");
-    result_.trace.Truncate(rows);
-    result_.stats.step_time_us.resize(static_cast<std::size_t>(rows));
-    dense_.Truncate(rows);
+    UAVMPC_DEMAND(record_.rows() == rows, "internal: record rows");
   }
 
   SimulationResult Finish() {
-    UAVMPC_DEMAND(dense_.complete(), "internal: dense record size");
+    record_.End();
+    result_.samples = record_.rows();
     if (zoh()) {
       result_.stats.integrator = ode::IntegratorStats{};
       result_.stats.integrator.steps = propagator_->steps();
@@ -442,7 +467,7 @@ class ClosedLoop {
   const double dt_;
   const Index K_;
   const int preview_;
-  Matrix R_;  ///< ny × (K + P): the reference over the run and the preview (hooks may rewrite it)
+  ReferenceWindow R_;  ///< r(t_k) … r(t_{k+P}) (hooks may rewrite it)
   detail::InputSchedule schedule_;
   const TraceLayout layout_;
   detail::ActuatorBank actuators_;
@@ -452,8 +477,9 @@ class ClosedLoop {
   std::unique_ptr<StepPropagator> propagator_;      ///< with zoh()
   std::optional<ode::CvodeIntegrator> integrator_;  ///< without zoh()
   SimulationResult result_;
-  detail::DenseRecorder dense_;
-  Vector z_;  ///< [x; a]
+  detail::MemorySink memory_;    ///< the record's sink without SimulationSettings::sink
+  detail::RecordBuffer record_;  ///< the trace row being filled, the pending dense points
+  Vector z_;                     ///< [x; a]
   Vector u_prev_, y_, ym_, w_, weff_, meas_d_, recorded_, y_dense_;
   Vector ymc_;    ///< what the controller receives: y_m, a lost sensor's output reconstructed (Estimate)
   Vector u_est_;  ///< the input the estimator is fed: u(t_{k−1}), detected faulty channels as applied
@@ -465,9 +491,30 @@ class ClosedLoop {
   std::vector<Vector> hook_out_;
   std::vector<double> events_;
   double tk_ = 0.0;
+  double step_us_ = 0.0;  ///< the wall time of this sample's Controller::Step
 };
 
 }  // namespace
+
+void StepTimes::Add(double us) {
+  ++count_;
+  sum_ += us;
+  max_ = std::max(max_, us);
+  const double b = us > kLow ? std::floor(std::log(us / kLow) / std::log(kRatio)) : 0.0;
+  ++bins_[static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1)))];
+}
+
+double StepTimes::Quantile(double p) const {
+  UAVMPC_DEMAND(p > 0.0 && p <= 1.0, "a quantile needs 0 < p <= 1");
+  if (count_ == 0) return 0.0;
+  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(count_)));
+  std::size_t seen = 0;
+  for (int b = 0; b < kBins; ++b) {
+    seen += bins_[static_cast<std::size_t>(b)];
+    if (seen >= rank) return std::min(max_, kLow * std::pow(kRatio, b + 1));
+  }
+  return max_;
+}
 
 double SampleTime(Index k, double dt) {
   // k·Δt, rounded to 1e-12 s so that the trace reads 0.3 rather than 0.30000000000000004.
@@ -488,7 +535,12 @@ std::size_t RecordBytes(Index num_states, Index num_inputs, Index num_outputs, s
   const double points = (K - 1.0) * std::max(settings.dense_subdivisions, 1) + 1.0;
   const double dense_columns = 1.0 + static_cast<double>(num_outputs) +
                                (settings.dense_states_and_inputs ? static_cast<double>(num_states + num_inputs) : 0.0);
-  const double bytes = 8.0 * (K * columns + points * dense_columns);
+  // The disturbance inputs are sampled once over the run's hold grid (InputSchedule); the trace
+  // and the dense record are held only without a sink.
+  const double disturbance =
+      static_cast<double>(names.disturbances.size()) * K * std::max(settings.disturbance_substeps, 1);
+  const double record = settings.sink ? 0.0 : K * columns + points * dense_columns;
+  const double bytes = 8.0 * (record + disturbance);
   return bytes >= 1e18 ? static_cast<std::size_t>(1e18) : static_cast<std::size_t>(bytes);
 }
 

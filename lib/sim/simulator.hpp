@@ -16,6 +16,7 @@
 /// exogenous disturbances act at the sample instant, the control input computed from y(t_k)
 /// cannot; u_applied is the input after the dead times and the actuators; u is the command held
 /// over [kΔt, (k+1)Δt); d(t) is sampled at t_k and held over the sample.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "sim/fault.hpp"
 #include "sim/mission.hpp"
 #include "sim/plant.hpp"
+#include "sim/record_sink.hpp"
 #include "sim/trace.hpp"
 #include "sim/trace_layout.hpp"
 
@@ -93,6 +95,9 @@ struct SimulationSettings {
   /// Actuator and sensor faults from a time t_f, and the reconfigurations of the loop when the
   /// controller is told of them (sim/fault.hpp). Empty: a healthy run.
   FaultPlan faults;
+  /// Where the record goes (sim/record_sink.hpp; not owned). nullptr: SimulationResult::trace and
+  /// ::dense in memory. With a sink they stay empty (the trace has its columns and no row).
+  RecordSink* sink = nullptr;
 };
 
 /// The plant recorded on the fine grid t = t_k + jΔt/n, j = 0 … n−1 (and the last sample):
@@ -113,8 +118,29 @@ struct DenseRecord {
                          ///< command, u(t_k⁻))
 };
 
+/// The wall times of the Controller::Step calls [µs] in constant memory: count, mean and maximum
+/// exact; quantiles from a histogram of 1 %-wide logarithmic bins from 0.01 µs to 10 s (a time
+/// outside falls in the first or last bin), reported as the upper edge of the nearest-rank bin,
+/// never above the maximum.
+class StepTimes {
+ public:
+  void Add(double us);
+  std::size_t count() const { return count_; }
+  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
+  double max() const { return max_; }
+  /// The p-quantile (0 < p ≤ 1) by nearest rank, ceil(p·count); 0 without samples.
+  double Quantile(double p) const;
+
+ private:
+  static constexpr double kLow = 0.01, kRatio = 1.01;
+  static constexpr int kBins = 2084;  // ln(1e9) / ln(1.01): 0.01 µs … 1e7 µs
+  std::vector<std::uint32_t> bins_ = std::vector<std::uint32_t>(kBins, 0);
+  std::size_t count_ = 0;
+  double sum_ = 0.0, max_ = 0.0;
+};
+
 struct SimulationStats {
-  std::vector<double> step_time_us;  ///< wall time of every Controller::Step call [µs]
+  StepTimes step_time_us;  ///< wall time of every Controller::Step call of the recorded samples [µs]
   int qp_solved = 0, qp_max_iterations = 0, qp_infeasible = 0, qp_soft_active = 0, fallbacks = 0, unconstrained = 0;
   long qp_iterations_total = 0;
   int qp_iterations_max = 0;
@@ -136,6 +162,7 @@ struct RunHealth {
 };
 
 struct SimulationResult {
+  Index samples = 0;  ///< the trace rows recorded (in trace, or handed to SimulationSettings::sink)
   Trace trace;
   SimulationStats stats;
   DenseRecord dense;  ///< the fine-grid record (SimulationSettings::dense_subdivisions)
@@ -148,10 +175,11 @@ double SampleTime(Index k, double sample_period);
 /// Number of rows for a run: fix(T/Δt) + 1 (with a 1e-9 tolerance so that 6/0.1 gives 61 rows).
 Index NumSamples(double duration, double sample_period);
 
-/// The bytes a run holds in its record: the trace (samples × columns, TraceLayout with the plant's
-/// recorded columns and the hooks' columns) and the dense record ((K−1)·n + 1 points of t and y,
-/// and x, u unless dense_states_and_inputs is false), 8 bytes a value. For a budget check before
-/// Simulate (io::RunScenario, `--max-memory`).
+/// The bytes a run holds that grow with its length, 8 bytes a value: the disturbance inputs
+/// sampled over the run (nd × K·m) and, unless settings.sink takes the record as it is made, the
+/// trace (samples × columns, TraceLayout with the plant's recorded columns and the hooks' columns)
+/// and the dense record ((K−1)·n + 1 points of t and y, and x, u unless dense_states_and_inputs is
+/// false). For a budget check before Simulate (io::RunScenario, `--max-memory`).
 std::size_t RecordBytes(Index num_states, Index num_inputs, Index num_outputs, std::size_t recorded_columns,
                         const SignalNames& names, const SimulationSettings& settings);
 

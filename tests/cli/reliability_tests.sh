@@ -186,12 +186,17 @@ check timeout-sweep-resume 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp
 left=$(find "$tmp" -name '*.tmp-*' ! -name 'k.*' ! -path "$tmp/cut/*")
 [ -n "$left" ] && bad "temporary files left: $left" || ok
 
-# --- --max-memory: a run whose record would exceed the budget is refused before it starts -------
-check max-memory 2 "$uavmpc" run "$long" -o "$tmp/mm.csv" --max-memory 5
-contains max-memory "$tmp/err" "the run would hold 12 MB of trace and dense record in memory, above the budget of 5 MB"
-[ -e "$tmp/mm.csv" ] && bad "max-memory: an output was written" || ok
-check max-memory-enough 0 "$uavmpc" run "$long" --set simulation.duration=60 -o "$tmp/mm.csv" --max-memory 50
-check max-memory-sweep 0 "$uavmpc" sweep "$fig4" --grid simulation.duration=6,60000 --max-memory 1 -o "$tmp/mms"
+# --- --max-memory: what a run holds that grows with its length ---------------------------------
+# `run` streams the trace to its file and spills the summary's record (docs/performance.md), so
+# the ten-minute mission holds nothing that grows with it and fits a 5 MB budget; what still grows,
+# the disturbance inputs sampled over the run (turbulence), is refused before the run starts.
+check max-memory-streamed 0 "$uavmpc" run "$long" -o "$tmp/mm.csv" --summary "$tmp/mm.json" --max-memory 5
+turb=$src/configs/paper_fig4_turbulence.yaml
+check max-memory 2 "$uavmpc" run "$turb" --set simulation.duration=20000 -o "$tmp/mm2.csv" --max-memory 1
+contains max-memory "$tmp/err" "the run would hold 16 MB of disturbance samples in memory, above the budget of 1 MB"
+[ -e "$tmp/mm2.csv" ] && bad "max-memory: an output was written" || ok
+check max-memory-enough 0 "$uavmpc" run "$turb" --set simulation.duration=600 -o "$tmp/mm2.csv" --max-memory 1
+check max-memory-sweep 0 "$uavmpc" sweep "$turb" --grid simulation.duration=6,60000 --max-memory 1 -o "$tmp/mms"
 [ "$(csv_col "$tmp/mms/summary.csv" exit_code | tr '\n' ' ')" = "0 2 " ] && ok || bad "max-memory-sweep: exit codes $(csv_col "$tmp/mms/summary.csv" exit_code | tr '\n' ' ')"
 
 echo "reliability: $pass passed, $fail failed"

@@ -26,8 +26,12 @@
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
-inline void NoteAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+std::atomic<long> g_bytes{0};
+inline void NoteAllocation(std::size_t bytes) {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+    g_bytes.fetch_add(static_cast<long>(bytes), std::memory_order_relaxed);
+  }
 }
 }  // namespace
 
@@ -37,12 +41,14 @@ bool CountsMalloc() { return UAVMPC_TEST_MALLOC_HOOK != 0; }
 
 AllocationCounter::AllocationCounter() {
   g_allocations.store(0);
+  g_bytes.store(0);
   g_counting.store(true);
 }
 AllocationCounter::~AllocationCounter() {
   if (running_) Stop();
 }
 long AllocationCounter::count() const { return g_allocations.load(); }
+long AllocationCounter::bytes() const { return g_bytes.load(); }
 long AllocationCounter::Stop() {
   g_counting.store(false);
   running_ = false;
@@ -57,15 +63,15 @@ extern "C" void* __libc_malloc(std::size_t size);                     // NOLINT(
 extern "C" void* __libc_calloc(std::size_t count, std::size_t size);  // NOLINT(bugprone-reserved-identifier)
 extern "C" void* __libc_realloc(void* p, std::size_t size);           // NOLINT(bugprone-reserved-identifier)
 extern "C" void* malloc(std::size_t size) {                           // NOLINT
-  NoteAllocation();
+  NoteAllocation(size);
   return __libc_malloc(size);
 }
 extern "C" void* calloc(std::size_t count, std::size_t size) {  // NOLINT
-  NoteAllocation();
+  NoteAllocation(count * size);
   return __libc_calloc(count, size);
 }
 extern "C" void* realloc(void* p, std::size_t size) {  // NOLINT
-  NoteAllocation();
+  NoteAllocation(size);
   return __libc_realloc(p, size);
 }
 #endif
@@ -77,12 +83,12 @@ namespace {
 void* Allocate(std::size_t size) {
   if (size == 0) size = 1;
 #if !UAVMPC_TEST_MALLOC_HOOK
-  NoteAllocation();
+  NoteAllocation(size);
 #endif
   return std::malloc(size);
 }
 void* AllocateAligned(std::size_t size, std::size_t alignment) {
-  NoteAllocation();
+  NoteAllocation(size);
   if (size == 0) size = 1;
   size = (size + alignment - 1) / alignment * alignment;  // aligned_alloc: a multiple of the alignment
   return std::aligned_alloc(alignment, size);

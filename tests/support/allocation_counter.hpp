@@ -27,6 +27,8 @@ class AllocationCounter {
   AllocationCounter& operator=(const AllocationCounter&) = delete;
   /// Allocations counted so far.
   long count() const;
+  /// The bytes they asked for (a realloc counts its new size): the total, not the peak.
+  long bytes() const;
   /// Stops counting; returns the count.
   long Stop();
 

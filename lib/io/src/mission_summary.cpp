@@ -2,82 +2,120 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
+#include "core/constants.hpp"
+#include "io/src/record_source.hpp"
 #include "io/src/report_json.hpp"
 #include "scenario/flight_mission.hpp"
 
 namespace uavmpc::io {
 namespace {
 
-double Rms(const Vector& v, Index from) {
-  const Index n = v.size() - from;
-  return n > 0 ? std::sqrt(v.tail(n).squaredNorm() / static_cast<double>(n)) : NAN;
-}
-double MaxAbs(const Vector& v, Index from) {
-  const Index n = v.size() - from;
-  return n > 0 ? v.tail(n).cwiseAbs().maxCoeff() : NAN;
-}
+/// RMS and max |v| over a run of samples.
+struct Magnitude {
+  Index n = 0;
+  double sum_sq = 0.0, max_abs = 0.0;
+  void Add(double v) {
+    sum_sq += v * v;
+    max_abs = n == 0 ? std::abs(v) : std::max(max_abs, std::abs(v));
+    ++n;
+  }
+  double rms() const { return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : kNaN; }
+  double max() const { return n > 0 ? max_abs : kNaN; }
+};
+
+struct Separation {
+  std::string name;
+  Index col;
+  double min = kInf, min_time = 0.0;
+  Index inside = 0;
+};
 }  // namespace
 
-nlohmann::json MissionSummary(const scenario::Scenario& s, const sim::Trace& trace) {
+nlohmann::json MissionSummary(const scenario::Scenario& s, const detail::RecordSource& rec) {
   using nlohmann::json;
-  if (!s.flight_mission.enabled || trace.num_rows() == 0 || !trace.has_column("t")) return json(nullptr);
+  const Index tc = rec.Find("t");
+  if (!s.flight_mission.enabled || rec.samples() == 0 || tc < 0) return json(nullptr);
   const double dt = s.simulation.sample_time;
-  const Vector t = trace.Column("t");
+  const guidance::Path path = scenario::BuildFlightPath(s);
+  const Index ey_col = rec.Find("cross_track"), s_col = rec.Find("along_track");
+  const Index bank_col = rec.Find("y_" + s.flight_mission.bank);
+  std::vector<Separation> seps;
+  for (const auto& o : s.flight_mission.obstacles) seps.push_back({o.name, rec.Find("separation_" + o.name)});
+  for (const auto& i : s.flight_mission.intruders) seps.push_back({i.name, rec.Find("separation_" + i.name)});
+  seps.erase(std::remove_if(seps.begin(), seps.end(), [](const Separation& x) { return x.col < 0; }), seps.end());
+
+  // Capture: the first sample from which |e_y| ≤ the band to the end, i.e. after the last sample
+  // outside it; the after-capture magnitudes restart at every sample outside.
+  Magnitude ey_all, ey_tail, bank;
+  Index k = 0, last_outside = -1;
+  double s_prev = 0.0, s_last = kNaN, capture_time = kNaN;
+  std::optional<double> completion;
+  int laps = 0;
+  Index inside_any = 0;
+  rec.ForEachSample([&](const double* row) {
+    const double t = row[tc];
+    if (ey_col >= 0) {
+      const double ey = row[ey_col];
+      ey_all.Add(ey);
+      if (!(std::abs(ey) <= kCaptureBand)) {
+        last_outside = k;
+        ey_tail = Magnitude{};
+      } else {
+        if (last_outside == k - 1) capture_time = t;  // the first sample of the last stay inside
+        ey_tail.Add(ey);
+      }
+    }
+    if (s_col >= 0) {
+      const double sv = row[s_col];
+      if (!path.closed() && !completion && sv >= path.length()) completion = t;
+      if (path.closed() && k > 0 && sv < s_prev - 0.5 * path.length()) ++laps;
+      s_prev = s_last = sv;
+    }
+    if (bank_col >= 0) bank.Add(row[bank_col]);
+    bool any = false;
+    for (auto& x : seps) {
+      const double d = row[x.col];
+      if (d < x.min || k == 0) {
+        x.min = d;
+        x.min_time = t;
+      }
+      if (d < 0) ++x.inside, any = true;
+    }
+    inside_any += any ? 1 : 0;
+    ++k;
+  });
+
   json j;
   j["airspeed"] = s.flight_mission.airspeed;
-  if (trace.has_column("cross_track")) {
-    const Vector ey = trace.Column("cross_track");
-    Index capture = -1;
-    for (Index k = ey.size() - 1; k >= 0 && std::abs(ey(k)) <= kCaptureBand; --k) capture = k;
+  if (ey_col >= 0) {
+    const bool captured = last_outside + 1 < k;
     j["capture_band"] = kCaptureBand;
-    j["capture_time"] = capture >= 0 ? json(t(capture)) : json(nullptr);
-    j["cross_track"] = {{"rms", FiniteOrNull(Rms(ey, 0))},
-                        {"max_abs", FiniteOrNull(MaxAbs(ey, 0))},
-                        {"rms_after_capture", capture >= 0 ? FiniteOrNull(Rms(ey, capture)) : json(nullptr)},
-                        {"max_abs_after_capture", capture >= 0 ? FiniteOrNull(MaxAbs(ey, capture)) : json(nullptr)}};
+    j["capture_time"] = captured ? json(capture_time) : json(nullptr);
+    j["cross_track"] = {{"rms", FiniteOrNull(ey_all.rms())},
+                        {"max_abs", FiniteOrNull(ey_all.max())},
+                        {"rms_after_capture", captured ? FiniteOrNull(ey_tail.rms()) : json(nullptr)},
+                        {"max_abs_after_capture", captured ? FiniteOrNull(ey_tail.max()) : json(nullptr)}};
   }
   // Progress along the path: an open route is complete when the along-track position reaches its
   // length (the first such sample); a closed route or an orbit counts its laps (wraps of s).
-  const guidance::Path path = scenario::BuildFlightPath(s);
   j["path_length"] = path.length();
   j["completion_time"] = nullptr;
-  if (trace.has_column("along_track")) {
-    const Vector sv = trace.Column("along_track");
-    j["along_track_final"] = FiniteOrNull(sv(sv.size() - 1));
+  if (s_col >= 0) {
+    j["along_track_final"] = FiniteOrNull(s_last);
     if (!path.closed()) {
-      for (Index k = 0; k < sv.size(); ++k)
-        if (sv(k) >= path.length()) {
-          j["completion_time"] = t(k);
-          break;
-        }
+      if (completion) j["completion_time"] = *completion;
     } else {
-      int laps = 0;
-      for (Index k = 1; k < sv.size(); ++k)
-        if (sv(k) < sv(k - 1) - 0.5 * path.length()) ++laps;
       j["laps"] = laps;
     }
   }
-  const std::string bank = "y_" + s.flight_mission.bank;
-  if (trace.has_column(bank)) j["max_bank"] = FiniteOrNull(MaxAbs(trace.Column(bank), 0));
+  if (bank_col >= 0) j["max_bank"] = FiniteOrNull(bank.max());
   j["separation"] = json::object();
-  std::vector<std::string> names;
-  for (const auto& o : s.flight_mission.obstacles) names.push_back(o.name);
-  for (const auto& i : s.flight_mission.intruders) names.push_back(i.name);
-  std::vector<bool> inside_any(static_cast<std::size_t>(trace.num_rows()), false);
-  for (const auto& name : names) {
-    const std::string col = "separation_" + name;
-    if (!trace.has_column(col)) continue;
-    const Vector d = trace.Column(col);
-    Index k_min = 0;
-    d.minCoeff(&k_min);
-    Index inside = 0;
-    for (Index k = 0; k < d.size(); ++k)
-      if (d(k) < 0) ++inside, inside_any[static_cast<std::size_t>(k)] = true;
-    j["separation"][name] = {
-        {"min", FiniteOrNull(d(k_min))}, {"min_time", t(k_min)}, {"time_inside", static_cast<double>(inside) * dt}};
-  }
-  j["time_inside_keep_out"] = static_cast<double>(std::count(inside_any.begin(), inside_any.end(), true)) * dt;
+  for (const auto& x : seps)
+    j["separation"][x.name] = {
+        {"min", FiniteOrNull(x.min)}, {"min_time", x.min_time}, {"time_inside", static_cast<double>(x.inside) * dt}};
+  j["time_inside_keep_out"] = static_cast<double>(inside_any) * dt;
   return j;
 }
 

@@ -11,13 +11,16 @@
 #include <nlohmann/json.hpp>
 
 #include "scenario/scenario.hpp"
-#include "sim/trace.hpp"
 
 namespace uavmpc::io {
 
 inline constexpr double kCaptureBand = 1.0;  ///< [m]
 
-/// Null when the scenario has no mission: block or the trace lacks the columns.
-nlohmann::json MissionSummary(const scenario::Scenario& s, const sim::Trace& trace);
+namespace detail {
+class RecordSource;
+}
+/// Null when the scenario has no mission: block or the trace lacks the columns. One pass over the
+/// record's samples (io/src/record_source.hpp), constant memory.
+nlohmann::json MissionSummary(const scenario::Scenario& s, const detail::RecordSource& record);
 
 }  // namespace uavmpc::io

@@ -49,4 +49,13 @@ nlohmann::json AnalyzeScenarioJson(const scenario::Scenario& s, const std::strin
 /// move-limit violations). Undefined values are null.
 nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const sim::SimulationResult& result);
 
+namespace detail {
+class RecordSource;
+}
+/// The same from a record in memory or spilled while the run streamed (io/src/record_source.hpp);
+/// stats and health from result (its trace unused).
+nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::RecordSource& record);
+nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
+                                const detail::RecordSource& record, const Provenance& provenance);
+
 }  // namespace uavmpc::io

@@ -9,6 +9,16 @@ namespace uavmpc::sim::detail {
 
 bool Before(double a, double b) { return a < b - 1e-12 * std::max(1.0, std::abs(b)); }
 
+Index InputSchedule::HistoryLength(const std::vector<double>& delays, Index nu, double dt, Index samples) {
+  // A command is read back at most ⌈θ/Δt⌉ + 1 samples after it was stored (Applied); two more
+  // columns keep the ring clear of the rounding in that bound.
+  double theta = 0.0;
+  for (Index c = 0; c < nu && c < static_cast<Index>(delays.size()); ++c)
+    theta = std::max(theta, delays[static_cast<std::size_t>(c)]);
+  const double need = std::ceil(theta / dt) + 3.0;
+  return need >= static_cast<double>(samples) ? std::max<Index>(samples, 1) : static_cast<Index>(need);
+}
+
 InputSchedule::InputSchedule(Index nu, std::vector<double> delays, double sample_period, int substeps, Index samples,
                              const Vector& u_before, const std::vector<signals::Signal>& disturbances)
     : nu_(nu),
@@ -18,7 +28,7 @@ InputSchedule::InputSchedule(Index nu, std::vector<double> delays, double sample
       dt_d_(sample_period / substeps),
       substeps_(substeps),
       dist_(static_cast<Index>(disturbances.size()), samples * substeps),
-      u_history_(nu, samples),
+      u_history_(nu, HistoryLength(delays_, nu, sample_period, samples)),
       u_before_(u_before) {
   const Index nd = dist_.rows();
   for (Index k = 0; k < samples; ++k)
@@ -34,7 +44,7 @@ double InputSchedule::Applied(Index c, double time, Index latest) const {
   if (c < nu_) {  // the latest command j ≤ latest with t_j + θ ≤ time
     Index j = static_cast<Index>(std::floor((time - theta) / dt_ + 1e-9));
     j = std::min(j, latest);
-    return j < 0 ? u_before_(c) : u_history_(c, j);
+    return j < 0 ? u_before_(c) : u_history_(c, j % u_history_.cols());
   }
   Index j = static_cast<Index>(std::floor((time - theta) / dt_d_ + 1e-9));
   j = std::min(j, (latest + 1) * substeps_ - 1);

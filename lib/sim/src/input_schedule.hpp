@@ -7,7 +7,8 @@
 /// θ_c: the dead time of channel c; u(t_j): the command computed at sample j, held over the sample;
 /// d sampled at s_i and held over Δt/m (m = disturbance_substeps). Between switching instants w is
 /// constant, so the simulator stops the integrator at each of them (SwitchingInstants).
-/// Everything is preallocated at construction: no call allocates.
+/// Everything is preallocated at construction: no call allocates. The disturbance table grows with
+/// the run (8 bytes per disturbance input and hold instant); the command history does not.
 #include <vector>
 
 #include "core/types.hpp"
@@ -38,7 +39,7 @@ class InputSchedule {
   /// w on (t_start, t_end) within sample k (all channels, at the midpoint of the piece).
   void Held(Index k, double t_start, double t_end, Vector& w) const;
   /// Stores u(t_k) (nu) for the dead-time channels.
-  void Store(Index k, const Vector& u) { u_history_.col(k) = u; }
+  void Store(Index k, const Vector& u) { u_history_.col(k % u_history_.cols()) = u; }
   /// The instants in (t_k, t_{k+1}) at which w jumps (delayed command and disturbance switches,
   /// the disturbance hold grid), sorted, then t_{k+1}. events: reserved by reserve_events().
   void SwitchingInstants(double tk, double tnext, std::vector<double>& events) const;
@@ -53,7 +54,10 @@ class InputSchedule {
   double dt_, dt_d_;  ///< Δt, Δt/m
   int substeps_;      ///< m
   Matrix dist_;       ///< nd × K·m
-  Matrix u_history_;  ///< nu × K
+  /// The columns of u_history_: the commands the dead times may still read, ⌈max θ/Δt⌉ + 3
+  /// (at most K).
+  static Index HistoryLength(const std::vector<double>& delays, Index nu, double dt, Index samples);
+  Matrix u_history_;  ///< nu × L, a ring: u(t_j) in column j mod L (constant memory in the run's length)
   Vector u_before_;   ///< u(0⁻)
 };
 

@@ -16,6 +16,7 @@
 
 namespace {
 
+namespace linalg = uavmpc::linalg;
 using uavmpc::Index;
 using uavmpc::Matrix;
 using uavmpc::Vector;

@@ -250,7 +250,7 @@ TEST_CASE("Run health: an unstable plant ends diverged at the first sample beyon
     CHECK(r.health.message.find("diverged at t = 7 s: plant state roll is 1096.63") != std::string::npos);
     REQUIRE(r.trace.num_rows() == k_star);
     CHECK(r.trace.at(k_star - 1, r.trace.column("y_y")) == Approx(std::exp((k_star - 1) * dt)).epsilon(1e-6));
-    CHECK(r.stats.step_time_us.size() == static_cast<std::size_t>(k_star));
+    CHECK(r.stats.step_time_us.count() == static_cast<std::size_t>(k_star));
     // The dense record ends at the last sample that stands.
     REQUIRE(r.dense.t.size() == (k_star - 1) * 4 + 1);
     CHECK(r.dense.t(r.dense.t.size() - 1) == Approx((k_star - 1) * dt));
