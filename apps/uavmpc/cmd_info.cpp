@@ -360,6 +360,9 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, boo
   j["gain"] = Rows(d.K_unconstrained);
   j["reference_gain"] = Rows(d.K_reference_now);
   j["estimator_gain"] = Rows(d.estimator_gain.transpose());
+  // The disturbance-lag tail beyond the model horizon (per output: z += g e, z ← α z at each shift).
+  j["estimator_tail_gain"] = std::vector<double>(d.tail_gain.data(), d.tail_gain.data() + d.tail_gain.size());
+  j["estimator_tail_decay"] = std::vector<double>(d.tail_decay.data(), d.tail_decay.data() + d.tail_decay.size());
   j["step_response_last"] = Rows(d.S.bottomRows(d.ny));
   json out;
   out["controller"] = j;
@@ -376,6 +379,10 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, boo
     for (int o = 0; o < d.ny; ++o)
       fmt::print("[{:.4g} {:.4g} {:.4g}] ", d.estimator_gain(0, o), d.estimator_gain(std::min(1, d.N - 1), o),
                  d.estimator_gain(std::min(2, d.N - 1), o));
+    if (d.has_tail) {
+      fmt::print("\n  disturbance-lag tail beyond N (gain, decay) per output: ");
+      for (int o = 0; o < d.ny; ++o) fmt::print("({:.4g}, {:.4g}) ", d.tail_gain(o), d.tail_decay(o));
+    }
     fmt::print("\n  (closed-loop poles and margins: uavmpc analyze)\n");
   }
   return out;

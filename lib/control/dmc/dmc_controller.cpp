@@ -171,6 +171,35 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
     }
   }
   d.K_unconstrained = Hmove.llt().solve(d.G).topRows(nu);
+  // The tail: the gains continue beyond K_N (one more element of the same sequence); the state z
+  // adds the difference the held (or extrapolated) last element misses at every shift.
+  d.tail_gain = Vector::Zero(ny);
+  d.tail_decay = Vector::Zero(ny);
+  for (int o = 0; o < ny; ++o) {
+    const double tau_d = s.disturbance_time_constant(o);
+    if (!(tau_d > 0.0)) continue;
+    const Vector K = DmcEstimatorGains(s.sample_period, s.noise_filter_time_constant(o), tau_d, N + 1);
+    const bool integrating = s.integrating_outputs[static_cast<std::size_t>(o)];
+    d.tail_gain(o) = integrating ? K(N) - 2.0 * K(N - 1) + K(N - 2) : K(N) - K(N - 1);
+    d.tail_decay(o) = std::exp(-s.sample_period / tau_d);
+    if (d.tail_gain(o) != 0.0) d.has_tail = true;
+  }
+  // Beyond the model horizon the free response also carries the tail: Y_f += T_z z, column o the
+  // last element's growth from z_o = 1 through the shifts (held, or extrapolated, plus z α^i).
+  d.T_tail = Matrix::Zero(P * ny, ny);
+  if (d.has_tail)
+    for (int o = 0; o < ny; ++o) {
+      const bool integrating = s.integrating_outputs[static_cast<std::size_t>(o)];
+      double last = 0.0, prev = 0.0, z = 1.0;
+      for (int j = N; j <= P; ++j) {
+        const double next = last + (integrating ? last - prev : 0.0) + z;
+        prev = last;
+        last = next;
+        z *= d.tail_decay(o);
+        d.T_tail((j - 1) * ny + o, o) = last;
+      }
+    }
+  d.K_tail = d.K_unconstrained * d.T_tail;
   // The free response is linear in Y: Y_f = T Y (held or extrapolated beyond N − 1), so the
   // unconstrained move is Δu_0 = K (R − T Y) = K R − K_Y Y, with K_Y = K T computed once.
   {
@@ -242,6 +271,7 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   d_prev_ = Vector::Zero(d.nd);
   shift_tmp_ = Vector::Zero(ny);
   e_ = Vector::Zero(ny);
+  tail_ = Vector::Zero(ny);
 
   if (!d.has_constraints) return;
 
@@ -348,22 +378,49 @@ std::optional<LinearControllerModel> DmcController::Linearize() const {
   }
   const Matrix KM = d.K_free * M;   // nu × nY
   const Matrix KG = d.K_free * Ge;  // nu × ny
+  // The tail z (ny states, with design().has_tail): z' = z + G_z (y − Y_0), Δu −= K_tail z',
+  // the last element of each output + z' at the shift, z⁺ = diag(α) z'.
+  const Index nz = d.has_tail ? ny : 0;
+  const Matrix Gz = d.tail_gain.asDiagonal();
+  const Matrix Da = d.tail_decay.asDiagonal();
+  Matrix L = Matrix::Zero(nY, ny);  // adds z' to the last element of each output
+  for (Index o = 0; o < ny; ++o) L((N - 1) * ny + o, o) = 1.0;
+  Matrix GzE0 = Matrix::Zero(ny, nY);  // G_z Y_0
+  GzE0.leftCols(ny) = Gz;
+  // Δu = K_ref r − KY Y − Kz z − Ky y
+  const Matrix KY = nz ? Matrix(KM - d.K_tail * GzE0) : KM;
+  const Matrix Ky = nz ? Matrix(KG + d.K_tail * Gz) : KG;
+  const Matrix& Kz = d.K_tail;
   LinearControllerModel lin;
   lin.sample_period = settings_.sample_period;
-  lin.A = Matrix::Zero(nY + nu, nY + nu);
-  lin.A.topLeftCorner(nY, nY) = Tsh * M - d.S_step * KM;
-  lin.A.bottomLeftCorner(nu, nY) = -KM;
-  lin.A.bottomRightCorner(nu, nu).setIdentity();
-  lin.By.resize(nY + nu, ny);
-  lin.By.topRows(nY) = Tsh * Ge - d.S_step * KG;
-  lin.By.bottomRows(nu) = -KG;
-  lin.Br.resize(nY + nu, ny);
+  const Index n = nY + nz + nu;
+  lin.A = Matrix::Zero(n, n);
+  lin.By = Matrix::Zero(n, ny);
+  lin.Br = Matrix::Zero(n, ny);
+  lin.C = Matrix::Zero(nu, n);
+  // Y⁺ = T_sh Y' + L z' + S Δu
+  lin.A.topLeftCorner(nY, nY) = Tsh * M - d.S_step * KY;
+  lin.By.topRows(nY) = Tsh * Ge - d.S_step * Ky;
   lin.Br.topRows(nY) = d.S_step * d.K_reference_now;
+  if (nz) {
+    lin.A.topLeftCorner(nY, nY) -= L * GzE0;
+    lin.A.block(0, nY, nY, nz) = L - d.S_step * Kz;
+    lin.By.topRows(nY) += L * Gz;
+    // z⁺ = diag(α)(z − G_z Y_0 + G_z y)
+    lin.A.block(nY, 0, nz, nY) = -Da * GzE0;
+    lin.A.block(nY, nY, nz, nz) = Da;
+    lin.By.middleRows(nY, nz) = Da * Gz;
+    lin.A.block(nY + nz, nY, nu, nz) = -Kz;
+    lin.C.middleCols(nY, nz) = -Kz;
+  }
+  // u_prev⁺ = u = u_prev + Δu
+  lin.A.block(nY + nz, 0, nu, nY) = -KY;
+  lin.A.bottomRightCorner(nu, nu).setIdentity();
+  lin.By.bottomRows(nu) = -Ky;
   lin.Br.bottomRows(nu) = d.K_reference_now;
-  lin.C.resize(nu, nY + nu);
-  lin.C.leftCols(nY) = -KM;
+  lin.C.leftCols(nY) = -KY;
   lin.C.rightCols(nu).setIdentity();
-  lin.Dy = -KG;
+  lin.Dy = -Ky;
   lin.Dr = d.K_reference_now;
   return lin;
 }
@@ -384,10 +441,12 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
   if (ny == 1) {
     const double e = y(0) - Y_(0);
     if (e != 0.0) Y_.noalias() += d.estimator_gain_flat * e;
+    e_(0) = e;
   } else {
     for (int o = 0; o < ny; ++o) e_(o) = y(o) - Y_(o);
     Y_.array() += d.estimator_gain_flat.array() * e_.replicate(N, 1).array();
   }
+  if (d.has_tail) tail_.array() += d.tail_gain.array() * e_.array();  // the correction beyond K_N
   info_ = StepInfo{};
   if (!d.has_constraints) {
     // 3–4 unconstrained: Δu_0 = K R − K_Y Y (the free response folded into K_Y at design time).
@@ -404,6 +463,7 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
       else
         v = d.K_unconstrained_t.col(i).dot(E_);
       du_(i) = v - d.K_free_t.col(i).dot(Y_);
+      if (d.has_tail) du_(i) -= d.K_tail.row(i).dot(tail_);
     }
   } else {
     // 3. Free response over the prediction horizon, and the error E = R − Y_f.
@@ -417,6 +477,7 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
         Yf_((j - 1) * ny + o) = v;
       }
     }
+    if (d.has_tail && P >= N) Yf_.tail((P - N + 1) * ny).noalias() += d.T_tail.bottomRows((P - N + 1) * ny) * tail_;
     if (settings_.preview && r.outerStride() == ny) {
       E_ = Eigen::Map<const Vector>(r.data() + ny, P * ny) - Yf_;
     } else {
@@ -431,8 +492,9 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
   for (int o = 0; o < ny; ++o) {
     double last = Y_((N - 1) * ny + o);
     if (settings_.integrating_outputs[static_cast<std::size_t>(o)]) last += last - Y_((N - 2) * ny + o);
-    shift_tmp_(o) = last;
+    shift_tmp_(o) = last + tail_(o);
   }
+  if (d.has_tail) tail_.array() *= d.tail_decay.array();
   double* Y = Y_.data();
   const int shifted = (N - 1) * ny;
   if (d.nu == 1) {  // shift and update in one pass (the SISO case of the paper)

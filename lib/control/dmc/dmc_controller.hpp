@@ -79,7 +79,16 @@ struct DmcDesign {
   Matrix K_reference_now;              ///< nu × ny: Σ_j of K_unconstrained's blocks (preview off)
   Matrix estimator_gain;               ///< N × ny
   Vector estimator_gain_flat;          ///< N·ny, time-major like Y
-  Matrix S_step;                       ///< N·ny × nu: S_1 … S_N (the prediction update)
+  /// The disturbance-lag tail (docs/algorithms.md, DMC): per output, the gain g and the decay α of
+  /// the state z that carries the correction beyond the model horizon — z += g e at each
+  /// correction, the last element of Y gets + z at each shift, then z ← α z. Stable output:
+  /// g = K_{N+1} − K_N = f_b α^{N−1}; integrating output (last element extrapolated):
+  /// g = K_{N+1} − 2K_N + K_{N−1} = f_b α^{N−2}(α − 1). Zero without a disturbance lag (τd = 0).
+  Vector tail_gain, tail_decay;  ///< ny each
+  bool has_tail = false;         ///< some tail_gain ≠ 0
+  Matrix T_tail;                 ///< P·ny × ny: Y_f += T_tail z (prediction steps j ≥ N)
+  Matrix K_tail;                 ///< nu × ny: K_unconstrained T_tail (Δu_0 −= K_tail z)
+  Matrix S_step;                 ///< N·ny × nu: S_1 … S_N (the prediction update)
   bool has_constraints = false;
   bool hessian_regularised = false;
   double hessian_condition = 0;  ///< σ_max/σ_min of the move Hessian
@@ -103,12 +112,14 @@ class DmcController final : public Controller {
                      const Eigen::Ref<const Vector>& measured_disturbance) override;
   const StepInfo& last_step() const override { return info_; }
   /// The unconstrained control law as a discrete LTI system (Controller::Linearize), state
-  /// ξ = [Y (N·ny, time-major as prediction()); u_prev (nu)], nξ = N·ny + nu, for a constant
-  /// reference r (with or without preview: K_ref = design().K_reference_now). One sample:
+  /// ξ = [Y (N·ny, time-major as prediction()); z (ny, only with design().has_tail); u_prev (nu)],
+  /// for a constant reference r (with or without preview: K_ref = design().K_reference_now):
   ///   Y' = Y + G_e (y − Y_0)          G_e: N·ny × ny, row j·ny+o = K_j of output o times e_oᵀ
+  ///   z' = z + G_z (y − Y_0)          G_z = diag(tail_gain)
   ///   Δu = K_ref r − K_free Y'        (step 4 without constraints)
-  ///   u = u_prev + Δu,  Y⁺ = T_sh Y' + S_step Δu,  u_prev⁺ = u
-  /// with T_sh the shift (last element held, or extrapolated for integrating outputs). Measured
+  ///   u = u_prev + Δu,  Y⁺ = T_sh Y' + L z' + S_step Δu,  z⁺ = diag(α) z',  u_prev⁺ = u
+  /// with T_sh the shift (last element held, or extrapolated for integrating outputs) and L the
+  /// ny columns that add z' to the last element of each output. Measured
   /// disturbances are fed forward outside this loop and do not appear. Valid whenever the QP's
   /// constraints are inactive (then Step() computes exactly this u).
   std::optional<LinearControllerModel> Linearize() const override;
@@ -129,6 +140,7 @@ class DmcController final : public Controller {
   std::vector<int> y_row_index_;  ///< per y row: prediction element (j−1)·ny + o
   // Per-step storage (allocation-free Step()).
   Vector Y_, Yf_, E_, f_, du_, u_, u_prev_, d_prev_, shift_tmp_, e_;
+  Vector tail_;  ///< z (ny): the disturbance-lag tail beyond the model horizon
   StepInfo info_;
 };
 

@@ -268,3 +268,85 @@ TEST_CASE("Horizon limit lists of different lengths are compared row by row", "[
   crossing.u_max << 4.0, -3.5;
   CHECK_THROWS_AS(DmcController(PaperModel(), crossing), InvalidArgument);
 }
+
+namespace dmc_tail_test {
+/// K_j of the estimator by its closed form, for any j ≥ 1 (beyond the model horizon too).
+double GainClosedForm(int j, double tau_f, double tau_d) {
+  const double fa = tau_f > 0 ? 1 - std::exp(-dt / tau_f) : 1.0, alpha = std::exp(-dt / tau_d);
+  const double fb = alpha * fa * fa / (1 + alpha - alpha * fa);
+  return fa + fb * (1 - std::pow(alpha, j - 1)) / (1 - alpha);
+}
+/// S_j of the paper's lag, held beyond N (stable) or extrapolated linearly (integrating).
+double StepCoefficient(int j, int N, bool integrating) {
+  auto s = [](int i) { return K * (1 - std::exp(-i * dt / T)); };
+  if (j <= N) return s(j);
+  return integrating ? s(N) + (j - N) * (s(N) - s(N - 1)) : s(N);
+}
+}  // namespace dmc_tail_test
+
+TEST_CASE("DMC with a disturbance lag predicts as the superposition of its corrections beyond N", "[dmc]") {
+  // The legacy estimator's predictions written out: ŷ(k+i|k) = Σ_m S_{k−m+i} Δu_m + Σ_m K_{k−m+i+1} e_m
+  // with K_j continued past the model horizon by its closed form, e_m = y_m − ŷ(m|m−1). Without the
+  // tail state the held last element keeps K_N e and the prediction drifts (a few 1e-6 here).
+  using namespace dmc_tail_test;
+  const double tau_f = 0.2, tau_d = 0.5;
+  struct Case {
+    int P;
+    bool integrating;
+    bool constrained;
+  };
+  for (const Case c : {Case{50, false, false}, Case{80, false, false}, Case{80, false, true}, Case{50, true, false},
+                       Case{80, true, true}}) {
+    INFO("P " << c.P << (c.integrating ? " integrating" : " stable") << (c.constrained ? " constrained" : ""));
+    auto s = PaperSettings();
+    const int N = s.model_horizon, P = c.P;
+    s.prediction_horizon = P;
+    s.move_blocks = BlocksFromControlHorizon(5, P);
+    s.noise_filter_time_constant = Vector::Constant(1, tau_f);
+    s.disturbance_time_constant = Vector::Constant(1, tau_d);
+    s.integrating_outputs = {c.integrating};
+    if (c.constrained) s.u_max = Matrix::Constant(1, 1, 1e6);  // a QP whose limit never binds
+    DmcController dmc(PaperModel(), s);
+    REQUIRE(dmc.design().has_constraints == c.constrained);
+    REQUIRE(dmc.design().has_tail);
+    const Matrix R = Matrix::Constant(1, P + 1, 2.0);
+    std::vector<double> du, e;
+    double worst_prediction = 0, worst_move = 0, scale = 0;
+    double u_prev = 0;
+    for (int k = 0; k < 400; ++k) {
+      // The measurement: a lag response plus a drifting disturbance and a wobble.
+      const double y = 1.5 * (1 - std::exp(-0.05 * k)) + 0.002 * k + 0.3 * std::sin(0.7 * k);
+      // ŷ(k+i|·) with the moves before k and the corrections up to `last`.
+      auto predict = [&](int i, int last) {
+        double v = 0;
+        for (int m = 0; m < k; ++m) v += StepCoefficient(k - m + i, N, c.integrating) * du[static_cast<std::size_t>(m)];
+        for (int m = 0; m <= last; ++m)
+          v += GainClosedForm(k - m + i + 1, tau_f, tau_d) * e[static_cast<std::size_t>(m)];
+        return v;
+      };
+      e.push_back(y - predict(0, k - 1));
+      // The unconstrained move on the free response over the horizon, the correction at k included.
+      Vector E(P);
+      for (int j = 1; j <= P; ++j) E(j - 1) = R(0, j) - predict(j, k);
+      const double du_indep = dmc.design().K_unconstrained.row(0).dot(E);
+      const double u = dmc.Step(Vector::Constant(1, y), R, Vector())(0);
+      du.push_back(u - u_prev);
+      u_prev = u;
+      worst_move = std::max(worst_move, std::abs(du.back() - du_indep));
+      // The controller's prediction state after the step: ŷ(k+1+i|k), i = 0 … N−1.
+      const Vector& Y = dmc.prediction();
+      for (int i = 0; i < N; ++i) {
+        double v = 0;
+        for (int m = 0; m <= k; ++m)
+          v += StepCoefficient(k + 1 - m + i, N, c.integrating) * du[static_cast<std::size_t>(m)];
+        for (int m = 0; m <= k; ++m)
+          v += GainClosedForm(k + 1 - m + i + 1, tau_f, tau_d) * e[static_cast<std::size_t>(m)];
+        worst_prediction = std::max(worst_prediction, std::abs(Y(i) - v));
+        scale = std::max(scale, std::abs(v));
+      }
+    }
+    INFO("worst prediction error " << worst_prediction << " of " << scale << ", worst move error " << worst_move);
+    CHECK(worst_prediction <= 1e-11 * scale);
+    CHECK(worst_move <= 1e-11 * scale);
+  }
+}
