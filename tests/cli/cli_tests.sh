@@ -84,5 +84,17 @@ check lag-print-again 0 "$uavmpc" run "$tmp/lag.yaml" --print-config
 cmp -s "$tmp/out" "$tmp/lag.yaml" && pass=$((pass+1)) || { fail=$((fail+1)); echo "FAIL: laguerre --print-config does not round-trip"; diff "$tmp/out" "$tmp/lag.yaml"; }
 check lag-hildreth 0 "$uavmpc" run "$src/configs/laguerre_roll_angle_constrained.yaml" --set controller.solver=hildreth -o "$tmp/h.csv"
 
+# A zero move weight (legacy uwt = 0, Wang's r_w = 0): accepted while the Hessian stays positive
+# definite, a design error naming the condition number otherwise, no output written.
+bank=$src/configs/trainer60_bank_mpc.yaml
+check zero-move-weight-dmc 0 "$uavmpc" run "$fig4" --set controller.move_weight=0 -o "$tmp/zw.csv"
+check zero-move-weight-mpc 0 "$uavmpc" run "$bank" --set controller.move_weight=0 -o "$tmp/zw.csv"
+rm -f "$tmp/zw.csv"
+check zero-move-weight-singular 2 "$uavmpc" run "$bank" --set controller.move_weight=0 --set controller.output_weight.r=0 -o "$tmp/zw.csv"
+contains zero-move-weight-singular "the Hessian is not numerically positive definite (condition number"
+[ -e "$tmp/zw.csv" ] && { fail=$((fail+1)); echo "FAIL: zero-move-weight-singular wrote its output"; } || pass=$((pass+1))
+check negative-move-weight 2 "$uavmpc" run "$fig4" --set controller.move_weight=-1
+contains negative-move-weight "move weights must be >= 0"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

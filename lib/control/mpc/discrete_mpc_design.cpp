@@ -1,5 +1,7 @@
 #include "control/mpc/discrete_mpc_design.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -72,8 +74,13 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
   UAVMPC_DEMAND(Np >= 1, "the prediction horizon must be >= 1");
   UAVMPC_DEMAND(std::isfinite(s.alpha) && s.alpha >= 1.0, "the exponential weight alpha must be >= 1");
   UAVMPC_DEMAND(s.Q.rows() == n && s.Q.cols() == n, "the state weight Q must be n×n (n = plant states + outputs)");
-  UAVMPC_DEMAND(s.move_weight.size() == nu && (s.move_weight.array() > 0).all(),
-                "the move weights must be > 0, one per input");
+  UAVMPC_DEMAND(s.move_weight.size() == nu && (s.move_weight.array() >= 0).all(),
+                "the move weights must be >= 0, one per input");
+  const bool zero_move_weight = (s.move_weight.array() == 0).any();
+  if (zero_move_weight && s.alpha > 1.0 && s.weighting == ExponentialWeighting::kStable)
+    throw InvalidArgument(
+        "a zero move weight needs exponential_weighting: plain with exponential_weight > 1 (the stable weighting "
+        "solves a Riccati equation that needs every move weight > 0)");
 
   // Parameterisation T (Np·nu × nz) and the move cost R_z.
   if (d.laguerre) {
@@ -173,8 +180,16 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
   d.H.diagonal() += d.Rz;
   d.H = 0.5 * (d.H + d.H.transpose()).eval();
   d.hessian_condition = SymmetricSingularValues(d.H).condition();  // H is symmetric (positive definite)
+  // A zero move weight leaves H = Σ S_jᵀQ̃S_j: accepted while it is numerically positive definite.
+  if (zero_move_weight && !(d.hessian_condition <= kMaxZeroWeightCondition))
+    throw NumericalError(fmt::format(
+        "with a zero move weight the Hessian is not numerically positive definite (condition number {:.3g} > "
+        "{:.0e}): give every move weight > 0, or weight the outputs so that every move shows in the cost",
+        d.hessian_condition, kMaxZeroWeightCondition));
   Eigen::LLT<Matrix> llt(d.H);
-  if (llt.info() != Eigen::Success) throw NumericalError("the MPC Hessian is not positive definite");
+  if (llt.info() != Eigen::Success)
+    throw NumericalError(
+        fmt::format("the MPC Hessian is not positive definite (condition number {:.3g})", d.hessian_condition));
   const Matrix T0 = d.T.topRows(nu);
   d.Hinv_T0t = llt.solve(Matrix(T0.transpose()));
   d.K_x = d.Hinv_T0t.transpose() * d.Gx;

@@ -89,7 +89,7 @@ struct DesignSettings {
   std::vector<double> laguerre_pole;  ///< a_i ∈ [0, 1) per input; empty: classical parameterisation
   std::vector<int> terms;             ///< N_i ≥ 1 per input (Laguerre)
   Matrix Q;                           ///< n×n state weight on the augmented state (≥ 0), e.g. Cᵀ diag(q) C
-  Vector move_weight;                 ///< R = diag(r_i), r_i > 0 (nu)
+  Vector move_weight;                 ///< R = diag(r_i), r_i ≥ 0 (nu; 0 only while H stays positive definite)
   double alpha = 1.0;                 ///< exponential weight α ≥ 1 (1: none)
   ExponentialWeighting weighting = ExponentialWeighting::kStable;
 };
@@ -119,8 +119,13 @@ struct Design {
   std::vector<Matrix> CA;        ///< C A^j (ny×n), j = 1 … Np (unscaled free response)
 };
 
-/// Everything above, once (throws InvalidArgument for bad settings, NumericalError if the DARE of
-/// kStable fails).
+/// A zero move weight (Wang's Example 1.2, r_w = 0) is accepted while the Hessian's condition
+/// number stays at or below this; beyond it DesignMpc throws NumericalError naming it.
+inline constexpr double kMaxZeroWeightCondition = 1e12;
+
+/// Everything above, once (throws InvalidArgument for bad settings — a zero move weight with the
+/// kStable weighting and α > 1 among them —, NumericalError if the DARE of kStable fails or the
+/// Hessian is not positive definite).
 Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& settings);
 
 }  // namespace uavmpc::control::mpc

@@ -28,11 +28,14 @@ DesignReport ReviewDesign(const DiscreteMpcController& c) {
   });
   for (const auto& z : r.closed_loop) r.spectral_radius = std::max(r.spectral_radius, std::abs(z));
   r.lqr_distance = std::numeric_limits<double>::quiet_NaN();
-  try {
-    r.K_lqr = estimation::SolveDare(mdl.A, mdl.B, ds.Q, Matrix(ds.move_weight.asDiagonal())).K;
-    r.lqr_distance = linalg::Norm2(d.K_x - r.K_lqr) / linalg::Norm2(r.K_lqr);
-  } catch (const NumericalError& e) {
-    r.warnings.push_back(std::string("no DLQR reference: ") + e.what());
+  // The DLQR reference needs R > 0: with a zero move weight there is none (no warning: asked for).
+  if ((ds.move_weight.array() > 0).all()) {
+    try {
+      r.K_lqr = estimation::SolveDare(mdl.A, mdl.B, ds.Q, Matrix(ds.move_weight.asDiagonal())).K;
+      r.lqr_distance = linalg::Norm2(d.K_x - r.K_lqr) / linalg::Norm2(r.K_lqr);
+    } catch (const NumericalError& e) {
+      r.warnings.push_back(std::string("no DLQR reference: ") + e.what());
+    }
   }
   if (r.spectral_radius >= 1.0)
     r.warnings.push_back(fmt::format(

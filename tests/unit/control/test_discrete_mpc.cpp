@@ -643,3 +643,41 @@ TEST_CASE("Discrete MPC: with move blocks the limits hold at every predicted sam
     CHECK(max_phi == Approx(0.45).epsilon(1e-6));
   }
 }
+
+TEST_CASE("Discrete MPC: Wang's Example 1.2 with r_w = 0 gives the dead-beat moves 7.2 and -6.4", "[mpc]") {
+  // x⁺ = 0.8 x + 0.1 u, y = x, Np = 10, Nc = 4, r_w = 0, x(k_i) = [Δx; y] = [0.1; 0.2], r = 1 (Wang
+  // 2009, Example 1.2): y(k+1) = 0.28 + 0.1 Δu_1 = 1 gives Δu_1 = 7.2, then Δx = 0.8 and
+  // y(k+2) = 1 + 0.64 + 0.1 Δu_2 = 1 gives Δu_2 = −6.4, after which Δx = 0 and nothing moves.
+  models::DiscreteLti p{Matrix::Constant(1, 1, 0.8), Matrix::Constant(1, 1, 0.1), Matrix::Ones(1, 1),
+                        Matrix::Zero(1, 1), 1.0};
+  DesignSettings s;
+  s.prediction_horizon = 10;
+  s.control_horizon = 4;
+  s.Q = Matrix::Zero(2, 2);
+  s.Q(1, 1) = 1.0;
+  s.move_weight = Vector::Zero(1);
+  const auto d = DesignMpc(p, s);
+  Vector x(2);
+  x << 0.1, 0.2;
+  const Vector dU = d.H.ldlt().solve(d.Gr * Vector::Ones(10) - d.Gx * x);
+  CHECK(dU(0) == Approx(7.2).epsilon(1e-10));
+  CHECK(dU(1) == Approx(-6.4).epsilon(1e-10));
+  CHECK(std::abs(dU(2)) < 1e-9);
+  CHECK(std::abs(dU(3)) < 1e-9);
+  CHECK(d.hessian_condition <= kMaxZeroWeightCondition);
+  // Two inputs that act alike (equal columns of B): their split never shows in the cost, H is
+  // singular: refused, naming the condition number; a positive weight on either makes it definite.
+  models::DiscreteLti twin{Matrix::Constant(1, 1, 0.8), Matrix::Constant(1, 2, 0.1), Matrix::Ones(1, 1),
+                           Matrix::Zero(1, 2), 1.0};
+  DesignSettings singular = s;
+  singular.move_weight = Vector::Zero(2);
+  CHECK_THROWS_WITH(DesignMpc(twin, singular), Catch::Contains("condition number"));
+  singular.move_weight(1) = 0.5;
+  CHECK_NOTHROW(DesignMpc(twin, singular));
+  // With α > 1 the stable weighting needs R > 0.
+  DesignSettings stable = s;
+  stable.alpha = 1.2;
+  CHECK_THROWS_WITH(DesignMpc(p, stable), Catch::Contains("exponential_weighting: plain"));
+  stable.weighting = ExponentialWeighting::kPlain;
+  CHECK_NOTHROW(DesignMpc(p, stable));
+}

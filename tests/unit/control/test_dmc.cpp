@@ -350,3 +350,28 @@ TEST_CASE("DMC with a disturbance lag predicts as the superposition of its corre
     CHECK(worst_move <= 1e-11 * scale);
   }
 }
+
+TEST_CASE("DMC accepts a zero move weight where the move Hessian stays positive definite", "[dmc]") {
+  // uwt = 0: the gain is the least-squares one, (S_uᵀS_u)⁻¹S_uᵀ, from the closed-form step response.
+  auto s = PaperSettings();
+  s.move_weight = Matrix::Zero(1, 1);
+  DmcController c(PaperModel(), s);
+  const int P = 50, M = 5;
+  Matrix Su = Matrix::Zero(P, M);
+  for (int j = 1; j <= P; ++j)
+    for (int b = 0; b < M; ++b)
+      if (j > b) Su(j - 1, b) = K * (1 - std::exp(-(j - b) * dt / T));
+  const Matrix gain = (Su.transpose() * Su).ldlt().solve(Su.transpose());
+  CHECK(c.design().hessian_condition < kDmcMaxZeroWeightCondition);
+  CHECK((c.design().K_unconstrained.row(0) - gain.row(0)).cwiseAbs().maxCoeff() < 1e-8 * gain.row(0).norm());
+  // Only the last prediction step weighted, two free moves: S_uᵀΓ²S_u has rank 1.
+  auto singular = PaperSettings();
+  singular.prediction_horizon = 2;
+  singular.move_blocks = BlocksFromControlHorizon(2, 2);
+  singular.output_weight = Matrix(2, 1);
+  singular.output_weight << 0.0, 1.0;
+  singular.move_weight = Matrix::Zero(1, 1);
+  CHECK_THROWS_WITH(DmcController(PaperModel(), singular), Catch::Contains("condition number"));
+  singular.move_weight = Matrix::Constant(1, 1, 0.1);  // a positive weight keeps it strictly convex
+  CHECK_NOTHROW(DmcController(PaperModel(), singular));
+}

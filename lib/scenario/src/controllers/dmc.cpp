@@ -77,14 +77,18 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
                                    [](const Node& v) {
                                      auto w = detail::ParseHorizon(v, false);
                                      for (double x : w)
-                                       if (!(x > 0))
-                                         v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
+                                       if (!(x >= 0))
+                                         v.FailGot(
+                                             "move weights must be >= 0 (0 only where the move Hessian "
+                                             "stays positive definite)");
                                      return w;
                                    })
               .Form(PerSignalForm::kNumberOrList)
               .Initial({0.1})
               .Block()
-              .Doc("uwt > 0, the same forms, a list over the moves"));
+              .Doc("uwt ≥ 0, the same forms, a list over the moves; 0 (legacy r_w = 0) is accepted where the move "
+                   "Hessian S_uᵀΓ²S_u stays numerically positive definite (condition number ≤ 1e12), else a "
+                   "design error names it"));
   a.Visit(SignalConstraints(&d.constraints, c, true, false));
   Serialize(a, d.soft);
   auto time_constant = [](const Node& v) {

@@ -138,11 +138,16 @@ void Serialize(Archive& a, MpcSpec& m, const ControllerContext& c) {
   a.Visit(PerSignal<double>("move_weight", &m.move_weight, c.ins,
                             [](const Node& v) {
                               const double w = v.AsFinite();
-                              if (!(w > 0)) v.FailGot("move weights must be > 0 (they keep the QP strictly convex)");
+                              if (!(w >= 0))
+                                v.FailGot(
+                                    "move weights must be >= 0 (0 only where the Hessian stays positive definite)");
                               return w;
                             })
               .Initial(0.1)
-              .Doc("r > 0 per input [1/unit²]: Σ r Δu² (classical), r ηᵀη (Laguerre, Wang's R_L = r I_N)"));
+              .Doc("r ≥ 0 per input [1/unit²]: Σ r Δu² (classical), r ηᵀη (Laguerre, Wang's R_L = r I_N); 0 (Wang's "
+                   "Example 1.2, r_w = 0) is accepted where the Hessian ΦᵀQΦ stays numerically positive definite "
+                   "(condition number ≤ 1e12, else a design error names it), with exponential_weighting: plain when "
+                   "exponential_weight > 1"));
   a.Visit(
       Double("exponential_weight", &m.exponential_weight)
           .Check([](const double& v) { return v >= 1 && v <= 10; }, "the exponential weight alpha must lie in [1, 10]")

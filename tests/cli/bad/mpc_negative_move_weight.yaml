@@ -1,4 +1,4 @@
-# expect: controller.move_weight: move weights must be > 0
+# expect: controller.move_weight: move weights must be >= 0
 plant:
   transfer_function: {numerator: [1], denominator: [1, 3]}
   inputs: [{name: delta_a, unit: rad}]
@@ -8,4 +8,4 @@ references:
 simulation: {duration: 1, sample_time: 0.01}
 controller:
   type: mpc
-  move_weight: 0
+  move_weight: -1e-3

@@ -1,4 +1,4 @@
-# expect: controller.move_weight: move weights must be > 0
+# expect: controller.move_weight: move weights must be >= 0
 plant:
   transfer_function:
     numerator: [1.1965]
@@ -18,4 +18,4 @@ controller:
   prediction_horizon: 50
   control_horizon: 5
   output_weight: 1
-  move_weight: 0
+  move_weight: -0.1
