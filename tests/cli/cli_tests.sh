@@ -84,6 +84,13 @@ check lag-print-again 0 "$uavmpc" run "$tmp/lag.yaml" --print-config
 cmp -s "$tmp/out" "$tmp/lag.yaml" && pass=$((pass+1)) || { fail=$((fail+1)); echo "FAIL: laguerre --print-config does not round-trip"; diff "$tmp/out" "$tmp/lag.yaml"; }
 check lag-hildreth 0 "$uavmpc" run "$src/configs/laguerre_roll_angle_constrained.yaml" --set controller.solver=hildreth -o "$tmp/h.csv"
 
+# Laguerre with α: the stable weighting (Q + 2αP∞) by default, the plain one (Q) on request.
+check lag-alpha-stable 0 "$uavmpc" run "$lag" --set controller.alpha=1 -o "$tmp/ls.csv"
+check lag-alpha-plain 0 "$uavmpc" run "$lag" --set controller.alpha=1 --set controller.exponential_weighting=plain -o "$tmp/lp.csv"
+cmp -s "$tmp/ls.csv" "$tmp/lp.csv" && { fail=$((fail+1)); echo "FAIL: lag-alpha-plain: the plain weighting changed nothing"; } || pass=$((pass+1))
+check lag-alpha-print 0 "$uavmpc" run "$lag" --set controller.alpha=1 --set controller.exponential_weighting=plain --print-config
+contains lag-alpha-print "exponential_weighting: plain"
+
 # A zero move weight (legacy uwt = 0, Wang's r_w = 0): accepted while the Hessian stays positive
 # definite, a design error naming the condition number otherwise, no output written.
 bank=$src/configs/trainer60_bank_mpc.yaml

@@ -119,6 +119,8 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   UAVMPC_DEMAND(s.Q.rows() == n && s.Q.cols() == n, "Q must be n×n with n = plant states + outputs");
   UAVMPC_DEMAND(s.rate_weight.size() == m && (s.rate_weight.array() > 0).all(), "the input-rate weights must be > 0");
   UAVMPC_DEMAND(s.alpha >= 0.0 && s.beta >= 0.0, "α and β must be >= 0");
+  UAVMPC_DEMAND(!(s.plain_weighting && s.beta > 0.0),
+                "the plain weighting applies to α alone: with β > 0 the design is Q + 2(α+β)P_β");
   Design d;
   d.model = model;
   d.alpha = s.alpha;
@@ -142,7 +144,7 @@ Design DesignLaguerre(const AugmentedModel& model, const DesignSettings& s) {
   if (s.beta > 0.0) {  // Q + 2(α+β) P_β, P_β from the CARE of (A + βI, B, Q, R)
     const auto care = estimation::SolveCare(model.A + s.beta * I, model.B, s.Q, R);
     d.Q_design = s.Q + 2.0 * (s.alpha + s.beta) * care.X;
-  } else if (s.alpha > 0.0) {  // Q + 2α P∞ keeps the LQR limit
+  } else if (s.alpha > 0.0 && !s.plain_weighting) {  // Q + 2α P∞ keeps the LQR limit
     const auto care = estimation::SolveCare(model.A, model.B, s.Q, R);
     d.Q_design = s.Q + 2.0 * s.alpha * care.X;
   }

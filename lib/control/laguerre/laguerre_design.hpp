@@ -37,13 +37,16 @@ struct AugmentedModel {
 AugmentedModel Augment(const models::ContinuousLti& plant);
 
 struct DesignSettings {
-  std::vector<double> poles;     ///< p_k per input
-  std::vector<int> terms;        ///< N_k per input
-  double horizon = 1.0;          ///< Tp [s]
-  Matrix Q;                      ///< n×n state weight (usually Cᵀ Q_y C)
-  Vector rate_weight;            ///< r_k > 0 per input (R = diag(r_k), R_L = blockdiag(r_k I_{N_k}))
-  double alpha = 0.0;            ///< exponential data weighting α ≥ 0 (Wang ch. 8)
-  double beta = 0.0;             ///< prescribed degree of stability β ≥ 0 (Wang ch. 8); 0: none
+  std::vector<double> poles;  ///< p_k per input
+  std::vector<int> terms;     ///< N_k per input
+  double horizon = 1.0;       ///< Tp [s]
+  Matrix Q;                   ///< n×n state weight (usually Cᵀ Q_y C)
+  Vector rate_weight;         ///< r_k > 0 per input (R = diag(r_k), R_L = blockdiag(r_k I_{N_k}))
+  double alpha = 0.0;         ///< exponential data weighting α ≥ 0 (Wang ch. 8)
+  double beta = 0.0;          ///< prescribed degree of stability β ≥ 0 (Wang ch. 8); 0: none
+  /// With α > 0 and β = 0: true designs with Q itself (the plain exponentially weighted cost),
+  /// false with Q + 2αP∞ (the LQR limit kept). Not with β > 0 (InvalidArgument).
+  bool plain_weighting = false;
   int quadrature_intervals = 0;  ///< Gauss–Legendre sub-intervals over [0, Tp]; 0: automatic
 };
 

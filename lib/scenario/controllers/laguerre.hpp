@@ -18,6 +18,7 @@ struct LaguerreSpec {
   Matrix state_weight;                          ///< full Q (n×n), overrides output_weight when given
   std::map<std::string, double> rate_weight;    ///< r_k > 0 per input
   double alpha = 0.0, beta = 0.0;
+  std::string exponential_weighting = "stable";  ///< stable (Q + 2αP∞) | plain (Q) when α > 0 and β = 0
   SignalLimitsMap constraints;     ///< inputs: min, max (u) and rate_min, rate_max (u̇); outputs: min, max
   std::vector<double> lead_times;  ///< [s]
   SoftLimitsSpec soft;

@@ -145,6 +145,34 @@ TEST_CASE("Exponential weighting with Q_alpha keeps the LQR limit, beta places a
   for (Index i = 0; i < ev.size(); ++i) CHECK(ev(i).real() < -1.0);
 }
 
+TEST_CASE("The plain exponential weighting designs with Q on A - alpha I and tends to that LQR", "[laguerre]") {
+  // Wang's exponentially weighted cost ∫e^{−2ατ}(xᵀQx + u̇ᵀRu̇)dτ is the unweighted one of the model
+  // A − αI: the plain design must equal the α = 0 design of the shifted model, and approach the
+  // LQR gain of (A − αI, B, Q, R) as N and Tp grow; `stable` keeps the unshifted LQR limit instead.
+  const auto m = Augment(RollAngle());
+  const double alpha = 1.0;
+  const Matrix R = Matrix::Constant(1, 1, 0.01);
+  auto s = Settings(m, 3.0, 10, 10.0, 0.01);
+  s.alpha = alpha;
+  s.plain_weighting = true;
+  const Design plain = DesignLaguerre(m, s);
+  CHECK(plain.Q_design == s.Q);
+  auto shifted_model = m;
+  shifted_model.A -= alpha * Matrix::Identity(m.n(), m.n());
+  const Design shifted = DesignLaguerre(shifted_model, Settings(m, 3.0, 10, 10.0, 0.01));
+  CHECK((plain.K - shifted.K).norm() <= 1e-9 * shifted.K.norm());
+  const Matrix K_shifted_lqr = estimation::SolveCare(shifted_model.A, m.B, s.Q, R).K;
+  CHECK((plain.K - K_shifted_lqr).norm() / K_shifted_lqr.norm() < 2e-3);
+  const Matrix K_lqr = estimation::SolveCare(m.A, m.B, s.Q, R).K;
+  s.plain_weighting = false;
+  CHECK((DesignLaguerre(m, s).K - K_lqr).norm() / K_lqr.norm() < 2e-3);
+  CHECK((plain.K - K_lqr).norm() / K_lqr.norm() > 1e-2);  // a different loop
+  // With β > 0 the prescribed degree of stability stays Q + 2(α+β)P_β: plain is refused.
+  s.plain_weighting = true;
+  s.beta = 1.0;
+  CHECK_THROWS_AS(DesignLaguerre(m, s), InvalidArgument);
+}
+
 TEST_CASE("A Laguerre pole at -eig(A) is rejected", "[laguerre]") {
   const models::ContinuousLti lag(Matrix::Constant(1, 1, -3.0), Matrix::Ones(1, 1), Matrix::Ones(1, 1),
                                   Matrix::Zero(1, 1));

@@ -99,12 +99,22 @@ void Serialize(Archive& a, LaguerreSpec& l, const ControllerContext& c) {
                     v.Fail(fmt::format("must be smaller than every Laguerre pole (got {} >= pole {} of {})", alpha, p,
                                        name));
               })
-              .Doc("exponential data weighting α ≥ 0 [1/s], < every pole; designed on A − αI with Q + 2αP∞ so the "
-                   "LQR limit is kept"));
+              .Doc("exponential data weighting α ≥ 0 [1/s], < every pole; designed on A − αI, with the weight of "
+                   "exponential_weighting"));
   a.Visit(Double("beta", &l.beta)
               .AtLeast(0.0, "must be >= 0 [1/s]")
               .Doc("prescribed degree of stability β ≥ 0 [1/s]: Q + 2(α+β)P_β, all nominal eigenvalues Re < −β (as "
                    "N, Tp grow)"));
+  a.Visit(String("exponential_weighting", &l.exponential_weighting)
+              .OneOf({"stable", "plain"}, "must be 'stable' (Q + 2αP∞: the LQR limit is kept) or 'plain' (Q)")
+              .Check([&l](const Node& v, const std::string& w) {
+                if (w == "plain" && l.beta > 0)
+                  v.Fail("'plain' applies to alpha alone: with beta > 0 the design is Q + 2(α+β)P_β (Wang ch. 8)");
+              })
+              .Doc("with α > 0 and β = 0: `stable` designs with Q + 2αP∞ (P∞ the CARE solution of (A, B, Q, R); the "
+                   "LQR limit and its closed loop are kept as N, Tp grow, Wang §8.2); `plain` with Q itself (Wang's "
+                   "exponentially weighted cost ∫e^{−2ατ}(xᵀQx + u̇ᵀRu̇)dτ: a different loop, stability not implied). "
+                   "β > 0 keeps the prescribed degree of stability, Q + 2(α+β)P_β"));
   a.Visit(SignalConstraints(&l.constraints, c, false, true));
   a.Visit(DoubleList("lead_times", &l.lead_times)
               .Check([&l](const Node& lead, const std::vector<double>& times) {
@@ -196,6 +206,7 @@ control::LaguerreSettings BuildLaguerreSettings(const Scenario& s) {
   for (Index i = 0; i < m; ++i) c.design.rate_weight(i) = l.rate_weight.at(ins[static_cast<std::size_t>(i)].name);
   c.design.alpha = l.alpha;
   c.design.beta = l.beta;
+  c.design.plain_weighting = l.exponential_weighting == "plain";
   c.design.quadrature_intervals = l.quadrature_intervals;
   c.du_min.resize(m);
   c.du_max.resize(m);
