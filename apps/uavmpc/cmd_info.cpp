@@ -131,8 +131,10 @@ json LqReport(const scenario::Scenario& s, const control::LqController& c, bool 
   const auto cl = control::lq::Eigenvalues(t.Phi - t.Gamma * st.K);
   // The continuous LQR for the same Q, R (CARE), the limit of F(0; T_p).
   const auto care = estimation::SolveCare(t.A, t.B, st.Q, st.R);
+  // The model the gain acts on, as c2d gives it: the augmented [x; z] sampled at Δt.
+  j["discrete_model"] = {{"sample_time", t.dt}, {"Phi", Rows(t.Phi)}, {"Gamma", Rows(t.Gamma)}};
   j["lqr_continuous_gain"] = Rows(care.K);
-  j["care_residual"] = care.residual;
+  j["lqr_continuous_residual"] = care.residual;  // of the CARE of (A_a, B_a, Q, R), the limit
   std::vector<double> horizons{0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20};
   if (st.kind == "rhlq") {
     horizons.push_back(st.horizon);
@@ -146,7 +148,10 @@ json LqReport(const scenario::Scenario& s, const control::LqController& c, bool 
   j["rhlq_gain_convergence"] = table;
   if (st.kind == "lqr") {
     j["design"] = st.discrete ? "discrete (DARE on the ZOH model)" : "continuous (CARE), applied sampled";
+    j["riccati_equation"] = st.discrete ? "DARE" : "CARE";
+    j["riccati_solution"] = Rows(st.riccati_solution);  // P with K = (R + ΓᵀPΓ)⁻¹ΓᵀPΦ, or R⁻¹BᵀP
     j["riccati_residual"] = st.riccati_residual;
+    j[st.discrete ? "dare_residual" : "care_residual"] = st.riccati_residual;  // named after what was solved
   } else {
     j["mode"] = st.finite_horizon ? "finite_horizon" : "receding";
     j["horizon"] = st.horizon;
@@ -213,6 +218,25 @@ json MpcReport(const scenario::Scenario& s, const control::DiscreteMpcController
   j["lqr_gain"] = rep.K_lqr.size() ? Rows(rep.K_lqr) : json(nullptr);
   j["gain_distance_to_lqr"] = std::isfinite(rep.lqr_distance) ? json(rep.lqr_distance) : json(nullptr);
   j["hessian_condition"] = rep.hessian_condition;
+  // The plant model the design predicts with, as c2d gives it (before the Δx/y augmentation).
+  const auto& zoh = c.discrete_plant();
+  j["discrete_model"] = {{"sample_time", zoh.time_step},
+                         {"Phi", Rows(zoh.Phi)},
+                         {"Gamma", Rows(zoh.Gamma)},
+                         {"C", Rows(zoh.C)},
+                         {"D", Rows(zoh.D)}};
+  // The whole plan z = H⁻¹(G_r0 r − G_x x) (the Nc free moves, or the Laguerre coefficients η),
+  // and the condensed cost in Wang's notation: ΦᵀQ̄Φ = H − R_z, ΦᵀQ̄F = G_x, ΦᵀQ̄R̄_s = G_r0 (his
+  // ΦᵀΦ and ΦᵀF for unit output weights; of the α-scaled problem when exponential_weight > 1).
+  const Eigen::LDLT<Matrix> H(d.H);
+  j["move_plan"] = {{"variables", d.laguerre ? "laguerre_coefficients" : "moves"},
+                    {"state_gain", Rows(-H.solve(d.Gx))},
+                    {"reference_gain", Rows(H.solve(d.Gr0))}};
+  Matrix phi_t_phi = d.H;
+  phi_t_phi.diagonal() -= d.Rz;
+  j["phi_t_phi"] = Rows(phi_t_phi);
+  j["phi_t_f"] = Rows(d.Gx);
+  j["phi_t_rs"] = Rows(d.Gr0);
   json out;
   out["controller"] = j;
   out["closed_loop"] = {{"eigenvalues", Eigs(rep.closed_loop)}, {"spectral_radius", rep.spectral_radius}};

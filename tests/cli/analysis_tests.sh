@@ -138,5 +138,49 @@ check metrics-no-t 64 "$uavmpc" metrics "$tmp/not.csv" --output y
 check metrics-both 64 "$uavmpc" metrics "$tmp/f4.csv" --output y_p --final 1 --reference r_p
 check metrics-usage 64 "$uavmpc" metrics "$tmp/f4.csv"
 
+# info --json shows the design for comparison with another tool (issue 15, item 6): the ZOH model
+# against a Taylor series of e^{AΔt} (eq. 48, Δt = 10 ms), the move plan's first rows against the
+# gain, and the DARE solution P against K = (R + ΓᵀPΓ)⁻¹ΓᵀPΦ.
+check info-mpc-json 0 "$uavmpc" info "$src/configs/trainer60_bank_mpc.yaml" --json
+cp "$tmp/out" "$tmp/mpc.json"
+check info-lqr-json 0 "$uavmpc" info "$src/configs/trainer60_bank_lqr.yaml" --json
+cp "$tmp/out" "$tmp/lqr.json"
+if python3 - "$tmp/mpc.json" "$tmp/lqr.json" <<'PY'
+import json, sys
+mpc = json.load(open(sys.argv[1]))["controller"]; lqr = json.load(open(sys.argv[2]))["controller"]
+def mul(a, b): return [[sum(a[i][k] * b[k][j] for k in range(len(b))) for j in range(len(b[0]))] for i in range(len(a))]
+def add(a, b, s=1.0): return [[a[i][j] + s * b[i][j] for j in range(len(a[0]))] for i in range(len(a))]
+def scale(a, s): return [[x * s for x in row] for row in a]
+def T(a): return [list(r) for r in zip(*a)]
+def inv(a):  # Gauss-Jordan, small matrices
+    n = len(a); m = [list(r) + [float(i == j) for j in range(n)] for i, r in enumerate(a)]
+    for c in range(n):
+        p = max(range(c, n), key=lambda r: abs(m[r][c])); m[c], m[p] = m[p], m[c]
+        d = m[c][c]; m[c] = [x / d for x in m[c]]
+        for r in range(n):
+            if r != c: m[r] = [x - m[r][c] * y for x, y in zip(m[r], m[c])]
+    return [r[n:] for r in m]
+def maxdiff(a, b): return max(abs(x - y) for ra, rb in zip(a, b) for x, y in zip(ra, rb))
+A = [[-0.7724, 0, -18.9671, 9.0867], [1.9247, -19.9149, 7.7565, 0], [69.1314, -23.8689, -2.5966, 0], [0, 1, 0, 0]]
+B = [[0, 2.2582], [-23.8289, 1.5015], [-11.7532, -15.2855], [0, 0]]
+dm = mpc["discrete_model"]; dt = dm["sample_time"]
+Phi = [[float(i == j) for j in range(4)] for i in range(4)]; term = [r[:] for r in Phi]
+G = [[0.0] * 2 for _ in range(4)]; gterm = scale(B, dt)
+for k in range(1, 30):
+    G = add(G, gterm); gterm = scale(mul(A, gterm), dt / (k + 1))
+    term = scale(mul(term, A), dt / k); Phi = add(Phi, term)
+ok = maxdiff(Phi, dm["Phi"]) < 1e-12 and maxdiff(G, dm["Gamma"]) < 1e-12
+plan = mpc["move_plan"]["state_gain"]
+ok = ok and maxdiff(plan[:2], scale(mpc["gain"], -1.0)) < 1e-9
+ptp = mpc["phi_t_phi"]; ok = ok and maxdiff(ptp, T(ptp)) < 1e-9
+P, K, R = lqr["riccati_solution"], lqr["gain"], lqr["R"]
+Ph, Ga = lqr["discrete_model"]["Phi"], lqr["discrete_model"]["Gamma"]
+K2 = mul(inv(add(R, mul(mul(T(Ga), P), Ga))), mul(mul(T(Ga), P), Ph))
+ok = ok and maxdiff(K, K2) < 1e-8 * max(abs(x) for r in K for x in r)
+ok = ok and lqr["riccati_equation"] == "DARE" and "dare_residual" in lqr and "care_residual" not in lqr
+sys.exit(0 if ok else 1)
+PY
+then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL info-json: the discrete model, move plan or Riccati solution disagrees"; fi
+
 echo "analysis: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -31,6 +31,7 @@ struct LqSettings {
   Matrix Q, R, S;                      ///< na×na, m×m, na×na (S: rhlq terminal weight)
   double horizon = 0.0;                ///< rhlq T_p [s]
   double riccati_residual = 0.0;       ///< lqr: relative residual of the CARE/DARE
+  Matrix riccati_solution;             ///< lqr: P (na×na), the CARE/DARE solution behind K
   ode::IntegratorStats riccati_stats;  ///< rhlq: CVODE counters of the design
 };
 

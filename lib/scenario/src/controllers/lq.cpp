@@ -129,6 +129,7 @@ control::LqSettings BuildLqSettings(const Scenario& s) {
     const auto d = control::lq::DesignLqr(t, c.Q, c.R, c.discrete);
     c.K = d.K;
     c.riccati_residual = d.residual;
+    c.riccati_solution = d.P;
   } else {
     c.discrete = false;
     c.finite_horizon = rhlq->mode == "finite_horizon";
