@@ -57,6 +57,10 @@ class Controller {
   /// Full-state controllers: the simulator calls ObservePlantState(x_m(t_k)) (the plant model's
   /// states, not the disturbance filters') just before every Step().
   virtual bool wants_plant_state() const { return false; }
+  /// The controller's own model prediction ŷ(k|k−1) of the outputs (ny) at the last Step, before
+  /// that step's correction (DMC: the first element of its prediction state, the legacy cmpc's
+  /// `ym`); nullptr for a controller without one.
+  virtual const Vector* model_prediction() const { return nullptr; }
   virtual void ObservePlantState(const Eigen::Ref<const Vector>& model_state) { (void)model_state; }
 
   /// The equivalent linear controller when no constraint is active; empty if not available.

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "actuator_bank.hpp"
+#include "core/constants.hpp"
 #include "core/deadline.hpp"
 #include "core/error.hpp"
 #include "input_schedule.hpp"
@@ -304,6 +305,10 @@ class ClosedLoop {
     trace.at(c.qp_active) = info.active;
     if (c.ym >= 0)
       for (Index o = 0; o < ny_; ++o) trace.at(c.ym + o) = ym_(o);
+    if (c.yhat >= 0) {
+      const Vector* p = controller_.model_prediction();
+      for (Index o = 0; o < ny_; ++o) trace.at(c.yhat + o) = p ? (*p)(o) : kNaN;
+    }
     if (c.x >= 0)
       for (Index i = 0; i < model_states_; ++i) {
         trace.at(c.x + i) = z_(i);

@@ -4,6 +4,7 @@
 ///
 ///   t | r_<y> | y_<y> | u_<u> | du_<u> | d_<d> | qp_status qp_iterations qp_active
 ///     | ym_<y> (names.measured_outputs) | ua_<u> (names.applied_inputs)
+///     | yhat_<y> (names.model_predictions: the controller's ŷ(k|k−1))
 ///     | x_<s> xhat_<s> (with an estimator) | the plant's recorded names | each hook's columns
 ///
 /// with ny outputs y, nu control inputs u, nd disturbance inputs d and ns estimated states s.
@@ -23,6 +24,9 @@ struct SignalNames {
   std::vector<std::string> outputs, inputs, disturbances;
   bool applied_inputs = false;    ///< add ua_<u> columns (the applied input, after the actuator)
   bool measured_outputs = false;  ///< add ym_<y> columns (the measurement the controller sees)
+  /// add yhat_<y> columns: the controller's model prediction ŷ(k|k−1) of y(k), before its
+  /// correction (Controller::model_prediction; the legacy cmpc's `ym`)
+  bool model_predictions = false;
 };
 
 struct TraceLayout {
@@ -34,7 +38,7 @@ struct TraceLayout {
   /// First column of each block (a block of n columns occupies [offset, offset + n)). Optional
   /// blocks that are absent have offset −1.
   Index t = 0, r = 0, y = 0, u = 0, du = 0, d = 0, qp_status = 0, qp_iterations = 0, qp_active = 0;
-  Index ym = -1, ua = -1, x = -1, xhat = -1;
+  Index ym = -1, ua = -1, yhat = -1, x = -1, xhat = -1;
   Index recorded = 0;        ///< the plant's recorded signals
   std::vector<Index> hooks;  ///< one per hook
 };

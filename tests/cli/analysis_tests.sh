@@ -182,5 +182,26 @@ sys.exit(0 if ok else 1)
 PY
 then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL info-json: the discrete model, move plan or Riccati solution disagrees"; fi
 
+# The DMC model prediction in the trace (legacy ym): yhat_p = ŷ(k|k−1). With plant = model and no
+# disturbance the prediction is exact (yhat_p = y_p at every sample); with the Y_d disturbance it is
+# not, and y − yhat is the correction e.
+check yhat-off 0 "$uavmpc" run "$fig4" -o "$tmp/y0.csv"
+head -1 "$tmp/y0.csv" | grep -q yhat_ && { fail=$((fail+1)); echo "FAIL yhat-off: yhat_ columns without trace_prediction"; } || pass=$((pass+1))
+for cfg in paper_fig4 paper_fig4_disturbance; do
+  check yhat-$cfg 0 "$uavmpc" run "$src/configs/$cfg.yaml" --set controller.estimator.trace_prediction=true -o "$tmp/$cfg.csv"
+done
+if python3 - "$tmp/paper_fig4.csv" "$tmp/paper_fig4_disturbance.csv" <<'PY'
+import csv, sys
+def cols(f):
+    rows = list(csv.DictReader(open(f)))
+    return [float(r["y_p"]) for r in rows], [float(r["yhat_p"]) for r in rows]
+y, yh = cols(sys.argv[1])
+exact = max(abs(a - b) for a, b in zip(y, yh)) <= 1e-12
+y, yh = cols(sys.argv[2])
+corrected = max(abs(a - b) for a, b in zip(y, yh)) > 1e-3
+sys.exit(0 if exact and corrected else 1)
+PY
+then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL yhat: the DMC model prediction column is wrong"; fi
+
 echo "analysis: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

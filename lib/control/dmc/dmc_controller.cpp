@@ -281,6 +281,7 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   shift_tmp_ = Vector::Zero(ny);
   e_ = Vector::Zero(ny);
   tail_ = Vector::Zero(ny);
+  yhat_ = Y_.head(ny);
 
   if (!d.has_constraints) return;
 
@@ -447,6 +448,7 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
     d_prev_ = measured_disturbance;
   }
   // 2. DMC correction: e = y(k) − ŷ(k|k), Y_j += K_j e (gains stored time-major like Y).
+  yhat_ = Y_.head(ny);  // the model's estimate of y(k) before the correction
   if (ny == 1) {
     const double e = y(0) - Y_(0);
     if (e != 0.0) Y_.noalias() += d.estimator_gain_flat * e;

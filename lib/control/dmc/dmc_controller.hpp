@@ -115,6 +115,8 @@ class DmcController final : public Controller {
   const Vector& Step(const Eigen::Ref<const Vector>& measurement, const Eigen::Ref<const Matrix>& reference_preview,
                      const Eigen::Ref<const Vector>& measured_disturbance) override;
   const StepInfo& last_step() const override { return info_; }
+  /// ŷ(k|k−1) (ny): Y_0 after the measured feed-forward and before the correction of the last Step.
+  const Vector* model_prediction() const override { return &yhat_; }
   /// The unconstrained control law as a discrete LTI system (Controller::Linearize), state
   /// ξ = [Y (N·ny, time-major as prediction()); z (ny, only with design().has_tail); u_prev (nu)],
   /// for a constant reference r (with or without preview: K_ref = design().K_reference_now):
@@ -145,6 +147,7 @@ class DmcController final : public Controller {
   // Per-step storage (allocation-free Step()).
   Vector Y_, Yf_, E_, f_, du_, u_, u_prev_, d_prev_, shift_tmp_, e_;
   Vector tail_;  ///< z (ny): the disturbance-lag tail beyond the model horizon
+  Vector yhat_;  ///< ŷ(k|k−1) (ny), model_prediction()
   StepInfo info_;
 };
 

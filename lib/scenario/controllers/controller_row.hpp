@@ -42,6 +42,7 @@ struct BuiltController {
   std::unique_ptr<control::Controller> controller;
   std::vector<std::string> warnings;
   std::vector<std::shared_ptr<sim::SampleHook>> hooks;
+  bool trace_model_prediction = false;  ///< the trace gets yhat_<y> (sim::SignalNames::model_predictions)
 };
 
 }  // namespace uavmpc::scenario

@@ -22,6 +22,7 @@ struct DmcSpec {
   std::map<std::string, double> disturbance_time_constant;   ///< per output [s]
   std::vector<std::string> integrating_outputs;
   bool preview = true;
+  bool trace_prediction = false;  ///< estimator.trace_prediction: yhat_<y> columns in the trace
   QpSpec qp;
 };
 

@@ -330,6 +330,9 @@ TEST_CASE("DMC with a disturbance lag predicts as the superposition of its corre
       for (int j = 1; j <= P; ++j) E(j - 1) = R(0, j) - predict(j, k);
       const double du_indep = dmc.design().K_unconstrained.row(0).dot(E);
       const double u = dmc.Step(Vector::Constant(1, y), R, Vector())(0);
+      // model_prediction(): ŷ(k|k−1), the prediction before this step's correction.
+      REQUIRE(dmc.model_prediction() != nullptr);
+      worst_prediction = std::max(worst_prediction, std::abs((*dmc.model_prediction())(0) - predict(0, k - 1)));
       du.push_back(u - u_prev);
       u_prev = u;
       worst_move = std::max(worst_move, std::abs(du.back() - du_indep));

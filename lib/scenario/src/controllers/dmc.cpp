@@ -105,6 +105,9 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
                   .Form(PerSignalForm::kNumberOrList)
                   .Initial(0.0)
                   .Doc("τd [s] ≥ 0 per output; 0: a step disturbance"));
+    est.Visit(Bool("trace_prediction", &d.trace_prediction)
+                  .Doc("add yhat_<y> columns to the trace: ŷ(k|k−1), the model's estimate of y(k) before the "
+                       "correction (the legacy cmpc's ym), to compare the estimator sample by sample"));
   }));
   a.Visit(NameList("integrating_outputs", &d.integrating_outputs, c.outs, "output")
               .Then([&d, block](const Node&) {
@@ -221,7 +224,9 @@ control::DmcSettings BuildDmcSettings(const Scenario& s) {
 BuiltController BuildController(const DmcSpec& spec, const Scenario& s) {
   auto dmc = std::make_unique<control::DmcController>(BuildDmcModel(s), BuildDmcSettings(s));
   auto warnings = ReviewStepModel(spec, *dmc, s);
-  return {std::move(dmc), std::move(warnings), {}};
+  BuiltController built{std::move(dmc), std::move(warnings), {}};
+  built.trace_model_prediction = spec.trace_prediction;
+  return built;
 }
 
 const SignalLimitsMap* EnforcedLimits(const DmcSpec& spec) { return &spec.constraints; }
