@@ -33,6 +33,16 @@ DmcSettings PaperSettings() {
 }
 DmcModel PaperModel() { return {models::ToStateSpace({{K}, {T, 1.0}, 0.0}), {}, {}}; }
 
+/// The dynamic matrix of the paper's lag built independently: S_k = K (1 − e^{−k Δt/T}), moves at
+/// samples 0 … M−1 (P × M).
+Matrix PaperDynamicMatrix(int P, int M) {
+  Matrix Su = Matrix::Zero(P, M);
+  for (int j = 1; j <= P; ++j)
+    for (int b = 0; b < M; ++b)
+      if (j > b) Su(j - 1, b) = K * (1 - std::exp(-(j - b) * dt / T));
+  return Su;
+}
+
 /// The exact ZOH plant y_{k+1} = a y_k + b u_k (+ an output disturbance), independent of CVODE.
 struct ExactLag {
   double a = std::exp(-dt / T), b = K * (1 - std::exp(-dt / T)), y = 0;
@@ -93,10 +103,7 @@ TEST_CASE("Unconstrained DMC gain equals (SuᵀΓ²Su + Λ²)⁻¹SuᵀΓ² buil
   DmcController c(PaperModel(), s);
   // Independent construction: S_k = K (1 - e^{-k dt/T}), moves at samples 0..4.
   const int P = 50, M = 5;
-  Matrix Su = Matrix::Zero(P, M);
-  for (int j = 1; j <= P; ++j)
-    for (int b = 0; b < M; ++b)
-      if (j > b) Su(j - 1, b) = K * (1 - std::exp(-(j - b) * dt / T));
+  const Matrix Su = PaperDynamicMatrix(P, M);
   const Matrix H = ywt * ywt * Su.transpose() * Su + uwt * uwt * Matrix::Identity(M, M);
   const Matrix gain = H.ldlt().solve(ywt * ywt * Su.transpose());
   REQUIRE(c.design().K_unconstrained.cols() == P);
@@ -360,10 +367,7 @@ TEST_CASE("DMC accepts a zero move weight where the move Hessian stays positive 
   s.move_weight = Matrix::Zero(1, 1);
   DmcController c(PaperModel(), s);
   const int P = 50, M = 5;
-  Matrix Su = Matrix::Zero(P, M);
-  for (int j = 1; j <= P; ++j)
-    for (int b = 0; b < M; ++b)
-      if (j > b) Su(j - 1, b) = K * (1 - std::exp(-(j - b) * dt / T));
+  const Matrix Su = PaperDynamicMatrix(P, M);
   const Matrix gain = (Su.transpose() * Su).ldlt().solve(Su.transpose());
   CHECK(c.design().hessian_condition < kDmcMaxZeroWeightCondition);
   CHECK((c.design().K_unconstrained.row(0) - gain.row(0)).cwiseAbs().maxCoeff() < 1e-8 * gain.row(0).norm());
