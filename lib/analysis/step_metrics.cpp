@@ -79,9 +79,9 @@ void StepInfoAccumulator::Mark(Exit& e, bool outside, double t, double y) {
 
 /// Time from t(0) after which |y − center| ≤ band for the rest of the record, interpolated at the
 /// last exit from the band: 0 if inside throughout, NaN if the last sample is outside.
-double StepInfoAccumulator::ExitTime(const Exit& e, double center, double band, bool last_outside, double t0) {
-  if (last_outside) return kNaN;
+double StepInfoAccumulator::ExitTime(const Exit& e, double center, double band, double t0) {
   if (!e.set) return 0.0;
+  if (!e.have_next) return kNaN;  // the last sample is outside
   // y_j is outside, y_{j+1} inside: the linear piece crosses the boundary on y_j's side once.
   const double boundary = center + (e.y > center ? band : -band);
   const double s = (boundary - e.y) / (e.y_next - e.y);
@@ -100,8 +100,7 @@ void StepInfoAccumulator::Add(double t, double y) {
   // Transient band st·e_max with the running maximum (see the class comment).
   const double e = std::abs(y - y_final_);
   if (count_ == 0 || e > e_max_) e_max_ = e;
-  transient_last_out_ = e > opt_.settling_threshold * e_max_;
-  Mark(transient_, transient_last_out_, t, y);
+  Mark(transient_, e > opt_.settling_threshold * e_max_, t, y);
   if (delta_ != 0.0) {
     const double yn = (y - y_init_) / delta_;
     if (count_ == 0) {
@@ -110,8 +109,7 @@ void StepInfoAccumulator::Add(double t, double y) {
       yn_max_ = std::max(yn_max_, yn);
       yn_min_ = std::min(yn_min_, yn);
     }
-    settling_last_out_ = e > opt_.settling_threshold * std::abs(delta_);
-    Mark(settling_, settling_last_out_, t, y);
+    Mark(settling_, e > opt_.settling_threshold * std::abs(delta_), t, y);
     // First up-crossings of the rise limits, linearly interpolated (at the first sample: t(0)).
     auto crossing = [&](double level) {
       if (count_ == 0) return t;
@@ -151,7 +149,7 @@ StepInfo StepInfoAccumulator::Result() const {
   info.steady_state_error = y_final_ - y_prev_;
   info.peak = peak_;
   info.peak_time = peak_time_;
-  info.transient_time = ExitTime(transient_, y_final_, st * e_max_, transient_last_out_, t0_);
+  info.transient_time = ExitTime(transient_, y_final_, st * e_max_, t0_);
   if (delta_ == 0.0) {
     info.rise_time = info.settling_time = info.settling_min = info.settling_max = kNaN;
     info.overshoot = info.undershoot = kNaN;
@@ -159,7 +157,7 @@ StepInfo StepInfoAccumulator::Result() const {
   }
   info.overshoot = std::max(0.0, 100.0 * (yn_max_ - 1.0));
   info.undershoot = std::max(0.0, -100.0 * yn_min_);
-  info.settling_time = ExitTime(settling_, y_final_, st * std::abs(delta_), settling_last_out_, t0_);
+  info.settling_time = ExitTime(settling_, y_final_, st * std::abs(delta_), t0_);
   if (!hi_reached_) {
     info.rise_time = info.settling_min = info.settling_max = kNaN;
     return info;

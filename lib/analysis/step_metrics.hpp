@@ -83,13 +83,14 @@ class StepInfoAccumulator {
   StepInfo Result() const;
 
  private:
-  /// The last sample outside a band and the sample after it (the exit's interpolation).
+  /// The last sample outside a band and the sample after it (the exit's interpolation). Set without
+  /// a next sample: the record's last sample so far is outside.
   struct Exit {
     bool set = false, have_next = false;
     double t = 0, y = 0, t_next = 0, y_next = 0;
   };
   static void Mark(Exit& e, bool outside, double t, double y);
-  static double ExitTime(const Exit& e, double center, double band, bool last_outside, double t0);
+  static double ExitTime(const Exit& e, double center, double band, double t0);
 
   double y_init_, y_final_, delta_;
   StepInfoOptions opt_;
@@ -98,7 +99,6 @@ class StepInfoAccumulator {
   double peak_ = -1, peak_time_ = 0;
   double e_max_ = 0;
   Exit transient_, settling_;
-  bool transient_last_out_ = false, settling_last_out_ = false;
   double yn_max_ = 0, yn_min_ = 0;
   bool lo_reached_ = false, hi_reached_ = false;
   double t_lo_ = 0, t_hi_ = 0, tail_min_ = 0, tail_max_ = 0;

@@ -19,4 +19,12 @@ struct SymmetricSpectrum {
 /// Extreme singular values of a symmetric n×n matrix (only its lower triangle is read); n ≥ 1.
 SymmetricSpectrum SymmetricSingularValues(const Matrix& H);
 
+/// A zero move weight (Wang's r_w = 0, the legacy uwt = 0) leaves the QP Hessian without its
+/// regularising diagonal; `mpc` and `dmc` accept it while cond₂(H) stays at or below this.
+inline constexpr double kMaxZeroWeightCondition = 1e12;
+
+/// Throws NumericalError naming the condition number when it exceeds kMaxZeroWeightCondition (or
+/// is not finite); `hessian` names the matrix in the message ("the Hessian", "the move Hessian").
+void DemandDefiniteWithZeroMoveWeight(double condition, const char* hessian);
+
 }  // namespace uavmpc::control

@@ -185,9 +185,9 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
       x.min = std::min(x.min, u);
       x.max = std::max(x.max, u);
       x.largest_move = std::max(x.largest_move, std::abs(du));
-      if (K >= 2) x.effort.Add(t, u);
       x.variation.Add(u);
-      if (K >= 2) {
+      if (K >= 2) {  // the indices over time need two samples
+        x.effort.Add(t, u);
         if (x.saturation) x.saturation->Add(t, u);
         if (x.below) x.below->Add(t, u);
         if (x.above) x.above->Add(t, u);

@@ -1,7 +1,5 @@
 #include "control/dmc/dmc_controller.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -169,11 +167,7 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
     d.hessian_condition = sv.condition();
     // A zero move weight (legacy uwt = 0) leaves H = S_uᵀΓ²S_u: accepted while it is numerically
     // positive definite, before the legacy regularisation below could hide a singular one.
-    if ((wu.array() == 0).any() && !(d.hessian_condition <= kDmcMaxZeroWeightCondition))
-      throw NumericalError(fmt::format(
-          "with a zero move weight the move Hessian is not numerically positive definite (condition number {:.3g} "
-          "> {:.0e}): give every move weight > 0, or weight the outputs so that every move shows in the cost",
-          d.hessian_condition, kDmcMaxZeroWeightCondition));
+    if ((wu.array() == 0).any()) DemandDefiniteWithZeroMoveWeight(d.hessian_condition, "the move Hessian");
     if (smin < 1e-6) {  // as the legacy cmpc: tiny regularisation of a near-singular Hessian
       Hmove.diagonal().array() += std::max(smax, 1.0) * 1e-8;
       d.hessian_regularised = true;

@@ -56,10 +56,6 @@ struct DmcSettings {
   QpFallback fallback = QpFallback::kHold;
 };
 
-/// A zero move weight is accepted while the move Hessian's condition number stays at or below this
-/// (DesignDmc throws NumericalError naming it beyond).
-inline constexpr double kDmcMaxZeroWeightCondition = 1e12;
-
 /// Scalar control horizon M → blocks [1, …, 1, P−M+1] (free moves at the first M samples).
 std::vector<int> BlocksFromControlHorizon(int control_horizon, int prediction_horizon);
 

@@ -181,11 +181,7 @@ Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& s) {
   d.H = 0.5 * (d.H + d.H.transpose()).eval();
   d.hessian_condition = SymmetricSingularValues(d.H).condition();  // H is symmetric (positive definite)
   // A zero move weight leaves H = Σ S_jᵀQ̃S_j: accepted while it is numerically positive definite.
-  if (zero_move_weight && !(d.hessian_condition <= kMaxZeroWeightCondition))
-    throw NumericalError(fmt::format(
-        "with a zero move weight the Hessian is not numerically positive definite (condition number {:.3g} > "
-        "{:.0e}): give every move weight > 0, or weight the outputs so that every move shows in the cost",
-        d.hessian_condition, kMaxZeroWeightCondition));
+  if (zero_move_weight) DemandDefiniteWithZeroMoveWeight(d.hessian_condition, "the Hessian");
   Eigen::LLT<Matrix> llt(d.H);
   if (llt.info() != Eigen::Success)
     throw NumericalError(

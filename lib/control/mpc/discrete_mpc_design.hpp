@@ -119,13 +119,10 @@ struct Design {
   std::vector<Matrix> CA;        ///< C A^j (ny×n), j = 1 … Np (unscaled free response)
 };
 
-/// A zero move weight (Wang's Example 1.2, r_w = 0) is accepted while the Hessian's condition
-/// number stays at or below this; beyond it DesignMpc throws NumericalError naming it.
-inline constexpr double kMaxZeroWeightCondition = 1e12;
-
 /// Everything above, once (throws InvalidArgument for bad settings — a zero move weight with the
 /// kStable weighting and α > 1 among them —, NumericalError if the DARE of kStable fails or the
-/// Hessian is not positive definite).
+/// Hessian is not positive definite; a zero move weight (Wang's Example 1.2, r_w = 0) is accepted
+/// while cond₂(H) ≤ control::kMaxZeroWeightCondition, control/conditioning.hpp).
 Design DesignMpc(const models::DiscreteLti& plant, const DesignSettings& settings);
 
 }  // namespace uavmpc::control::mpc

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/conditioning.hpp"
 #include "control/mpc/discrete_mpc_controller.hpp"
 #include "control/mpc/discrete_mpc_design.hpp"
 #include "control/mpc/discrete_mpc_report.hpp"

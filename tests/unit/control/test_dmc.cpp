@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/conditioning.hpp"
 #include "control/dmc/dmc_controller.hpp"
 #include "core/error.hpp"
 #include "models/transfer_function.hpp"
@@ -369,7 +370,7 @@ TEST_CASE("DMC accepts a zero move weight where the move Hessian stays positive 
   const int P = 50, M = 5;
   const Matrix Su = PaperDynamicMatrix(P, M);
   const Matrix gain = (Su.transpose() * Su).ldlt().solve(Su.transpose());
-  CHECK(c.design().hessian_condition < kDmcMaxZeroWeightCondition);
+  CHECK(c.design().hessian_condition < kMaxZeroWeightCondition);
   CHECK((c.design().K_unconstrained.row(0) - gain.row(0)).cwiseAbs().maxCoeff() < 1e-8 * gain.row(0).norm());
   // Only the last prediction step weighted, two free moves: S_uᵀΓ²S_u has rank 1.
   auto singular = PaperSettings();
