@@ -15,6 +15,7 @@
 #include "plant_ode.hpp"
 #include "record_buffer.hpp"
 #include "sensor_bank.hpp"
+#include "sim/control_path.hpp"
 #include "sim/lti_plant.hpp"
 
 namespace uavmpc::sim {
@@ -119,7 +120,7 @@ class ClosedLoop {
                 DenseLayout{settings.dense_subdivisions, ny_, settings.dense_states_and_inputs ? model_states_ : 0,
                             settings.dense_states_and_inputs ? nu_ : 0}),
         z_(nx_ + actuators_.num_states()),
-        u_prev_(setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_)),
+        path_(controller, settings.estimator.get(), settings.faults, setup.initial_input),
         y_(ny_),
         ym_(ny_),
         w_(plant_.num_inputs()),
@@ -127,24 +128,16 @@ class ClosedLoop {
         meas_d_(static_cast<Index>(measured.size())),
         recorded_(static_cast<Index>(plant_.recorded_names().size())),
         y_dense_(ny_),
-        ymc_(ny_),
-        u_est_(nu_),
         held_(plant_.num_inputs()),
-        estimator_(settings.estimator.get()),
-        actuator_fault_active_(settings.faults.actuators.size(), false),
-        known_input_(static_cast<std::size_t>(nu_), false),
-        reconstructed_(static_cast<std::size_t>(ny_), false) {
+        actuator_fault_active_(settings.faults.actuators.size(), false) {
     if (settings.sink) result_.trace = Trace(layout_.columns, 0);
     for (const auto& hook : settings.hooks)
       hook_out_.push_back(Vector::Zero(static_cast<Index>(hook->columns().size())));
     events_.reserve(schedule_.reserve_events() + settings.faults.actuators.size());
     ode_.input().setZero();
-    ode_.input().head(nu_) = u_prev_;  // the input before t = 0, for a fault that holds it
+    ode_.input().head(nu_) = path_.previous_input();  // u(0⁻), for a fault that holds it
     z_.head(nx_) = setup.initial_state.size() ? setup.initial_state : Vector::Zero(nx_);
-    actuators_.Initialize(u_prev_, z_.tail(actuators_.num_states()));
-    if (settings.estimator) settings.estimator->Reset();
-    for (const auto& d : settings.faults.detections)
-      if (d.estimator) d.estimator->Reset();
+    actuators_.Initialize(path_.previous_input(), z_.tail(actuators_.num_states()));
     for (const auto& hook : settings.hooks) hook->Reset();
     if (method_ == ode::Method::kAuto)  // zoh where it is exact, CVODE's BDF otherwise
       method_ =
@@ -198,44 +191,12 @@ class ClosedLoop {
   /// x̂(k|k) from the measurement the controller sees, y_m(t_k), and u(t_{k−1}); a full-state
   /// controller receives it (or, without an estimator, the plant model's true states).
   void Estimate() {
-    estimation::KalmanFilter* estimator = estimator_;
-    const bool wants_state = controller_.wants_plant_state();
-    ymc_ = ym_;
-    if (estimator) {
-      // After a detected actuator fault the filter is fed what the surface does (g_c·u_c + o_c).
-      u_est_ = u_prev_;
-      for (Index c = 0; c < nu_; ++c)
-        if (known_input_[static_cast<std::size_t>(c)])
-          u_est_(c) = actuators_.fault_gain(c) * u_prev_(c) + actuators_.fault_offset(c);
-      const Vector& xhat = estimator->Update(ym_, u_est_);
-      if (!xhat.allFinite()) return Diverge(tk_, "estimate of", settings_.state_names, xhat);
-      if (wants_state) controller_.ObservePlantState(xhat);
-      const auto& plan = settings_.faults;
-      for (Index o = 0; o < ny_; ++o)  // a lost sensor: the controller sees the estimate's output
-        if (reconstructed_[static_cast<std::size_t>(o)])
-          ymc_(o) = plan.output_C.row(o).dot(xhat) + plan.output_D.row(o).dot(u_est_);
-    } else if (wants_state) {
-      controller_.ObservePlantState(z_.head(model_states_));
-    }
+    if (!path_.Estimate(ym_, z_.head(model_states_)))
+      Diverge(tk_, "estimate of", settings_.state_names, path_.estimate());
   }
 
-  /// The detections due at t_k (sim/fault.hpp), in order: the controller's variant, the estimator
-  /// on the remaining sensors (taking over the current one's state), the inputs it is fed as applied
-  /// and the outputs the controller receives from it.
-  void Reconfigure() {
-    const auto& detections = settings_.faults.detections;
-    for (; next_detection_ < detections.size() && !Before(tk_, detections[next_detection_].time); ++next_detection_) {
-      const FaultDetection& d = detections[next_detection_];
-      if (d.controller_variant >= 0) controller_.Reconfigure(d.controller_variant);
-      if (d.estimator) {
-        UAVMPC_DEMAND(estimator_ != nullptr, "a detection replaces an estimator the run does not have");
-        d.estimator->TakeOver(*estimator_);
-        estimator_ = d.estimator.get();
-      }
-      for (Index c : d.known_inputs) known_input_[static_cast<std::size_t>(c)] = true;
-      for (Index o : d.reconstructed_outputs) reconstructed_[static_cast<std::size_t>(o)] = true;
-    }
-  }
+  /// The detections due at t_k (sim/fault.hpp; ControlPath::Reconfigure).
+  void Reconfigure() { path_.Reconfigure(tk_); }
 
   /// The actuator faults that struck at or before t (sim/fault.hpp): each sets its affine map on its
   /// channel; a hold keeps the input applied just before t (ode_.input() still holds the previous
@@ -261,6 +222,7 @@ class ClosedLoop {
           break;
       }
       actuators_.SetFault(fault.channel, gain, offset);
+      path_.SetInputMap(fault.channel, gain, offset);
       actuator_fault_active_[f] = true;
     }
   }
@@ -276,11 +238,8 @@ class ClosedLoop {
 
   /// u(t_k) from y_m(t_k), the reference window r(t_k … t_{k+P}) and the measured disturbances.
   void Control(Index k) {
-    const auto start = std::chrono::steady_clock::now();
-    u_ = &controller_.Step(ymc_, R_.At(k), meas_d_);
-    const auto stop = std::chrono::steady_clock::now();
-    step_us_ = std::chrono::duration<double, std::micro>(stop - start).count();  // counted with the row
-    Count(controller_.last_step(), result_.stats);
+    u_ = &path_.Control(R_.At(k), meas_d_);
+    Count(path_.last_step(), result_.stats);
     if (!u_->allFinite()) Diverge(tk_, "controller input", names_.inputs, *u_);
   }
 
@@ -297,7 +256,7 @@ class ClosedLoop {
     }
     for (Index i = 0; i < nu_; ++i) {
       trace.at(c.u + i) = u(i);
-      trace.at(c.du + i) = u(i) - u_prev_(i);
+      trace.at(c.du + i) = u(i) - path_.previous_input()(i);
     }
     for (Index j = 0; j < plant_.num_disturbance_inputs(); ++j) trace.at(c.d + j) = schedule_.SampleDisturbance(j, k);
     trace.at(c.qp_status) = static_cast<double>(static_cast<int>(info.status));
@@ -312,10 +271,10 @@ class ClosedLoop {
     if (c.x >= 0)
       for (Index i = 0; i < model_states_; ++i) {
         trace.at(c.x + i) = z_(i);
-        trace.at(c.xhat + i) = estimator_->estimate()(i);
+        trace.at(c.xhat + i) = path_.estimate()(i);
       }
     schedule_.Store(k, u);
-    u_prev_ = u;
+    path_.Accept();
     ActivateFaults(tk_);  // a fault at t_k acts on the input applied from t_k⁺
     if (c.ua >= 0) {      // applied at t_k⁺
       schedule_.CommandsAfter(k, tk_, w_);
@@ -323,7 +282,7 @@ class ClosedLoop {
       for (Index i = 0; i < nu_; ++i) trace.at(c.ua + i) = weff_(i);
     }
     trace.Commit(k);  // row k stands: it and its dense points go to the record
-    result_.stats.step_time_us.Add(step_us_);
+    result_.stats.step_time_us.Add(path_.step_us());
   }
 
   void Integrate(Index k) {
@@ -485,18 +444,14 @@ class ClosedLoop {
   detail::MemorySink memory_;    ///< the record's sink without SimulationSettings::sink
   detail::RecordBuffer record_;  ///< the trace row being filled, the pending dense points
   Vector z_;                     ///< [x; a]
-  Vector u_prev_, y_, ym_, w_, weff_, meas_d_, recorded_, y_dense_;
-  Vector ymc_;    ///< what the controller receives: y_m, a lost sensor's output reconstructed (Estimate)
-  Vector u_est_;  ///< the input the estimator is fed: u(t_{k−1}), detected faulty channels as applied
-  Vector held_;   ///< scratch: the applied input when a hold fault strikes
-  estimation::KalmanFilter* estimator_;  ///< the estimator now (settings', or a detection's)
-  std::vector<bool> actuator_fault_active_, known_input_, reconstructed_;
-  std::size_t next_detection_ = 0;
+  ControlPath path_;             ///< the controller's side: detections, estimator, controller (sim/control_path.hpp)
+  Vector y_, ym_, w_, weff_, meas_d_, recorded_, y_dense_;
+  Vector held_;  ///< scratch: the applied input when a hold fault strikes
+  std::vector<bool> actuator_fault_active_;
   const Vector* u_ = nullptr;  ///< u(t_k), owned by the controller
   std::vector<Vector> hook_out_;
   std::vector<double> events_;
   double tk_ = 0.0;
-  double step_us_ = 0.0;  ///< the wall time of this sample's Controller::Step
 };
 
 }  // namespace
