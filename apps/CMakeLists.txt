@@ -1,1 +1,2 @@
 add_subdirectory(uavmpc)
+add_subdirectory(examples)
