@@ -65,9 +65,9 @@ if(UAVMPC_STATIC_DEPS)
   # fmt: its compiled part built once (lib/core/src/fmt_library.cpp) rather than header-only in
   # every file that formats.
   add_library(uavmpc_fmt STATIC lib/core/src/fmt_library.cpp)
-  target_include_directories(uavmpc_fmt PUBLIC $<TARGET_PROPERTY:fmt::fmt-header-only,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_include_directories(uavmpc_fmt PUBLIC $<BUILD_INTERFACE:$<TARGET_PROPERTY:fmt::fmt-header-only,INTERFACE_INCLUDE_DIRECTORIES>>)
   target_link_libraries(uavmpc_dep_fmt INTERFACE uavmpc_fmt)
-  target_include_directories(uavmpc_dep_yaml INTERFACE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_include_directories(uavmpc_dep_yaml INTERFACE $<BUILD_INTERFACE:$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>>)
   target_link_libraries(uavmpc_dep_yaml INTERFACE ${UAVMPC_YAML_CPP_STATIC})
   foreach(part ${UAVMPC_SUNDIALS_PARTS})
     target_link_libraries(uavmpc_dep_sundials INTERFACE SUNDIALS::${part}_static)
@@ -97,6 +97,9 @@ function(uavmpc_unity_batches target size)
   endif()
 endfunction()
 
+# CMAKE_INSTALL_INCLUDEDIR etc., before lib/api uses them (installation: the end of this file).
+include(GNUInstallDirs)
+
 # The git revision for provenance (--version, summary JSON) is read at build time: apps/uavmpc.
 find_package(Git QUIET)
 
@@ -110,3 +113,51 @@ endif()
 if(UAVMPC_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# Installation (issue 17; docs/api.md): `cmake --install build --prefix P` installs the tool, its
+# man page and bash completion, the stepping API's headers (lib/api/uavmpc: Eigen and the standard
+# library only), the static libraries behind it and an exported CMake package, so that
+# find_package(uavmpc) and target_link_libraries(app uavmpc::uavmpc) work; `cpack -G DEB` in the
+# build tree makes a Debian package of the same files. Not for the sanitizer builds (their archives
+# need the sanitizer run-time in every consumer).
+include(CMakePackageConfigHelpers)
+install(TARGETS uavmpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES docs/man/uavmpc.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES apps/uavmpc/completion.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME uavmpc)
+install(DIRECTORY lib/api/uavmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/uavmpc/configs FILES_MATCHING PATTERN "*.yaml")
+# uavmpc::uavmpc is the API; the layers beneath it are exported as link-only dependencies.
+set_target_properties(uavmpc_api PROPERTIES EXPORT_NAME uavmpc)
+set(UAVMPC_EXPORTED_TARGETS uavmpc_api uavmpc_core uavmpc_linalg uavmpc_models uavmpc_qp uavmpc_ode uavmpc_signals
+    uavmpc_guidance uavmpc_estimation uavmpc_control uavmpc_control_path uavmpc_sim uavmpc_mission uavmpc_analysis
+    uavmpc_scenario uavmpc_io uavmpc_dep_fmt uavmpc_dep_yaml uavmpc_dep_sundials)
+if(UAVMPC_STATIC_DEPS)
+  list(APPEND UAVMPC_EXPORTED_TARGETS uavmpc_fmt)
+endif()
+install(TARGETS ${UAVMPC_EXPORTED_TARGETS} EXPORT uavmpcTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}/uavmpc
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/uavmpc)
+set(UAVMPC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/uavmpc)
+install(EXPORT uavmpcTargets NAMESPACE uavmpc:: DESTINATION ${UAVMPC_CMAKE_DIR})
+configure_package_config_file(lib/api/uavmpcConfig.cmake.in ${PROJECT_BINARY_DIR}/uavmpcConfig.cmake
+                              INSTALL_DESTINATION ${UAVMPC_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/uavmpcConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/uavmpcConfig.cmake ${PROJECT_BINARY_DIR}/uavmpcConfigVersion.cmake
+        DESTINATION ${UAVMPC_CMAKE_DIR})
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME uavmpc)
+set(CPACK_PACKAGE_VENDOR "uavmpc")
+set(CPACK_PACKAGE_CONTACT "uavmpc maintainers <uavmpc@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Model predictive control of small fixed-wing UAVs: design and simulation")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# The tool links everything but glibc and NLopt statically (UAVMPC_STATIC_DEPS; tests/install checks
+# that Depends names the package of every shared library it loads); the C++ package's consumers
+# need the headers and archives of the libraries the static libraries were built against.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.36), libnlopt0")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libyaml-cpp-dev, libsundials-dev, libfmt-dev, nlohmann-json3-dev, libslicot-dev, liblapack-dev, libblas-dev, gfortran")
+include(CPack)

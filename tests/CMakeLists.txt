@@ -45,3 +45,11 @@ add_test(NAME "format: clang-format-14 finds nothing to change"
 # The generated key tables of docs/scenario-reference.md are those of the schema (lib/scenario).
 add_test(NAME "docs: scenario-reference.md matches the schema"
          COMMAND scenario_reference --check ${PROJECT_SOURCE_DIR}/docs/scenario-reference.md)
+# Installation and packaging (issue 17): cmake --install into a temporary prefix, a consumer built
+# with find_package(uavmpc) reproducing `uavmpc run`, the man page, bash completion and cpack -G DEB.
+# Not in the sanitizer builds (their archives need the sanitizer run-time in every consumer).
+if(NOT UAVMPC_SANITIZE)
+  add_test(NAME "install: find_package consumer, man page, completion, Debian package"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties("install: find_package consumer, man page, completion, Debian package" PROPERTIES TIMEOUT 600)
+endif()

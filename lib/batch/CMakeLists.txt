@@ -3,5 +3,5 @@
 find_package(Threads REQUIRED)
 add_library(uavmpc_batch grid.cpp table.cpp sweep.cpp montecarlo.cpp compare.cpp plot.cpp optimize.cpp tune.cpp)
 target_link_libraries(uavmpc_batch PUBLIC uavmpc_io uavmpc_scenario nlohmann_json::nlohmann_json
-                      PRIVATE uavmpc_dep_fmt Threads::Threads NLopt::nlopt yaml-cpp)
+                      PRIVATE uavmpc_dep_fmt Threads::Threads NLopt::nlopt uavmpc_dep_yaml)
 uavmpc_unity_batches(uavmpc_batch 4)
