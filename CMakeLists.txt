@@ -49,9 +49,43 @@ find_package(NLopt REQUIRED)
 # sanitizers, which need the shared libstdc++) the executables link yaml-cpp and SUNDIALS from the
 # static archives Debian ships, fmt compiled in-tree (Debian ships no libfmt.a) and libstdc++ /
 # libgcc statically; only glibc stays shared. The Fortran stack is always static (lib/estimation).
+#
+# A target with the property UAVMPC_SHARED_DEPS (the Python module, apps/python) links the shared
+# libraries instead, whatever this option: Debian's static archives of yaml-cpp, SLICOT, BLAS and
+# libgfortran are not position-independent and cannot go into a shared object. The choice is made
+# per linked target by the generator expression UAVMPC_SHARED_HEAD (true for such a target).
 option(UAVMPC_STATIC_DEPS "Link yaml-cpp, SUNDIALS, fmt and libstdc++ statically (faster process start)" ON)
 if(UAVMPC_SANITIZE)
   set(UAVMPC_STATIC_DEPS OFF)
+endif()
+set(UAVMPC_SHARED_HEAD "$<BOOL:$<TARGET_PROPERTY:UAVMPC_SHARED_DEPS>>")
+
+# The Python bindings (issue 17; apps/python, docs/python.md): a pybind11 module built by this build
+# and tested by ctest. A shared module needs position-independent code in every library it links,
+# so with the bindings the whole build is -fPIC (with -fno-semantic-interposition, which keeps
+# calls inside the project as direct and inlinable as in a -fPIE executable). Off under the
+# sanitizers and the fuzzer (an instrumented module would need the sanitizer run-time preloaded).
+option(UAVMPC_PYTHON "Build the Python bindings (needs python3-dev, python3-pybind11, python3-numpy)" ON)
+if(UAVMPC_SANITIZE OR UAVMPC_FUZZ)
+  set(UAVMPC_PYTHON OFF)
+endif()
+if(UAVMPC_PYTHON)
+  # Debian's interpreter, the one python3-numpy and python3-pytest are installed for (not a pyenv or
+  # virtualenv shim first on PATH); -DPython3_EXECUTABLE=… chooses another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(WARNING "UAVMPC_PYTHON: pybind11 or the Python headers not found: the Python bindings are not built "
+                    "(apt-get install python3-dev python3-pybind11 python3-numpy, or -DUAVMPC_PYTHON=OFF)")
+    set(UAVMPC_PYTHON OFF)
+    set(UAVMPC_PYTHON_MISSING ON)  # a failing test says so (tests/CMakeLists.txt)
+  else()
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  endif()
 endif()
 add_library(uavmpc_dep_fmt INTERFACE)
 add_library(uavmpc_dep_yaml INTERFACE)
@@ -68,14 +102,15 @@ if(UAVMPC_STATIC_DEPS)
   target_include_directories(uavmpc_fmt PUBLIC $<BUILD_INTERFACE:$<TARGET_PROPERTY:fmt::fmt-header-only,INTERFACE_INCLUDE_DIRECTORIES>>)
   target_link_libraries(uavmpc_dep_fmt INTERFACE uavmpc_fmt)
   target_include_directories(uavmpc_dep_yaml INTERFACE $<BUILD_INTERFACE:$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>>)
-  target_link_libraries(uavmpc_dep_yaml INTERFACE ${UAVMPC_YAML_CPP_STATIC})
+  target_link_libraries(uavmpc_dep_yaml INTERFACE "$<IF:${UAVMPC_SHARED_HEAD},yaml-cpp,${UAVMPC_YAML_CPP_STATIC}>")
   foreach(part ${UAVMPC_SUNDIALS_PARTS})
-    target_link_libraries(uavmpc_dep_sundials INTERFACE SUNDIALS::${part}_static)
+    target_link_libraries(uavmpc_dep_sundials INTERFACE "$<IF:${UAVMPC_SHARED_HEAD},SUNDIALS::${part},SUNDIALS::${part}_static>")
   endforeach()
   # Applies to every executable (the tool, the tests, the benchmarks). --gc-sections drops the
   # unreferenced sections of the static archives: the tool 8.28 -> 7.46 MB, `uavmpc --version`
   # 139 -> 127 page faults and 1.53 -> 1.43 ms (perf stat -r 100, 2026-12-20).
-  add_link_options(-static-libstdc++ -static-libgcc -Wl,--gc-sections)
+  add_link_options("$<$<NOT:${UAVMPC_SHARED_HEAD}>:-static-libstdc++>" "$<$<NOT:${UAVMPC_SHARED_HEAD}>:-static-libgcc>"
+                   -Wl,--gc-sections)
 else()
   target_link_libraries(uavmpc_dep_fmt INTERFACE fmt::fmt)
   target_link_libraries(uavmpc_dep_yaml INTERFACE yaml-cpp)
@@ -158,6 +193,11 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # that Depends names the package of every shared library it loads); the C++ package's consumers
 # need the headers and archives of the libraries the static libraries were built against.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.36), libnlopt0")
+if(UAVMPC_PYTHON)  # the module links the shared libraries (UAVMPC_SHARED_DEPS) for this Python
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), "
+         "python3 (<< ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}.99), python3-numpy, libyaml-cpp0.7, "
+         "libsundials-cvode6, libslicot0, libstdc++6, libgcc-s1")
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libyaml-cpp-dev, libsundials-dev, libfmt-dev, nlohmann-json3-dev, libslicot-dev, liblapack-dev, libblas-dev, gfortran")
 include(CPack)

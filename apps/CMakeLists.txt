@@ -1,2 +1,5 @@
 add_subdirectory(uavmpc)
 add_subdirectory(examples)
+if(UAVMPC_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -50,6 +50,20 @@ add_test(NAME "docs: scenario-reference.md matches the schema"
 # Not in the sanitizer builds (their archives need the sanitizer run-time in every consumer).
 if(NOT UAVMPC_SANITIZE)
   add_test(NAME "install: find_package consumer, man page, completion, Debian package"
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   $<$<BOOL:${UAVMPC_PYTHON}>:${Python3_EXECUTABLE}>)
   set_tests_properties("install: find_package consumer, man page, completion, Debian package" PROPERTIES TIMEOUT 600)
+endif()
+
+# The Python package (issue 17): pytest on the module in build/python (tests/python). Asked for but
+# not buildable (pybind11 or the Python headers missing): a failing test says what to install.
+if(UAVMPC_PYTHON)
+  add_test(NAME "python: the uavmpc package (pytest)"
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties("python: the uavmpc package (pytest)" PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;UAVMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR};UAVMPC_TOOL=$<TARGET_FILE:uavmpc>"
+                       TIMEOUT 600)
+elseif(UAVMPC_PYTHON_MISSING)
+  add_test(NAME "python: the bindings are built"
+           COMMAND sh -c "echo 'pybind11 or the Python headers were not found at configure time: apt-get install python3-dev python3-pybind11 python3-numpy python3-pytest (README command 2), or configure with -DUAVMPC_PYTHON=OFF'; exit 1")
 endif()

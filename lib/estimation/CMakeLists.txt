@@ -7,8 +7,10 @@ set(UAVMPC_FORTRAN_LIBS "")
 foreach(lib slicot lapack blas gfortran quadmath)
   find_library(UAVMPC_STATIC_${lib} NAMES lib${lib}.a
                HINTS /usr/lib/gcc/x86_64-linux-gnu/12 /usr/lib/gcc/${CMAKE_LIBRARY_ARCHITECTURE}/${CMAKE_CXX_COMPILER_VERSION})
-  if(UAVMPC_STATIC_${lib})
-    list(APPEND UAVMPC_FORTRAN_LIBS ${UAVMPC_STATIC_${lib}})
+  if(UAVMPC_STATIC_${lib} AND lib STREQUAL "quadmath")  # with the shared stack libgfortran.so loads it
+    list(APPEND UAVMPC_FORTRAN_LIBS "$<$<NOT:${UAVMPC_SHARED_HEAD}>:${UAVMPC_STATIC_${lib}}>")
+  elseif(UAVMPC_STATIC_${lib})  # the shared library for a shared object (CMakeLists.txt: UAVMPC_SHARED_HEAD)
+    list(APPEND UAVMPC_FORTRAN_LIBS "$<IF:${UAVMPC_SHARED_HEAD},${lib},${UAVMPC_STATIC_${lib}}>")
   elseif(NOT lib STREQUAL "quadmath")
     list(APPEND UAVMPC_FORTRAN_LIBS ${lib})
   endif()

@@ -4,7 +4,8 @@
 # a program outside this build (apps/examples/consumer: find_package(uavmpc), uavmpc::uavmpc) that
 # closes the loop with the stepping API and reproduces `uavmpc run configs/paper_fig4.yaml` to
 # 1e-12; last, `cpack -G DEB` and the package's file list.
-# Usage: install_test.sh BUILD_DIR SOURCE_DIR
+# With the Python bindings built (PYTHON: the interpreter), the installed package imports and runs.
+# Usage: install_test.sh BUILD_DIR SOURCE_DIR [PYTHON]
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -63,21 +64,42 @@ printf 'name: x\ncontroler: {}\n' > "$work/bad.yaml"
 if "$work/consumer/closed_loop" "$work/bad.yaml" 2> "$work/err.txt"; then fail "consumer accepted a bad scenario"; fi
 grep -q "bad.yaml:2:1: controler" "$work/err.txt" || { cat "$work/err.txt"; fail "consumer: error not located"; }
 
+# The installed Python package (lib/python3/dist-packages: Debian's layout).
+if [[ -n "${3:-}" ]]; then
+  pkg="$prefix/lib/python3/dist-packages"
+  [[ -e "$pkg/uavmpc/__init__.py" ]] && ls "$pkg"/uavmpc/_uavmpc*.so > /dev/null || fail "the Python package is not installed"
+  (cd "$work" && PYTHONPATH="$pkg" "$3" -c "
+import uavmpc, numpy
+r = uavmpc.run('$cfg')
+assert uavmpc.__file__.startswith('$pkg'), uavmpc.__file__
+assert r.data.shape == (61, 8) and abs(r['y_p'][-1] - 5) < 0.01
+print('installed Python package:', uavmpc.__version__)") || fail "the installed Python package"
+fi
+
 # The Debian package of the same installation.
 (cd "$work" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work/pkg" > "$work/cpack.log") ||
   { cat "$work/cpack.log"; fail "cpack"; }
 deb=$(ls "$work"/pkg/uavmpc_*.deb)
 dpkg-deb -c "$deb" > "$work/deb.txt"
-for f in ./usr/bin/uavmpc ./usr/include/uavmpc/stepper.hpp ./usr/lib/cmake/uavmpc/uavmpcConfig.cmake ./usr/share/man/man1/uavmpc.1; do
+deb_files="./usr/bin/uavmpc ./usr/include/uavmpc/stepper.hpp ./usr/lib/cmake/uavmpc/uavmpcConfig.cmake ./usr/share/man/man1/uavmpc.1"
+[[ -z "${3:-}" ]] || deb_files+=" ./usr/lib/python3/dist-packages/uavmpc/__init__.py"
+for f in $deb_files; do
   grep -q " $f\$" "$work/deb.txt" || fail "the package lacks $f"
 done
 dpkg-deb -f "$deb" Package Version Depends
-# Depends names the Debian package of every shared library the installed tool loads (dpkg -S).
+# Depends names the Debian package of every shared library the installed binaries need (their
+# NEEDED entries, resolved by ldd, owned per dpkg -S).
 depends=$(dpkg-deb -f "$deb" Depends)
-for lib in $(ldd "$tool" | awk '$3 ~ /^\// {print $3}'); do
-  real=$(readlink -f "$lib")
-  owner=$( (dpkg -S "$lib" 2>/dev/null || dpkg -S "$real" 2>/dev/null || dpkg -S "/usr$lib" 2>/dev/null) | head -1 | cut -d: -f1)
-  [[ -n "$owner" ]] || fail "no Debian package owns $lib"
-  grep -qE "(^|, )$owner( |,|\$)" <<< "$depends" || fail "the tool loads $lib (package $owner), not in Depends: $depends"
+elves="$tool"
+[[ -z "${3:-}" ]] || elves+=" $(ls "$prefix"/lib/python3/dist-packages/uavmpc/_uavmpc*.so)"
+for elf in $elves; do
+  for needed in $(readelf -d "$elf" | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p'); do
+    lib=$(ldd "$elf" | awk -v n="$needed" '$1 == n && $3 ~ /^\// {print $3} $1 ~ "/" n "$" {print $1}' | head -1)
+    [[ -n "$lib" ]] || fail "$elf: $needed does not resolve"
+    real=$(readlink -f "$lib")
+    owner=$( (dpkg -S "$lib" 2>/dev/null || dpkg -S "$real" 2>/dev/null || dpkg -S "/usr$lib" 2>/dev/null) | head -1 | cut -d: -f1)
+    [[ -n "$owner" ]] || fail "no Debian package owns $lib"
+    tr ',' '\n' <<< "$depends" | sed 's/^ *//; s/ .*//' | grep -qxF "$owner" || fail "$elf needs $lib (package $owner), not in Depends: $depends"
+  done
 done
 echo "install test passed"
