@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "allocation_counter.hpp"
 #include "models/discretize.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
@@ -208,4 +209,23 @@ TEST_CASE("api: bad calls are uavmpc::Error, never a crash", "[api]") {
   CHECK(kind_of([&] { lqr.Step(y0, lqr.ReferencePreview()); }) == K::kInvalidArgument);
   CHECK(lqr.Step(y0, lqr.ReferencePreview(), Eigen::VectorXd(), Eigen::VectorXd::Zero(lqr.num_states())).size() ==
         lqr.num_inputs());
+}
+
+TEST_CASE("api: Stepper::Step allocates nothing", "[api]") {
+  // Constrained DMC, a Kalman filter with a QP MPC, and a held aileron's reconfiguration.
+  for (const char* name : {"paper_fig4_constrained", "trainer60_bank_mpc", "trainer60_bank_mpc_aileron_stuck"}) {
+    INFO(name);
+    auto ctl = uavmpc::Stepper::FromFile(api_test::Config(name));
+    const Eigen::VectorXd y = Eigen::VectorXd::Constant(ctl.num_outputs(), 0.1), none;
+    Eigen::MatrixXd r = ctl.ReferencePreview();
+    const Eigen::MatrixXd short_preview = r.leftCols(1);
+    long allocations = 0;
+    for (long k = 0; k < ctl.num_samples(); ++k) {
+      uavmpc::testing::AllocationCounter counter;
+      const Eigen::VectorXd& u = ctl.Step(y, k % 2 ? r : short_preview, none);
+      allocations += counter.Stop();
+      REQUIRE(u.allFinite());
+    }
+    CHECK(allocations == 0);
+  }
 }
