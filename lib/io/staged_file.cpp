@@ -18,6 +18,19 @@ namespace {
   throw IoError("cannot write '" + path + "': " + why);
 }
 
+/// Gives the O_TMPFILE file fd the name path: through /proc/self/fd (no privilege needed), else
+/// AT_EMPTY_PATH (needs CAP_DAC_READ_SEARCH). A stale file of that name (a killed process with our
+/// pid) is replaced. False with errno set.
+bool LinkUnnamed(int fd, const std::string& path) {
+  const std::string proc = "/proc/self/fd/" + std::to_string(fd);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, path.c_str(), AT_SYMLINK_FOLLOW) == 0) return true;
+    if (errno == ENOENT && ::linkat(fd, "", AT_FDCWD, path.c_str(), AT_EMPTY_PATH) == 0) return true;
+    if (errno != EEXIST || ::unlink(path.c_str()) != 0) return false;
+  }
+  return false;
+}
+
 std::FILE* AnonymousTemporary(const std::string& path) {
   std::FILE* f = std::tmpfile();
   if (f == nullptr) Fail(path, std::string("no temporary file for staging: ") + std::strerror(errno));
@@ -52,26 +65,40 @@ StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
     Fail(path_, std::strerror(errno));  // e.g. a path component that is not a directory
   }
   tmp_ = target_ + ".tmp-" + std::to_string(::getpid());
-  int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0 && errno == EEXIST) {  // left by a killed process that had our pid
-    ::unlink(tmp_.c_str());
+  // An unnamed file in the target's directory (O_TMPFILE): it has no name until Commit links it,
+  // so a process killed while writing (kill -9) leaves nothing behind. Filesystems without
+  // O_TMPFILE (EOPNOTSUPP, EISDIR on old kernels) get the named temporary.
+  const std::filesystem::path parent = std::filesystem::path(target_).parent_path();
+  int fd = ::open(parent.empty() ? "." : parent.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  unnamed_ = fd >= 0;
+  if (!unnamed_) {
     fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno == EEXIST) {  // left by a killed process that had our pid
+      ::unlink(tmp_.c_str());
+      fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    }
   }
   if (fd < 0) Fail(path_, std::strerror(errno));
-  if (mode_ != 0) (void)::fchmod(fd, static_cast<mode_t>(mode_));  // keep the replaced file's mode
+  if (mode_ != 0) {
+    (void)::fchmod(fd, static_cast<mode_t>(mode_));  // keep the replaced file's mode
+  } else if (unnamed_) {  // open's mode of an O_TMPFILE is not reduced by the umask on every kernel
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    (void)::fchmod(fd, static_cast<mode_t>(0666 & ~mask));
+  }
   file_ = ::fdopen(fd, "wb");
   if (file_ == nullptr) {
     const std::string why = std::strerror(errno);
     ::close(fd);
-    ::unlink(tmp_.c_str());
+    if (!unnamed_) ::unlink(tmp_.c_str());
     Fail(path_, why);
   }
 }
 
 StagedFile::~StagedFile() {
   if (file_ == nullptr) return;
-  std::fclose(file_);
-  if (kind_ == Kind::kRegular) ::unlink(tmp_.c_str());
+  std::fclose(file_);  // an unnamed temporary disappears with its descriptor
+  if (kind_ == Kind::kRegular && !unnamed_) ::unlink(tmp_.c_str());
 }
 
 void StagedFile::Write(const char* data, std::size_t size) {
@@ -100,6 +127,14 @@ void StagedFile::Commit() {
   if (file_ == nullptr) throw IoError("'" + path_ + "' is already committed");
   if (std::fflush(file_) != 0 || std::ferror(file_)) Fail(path_, std::strerror(errno));
   if (kind_ == Kind::kRegular) {
+    // The unnamed file gets the temporary name, then the rename publishes it: a kill between
+    // the two system calls is the only one that can leave `<target>.tmp-<pid>` behind.
+    if (unnamed_ && !LinkUnnamed(::fileno(file_), tmp_)) {
+      const std::string why = std::strerror(errno);
+      std::fclose(file_);
+      file_ = nullptr;
+      Fail(path_, "cannot name the staged file: " + why);
+    }
     const bool closed = std::fclose(file_) == 0;
     const std::string why = std::strerror(errno);
     file_ = nullptr;

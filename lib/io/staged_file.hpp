@@ -4,9 +4,12 @@
 /// A command opens every output first (StagedFile: an unwritable path fails before any work),
 /// writes them, then commits them together; an error in between leaves nothing under a final
 /// name. Three kinds of target:
-///   * a regular file, or a path that does not exist yet: written to `<target>.tmp-<pid>` beside
-///     the target and renamed onto it (rename(2) is atomic). A symbolic link is followed, so the
-///     file it points to is replaced and the link kept; an existing file keeps its permission bits.
+///   * a regular file, or a path that does not exist yet: written to an unnamed file in the
+///     target's directory (O_TMPFILE), which Commit names `<target>.tmp-<pid>` and renames onto
+///     the target (rename(2) is atomic); a process killed before Commit leaves nothing. Where the
+///     filesystem has no O_TMPFILE the named temporary is written from the start. A symbolic link
+///     is followed, so the file it points to is replaced and the link kept; an existing file keeps
+///     its permission bits.
 ///   * an existing special file (a device such as /dev/null, a FIFO, a socket): staged in an
 ///     anonymous temporary file and copied into the special file, opened in place, at Commit.
 ///     Renaming onto it would replace the device node with a regular file.
@@ -36,9 +39,10 @@ class StagedFile {
  private:
   enum class Kind { kRegular, kSpecial, kStdout };
   void CopyStagedTo(int fd);
-  std::string path_;    ///< as given (messages)
-  std::string target_;  ///< the file renamed onto (symbolic links resolved)
-  std::string tmp_;     ///< the temporary beside target_ (kRegular only)
+  std::string path_;      ///< as given (messages)
+  std::string target_;    ///< the file renamed onto (symbolic links resolved)
+  std::string tmp_;       ///< the temporary's name beside target_ (kRegular only)
+  bool unnamed_ = false;  ///< kRegular: the file is an O_TMPFILE, named tmp_ only at Commit
   Kind kind_ = Kind::kRegular;
   unsigned mode_ = 0;  ///< the permission bits of an existing target (0: a new file)
   std::FILE* file_ = nullptr;

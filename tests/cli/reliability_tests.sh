@@ -181,9 +181,9 @@ check timeout-sweep 124 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/tcut
 contains timeout-sweep "$tmp/err" "--resume continues the sweep"
 check timeout-sweep-resume 0 "$uavmpc" sweep "$turb" "${sgrid[@]}" -j 1 -o "$tmp/tcut" --resume
 [ "$(untimed "$tmp/tcut/summary.csv")" = "$(untimed "$tmp/whole/summary.csv")" ] && ok || bad "timeout-sweep: --resume gave another summary"
-# (kill -9 above may leave k.*.tmp-PID and cut/points/*/*.tmp-PID: a killed process cannot clean
-# up; never a final name)
-left=$(find "$tmp" -name '*.tmp-*' ! -name 'k.*' ! -path "$tmp/cut/*")
+# No temporary is left anywhere, not even by the kill -9 of the run and of the sweep above: outputs
+# are staged in unnamed files (O_TMPFILE) that get a name only in the commit (lib/io/staged_file.hpp).
+left=$(find "$tmp" -name '*.tmp-*')
 [ -n "$left" ] && bad "temporary files left: $left" || ok
 
 # --- --max-memory: what a run holds that grows with its length ---------------------------------

@@ -1,10 +1,15 @@
 // CSV: shortest round-trip formatting, reading back, golden comparison.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/csv.hpp"
@@ -86,4 +91,44 @@ TEST_CASE("A streamed trace CSV is the formatted text, and a staged file appears
   CHECK_THROWS_AS(twice.Commit(), IoError);
   std::remove(path.c_str());
   CHECK_THROWS_AS(io::StagedFile("no_such_directory/x.csv"), IoError);
+}
+
+TEST_CASE("A staged file has no name in its directory until it is committed", "[io]") {
+  // O_TMPFILE staging: a process killed while it writes (kill -9) leaves nothing behind, not even
+  // a <target>.tmp-<pid>; the committed file has the mode a new file gets under the umask.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("uavmpc_staged_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directory(dir);
+  const std::string path = (dir / "out.csv").string();
+  auto names = [&dir] {
+    std::vector<std::string> v;
+    for (const auto& e : fs::directory_iterator(dir)) v.push_back(e.path().filename().string());
+    return v;
+  };
+  {
+    io::StagedFile file(path);
+    file.Write(std::string(100000, 'x'));
+    CHECK(names().empty());
+  }
+  CHECK(names().empty());
+  const mode_t mask = ::umask(022);
+  {
+    io::StagedFile file(path);
+    file.Write("a,b\n");
+    CHECK(names().empty());
+    file.Commit();
+  }
+  ::umask(mask);
+  CHECK(names() == std::vector<std::string>{"out.csv"});
+  CHECK((fs::status(path).permissions() & fs::perms::all) ==
+        (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read));
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(text == "a,b\n");
+  // A stale temporary of our pid (a killed process that had it) is replaced, not an error.
+  std::ofstream(path + ".tmp-" + std::to_string(::getpid())) << "stale";
+  io::WriteFileAtomic(path, "new");
+  CHECK(names() == std::vector<std::string>{"out.csv"});
+  fs::remove_all(dir);
 }
