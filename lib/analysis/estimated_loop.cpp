@@ -5,19 +5,12 @@
 namespace uavmpc::analysis {
 
 control::LinearControllerModel ComposeWithEstimator(const control::LinearControllerModel& c,
-                                                    const estimation::KalmanFilter& f, Index q) {
+                                                    const estimation::StateEstimator& f, Index q) {
   UAVMPC_DEMAND(c.feeds_back_state, "the controller must feed back the state");
-  const Index n = f.num_states(), nf = f.num_filter_states(), nc = c.A.rows(), m = c.C.rows();
+  const Index n = f.num_states(), nc = c.A.rows(), m = c.C.rows();
   UAVMPC_DEMAND(c.By.cols() == n && c.Dy.cols() == n, "the controller's state input must have the filter's size");
-  const Matrix& M = f.steady_gain();
-  const Matrix& C = f.C();
-  const Index p = C.rows();
-  const auto& md = f.settings().model;
-  const Matrix D = md.D.size() ? md.D : Matrix::Zero(p, m);
-  Matrix Sm = Matrix::Zero(p, q);
-  for (Index i = 0; i < p; ++i) Sm(i, f.settings().measured[static_cast<std::size_t>(i)]) = 1.0;
-  const Matrix IMC = Matrix::Identity(nf, nf) - M * C;
-  const Matrix G1 = IMC * f.Phi(), G2 = IMC * f.Gamma() - M * D, G3 = M * Sm;
+  const auto [G1, G2, G3] = f.SteadyStateModel(q);
+  const Index nf = G1.rows();
   const Matrix E = Matrix::Identity(n, nf);
   const Matrix EG1 = E * G1, EG2 = E * G2, EG3 = E * G3;
   control::LinearControllerModel o;

@@ -92,7 +92,22 @@ void KalmanFilter::Reset() {
   first_ = true;
 }
 
-void KalmanFilter::TakeOver(const KalmanFilter& from) {
+LinearEstimatorModel KalmanFilter::SteadyStateModel(Index q) const {
+  const Index nf = Phi_.rows(), p = C_.rows();
+  Matrix Sm = Matrix::Zero(p, q);
+  for (Index i = 0; i < p; ++i) {
+    const int o = s_.measured[static_cast<std::size_t>(i)];
+    UAVMPC_DEMAND(o >= 0 && o < q, "a measured output is beyond the plant's outputs");
+    Sm(i, o) = 1.0;
+  }
+  const Matrix IMC = Matrix::Identity(nf, nf) - M_ss_ * C_;
+  return {IMC * Phi_, IMC * Gamma_ - M_ss_ * D_, M_ss_ * Sm};
+}
+
+void KalmanFilter::TakeOver(const StateEstimator& other) {
+  const auto* kalman = dynamic_cast<const KalmanFilter*>(&other);
+  UAVMPC_DEMAND(kalman != nullptr, "a Kalman filter can only take over from a Kalman filter");
+  const KalmanFilter& from = *kalman;
   UAVMPC_DEMAND(from.n_ == n_, "a filter can only take over from one of the same plant states");
   const Index na = Phi_.rows();
   // The source state of each of this filter's states (−1: none).

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "estimation/state_estimator.hpp"
 #include "models/discretize.hpp"
 
 namespace uavmpc::estimation {
@@ -40,26 +41,28 @@ struct KalmanSettings {
   std::vector<int> measured;  ///< indices of the measured outputs in the measurement vector passed to Update
 };
 
-class KalmanFilter {
+class KalmanFilter final : public StateEstimator {
  public:
   /// Design work: the DARE (always: X is the default P(0|−1) and the reported steady state).
   /// Throws NumericalError if (Φ, C) is not detectable or the DARE has no stabilising solution.
   explicit KalmanFilter(KalmanSettings settings);
 
   /// Resets to x̂(0|−1), P(0|−1).
-  void Reset();
+  void Reset() override;
   /// The step above; y holds every plant output (the measured ones are picked by `measured`).
   /// Returns x̂(k|k) of the plant states (n; without the disturbance states). Allocation-free.
-  const Vector& Update(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Vector>& u_prev);
+  const Vector& Update(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Vector>& u_prev) override;
   /// Continues where `from` stands (a filter on the same plant model, possibly another measured set:
   /// the reconfiguration after a sensor fault, sim/fault.hpp): x̂(k−1|k−1) and P(k−1|k−1) are copied,
   /// the plant states one to one and each output-disturbance state from `from`'s state of the same
   /// output (0, with the steady posterior variance, for an output `from` did not measure).
-  void TakeOver(const KalmanFilter& from);
+  void TakeOver(const StateEstimator& from) override;
+  /// G1 = (I − MC)Φ, G2 = (I − MC)Γ − M D, G3 = M S_m (S_m picks the measured outputs), η = x̂_f(k|k).
+  LinearEstimatorModel SteadyStateModel(Index num_outputs) const override;
 
-  Index num_states() const { return n_; }                  ///< n (plant states)
+  Index num_states() const override { return n_; }         ///< n (plant states)
   Index num_filter_states() const { return Phi_.rows(); }  ///< n (+ p)
-  const Vector& estimate() const { return xhat_out_; }
+  const Vector& estimate() const override { return xhat_out_; }
   const Vector& full_estimate() const { return xpost_; }                ///< [x̂; d̂](k|k)
   const Matrix& steady_prior_covariance() const { return X_; }          ///< X (filter DARE)
   const Matrix& steady_posterior_covariance() const { return Xpost_; }  ///< (I − M C) X

@@ -17,6 +17,8 @@
 #include "control/pid/pid_controller.hpp"
 #include "core/error.hpp"
 #include "core/linalg.hpp"
+#include "estimation/kalman_bucy.hpp"
+#include "estimation/kalman_filter.hpp"
 #include "estimation/riccati.hpp"
 #include "io/src/report_json.hpp"
 #include "mission/path_mpc_loop.hpp"
@@ -337,7 +339,41 @@ json PathMpcReport(const scenario::Scenario& s, const scenario::PathMpcSpec& p,
   return out;
 }
 
-json EstimatorReport(const scenario::Scenario& s, const estimation::KalmanFilter& k, std::FILE* print) {
+/// The Kalman–Bucy observer: L, the CARE's P and residual, the error dynamics e^{(A − LC)Δt}.
+json KalmanBucyReport(const scenario::Scenario& s, const estimation::KalmanBucyObserver& k, std::FILE* print) {
+  const Index n = k.num_states();
+  const auto eig = control::lq::Eigenvalues(k.Phi());
+  json j;
+  j["type"] = "kalman_bucy";
+  j["measured"] = s.estimator.measured;
+  j["output_disturbance"] = s.estimator.output_disturbance;
+  j["gain"] = Rows(k.gain());
+  j["care_residual"] = k.care_residual();
+  j["covariance"] = Rows(k.covariance());
+  json sd = json::object();
+  for (Index i = 0; i < n; ++i) sd[s.plant.states[static_cast<std::size_t>(i)].name] = std::sqrt(k.covariance()(i, i));
+  j["std"] = sd;
+  j["error_eigenvalues"] = SampledEigs(eig, s.simulation.sample_time);
+  if (print) {
+    fmt::print(print, "estimator: Kalman-Bucy observer on [{}]{}; CARE residual {:.3g}\n",
+               fmt::join(s.estimator.measured, ", "), s.estimator.output_disturbance ? " with output disturbances" : "",
+               k.care_residual());
+    PrintMatrix(print, "observer gain L (dx/dt = A x + B u + L (y - C x - D u)):", k.gain());
+    fmt::print(print, "steady-state standard deviations sqrt(diag P):");
+    for (Index i = 0; i < n; ++i)
+      fmt::print(print, " {} {:.3g}", s.plant.states[static_cast<std::size_t>(i)].name,
+                 std::sqrt(k.covariance()(i, i)));
+    fmt::print(print, "\nestimation-error eigenvalues eig(exp((A - L C) dt)) (z):\n");
+    for (const auto& z : eig) fmt::print(print, "  {}\n", Complex(z));
+  }
+  return j;
+}
+
+json EstimatorReport(const scenario::Scenario& s, const estimation::StateEstimator& e, std::FILE* print) {
+  if (const auto* kb = dynamic_cast<const estimation::KalmanBucyObserver*>(&e)) return KalmanBucyReport(s, *kb, print);
+  const auto* kf = dynamic_cast<const estimation::KalmanFilter*>(&e);
+  if (!kf) throw InvalidArgument("the estimator is of an unknown kind");
+  const estimation::KalmanFilter& k = *kf;
   const Index n = k.num_states(), na = k.num_filter_states();
   const Matrix& M = k.steady_gain();
   const Matrix Ae = (Matrix::Identity(na, na) - M * k.C()) * k.Phi();

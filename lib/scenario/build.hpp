@@ -11,6 +11,7 @@
 #include "control/lq/lq_controller.hpp"
 #include "control/mpc/discrete_mpc_controller.hpp"
 #include "control/pid/pid_controller.hpp"
+#include "estimation/kalman_bucy.hpp"
 #include "estimation/kalman_filter.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/simulator.hpp"
@@ -40,8 +41,9 @@ control::LaguerreSettings BuildLaguerreSettings(const Scenario& s);
 control::LqSettings BuildLqSettings(const Scenario& s);
 /// The settings of a "pid" controller (src/controllers/pid.cpp).
 control::PidSettings BuildPidSettings(const Scenario& s);
-/// The Kalman filter of the top-level `estimator:` (src/build_lq.cpp); nullptr without one.
-std::shared_ptr<estimation::KalmanFilter> BuildEstimator(const Scenario& s);
+/// The estimator of the top-level `estimator:` (src/build_lq.cpp: a KalmanFilter or a
+/// KalmanBucyObserver); nullptr without one.
+std::shared_ptr<estimation::StateEstimator> BuildEstimator(const Scenario& s);
 /// The settings of an "mpc" controller (discrete state-space MPC; src/controllers/mpc.cpp).
 control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s);
 

@@ -7,8 +7,8 @@
 
 namespace uavmpc::sim {
 
-ControlPath::ControlPath(control::Controller& controller, estimation::KalmanFilter* estimator, const FaultPlan& faults,
-                         const Vector& initial_input)
+ControlPath::ControlPath(control::Controller& controller, estimation::StateEstimator* estimator,
+                         const FaultPlan& faults, const Vector& initial_input)
     : controller_(controller),
       initial_estimator_(estimator),
       estimator_(estimator),

@@ -18,7 +18,7 @@
 
 #include "control/controller.hpp"
 #include "core/types.hpp"
-#include "estimation/kalman_filter.hpp"
+#include "estimation/state_estimator.hpp"
 #include "sim/fault.hpp"
 
 namespace uavmpc::sim {
@@ -28,7 +28,7 @@ class ControlPath {
   /// estimator may be null (none); faults.detections must be sorted by time (Simulate checks the
   /// plan). initial_input: u before t = 0 (nu; empty: zero). Not owned: controller, estimator,
   /// faults (they outlive the path).
-  ControlPath(control::Controller& controller, estimation::KalmanFilter* estimator, const FaultPlan& faults,
+  ControlPath(control::Controller& controller, estimation::StateEstimator* estimator, const FaultPlan& faults,
               const Vector& initial_input);
 
   /// Back to t = 0: the estimators reset to x̂(0|−1), the detections re-armed, u(t_{−1}) = u(0⁻),
@@ -53,14 +53,14 @@ class ControlPath {
   const control::StepInfo& last_step() const { return controller_.last_step(); }
   double step_us() const { return step_us_; }  ///< the wall time of the last Controller::Step [µs]
   /// The estimator now (the run's, or the last detection's); null without one.
-  const estimation::KalmanFilter* estimator() const { return estimator_; }
+  const estimation::StateEstimator* estimator() const { return estimator_; }
   const Vector& estimate() const { return estimator_->estimate(); }  ///< x̂(k|k) (with an estimator)
   control::Controller& controller() { return controller_; }
 
  private:
   control::Controller& controller_;
-  estimation::KalmanFilter* const initial_estimator_;
-  estimation::KalmanFilter* estimator_;
+  estimation::StateEstimator* const initial_estimator_;
+  estimation::StateEstimator* estimator_;
   const FaultPlan& faults_;
   const Vector initial_input_;
   Vector u_prev_, ymc_, u_est_, gain_, offset_;

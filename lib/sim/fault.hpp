@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "estimation/kalman_filter.hpp"
+#include "estimation/state_estimator.hpp"
 
 namespace uavmpc::sim {
 
@@ -64,7 +64,7 @@ struct FaultDetection {
   /// ≥ 0: control::Controller::Reconfigure(index) is called (an actuator fault); −1: none.
   int controller_variant = -1;
   /// The estimator from this detection on (same states, fewer measured outputs), or nullptr: keep.
-  std::shared_ptr<estimation::KalmanFilter> estimator;
+  std::shared_ptr<estimation::StateEstimator> estimator;
   /// Control channels whose applied input (g_c·u_c + o_c) the estimator is fed from now on.
   std::vector<Index> known_inputs;
   /// Outputs the controller receives as ŷ_o = C_o x̂ + D_o u(k−1) from now on (a lost sensor).

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "control/controller.hpp"
-#include "estimation/kalman_filter.hpp"
+#include "estimation/state_estimator.hpp"
 #include "models/continuous_lti.hpp"
 #include "ode/cvode_integrator.hpp"
 #include "signals/signal.hpp"
@@ -77,7 +77,7 @@ struct SimulationSettings {
   /// Optional state estimator (the scenario's `estimator:`): at every sample it is updated with the
   /// measurement y(t_k) and u(t_{k−1}); a full-state controller then receives x̂(k|k) instead of the
   /// true state. Reset at the start of every simulation.
-  std::shared_ptr<estimation::KalmanFilter> estimator;
+  std::shared_ptr<estimation::StateEstimator> estimator;
   /// With an estimator: the plant model's state names; the trace then carries x_<s> (truth) and
   /// xhat_<s> (the estimate x̂(k|k)) after the qp columns.
   std::vector<std::string> estimated_states;

@@ -62,7 +62,7 @@ class FaultMonitor final : public sim::SampleHook {
 
 /// The top-level estimator without the outputs in `lost` (their rows of V and their disturbance
 /// states dropped); the initial estimate and covariance are left to the hand-over (TakeOver).
-std::shared_ptr<estimation::KalmanFilter> EstimatorWithout(const Scenario& s, const std::vector<std::string>& lost) {
+std::shared_ptr<estimation::StateEstimator> EstimatorWithout(const Scenario& s, const std::vector<std::string>& lost) {
   Scenario reduced = s;
   auto& e = reduced.estimator;
   std::vector<Index> keep;

@@ -16,7 +16,7 @@ TEST_CASE("LQR on the Kalman estimate: closed-loop poles are the regulator's and
   auto setup = scenario::BuildRun(s);
   const auto lin = setup.controller->Linearize();
   REQUIRE(lin);
-  const auto& kf = *setup.settings.estimator;
+  const auto& kf = dynamic_cast<const estimation::KalmanFilter&>(*setup.settings.estimator);
   const auto composite = analysis::ComposeWithEstimator(*lin, kf, 2);
   CHECK_FALSE(composite.feeds_back_state);
   const auto plant = scenario::ToLti(s.plant.model).model;

@@ -136,7 +136,9 @@ TEST_CASE("control: no allocation in any Step() or Kalman Update() after the fir
       const bool limits = HasLimits(*setup.controller);
       had_limits = limits;
       if (strip && limits) break;  // limits that are not under controller.constraints
-      CountingController counting(*setup.controller, FilterVariants(setup.settings.estimator));
+      CountingController counting(
+          *setup.controller,
+          FilterVariants(std::dynamic_pointer_cast<estimation::KalmanFilter>(setup.settings.estimator)));
       const auto run = sim::Simulate(setup.plant, counting, setup.references, setup.disturbances, setup.measured,
                                      setup.names, setup.settings);
       if (faults) {  // the run reached the detection (fault_<signal> = 2 at the end)

@@ -100,7 +100,9 @@ TEST_CASE("Bank-angle sensor dropout: the Kalman filter on p and r keeps the ban
   CHECK(plan.sensors[0].kind == sim::SensorFaultKind::kDropout);
   REQUIRE(plan.detections.size() == 1);
   REQUIRE(plan.detections[0].estimator != nullptr);
-  CHECK(plan.detections[0].estimator->settings().measured == std::vector<int>{1, 2});  // r and p
+  const auto reduced = std::dynamic_pointer_cast<estimation::KalmanFilter>(plan.detections[0].estimator);
+  REQUIRE(reduced != nullptr);
+  CHECK(reduced->settings().measured == std::vector<int>{1, 2});  // r and p
   CHECK(plan.detections[0].reconstructed_outputs == std::vector<Index>{0});
   // The sensor reads 0 from t_f; the estimate stays on the true bank angle within 0.005 rad.
   CHECK(told.at(2.99, "ym_phi") != 0.0);
