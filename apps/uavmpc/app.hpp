@@ -5,7 +5,9 @@
 /// exit codes of exit_codes.hpp.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
@@ -41,10 +43,21 @@ inline void AddUncertainOptions(CLI::App* command, std::string& file, std::vecto
 std::vector<batch::UncertainParameter> UncertainParameters(const std::vector<std::string>& specs,
                                                            const std::string& file, bool have_seeds);
 
+/// A number option's value must be finite (CLI11's range validators let nan and inf through).
+inline const CLI::Validator kFiniteNumber(
+    [](std::string& text) {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      return end != text.c_str() && *end == '\0' && std::isfinite(v) ? std::string()
+                                                                     : std::string("must be a finite number");
+    },
+    "FINITE");
+
 /// --timeout SECONDS (run, sweep, tune): the command ends with exit 124 and writes nothing once the
 /// limit has passed (core/deadline.hpp). 0: no limit.
 inline void AddTimeoutOption(CLI::App* command, double& seconds) {
   command->add_option("--timeout", seconds, "Stop with exit code 124 and write nothing after this many seconds")
+      ->check(kFiniteNumber)
       ->check(CLI::NonNegativeNumber);
 }
 
@@ -53,6 +66,7 @@ inline void AddMaxMemoryOption(CLI::App* command, double& megabytes) {
   command
       ->add_option("--max-memory", megabytes,
                    "Refuse a run whose trace and dense record would exceed this many MB (default 4295)")
+      ->check(kFiniteNumber)
       ->check(CLI::PositiveNumber);
 }
 inline std::size_t RecordBudgetBytes(double megabytes) {

@@ -66,6 +66,19 @@ int Metrics(const MetricsOptions& o) {
   const Vector t = trace.Column("t"), y = trace.Column(ycol);
   for (Index k = 0; k + 1 < t.size(); ++k)
     if (!(t(k + 1) > t(k))) return usage(fmt::format("the t column is not strictly increasing at row {}", k + 2));
+  // The indices need finite data (a diverged run's trace ends at its last healthy sample).
+  std::vector<std::string> finite_columns{"t", ycol};
+  if (!rcol.empty()) finite_columns.push_back(rcol);
+  for (const auto& name : o.inputs)
+    if (const std::string c = FindColumn(trace, name, "u_"); !c.empty()) finite_columns.push_back(c);
+  for (const auto& c : finite_columns) {
+    const Vector v = trace.Column(c);
+    for (Index k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v(k)))
+        return usage(fmt::format("column {} is not finite at row {} (t = {}): {}", c, k + 2, t(k), v(k)));
+  }
+  if (o.initial_value && !std::isfinite(*o.initial_value)) return usage("--initial must be a finite number");
+  if (o.final_value && !std::isfinite(*o.final_value)) return usage("--final must be a finite number");
   const double y_init = o.initial_value ? *o.initial_value : y(0);
   double y_final = y(y.size() - 1);
   std::string final_source = "last sample of the output";

@@ -91,6 +91,7 @@ std::string SelfExecutable() {
 }
 
 int Sweep(const SweepCliOptions& o, const Context& ctx) {
+  if (o.dir.empty()) throw batch::UsageError("-o: the sweep directory must not be empty");
   SetDeadline(o.timeout);
   batch::SweepOptions so;
   so.scenario_path = o.scenario;

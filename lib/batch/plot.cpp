@@ -106,6 +106,13 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
     data.push_back(io::ReadTraceCsv(t.path));
     const auto& cols = data.back().columns();
     if (cols.empty() || cols[0] != "t") throw UsageError(t.path + ": not a trace (the first column must be t)");
+    if (data.back().num_rows() == 0) throw UsageError(t.path + ": no data rows to plot");
+    // A column gnuplot would skip whole (every value nan or inf) is an error here, not gnuplot's.
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (c > 0 && cols[c].rfind("y_", 0) != 0 && cols[c].rfind("u_", 0) != 0) continue;
+      if (!data.back().data().col(static_cast<Index>(c)).array().isFinite().any())
+        throw UsageError(fmt::format("{}: column {} has no finite value to plot", t.path, cols[c]));
+    }
     for (const auto& c : cols) {
       auto add = [&](std::vector<std::string>& v, const std::string& s) {
         if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);

@@ -25,3 +25,6 @@ add_test(NAME "cli: flight-path missions (path MPC)" COMMAND bash ${CMAKE_CURREN
 add_test(NAME "cli: reliability (outputs, hostile inputs)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
 add_test(NAME "cli: Monte Carlo campaigns (seeds, uncertain parameters, statistics)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/montecarlo_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
 add_test(NAME "cli: faults mid-run (compare, sweep, trace columns, --set)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+# Hostile option values of sweep, compare, metrics, plot, collect and tune (issue 18 item 3): no
+# internal error, crash or hang.
+add_test(NAME "cli: hostile options (no exit 70, crash or hang)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_options_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
