@@ -44,13 +44,7 @@ KalmanBucyObserver::KalmanBucyObserver(KalmanBucySettings settings) : s_(std::mo
   Phi_o_ = E.topLeftCorner(na, na);
   Gamma_u_ = E.block(0, na, na, m);
   Gamma_y_ = E.block(0, na + m, na, p);
-  x0_ = s_.initial_estimate.size() ? s_.initial_estimate : Vector::Zero(na);
-  if (x0_.size() == n_ && na > n_) {
-    Vector full = Vector::Zero(na);
-    full.head(n_) = x0_;
-    x0_ = full;
-  }
-  UAVMPC_DEMAND(x0_.size() == na, "the initial estimate must have n (or n + p) entries");
+  x0_ = InitialEstimate(s_.initial_estimate, n_, na);
   xhat_.resize(na);
   xnext_.resize(na);
   xhat_out_.resize(n_);

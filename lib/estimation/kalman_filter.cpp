@@ -19,6 +19,14 @@ Matrix DiscretiseProcessNoise(const Matrix& A, const Matrix& W, double dt) {
   return 0.5 * (Qd + Qd.transpose());
 }
 
+Vector InitialEstimate(const Vector& given, Index n, Index na) {
+  if (given.size() == 0) return Vector::Zero(na);
+  UAVMPC_DEMAND(given.size() == n || given.size() == na, "the initial estimate must have n (or n + p) entries");
+  Vector x0 = Vector::Zero(na);
+  x0.head(given.size()) = given;
+  return x0;
+}
+
 KalmanFilter::KalmanFilter(KalmanSettings settings) : s_(std::move(settings)) {
   const auto& md = s_.model;
   n_ = md.Phi.rows();
@@ -53,13 +61,7 @@ KalmanFilter::KalmanFilter(KalmanSettings settings) : s_(std::move(settings)) {
   M_ss_ = X_ * C_.transpose() * Sx.inverse();
   const Matrix IMC = Matrix::Identity(na, na) - M_ss_ * C_;
   Xpost_ = IMC * X_ * IMC.transpose() + M_ss_ * Rd_ * M_ss_.transpose();
-  x0_ = s_.initial_estimate.size() ? s_.initial_estimate : Vector::Zero(na);
-  if (x0_.size() == n_ && na > n_) {
-    Vector full = Vector::Zero(na);
-    full.head(n_) = x0_;
-    x0_ = full;
-  }
-  UAVMPC_DEMAND(x0_.size() == na, "the initial estimate must have n (or n + p) entries");
+  x0_ = InitialEstimate(s_.initial_estimate, n_, na);
   if (s_.initial_covariance.size())
     UAVMPC_DEMAND(s_.initial_covariance.rows() == na && s_.initial_covariance.cols() == na,
                   "the initial covariance must be n(+p)×n(+p)");

@@ -12,6 +12,11 @@
 
 namespace uavmpc::estimation {
 
+/// x̂(0) of an estimator with na ≥ n states (the plant's n, then output-disturbance states): the
+/// given n entries (the others 0) or na entries, or zero when none are given (n, na, given: sizes).
+/// Throws InvalidArgument for another size.
+Vector InitialEstimate(const Vector& given, Index n, Index na);
+
 struct LinearEstimatorModel {
   Matrix G1, G2, G3;
 };
