@@ -55,7 +55,6 @@ class ControlPath {
   /// The estimator now (the run's, or the last detection's); null without one.
   const estimation::StateEstimator* estimator() const { return estimator_; }
   const Vector& estimate() const { return estimator_->estimate(); }  ///< x̂(k|k) (with an estimator)
-  control::Controller& controller() { return controller_; }
 
  private:
   control::Controller& controller_;

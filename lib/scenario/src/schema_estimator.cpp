@@ -45,7 +45,7 @@ void Serialize(Archive& a, EstimatorSpec& est, const Scenario& s) {
               .DefaultText("(required unless `process_noise_per_sample`)"));
   a.Visit(SquareMatrix("process_noise_per_sample", &est.process_noise_per_sample, n,
                        "process_noise_per_sample Q_d (n = plant states)")
-              .Then([&a, &est, bucy](const Node& q) {
+              .Then([&a, bucy](const Node& q) {
                 const bool per_sample = q.defined(), intensity = a.node()["process_noise"].defined();
                 if (per_sample && bucy) q.Fail("a kalman_bucy observer takes the intensity process_noise W");
                 if (per_sample && intensity)
@@ -53,7 +53,6 @@ void Serialize(Archive& a, EstimatorSpec& est, const Scenario& s) {
                 if (!per_sample && !intensity)
                   a.node().Fail(bucy ? "process_noise (the intensity W) is required"
                                      : "process_noise (the intensity W) or process_noise_per_sample (Q_d) is required");
-                (void)est;
               })
               .EmitIf(est.process_noise_per_sample.size() > 0)
               .Doc("Q_d (n×n), the covariance of the process noise added to x per **sample** (`kalman`: the "
