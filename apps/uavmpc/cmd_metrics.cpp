@@ -14,6 +14,7 @@
 #include "app.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
+#include "io/index_text.hpp"
 #include "io/src/report_json.hpp"
 
 namespace uavmpc::app {
@@ -25,7 +26,7 @@ json Num(double v) { return io::FiniteOrNull(v); }
 struct MetricsOptions {
   std::string path, output, reference;
   std::vector<std::string> inputs;
-  std::optional<double> final_value, initial_value;
+  std::optional<double> final_value, initial_value, from, to;
   double settling_band = 0.02;
   std::vector<double> rise_limits{0.1, 0.9};
   bool json_output = false;
@@ -63,19 +64,32 @@ int Metrics(const MetricsOptions& o) {
     const std::string base = ycol.rfind("y_", 0) == 0 ? ycol.substr(2) : ycol;
     if (trace.has_column("r_" + base)) rcol = "r_" + base;
   }
-  const Vector t = trace.Column("t"), y = trace.Column(ycol);
-  for (Index k = 0; k + 1 < t.size(); ++k)
-    if (!(t(k + 1) > t(k))) return usage(fmt::format("the t column is not strictly increasing at row {}", k + 2));
+  const Vector t_all = trace.Column("t");
+  for (Index k = 0; k + 1 < t_all.size(); ++k)
+    if (!(t_all(k + 1) > t_all(k)))
+      return usage(fmt::format("the t column is not strictly increasing at row {}", k + 2));
+  // The window [--from, --to]: the rows with from <= t <= to (the whole record by default).
+  if (o.from && o.to && !(*o.from < *o.to)) return usage("--from must be below --to");
+  Index k0 = 0, k1 = t_all.size() - 1;
+  while (o.from && k0 < t_all.size() && t_all(k0) < *o.from) ++k0;
+  while (o.to && k1 >= 0 && t_all(k1) > *o.to) --k1;
+  if (k1 - k0 + 1 < 2)
+    return usage(fmt::format("the window [{}, {}] s holds {} rows of the trace (t from {} to {} s); it needs 2",
+                             o.from ? *o.from : t_all(0), o.to ? *o.to : t_all(t_all.size() - 1),
+                             std::max<Index>(0, k1 - k0 + 1), t_all(0), t_all(t_all.size() - 1)));
+  const Index rows = k1 - k0 + 1;
+  auto column = [&](const std::string& name) -> Vector { return trace.Column(name).segment(k0, rows); };
+  const Vector t = column("t"), y = column(ycol);
   // The indices need finite data (a diverged run's trace ends at its last healthy sample).
   std::vector<std::string> finite_columns{"t", ycol};
   if (!rcol.empty()) finite_columns.push_back(rcol);
   for (const auto& name : o.inputs)
     if (const std::string c = FindColumn(trace, name, "u_"); !c.empty()) finite_columns.push_back(c);
   for (const auto& c : finite_columns) {
-    const Vector v = trace.Column(c);
+    const Vector v = column(c);
     for (Index k = 0; k < v.size(); ++k)
       if (!std::isfinite(v(k)))
-        return usage(fmt::format("column {} is not finite at row {} (t = {}): {}", c, k + 2, t(k), v(k)));
+        return usage(fmt::format("column {} is not finite at row {} (t = {}): {}", c, k0 + k + 2, t(k), v(k)));
   }
   if (o.initial_value && !std::isfinite(*o.initial_value)) return usage("--initial must be a finite number");
   if (o.final_value && !std::isfinite(*o.final_value)) return usage("--final must be a finite number");
@@ -88,7 +102,7 @@ int Metrics(const MetricsOptions& o) {
     final_source = "--final";
     r.setConstant(y_final);
   } else if (!rcol.empty()) {
-    r = trace.Column(rcol);
+    r = column(rcol);
     y_final = r(r.size() - 1);
     final_source = "last value of " + rcol;
   }
@@ -100,6 +114,8 @@ int Metrics(const MetricsOptions& o) {
   out["file"] = o.path;
   out["column"] = ycol;
   out["rows"] = t.size();
+  out["window"] = {{"from", t(0)}, {"to", t(t.size() - 1)}, {"first_row", k0 + 2}, {"last_row", k1 + 2}};
+  if (!rcol.empty()) out["maneuvers"] = io::ManeuversJson(t, r, y, opt);
   out["initial_value"] = y_init;
   out["initial_value_source"] = o.initial_value ? "--initial" : "first sample of the output";
   out["final_value"] = y_final;
@@ -111,7 +127,7 @@ int Metrics(const MetricsOptions& o) {
   for (const auto& name : o.inputs) {
     const std::string ucol = FindColumn(trace, name, "u_");
     if (ucol.empty()) return usage("no column '" + name + "' (columns: " + Available(trace) + ")");
-    const Vector u = trace.Column(ucol);
+    const Vector u = column(ucol);
     inputs[ucol] = {{"control_effort", Num(analysis::ControlEffort(t, u, true))},
                     {"total_variation", Num(analysis::TotalVariation(u))},
                     {"min", u.minCoeff()},
@@ -123,15 +139,16 @@ int Metrics(const MetricsOptions& o) {
     Emit("-", out.dump(2) + "\n");
     return kOk;
   }
-  auto v = [&](const char* key) {
-    return out[key].is_null() ? std::string("NaN") : fmt::format("{:.6g}", out[key].get<double>());
-  };
-  fmt::print("{}: {} ({} rows), initial {} ({}), final {} ({})\n", o.path, ycol, t.size(), v("initial_value"),
-             out["initial_value_source"].get<std::string>(), v("final_value"), final_source);
+  fmt::print("{}: {} ({} rows, t {:.6g} to {:.6g} s), initial {:.6g} ({}), final {:.6g} ({})\n", o.path, ycol, t.size(),
+             t(0), t(t.size() - 1), y_init, out["initial_value_source"].get<std::string>(), y_final, final_source);
   for (const char* key :
        {"rise_time", "transient_time", "settling_time", "settling_min", "settling_max", "overshoot_percent",
         "undershoot_percent", "peak", "peak_time", "steady_state_error", "iae", "ise", "itae", "itse"})
-    fmt::print("  {:<20} {}\n", key, v(key));
+    fmt::print("  {:<20} {}\n", key, io::IndexText(out, key, ""));
+  if (out.contains("maneuvers")) {
+    fmt::print("  manoeuvres of {} ({}):\n", rcol, out["maneuvers"].size());
+    for (const auto& line : io::ManeuverLines(out, "")) fmt::print("    {}\n", line);
+  }
   for (auto it = inputs.begin(); it != inputs.end(); ++it)
     fmt::print("  {}: control effort {:.6g}, total variation {:.6g}, range [{:.6g}, {:.6g}]\n", it.key(),
                it.value()["control_effort"].get<double>(), it.value()["total_variation"].get<double>(),
@@ -151,6 +168,8 @@ void RegisterMetrics(CLI::App& app, Context& ctx) {
   cmd->add_option("--final", opt->final_value, "Final value y_final (default: the reference, else the last sample)")
       ->excludes(ref);
   cmd->add_option("--initial", opt->initial_value, "Initial value y_init (default: the first sample)");
+  cmd->add_option("--from", opt->from, "Start of the time window T1 [s] (rows with t >= T1)")->check(kFiniteNumber);
+  cmd->add_option("--to", opt->to, "End of the time window T2 [s] (rows with t <= T2)")->check(kFiniteNumber);
   cmd->add_option("--settling-band", opt->settling_band, "Settling band, fraction of the step")
       ->check(CLI::Range(1e-6, 0.999999));
   cmd->add_option("--rise-limits", opt->rise_limits, "Rise-time limits LO HI (fractions)")->expected(2);

@@ -12,6 +12,7 @@
 #include "core/deadline.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
+#include "io/index_text.hpp"
 #include "io/runner.hpp"
 #include "scenario/loader.hpp"
 
@@ -34,13 +35,19 @@ void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nl
       out.result.stats.fallbacks, json["controller_step_time_us"]["mean"].get<double>());
   for (const auto& o : s.plant.outputs) {
     const auto& m = json["outputs"][o.name];
-    auto show = [&](const char* key) {
-      return m.contains(key) && !m[key].is_null() ? fmt::format("{:.4g}", m[key].get<double>()) : std::string("NaN");
-    };
-    fmt::print(stderr, "  {} [{}]: rise {} s, settling {} s, overshoot {} %, final {:.4g}\n", o.name, o.unit,
-               show("rise_time"), show("settling_time"), show("overshoot_percent"),
-               out.last_row.at(static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "y_" + o.name) -
-                                                        columns.begin())));
+    const double final_y = out.last_row.at(
+        static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "y_" + o.name) - columns.begin()));
+    if (m.contains("rise_time") && m["rise_time"].is_number())
+      fmt::print(stderr, "  {} [{}]: rise {}, settling {}, overshoot {}, final {:.4g}\n", o.name, o.unit,
+                 io::IndexText(m, "rise_time", "s"), io::IndexText(m, "settling_time", "s"),
+                 io::IndexText(m, "overshoot_percent", ""), final_y);
+    else  // the whole run is not one step (a doublet, a regulated output): say why, once
+      fmt::print(stderr, "  {} [{}]: final {:.4g}; whole-run step indices {}\n", o.name, o.unit, final_y,
+                 io::IndexText(m, "rise_time", "s"));
+    // The manoeuvres, when there is more than the whole run's one step.
+    const auto lines = io::ManeuverLines(m, o.unit);
+    if (lines.size() > 1)
+      for (const auto& line : lines) fmt::print(stderr, "    {}\n", line);
   }
 }
 

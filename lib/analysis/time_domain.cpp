@@ -87,11 +87,13 @@ SaturationAccumulator::SaturationAccumulator(double lo, double hi) : lo_(lo), hi
 void SaturationAccumulator::Add(double t, double u) {
   DemandNextSample("TimeInSaturation", count_, t_prev_, t, u);
   if (count_ > 0 && prev_saturated_) total_ += t - t_prev_;  // u_{k−1} held over [t_{k−1}, t_k)
-  const bool at_lo = std::isfinite(lo_) && u <= lo_ + Tolerance(lo_);
-  const bool at_hi = std::isfinite(hi_) && u >= hi_ - Tolerance(hi_);
-  prev_saturated_ = at_lo || at_hi;
+  prev_saturated_ = AtLimit(u);
   t_prev_ = t;
   ++count_;
+}
+
+bool SaturationAccumulator::AtLimit(double u) const {
+  return (std::isfinite(lo_) && u <= lo_ + Tolerance(lo_)) || (std::isfinite(hi_) && u >= hi_ - Tolerance(hi_));
 }
 
 double SaturationAccumulator::Result() const {

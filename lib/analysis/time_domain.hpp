@@ -47,7 +47,8 @@ class SaturationAccumulator {
  public:
   SaturationAccumulator(double lo, double hi);
   void Add(double t, double u);
-  double Result() const;  ///< needs at least 2 samples
+  bool AtLimit(double u) const;  ///< u at or beyond lo or hi (within the tolerance)
+  double Result() const;         ///< needs at least 2 samples
 
  private:
   double lo_, hi_;

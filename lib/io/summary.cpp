@@ -9,6 +9,7 @@
 #include <numeric>
 #include <optional>
 
+#include "analysis/maneuvers.hpp"
 #include "analysis/step_metrics.hpp"
 #include "analysis/time_domain.hpp"
 #include "core/constants.hpp"
@@ -83,14 +84,46 @@ struct OutputIndices {
   }
 };
 
+/// The JSON of one set of step indices, with `not_defined` naming why each null one is null
+/// (never a bare NaN in a report: issue 14, item 4).
+nlohmann::json IndicesWithReasons(const OutputIndices& x, double y_init, double y_final,
+                                  const analysis::StepInfoOptions& opt) {
+  nlohmann::json out = x.Json();
+  const auto why = analysis::UndefinedStepIndices(x.step.Result(), y_init, y_final, opt);
+  if (!why.empty()) out["not_defined"] = why;
+  return out;
+}
+
+/// The step keys of IndicesJson (the integral indices are defined on every record).
+constexpr const char* kStepKeys[] = {"rise_time",    "transient_time",    "settling_time",      "settling_min",
+                                     "settling_max", "overshoot_percent", "undershoot_percent", "peak",
+                                     "peak_time",    "steady_state_error"};
+
+/// One output's manoeuvres (analysis/maneuvers.hpp) and their indices on the record the summary
+/// uses (the dense one when the run has it: sample k is dense point k·n).
+struct OutputManeuvers {
+  std::vector<analysis::Maneuver> list;
+  std::vector<OutputIndices> indices;
+  std::vector<double> y_init;
+};
+
 /// One input's effort, variation, saturation and limit indices on the samples (u held).
+///  lo, hi: the controller's limits on its command u (every controller type: CommandLimits);
+///  act_lo, act_hi, rate_max: the actuator model's position and rate limits, checked on the
+///  applied surface position ua_ (the trace has it whenever there is an actuator model or a fault).
+///  The input is saturated while the command sits at a controller limit or the surface at an
+///  actuator limit; the rate limit is checked on each sample interval's mean surface rate.
 struct InputIndices {
-  Index u = -1, du = -1;
+  Index u = -1, du = -1, ua = -1;
   double lo = kNaN, hi = kNaN, move_max = kInf;
+  double act_lo = -kInf, act_hi = kInf, rate_max = kInf;
   double min = kInf, max = -kInf, largest_move = 0.0;
+  double t_prev = 0, ua_prev = 0, rate_limited_time = 0, either_time = 0;
+  Index rate_limited_intervals = 0;
+  bool seen = false, prev_either = false;
   analysis::ControlEffortAccumulator effort{true};
   analysis::TotalVariationAccumulator variation;
-  std::optional<analysis::SaturationAccumulator> saturation;
+  std::optional<analysis::SaturationAccumulator> command, surface;
   std::optional<analysis::LimitViolationAccumulator> below, above;
   std::optional<analysis::MoveViolationAccumulator> moves;
 };
@@ -98,7 +131,45 @@ struct InputIndices {
 
 nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
                                const analysis::StepInfoOptions& opt) {
-  return IndicesJson(analysis::ComputeStepInfo(t, y, y_init, y_final, opt), analysis::ComputeIntegralIndices(t, r, y));
+  const analysis::StepInfo si = analysis::ComputeStepInfo(t, y, y_init, y_final, opt);
+  nlohmann::json out = IndicesJson(si, analysis::ComputeIntegralIndices(t, r, y));
+  const auto why = analysis::UndefinedStepIndices(si, y_init, y_final, opt);
+  if (!why.empty()) out["not_defined"] = why;
+  return out;
+}
+
+namespace {
+/// One entry of a `maneuvers` array: the manoeuvre's description and its indices `idx`.
+nlohmann::json ManeuverEntry(const analysis::Maneuver& m, double start, double end, double y_init, nlohmann::json idx) {
+  nlohmann::json e = {{"kind", m.kind},
+                      {"start_time", start},
+                      {"end_time", end},
+                      {"from", m.from},
+                      {"to", m.to},
+                      {"initial_value", y_init},
+                      {"change_end_time", m.change_end}};
+  if (!m.settles) {  // no level to settle to: only the integral indices mean something
+    nlohmann::json why = nlohmann::json::object();
+    for (const char* key : kStepKeys) {
+      idx[key] = nullptr;
+      why[key] = "the reference is still changing at the end of the record";
+    }
+    idx["not_defined"] = why;
+  }
+  for (auto it = idx.begin(); it != idx.end(); ++it) e[it.key()] = it.value();
+  return e;
+}
+}  // namespace
+
+nlohmann::json ManeuversJson(const Vector& t, const Vector& r, const Vector& y, const analysis::StepInfoOptions& opt) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const analysis::Maneuver& m : analysis::FindManeuvers(t, r, y)) {
+    const Index n = m.last - m.first + 1;
+    const Vector ts = t.segment(m.first, n), rs = r.segment(m.first, n), ys = y.segment(m.first, n);
+    list.push_back(
+        ManeuverEntry(m, t(m.first), t(m.last), y(m.first), StepIndicesJson(ts, rs, ys, y(m.first), m.to, opt)));
+  }
+  return list;
 }
 
 nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::RecordSource& rec) {
@@ -146,14 +217,55 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
     at_samples[oi].emplace(y_init[oi], y_final[oi], opt, lo, hi);
     if (use_dense) dense[oi].emplace(y_init[oi], y_final[oi], opt, lo, hi);
   }
+  // Manoeuvres: segmented on the controller samples (r as the controller saw it), measured on the
+  // record the main indices use.
+  std::vector<OutputManeuvers> maneuvers(ny);
+  std::vector<Vector> sample_t;
+  if (K >= 2) {
+    Vector tv(K);
+    Matrix rv(K, static_cast<Index>(ny)), yv(K, static_cast<Index>(ny));
+    Index k = 0;
+    rec.ForEachSample([&](const double* row) {
+      tv(k) = row[tc];
+      for (std::size_t oi = 0; oi < ny; ++oi) {
+        rv(k, static_cast<Index>(oi)) = row[rcol[oi]];
+        yv(k, static_cast<Index>(oi)) = row[ycol[oi]];
+      }
+      ++k;
+    });
+    for (std::size_t oi = 0; oi < ny; ++oi) {
+      const auto c = static_cast<Index>(oi);
+      OutputManeuvers& om = maneuvers[oi];
+      om.list = analysis::FindManeuvers(tv, rv.col(c), yv.col(c));
+      for (const auto& m : om.list) {
+        om.y_init.push_back(yv(m.first, c));
+        om.indices.emplace_back(yv(m.first, c), m.to, opt, kNaN, kNaN);
+      }
+      if (!use_dense)
+        for (std::size_t j = 0; j < om.list.size(); ++j)
+          for (Index i = om.list[j].first; i <= om.list[j].last; ++i) om.indices[j].Add(tv(i), rv(i, c), yv(i, c));
+    }
+    sample_t.push_back(tv);
+  }
   if (use_dense) {  // y from the integrator, r the scenario's reference signal at each time
     std::vector<const signals::Signal*> ref(ny, nullptr);
     for (std::size_t oi = 0; oi < ny; ++oi) {
       const auto it = s.references.find(s.plant.outputs[oi].name);
       if (it != s.references.end()) ref[oi] = &it->second;
     }
+    Index point = 0;
+    std::vector<std::size_t> current(ny, 0);
     rec.ForEachDense([&](double t, const double* y) {
-      for (std::size_t oi = 0; oi < ny; ++oi) dense[oi]->Add(t, ref[oi] ? ref[oi]->Evaluate(t) : 0.0, y[oi]);
+      for (std::size_t oi = 0; oi < ny; ++oi) {
+        const double r = ref[oi] ? ref[oi]->Evaluate(t) : 0.0;
+        dense[oi]->Add(t, r, y[oi]);
+        OutputManeuvers& om = maneuvers[oi];
+        std::size_t& j = current[oi];
+        while (j < om.list.size() && point > om.list[j].last * n) ++j;
+        for (std::size_t m = j; m < om.list.size() && om.list[m].first * n <= point; ++m)
+          if (point <= om.list[m].last * n) om.indices[m].Add(t, r, y[oi]);
+      }
+      ++point;
     });
   }
 
@@ -164,16 +276,21 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
     x.u = rec.Find("u_" + i.name);
     x.du = rec.Find("du_" + i.name);
     UAVMPC_DEMAND(x.u >= 0 && x.du >= 0, "the trace has no u_ or du_ column for input " + i.name);
-    const auto l = limits.find(i.name);
-    if (l != limits.end()) {
-      x.lo = l->second.min.front();
-      x.hi = l->second.max.front();
-      x.move_max = l->second.move_max.front();
-      if (std::isfinite(x.lo) || std::isfinite(x.hi)) x.saturation.emplace(x.lo, x.hi);
-      if (std::isfinite(x.lo)) x.below.emplace(x.lo, false, true);
-      if (std::isfinite(x.hi)) x.above.emplace(x.hi, true, true);
-      if (std::isfinite(x.move_max)) x.moves.emplace(x.move_max);
+    const scenario::InputRange command = scenario::CommandLimits(s.controller, i.name);
+    x.lo = command.min;
+    x.hi = command.max;
+    if (const auto l = limits.find(i.name); l != limits.end()) x.move_max = l->second.move_max.front();
+    if (std::isfinite(x.lo)) x.below.emplace(x.lo, false, true);
+    if (std::isfinite(x.hi)) x.above.emplace(x.hi, true, true);
+    if (std::isfinite(x.move_max)) x.moves.emplace(x.move_max);
+    if (std::isfinite(x.lo) || std::isfinite(x.hi)) x.command.emplace(x.lo, x.hi);
+    if (const auto a = s.mission.actuators.find(i.name); a != s.mission.actuators.end()) {
+      x.act_lo = a->second.min;
+      x.act_hi = a->second.max;
+      x.rate_max = a->second.rate_max;
     }
+    x.ua = rec.Find("ua_" + i.name);
+    if (x.ua >= 0 && (std::isfinite(x.act_lo) || std::isfinite(x.act_hi))) x.surface.emplace(x.act_lo, x.act_hi);
     in.push_back(std::move(x));
   }
   rec.ForEachSample([&](const double* row) {
@@ -186,9 +303,25 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
       x.max = std::max(x.max, u);
       x.largest_move = std::max(x.largest_move, std::abs(du));
       x.variation.Add(u);
+      const double a = x.ua >= 0 ? row[x.ua] : u;
+      const bool either = (x.command && x.command->AtLimit(u)) || (x.surface && x.surface->AtLimit(a));
+      if (x.seen) {
+        const double h = t - x.t_prev;
+        if (x.prev_either) x.either_time += h;  // held over [t_{k-1}, t_k)
+        // The mean rate of an interval reaches the limit only if the surface moved at it throughout.
+        if (std::isfinite(x.rate_max) && std::abs(a - x.ua_prev) >= (1.0 - 1e-6) * x.rate_max * h) {
+          ++x.rate_limited_intervals;
+          x.rate_limited_time += h;
+        }
+      }
+      x.t_prev = t;
+      x.ua_prev = a;
+      x.prev_either = either;
+      x.seen = true;
       if (K >= 2) {  // the indices over time need two samples
         x.effort.Add(t, u);
-        if (x.saturation) x.saturation->Add(t, u);
+        if (x.command) x.command->Add(t, u);
+        if (x.surface) x.surface->Add(t, a);
         if (x.below) x.below->Add(t, u);
         if (x.above) x.above->Add(t, u);
       }
@@ -209,16 +342,26 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
     out["final_value_source"] = fv != s.output.final_value.end() ? "scenario" : "reference";
     if (K >= 2) {
       const OutputIndices& main = use_dense ? *dense[oi] : *at_samples[oi];
-      const json idx = main.Json();
+      const json idx = IndicesWithReasons(main, y_init[oi], y_final[oi], opt);
       for (auto it = idx.begin(); it != idx.end(); ++it) out[it.key()] = it.value();
       if (use_dense) out["at_samples"] = at_samples[oi]->Json();
       out["limits"] = main.Limits();
+      json list = json::array();
+      const OutputManeuvers& om = maneuvers[oi];
+      const Vector& tv = sample_t.front();
+      for (std::size_t j = 0; j < om.list.size(); ++j) {
+        const analysis::Maneuver& m = om.list[j];
+        list.push_back(ManeuverEntry(m, tv(m.first), tv(m.last), om.y_init[j],
+                                     IndicesWithReasons(om.indices[j], om.y_init[j], m.to, opt)));
+      }
+      out["maneuvers"] = list;
     }
     out["settling_band"] = s.output.settling_band;
     outputs[o.name] = out;
   }
   j["outputs"] = outputs;
 
+  const double duration = K >= 2 ? last[static_cast<std::size_t>(tc)] - first[static_cast<std::size_t>(tc)] : 0.0;
   json inputs = json::object();
   for (std::size_t ii = 0; ii < in.size(); ++ii) {
     const auto& i = s.plant.inputs[ii];
@@ -234,7 +377,30 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
     json lim = json::object();
     v["time_in_saturation"] = nullptr;  // no limit on this input
     if (K >= 2) {
-      if (x.saturation) v["time_in_saturation"] = x.saturation->Result();
+      if (x.command || x.surface) {
+        v["time_in_saturation"] = x.either_time;
+        json sat = {{"time", x.either_time}, {"fraction", x.either_time / duration}};
+        const auto& columns = rec.columns();
+        if (x.command)
+          sat["command"] = {{"signal", columns[static_cast<std::size_t>(x.u)]},
+                            {"min", Num(x.lo)},
+                            {"max", Num(x.hi)},
+                            {"time", x.command->Result()},
+                            {"fraction", x.command->Result() / duration}};
+        if (x.surface)
+          sat["surface"] = {{"signal", columns[static_cast<std::size_t>(x.ua)]},
+                            {"min", Num(x.act_lo)},
+                            {"max", Num(x.act_hi)},
+                            {"time", x.surface->Result()},
+                            {"fraction", x.surface->Result() / duration}};
+        v["saturation"] = sat;
+      }
+      if (std::isfinite(x.rate_max) && x.ua >= 0) {
+        v["saturation"]["rate"] = {{"signal", rec.columns()[static_cast<std::size_t>(x.ua)]},
+                                   {"rate_max", x.rate_max},
+                                   {"time", x.rate_limited_time},
+                                   {"intervals", x.rate_limited_intervals}};
+      }
       if (x.below) lim["min"] = ViolationJson(x.below->Result(), x.lo);
       if (x.above) lim["max"] = ViolationJson(x.above->Result(), x.hi);
       if (x.moves) {

@@ -4,6 +4,8 @@
 /// checks, emission, design, summary extras) lives in lib/scenario/controllers/<type>.hpp and
 /// src/controllers/<type>.cpp (see controllers/controller_row.hpp and docs/scenario-schema.md "Adding a controller
 /// type"). The order is the order of "available: …" in the unknown-type message.
+#include <limits>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -23,6 +25,15 @@ std::string_view ControllerType(const ControllerSpec& spec);
 /// The limits the controller enforces, per input or output name (empty for lqr, rhlq, pid, whose
 /// input limits are a saturation, not predicted constraints).
 const SignalLimitsMap& ControllerLimits(const ControllerSpec& spec);
+/// The position limits every controller type puts on one input's command: the predicted
+/// constraints of mpc, dmc, laguerre and path_mpc (their first-move value), the saturation of lqr,
+/// rhlq and pid (u_min/u_max). ±inf where the scenario gives none.
+struct InputRange {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+};
+/// The limits of `input` on the controller's command (see InputRange).
+InputRange CommandLimits(const ControllerSpec& spec, const std::string& input);
 /// The fallback policy of its QP (lqr, rhlq and pid solve none and report the default, hold).
 control::QpFallback ControllerFallback(const ControllerSpec& spec);
 

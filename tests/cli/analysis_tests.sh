@@ -203,5 +203,55 @@ sys.exit(0 if exact and corrected else 1)
 PY
 then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL yhat: the DMC model prediction column is wrong"; fi
 
+# Per-manoeuvre indices (issue 14, item 4): the PID's 0 -> 30 deg -> 0 bank sequence has no net
+# step (its whole-run step indices are null with a reason, never NaN in print) and two manoeuvres.
+pid=$src/configs/trainer60_bank_pid.yaml
+check pid-run 0 "$uavmpc" run "$pid" -o "$tmp/pid.csv" --summary "$tmp/pid.json" -v
+contains pid-run-why "whole-run step indices not defined (no net step: the final value equals the initial value)"
+contains pid-run-step "#2 step 0.5236 -> 0 rad at 5 s: rise"
+if grep -q NaN "$tmp/err"; then fail=$((fail+1)); echo "FAIL pid-run: NaN printed"; else pass=$((pass+1)); fi
+jq_num pid-maneuvers "$tmp/pid.json" 'len(j["outputs"]["phi"]["maneuvers"])' 2 2
+jq_num pid-why "$tmp/pid.json" '1 if "no net step" in j["outputs"]["phi"]["not_defined"]["rise_time"] else 0' 1 1
+jq_num pid-m2-start "$tmp/pid.json" 'j["outputs"]["phi"]["maneuvers"][1]["start_time"]' 5 5
+jq_num pid-m2-rise "$tmp/pid.json" 'j["outputs"]["phi"]["maneuvers"][1]["rise_time"]' 0.9 1.0
+# Saturation for every controller type (item 5): the PID's aileron sits at +-0.436 for 142 samples.
+jq_num pid-sat "$tmp/pid.json" 'j["inputs"]["delta_a"]["time_in_saturation"]' 1.4199 1.4201
+jq_num pid-sat-cmd "$tmp/pid.json" 'j["inputs"]["delta_a"]["saturation"]["command"]["max"]' 0.436 0.436
+# metrics: the same manoeuvres from the trace alone; a window [5, 10] reproduces manoeuvre 2 of the
+# whole trace bit for bit (the same samples, y_init = y(5 s), y_final = 0).
+check pid-metrics 0 "$uavmpc" metrics "$tmp/pid.csv" --output phi --json
+cp "$tmp/out" "$tmp/pm.json"
+check pid-metrics-window 0 "$uavmpc" metrics "$tmp/pid.csv" --output phi --from 5 --to 10 --json
+cp "$tmp/out" "$tmp/pw.json"
+if python3 - "$tmp/pm.json" "$tmp/pw.json" "$tmp/pid.json" <<'PY'
+import json, sys
+whole, window, summary = (json.load(open(f)) for f in sys.argv[1:4])
+m2 = whole["maneuvers"][1]
+keys = ["rise_time", "settling_time", "overshoot_percent", "peak", "peak_time", "steady_state_error", "iae"]
+same = all(m2[k] == window[k] for k in keys) and window["window"]["from"] == 5 and window["rows"] == 501
+# The summary measures the manoeuvre on the dense record: the same to within a sample's share.
+dense = summary["outputs"]["phi"]["maneuvers"][1]
+close = abs(dense["rise_time"] - m2["rise_time"]) < 0.01 and abs(dense["overshoot_percent"] - m2["overshoot_percent"]) < 0.1
+sys.exit(0 if same and close and len(whole["maneuvers"]) == 2 else 1)
+PY
+then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL pid-metrics-window: the window does not reproduce manoeuvre 2"; fi
+check metrics-window-empty 64 "$uavmpc" metrics "$tmp/pid.csv" --output phi --from 9.999
+contains metrics-window-empty "holds 1 rows of the trace"
+check metrics-window-order 64 "$uavmpc" metrics "$tmp/pid.csv" --output phi --from 6 --to 5
+contains metrics-window-order "--from must be below --to"
+# A rate-limited actuator: the surface's rate saturation is counted (ua_ column, mean interval rate).
+check rate-limited 0 "$uavmpc" run "$src/configs/avoidance_roll_light.yaml" --set actuators.delta_a.rate_max=0.5 -o "$tmp/rl.csv" --summary "$tmp/rl.json"
+if python3 - "$tmp/rl.csv" "$tmp/rl.json" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+t = [float(r["t"]) for r in rows]; a = [float(r["ua_delta_a"]) for r in rows]
+n = sum(1 for k in range(len(t) - 1) if abs(a[k + 1] - a[k]) / (t[k + 1] - t[k]) >= 0.5 * (1 - 1e-6))
+rate = json.load(open(sys.argv[2]))["inputs"]["delta_a"]["saturation"]["rate"]
+# the surface never moves faster than its limit, and the count matches the trace
+fastest = max(abs(a[k + 1] - a[k]) / (t[k + 1] - t[k]) for k in range(len(t) - 1))
+sys.exit(0 if rate["intervals"] == n > 100 and fastest <= 0.5 * (1 + 1e-9) else 1)
+PY
+then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL rate-limited: rate saturation count"; fi
+
 echo "analysis: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -31,9 +31,16 @@ double ReportValue(const nlohmann::json& j);
 /// Step indices (analysis::ComputeStepInfo: rise_time, transient_time, settling_time, settling_min,
 /// settling_max, overshoot_percent, undershoot_percent, peak, peak_time, steady_state_error) and
 /// integral indices (iae, ise, itae, itse against r) of one record t, r, y (sizes equal) with explicit
-/// initial and final values; undefined values are null. Shared by the summary and `uavmpc metrics`.
+/// initial and final values; undefined values are null and `not_defined` says why
+/// (analysis::UndefinedStepIndices). Shared by the summary and `uavmpc metrics`.
 nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y, double y_init, double y_final,
                                const analysis::StepInfoOptions& opt);
+
+/// The summary's `maneuvers` array (analysis::FindManeuvers) of one record t, r, y: per manoeuvre
+/// kind, start_time, end_time, from, to, initial_value, change_end_time and the StepIndicesJson of
+/// its samples from y_init = y(start) to y_final = to (step indices null with a reason when the
+/// reference is still changing at the record's end).
+nlohmann::json ManeuversJson(const Vector& t, const Vector& r, const Vector& y, const analysis::StepInfoOptions& opt);
 
 /// What io::BuildSummary and io::AnalyzeScenario return as text (same arguments).
 nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,

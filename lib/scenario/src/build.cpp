@@ -190,6 +190,29 @@ const SignalLimitsMap& ControllerLimits(const ControllerSpec& spec) {
   return limits ? *limits : none;
 }
 
+namespace {
+InputRange FromMaps(const std::map<std::string, double>& lo, const std::map<std::string, double>& hi,
+                    const std::string& input) {
+  InputRange r;
+  if (const auto it = lo.find(input); it != lo.end()) r.min = it->second;
+  if (const auto it = hi.find(input); it != hi.end()) r.max = it->second;
+  return r;
+}
+}  // namespace
+
+InputRange CommandLimits(const ControllerSpec& spec, const std::string& input) {
+  if (const auto* lq = std::get_if<LqrSpec>(&spec)) return FromMaps(lq->u_min, lq->u_max, input);
+  if (const auto* rh = std::get_if<RhlqSpec>(&spec)) return FromMaps(rh->u_min, rh->u_max, input);
+  if (const auto* pid = std::get_if<PidSpec>(&spec)) return FromMaps(pid->u_min, pid->u_max, input);
+  InputRange r;
+  const SignalLimitsMap& limits = ControllerLimits(spec);
+  if (const auto it = limits.find(input); it != limits.end()) {
+    r.min = it->second.min.front();
+    r.max = it->second.max.front();
+  }
+  return r;
+}
+
 control::QpFallback ControllerFallback(const ControllerSpec& spec) {
   return std::visit([](const auto& c) { return FallbackPolicy(c); }, spec);
 }
