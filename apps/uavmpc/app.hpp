@@ -23,6 +23,10 @@ struct Context {
 
 /// Writes content to path atomically, or to stdout for "-".
 void Emit(const std::string& path, const std::string& content);
+/// "; did you mean 'X'?" for the candidate nearest to word (edit distance ≤ max(2, |word|/3)),
+/// else `otherwise`.
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates,
+                       const std::string& otherwise);
 
 /// The text of a file named by an option (--sweep-file, --uncertain-file); a usage error (exit 64)
 /// naming the option if it cannot be read (main.cpp).

@@ -18,7 +18,7 @@ void RegisterCompare(CLI::App& app, Context& ctx) {
   struct Options {
     std::vector<std::string> files, overrides, kpis, variants;
     std::string dir;
-    bool no_plot = false, quiet = false;
+    bool no_plot = false, quiet = false, all = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd =
@@ -32,6 +32,8 @@ void RegisterCompare(CLI::App& app, Context& ctx) {
       ->take_all();
   cmd->add_option("--kpi", opt->kpis,
                   "Show only KPIs starting with this prefix in the table (e.g. p. or qp.); repeatable");
+  cmd->add_flag("--all", opt->all,
+                "Show every KPI (default: the headline set: step indices, saturation, effort, QP failures, mission)");
   cmd->add_flag("--no-plot", opt->no_plot, "Do not draw the overlay plot");
   cmd->add_flag("-q,--quiet", opt->quiet, "No warnings");
   cmd->callback([opt, &ctx] {
@@ -43,9 +45,13 @@ void RegisterCompare(CLI::App& app, Context& ctx) {
       co.command_line = ctx.command_line;
       for (const auto& v : opt->variants) co.variants.push_back(batch::ParseVariant(v));
       const auto r = batch::RunCompare(co);
-      const std::string table = batch::FormatCompareTable(r, opt->kpis);
+      std::size_t hidden = 0;
+      const std::string table = batch::FormatCompareTable(r, opt->kpis, opt->all, &hidden);
       std::fwrite(table.data(), 1, table.size(), stdout);
       std::fflush(stdout);
+      if (hidden > 0 && opt->kpis.empty() && !opt->quiet)
+        fmt::print(stderr, "({} more KPIs: --all, or --kpi PREFIX; all of them are in compare.csv with -o DIR)\n",
+                   hidden);
       for (const auto& e : r.entries)
         if (e.status != "ok" && !opt->quiet)
           fmt::print(stderr, "warning: {} ({}) failed: {}\n", e.label, e.file, e.error);

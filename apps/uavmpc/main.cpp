@@ -2,6 +2,7 @@
 // This file builds the command line from the subcommands (cmd_*.cpp) and maps every error to its
 // exit code (exit_codes.hpp).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -24,6 +25,19 @@
 #include "uavmpc_version.hpp"
 
 namespace uavmpc::app {
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates,
+                       const std::string& otherwise) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const auto& c : candidates) {
+    const int d = scenario::EditDistance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  if (!best.empty() && best_d <= std::max<int>(2, static_cast<int>(word.size()) / 3))
+    return "; did you mean '" + best + "'?";
+  return otherwise;
+}
+
 void Emit(const std::string& path, const std::string& content) { io::WriteFileAtomic(path, content); }
 
 std::string ReadOptionFile(const std::string& path, const char* option) {
@@ -78,6 +92,23 @@ int main(int argc, char** argv) {
   else if (!version_only)
     for (const auto& [name, add] : commands) add(app, ctx);
 
+  // A command name that is none of them: say so in the `error:` form of every other error, with
+  // the nearest command (CLI11 would only say "A subcommand is required").
+  if (invoked == std::end(commands) && !version_only) {
+    std::vector<std::string> names;
+    for (const auto& command : commands) names.emplace_back(command.first);
+    if (argc < 2) {
+      fmt::print(stderr, "error: a command is required: one of {}\nRun 'uavmpc --help' for more information.\n",
+                 fmt::join(names, ", "));
+      return app::kUsageError;
+    }
+    if (first[0] != '-') {
+      fmt::print(stderr, "error: unknown command '{}'{}\nRun 'uavmpc --help' for more information.\n", first,
+                 app::DidYouMean(first, names, fmt::format("; the commands are {}", fmt::join(names, ", "))));
+      return app::kUsageError;
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -87,7 +118,21 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // The `error:` form, naming the command, with the nearest option for a mistyped one.
+    const CLI::App* sub = app.get_subcommands().empty() ? &app : app.get_subcommands().front();
+    std::string message = e.what(), hint;
+    if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+      std::vector<std::string> options;
+      for (const CLI::Option* o : sub->get_options())
+        for (const auto& name : o->get_lnames()) options.push_back("--" + name);
+      for (const auto& extra : sub->remaining())
+        if (extra.rfind("--", 0) == 0) {
+          hint = app::DidYouMean(extra.substr(0, extra.find('=')), options, "");
+          break;
+        }
+    }
+    const std::string who = sub == &app ? "uavmpc" : "uavmpc " + sub->get_name();
+    fmt::print(stderr, "error: {}: {}{}\nRun '{} --help' for more information.\n", who, message, hint, who);
     return app::kUsageError;
   }
 

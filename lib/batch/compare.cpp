@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -22,46 +23,12 @@ namespace uavmpc::batch {
 namespace fs = std::filesystem;
 namespace {
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> v;
-  std::stringstream ss(text);
-  for (std::string l; std::getline(ss, l);) v.push_back(l);
-  return v;
-}
-
-/// Top-level sections of emitted YAML: key → [first line, end line).
-std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> Sections(
-    const std::vector<std::string>& lines) {
-  std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> s;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const auto& l = lines[i];
-    if (l.empty() || l[0] == ' ' || l[0] == '-' || l[0] == '#') continue;
-    const auto colon = l.find(':');
-    if (!s.empty()) s.back().second.second = i;
-    s.push_back({l.substr(0, colon), {i, lines.size()}});
-  }
-  return s;
-}
-
 /// The sections that make the task. The controller is what is compared, and so are `guidance:`
 /// (the L1 outer loop is part of the cascade compared with, e.g., the path MPC, which has none) and
 /// `faults:` (a failure-mode comparison: the nominal mission beside the degraded ones).
 bool Compared(const std::string& section) {
   return section != "name" && section != "description" && section != "controller" && section != "guidance" &&
          section != "faults";
-}
-
-/// The value on a line of emitted YAML: after "key: ", or the whole item for a "- " line.
-std::string ValueOf(const std::string& line) {
-  const auto b = line.find_first_not_of(' ');
-  std::string t = b == std::string::npos ? "" : line.substr(b);
-  if (t.rfind("- ", 0) == 0) return "'" + t + "'";
-  const auto colon = t.find(": ");
-  if (colon != std::string::npos && t[0] != '{' && t[0] != '[')
-    t = t.substr(colon + 2);
-  else if (!t.empty() && t.back() == ':')
-    t = "(a map)";
-  return t.empty() ? "(nothing)" : t;
 }
 
 std::string Sanitize(const std::string& s) {
@@ -75,70 +42,66 @@ std::string Fmt6(double v) { return std::isnan(v) ? "-" : fmt::format("{:.6g}", 
 
 }  // namespace
 
-std::string YamlLinePath(const std::string& yaml, std::size_t target) {
-  struct Frame {
-    std::size_t indent;
-    std::string label;
-    int next_item = 0;
-  };
-  std::vector<Frame> stack;
-  const auto lines = Lines(yaml);
-  std::string path;
-  for (std::size_t i = 0; i <= target && i < lines.size(); ++i) {
-    const std::string& l = lines[i];
-    std::size_t indent = l.find_first_not_of(' ');
-    if (indent == std::string::npos) continue;
-    std::string rest = l.substr(indent);
-    while (rest.rfind("- ", 0) == 0 || rest == "-") {
-      while (!stack.empty() && stack.back().indent >= indent && stack.back().label[0] != '[') stack.pop_back();
-      int k = 0;
-      if (!stack.empty() && stack.back().label[0] == '[' && stack.back().indent == indent) {
-        k = stack.back().next_item;
-        stack.pop_back();
-      } else {
-        while (!stack.empty() && stack.back().indent >= indent) stack.pop_back();
-      }
-      stack.push_back({indent, "[" + std::to_string(k) + "]", k + 1});
-      indent += 2;
-      rest = rest.size() > 2 ? rest.substr(2) : "";
-    }
-    const auto colon = rest.find(':');
-    if (colon != std::string::npos && !rest.empty() && rest[0] != '{' && rest[0] != '[' &&
-        (colon + 1 == rest.size() || rest[colon + 1] == ' ')) {
-      while (!stack.empty() && stack.back().indent >= indent) stack.pop_back();
-      stack.push_back({indent, rest.substr(0, colon)});
-    }
-    if (i == target) {
-      path.clear();
-      for (const auto& f : stack) path += (f.label[0] == '[' || path.empty() ? "" : ".") + f.label;
-    }
-  }
-  return path;
+namespace {
+/// A node in YAML flow form, abbreviated past 100 characters.
+std::string Flow(const YAML::Node& node) {
+  if (node.IsMap() && node.size() > 3) return "(a map of " + std::to_string(node.size()) + " keys)";
+  YAML::Node flow = YAML::Clone(node);  // a loaded node keeps its block style: force flow
+  flow.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter e;
+  e << flow;
+  std::string text = e.c_str();
+  return text.size() > 100 ? text.substr(0, 97) + "..." : text;
 }
 
-std::string FirstTaskDifference(const std::string& yaml_a, const std::string& yaml_b) {
-  const auto la = Lines(yaml_a), lb = Lines(yaml_b);
-  const auto sa = Sections(la), sb = Sections(lb);
-  std::set<std::string> seen;
-  for (const auto& [key, range] : sa) {
-    if (!Compared(key)) continue;
-    seen.insert(key);
-    const auto it = std::find_if(sb.begin(), sb.end(), [&](const auto& s) { return s.first == key; });
-    if (it == sb.end()) return fmt::format("{}: present vs absent", key);
-    const auto [a0, a1] = range;
-    const auto [b0, b1] = it->second;
-    for (std::size_t k = 0;; ++k) {
-      const bool ea = a0 + k >= a1, eb = b0 + k >= b1;
-      if (ea && eb) break;
-      if (!ea && !eb && la[a0 + k] == lb[b0 + k]) continue;
-      const std::string path = !ea ? YamlLinePath(yaml_a, a0 + k) : YamlLinePath(yaml_b, b0 + k);
-      return fmt::format("{}: {} vs {}", path, ea ? "(nothing)" : ValueOf(la[a0 + k]),
-                         eb ? "(nothing)" : ValueOf(lb[b0 + k]));
-    }
+/// A sequence of scalars (a vector or a matrix row) is one value; maps and sequences of maps are
+/// walked.
+bool IsLeaf(const YAML::Node& n) {
+  if (!n.IsSequence()) return !n.IsMap();
+  for (const auto& item : n)
+    if (item.IsMap()) return false;
+  return true;
+}
+
+void Diff(const YAML::Node& a, const YAML::Node& b, const std::string& path, std::vector<std::string>& out) {
+  if (IsLeaf(a) || IsLeaf(b) || a.IsMap() != b.IsMap()) {
+    const std::string fa = Flow(a), fb = Flow(b);
+    if (fa != fb) out.push_back(fmt::format("{}: {} vs {}", path, fa, fb));
+    return;
   }
-  for (const auto& [key, range] : sb)
-    if (Compared(key) && !seen.count(key)) return fmt::format("{}: absent vs present", key);
-  return "";
+  if (a.IsSequence()) {
+    const std::size_t n = std::max(a.size(), b.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string p = fmt::format("{}[{}]", path, i);
+      if (i >= b.size())
+        out.push_back(fmt::format("{}: only in the first ({})", p, Flow(a[i])));
+      else if (i >= a.size())
+        out.push_back(fmt::format("{}: only in the second ({})", p, Flow(b[i])));
+      else
+        Diff(a[i], b[i], p, out);
+    }
+    return;
+  }
+  for (const auto& kv : a) {
+    const std::string key = kv.first.as<std::string>(), p = path.empty() ? key : path + "." + key;
+    if (path.empty() && !Compared(key)) continue;
+    if (!b[key])
+      out.push_back(fmt::format("{}: only in the first ({})", p, Flow(kv.second)));
+    else
+      Diff(kv.second, b[key], p, out);
+  }
+  for (const auto& kv : b) {
+    const std::string key = kv.first.as<std::string>(), p = path.empty() ? key : path + "." + key;
+    if (path.empty() && !Compared(key)) continue;
+    if (!a[key]) out.push_back(fmt::format("{}: only in the second ({})", p, Flow(kv.second)));
+  }
+}
+}  // namespace
+
+std::vector<std::string> TaskDifferences(const std::string& yaml_a, const std::string& yaml_b) {
+  std::vector<std::string> out;
+  Diff(YAML::Load(yaml_a), YAML::Load(yaml_b), "", out);
+  return out;
 }
 
 CompareVariant ParseVariant(const std::string& text) {
@@ -188,14 +151,19 @@ CompareResult RunCompare(const CompareOptions& o) {
     labels_wanted.push_back(v.label);
   }
   for (std::size_t i = 1; i < yamls.size(); ++i) {
-    const std::string d = FirstTaskDifference(yamls[0], yamls[i]);
+    const std::vector<std::string> d = TaskDifferences(yamls[0], yamls[i]);
     if (d.empty()) continue;
-    const auto colon = d.find(": ");
+    // Every difference, the first (this file) against the second (this one), up to eight.
+    std::string list;
+    for (std::size_t k = 0; k < d.size() && k < 8; ++k) list += "\n  " + d[k];
+    if (d.size() > 8) list += fmt::format("\n  … and {} more", d.size() - 8);
+    const std::string first = d.front().substr(0, d.front().find(": "));
     throw scenario::ScenarioError(
-        sources[i], d.substr(0, colon),
-        fmt::format("differs from {} ({}); compare needs the same plant, disturbances, references, simulation and "
-                    "output options, only the controller (its guidance) and the faults may differ",
-                    o.files[0], d.substr(colon + 2)));
+        sources[i], first,
+        fmt::format("the task differs from that of {} in {} place{} (listed as \"first vs second\": its value vs "
+                    "this file's); compare needs the same plant, disturbances, references, simulation and output "
+                    "options, only the controller (its guidance) and the faults may differ:{}",
+                    o.files[0], d.size(), d.size() == 1 ? "" : "s", list));
   }
   CompareResult r;
   std::set<std::string> labels;
@@ -292,7 +260,36 @@ CompareResult RunCompare(const CompareOptions& o) {
   return r;
 }
 
-std::string FormatCompareTable(const CompareResult& r, const std::vector<std::string>& prefixes) {
+bool IsHeadlineKpi(const std::string& name) {
+  static const std::set<std::string> whole{"qp.infeasible", "qp.fallbacks", "qp.iterations_max",
+                                           "controller_step_time_us.max"};
+  if (whole.count(name)) return true;
+  for (const char* group : {"qp.", "controller_step_time_us.", "integrator.", "dense_output.", "turbulence.",
+                            "flying_qualities.", "divergence."})
+    if (name.rfind(group, 0) == 0) return false;
+  if (name.rfind("mission.", 0) == 0) return true;
+  // <signal>.<index> (or outputs.<signal>.… / inputs.<signal>.… where a signal shares a group's name)
+  std::string rest = name;
+  for (const char* group : {"outputs.", "inputs."})
+    if (rest.rfind(group, 0) == 0) rest = rest.substr(std::string(group).size());
+  const auto dot = rest.find('.');
+  if (dot == std::string::npos) return false;
+  const std::string index = rest.substr(dot + 1);
+  static const std::set<std::string> per_signal{
+      "rise_time", "settling_time",      "overshoot_percent", "steady_state_error",
+      "iae",       "time_in_saturation", "control_effort",    "total_variation"};
+  if (per_signal.count(index)) return true;
+  if (index.rfind("maneuvers.", 0) == 0) {
+    const auto last = index.rfind('.');
+    const std::string key = index.substr(last + 1);
+    return key == "rise_time" || key == "settling_time" || key == "overshoot_percent";
+  }
+  return false;
+}
+
+std::string FormatCompareTable(const CompareResult& r, const std::vector<std::string>& prefixes, bool all,
+                               std::size_t* hidden) {
+  if (hidden) *hidden = 0;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> header{"kpi"};
   for (const auto& e : r.entries) header.push_back(e.label);
@@ -304,13 +301,27 @@ std::string FormatCompareTable(const CompareResult& r, const std::vector<std::st
   std::vector<std::unordered_map<std::string, double>> maps;
   for (const auto& e : r.entries) maps.emplace_back(e.kpis.begin(), e.kpis.end());
   for (const auto& name : r.kpi_names) {
-    if (!prefixes.empty() &&
-        std::none_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) { return name.rfind(p, 0) == 0; }))
+    const bool shown = !prefixes.empty() ? std::any_of(prefixes.begin(), prefixes.end(),
+                                                       [&](const std::string& p) { return name.rfind(p, 0) == 0; })
+                                         : all || IsHeadlineKpi(name);
+    if (!shown) {
+      if (hidden) ++*hidden;
       continue;
+    }
+    // The headline view leaves out what no controller has (e.g. the whole-run rise of a doublet).
+    const bool headline = prefixes.empty() && !all;
+    if (headline && std::all_of(maps.begin(), maps.end(), [&](const auto& m) {
+          const auto it = m.find(name);
+          return it == m.end() || std::isnan(it->second);
+        })) {
+      if (hidden) ++*hidden;
+      continue;
+    }
+    const bool percent = name.size() > 8 && name.compare(name.size() - 8, 8, "_percent") == 0;
     std::vector<std::string> c{name};
     for (const auto& m : maps) {
       const auto it = m.find(name);
-      c.push_back(it == m.end() ? "-" : Fmt6(it->second));
+      c.push_back(it == m.end() ? "-" : Fmt6(percent && std::abs(it->second) < 1e-6 ? 0.0 : it->second));
     }
     rows.push_back(c);
   }

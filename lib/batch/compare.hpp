@@ -21,11 +21,12 @@
 
 namespace uavmpc::batch {
 
-/// "" if the two effective scenarios describe the same task, otherwise "key.path: A vs B".
-std::string FirstTaskDifference(const std::string& yaml_a, const std::string& yaml_b);
-
-/// The key path of line `line` (0-based) of emitted YAML text (for messages).
-std::string YamlLinePath(const std::string& yaml, std::size_t line);
+/// Every difference between the tasks of two effective scenarios (their --print-config YAML; the
+/// sections of Compared: not name, description, controller, guidance, faults), in document order,
+/// one string each: "key.path: A vs B" for a value that differs (values in YAML flow form), "key.path:
+/// only in the first (V)" / "only in the second (V)" for a key one side lacks (reported once, at the
+/// highest such key). Empty: the same task.
+std::vector<std::string> TaskDifferences(const std::string& yaml_a, const std::string& yaml_b);
 
 /// A controller variant of the first scenario: its file loaded with the common overrides and then
 /// these (`uavmpc compare A.yaml --variant "P10:controller.prediction_horizon=10"`).
@@ -66,8 +67,18 @@ struct CompareResult {
 /// that fails is recorded, the others go on) and writes DIR. Throws IoError.
 CompareResult RunCompare(const CompareOptions& options);
 
-/// Text table: one row per KPI, one column per controller; numbers with 6 significant digits,
-/// undefined as "-". `prefixes` (may be empty) keeps only KPIs starting with one of them.
-std::string FormatCompareTable(const CompareResult& r, const std::vector<std::string>& prefixes);
+/// Whether a KPI is one of the headline set `compare` shows by default: per output rise_time,
+/// settling_time, overshoot_percent, steady_state_error, iae and each manoeuvre's rise, settling and
+/// overshoot; per input time_in_saturation, control_effort, total_variation; qp.infeasible,
+/// qp.fallbacks, qp.iterations_max; controller_step_time_us.max; every mission.* KPI. The rest
+/// (integrator statistics, settling_min/max, ISE, ITAE, limit details, …) is behind --all.
+bool IsHeadlineKpi(const std::string& name);
+
+/// Text table: one row per KPI, one column per controller; numbers with 6 significant digits
+/// (a percentage below 1e-6 % — round-off — as 0), undefined as "-". `prefixes` (may be empty)
+/// keeps only KPIs starting with one of them; without prefixes, only the headline KPIs that some
+/// controller has (not undefined for all) unless `all`. `hidden` (optional) receives the number of KPIs left out.
+std::string FormatCompareTable(const CompareResult& r, const std::vector<std::string>& prefixes, bool all = false,
+                               std::size_t* hidden = nullptr);
 
 }  // namespace uavmpc::batch

@@ -18,8 +18,15 @@ contains() {  # contains NAME TEXT: the last command's output contains TEXT
 check help 0 "$uavmpc" --help;                   contains help "run"; contains help "Exit codes"
 check run-help 0 "$uavmpc" run --help;           contains run-help "--print-config"
 check version 0 "$uavmpc" --version;             contains version "uavmpc 0."
-check no-subcommand 64 "$uavmpc"
+check no-subcommand 64 "$uavmpc";               contains no-subcommand "error: a command is required: one of run, validate"
 check unknown-option 64 "$uavmpc" run "$fig4" --no-such-option
+contains unknown-option "error: uavmpc run: The following argument was not expected: --no-such-option"
+# A mistyped command or option: the `error:` form of every other error, with the nearest name.
+check typo-command 64 "$uavmpc" runn "$fig4";    contains typo-command "error: unknown command 'runn'; did you mean 'run'?"
+check far-command 64 "$uavmpc" frobnicate;       contains far-command "the commands are run, validate, info"
+check typo-option 64 "$uavmpc" run "$fig4" --sumary "$tmp/s.json"; contains typo-option "did you mean '--summary'?"
+check typo-option-eq 64 "$uavmpc" compare "$fig4" --kpii=qp.; contains typo-option-eq "did you mean '--kpi'?"
+check two-stdout 2 "$uavmpc" run "$fig4" -o - --summary -; contains two-stdout "two outputs are '-' (standard output)"
 check missing-file 2 "$uavmpc" run "$tmp/none.yaml" -o "$tmp/x.csv"; contains missing-file "cannot open"
 
 # run writes a trace and a summary, prints nothing on success.

@@ -98,11 +98,19 @@ cmp -s "$tmp/out" "$tmp/jin/summary.csv" && ok || bad "collect: differs from the
 check collect-not-sweep 64 "$uavmpc" collect "$tmp";  contains collect-not-sweep "$tmp/err" "not a sweep directory"
 
 # --- compare ------------------------------------------------------------------------------------
-check compare 0 "$uavmpc" compare "$fig4" "$src/configs/paper_fig4_constrained.yaml" -o "$tmp/cmp"
+check compare 0 "$uavmpc" compare "$fig4" "$src/configs/paper_fig4_constrained.yaml" -o "$tmp/cmp" --all
 head -n 1 "$tmp/out" | grep -q "^kpi  *paper_fig4  *paper_fig4_constrained$" && ok || { bad "compare: table header"; head -n 2 "$tmp/out"; }
 contains compare "$tmp/out" "p.rise_time"
 grep "^p.rise_time " "$tmp/out" | grep -q "0.203379 *0.379977" && ok || bad "compare: rise times on the dense output (README: 0.20 s and 0.38 s)"
 grep "^p.at_samples.rise_time " "$tmp/out" | grep -q "0.206625 *0.36696" && ok || bad "compare: rise times between samples (README: 0.21 s and 0.37 s)"
+# The default table is the headline set (no integrator statistics, no at_samples), with a hint.
+check compare-headline 0 "$uavmpc" compare "$fig4" "$src/configs/paper_fig4_constrained.yaml" --no-plot
+contains compare-headline "$tmp/out" "p.rise_time"; contains compare-headline "$tmp/out" "delta_a.time_in_saturation"
+lacks compare-headline "$tmp/out" "integrator."; lacks compare-headline "$tmp/out" "p.at_samples"
+contains compare-headline "$tmp/err" "more KPIs: --all"
+[ "$(wc -l < "$tmp/out")" -lt 30 ] && ok || bad "compare: the headline table has $(wc -l < "$tmp/out") rows"
+# Round-off is printed as 0: Fig. 4's overshoot is 0 within 1e-11 %.
+grep "^p.overshoot_percent " "$tmp/out" | grep -q " 0 *0$" && ok || bad "compare: overshoot round-off not printed as 0"
 for f in compare.csv compare.json paper_fig4/trace.csv paper_fig4_constrained/summary.json compare.svg; do [ -s "$tmp/cmp/$f" ] && ok || bad "compare: $f"; done
 contains compare-csv "$tmp/cmp/compare.csv" "kpi,paper_fig4,paper_fig4_constrained"
 contains compare-json "$tmp/cmp/compare.json" '"label": "paper_fig4_constrained"'
@@ -112,14 +120,19 @@ check compare-variant 0 "$uavmpc" compare "$fig4" --variant "P10:controller.pred
 head -n 1 "$tmp/out" | grep -q "^kpi  *paper_fig4  *P10  *M1_R0.1$" && ok || bad "compare --variant: table header"
 [ -s "$tmp/cmpv/P10/trace.csv" ] && [ -s "$tmp/cmpv/M1_R0.1/summary.json" ] && ok || bad "compare --variant: per-variant directories"
 grep -q "^ *control_horizon: 1$" "$tmp/cmpv/M1_R0.1/scenario.yaml" && grep -q "^ *delta_a: 0.1$" "$tmp/cmpv/M1_R0.1/scenario.yaml" && ok || bad "compare --variant: both overrides applied"
-check compare-variant-task 2 "$uavmpc" compare "$fig4" --variant "short:simulation.duration=3";  contains compare-variant-task "$tmp/err" "simulation.duration: differs"
+check compare-variant-task 2 "$uavmpc" compare "$fig4" --variant "short:simulation.duration=3";  contains compare-variant-task "$tmp/err" "simulation.duration: 6 vs 3"
 check compare-variant-usage 64 "$uavmpc" compare "$fig4" --variant "nolabel";  contains compare-variant-usage "$tmp/err" "no ':' after the label"
 check compare-variant-bad-key 2 "$uavmpc" compare "$fig4" --variant "x:controller.nonsense=1";  contains compare-variant-bad-key "$tmp/err" "nonsense"
 check compare-kpi 0 "$uavmpc" compare "$fig4" "$fig4" --kpi qp.;   lacks compare-kpi "$tmp/out" "p.rise_time"; contains compare-kpi "$tmp/out" "paper_fig4-2"
 check compare-mismatch 2 "$uavmpc" compare "$fig4" "$src/configs/paper_fig4_disturbance.yaml"
-contains compare-mismatch "$tmp/err" "paper_fig4_disturbance.yaml: disturbances: differs from"
+contains compare-mismatch "$tmp/err" "paper_fig4_disturbance.yaml: disturbances: the task differs from that of"
 "$uavmpc" run "$fig4" --set simulation.duration=5 --print-config > "$tmp/short.yaml"
-check compare-mismatch3 2 "$uavmpc" compare "$fig4" "$tmp/short.yaml";  contains compare-mismatch3 "$tmp/err" "simulation.duration: differs from $fig4 (6 vs 5)"
+check compare-mismatch3 2 "$uavmpc" compare "$fig4" "$tmp/short.yaml";  contains compare-mismatch3 "$tmp/err" "differs from that of $fig4 in 1 place"; contains compare-mismatch3 "$tmp/err" "  simulation.duration: 6 vs 5"
+# Another plant: every differing key named with both values, the key only one side has once.
+check compare-mismatch-plant 2 "$uavmpc" compare "$fig4" "$src/configs/trainer60_bank_pid.yaml"
+contains compare-mismatch-plant "$tmp/err" "  plant.transfer_function: only in the first ({numerator: [1.1965]"
+contains compare-mismatch-plant "$tmp/err" "  plant.outputs[0].name: p vs phi"
+lacks compare-mismatch-plant "$tmp/err" "(a map) vs (a map)"
 
 # --- plot ---------------------------------------------------------------------------------------
 png_ok() { [ -s "$1" ] && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }

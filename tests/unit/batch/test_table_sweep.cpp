@@ -206,19 +206,35 @@ TEST_CASE("Emitted jobs reproduce the in-process sweep, collect marks missing po
   CHECK(ShellQuote("/x/y.csv") == "/x/y.csv");
 }
 
-TEST_CASE("Compare: the same task is required, the first difference is named with its key path", "[batch]") {
+TEST_CASE("Compare: the same task is required, every difference is named with its key path", "[batch]") {
+  using V = std::vector<std::string>;
   const auto a = scenario::ToYaml(scenario::LoadScenarioFile(kFig4));
   const auto b =
       scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"controller.prediction_horizon=20", "name=other"}));
-  CHECK(FirstTaskDifference(a, b).empty());
+  CHECK(TaskDifferences(a, b).empty());
   const auto c = scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"plant.transfer_function.numerator=[1.2]"}));
-  CHECK(FirstTaskDifference(a, c) == "plant.transfer_function.numerator: [1.1965] vs [1.2]");
-  const auto d = scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"simulation.duration=5"}));
-  CHECK(FirstTaskDifference(a, d) == "simulation.duration: 6 vs 5");
+  CHECK(TaskDifferences(a, c) == V{"plant.transfer_function.numerator: [1.1965] vs [1.2]"});
+  const auto d =
+      scenario::ToYaml(scenario::LoadScenarioFile(kFig4, {"simulation.duration=5", "simulation.sample_time=0.05"}));
+  CHECK(TaskDifferences(a, d) == V{"simulation.duration: 6 vs 5", "simulation.sample_time: 0.1 vs 0.05"});
   const auto dist = scenario::ToYaml(
       scenario::LoadScenarioFile(std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_disturbance.yaml"));
   const auto dist2 = scenario::ToYaml(scenario::LoadScenarioFile(
       std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_disturbance.yaml", {"disturbances[0].signal.value=5"}));
-  CHECK(FirstTaskDifference(dist, dist2).find("disturbances[0].signal: ") == 0);
-  CHECK(FirstTaskDifference(a, dist).find("disturbances") == 0);
+  const auto dd = TaskDifferences(dist, dist2);
+  REQUIRE(dd.size() == 1);
+  CHECK(dd[0].find("disturbances[0].signal.value: ") == 0);
+  const auto ad = TaskDifferences(a, dist);
+  REQUIRE_FALSE(ad.empty());
+  CHECK(ad[0].find("disturbances") == 0);
+  // Another plant: the key each side has is named once, at its top, with what it holds.
+  const auto pid =
+      scenario::ToYaml(scenario::LoadScenarioFile(std::string(UAVMPC_SOURCE_DIR) + "/configs/trainer60_bank_pid.yaml"));
+  const auto ap = TaskDifferences(a, pid);
+  CHECK(std::find(ap.begin(), ap.end(),
+                  "plant.transfer_function: only in the first ({numerator: [1.1965], denominator: [0.0502, 1], "
+                  "dead_time: 0})") != ap.end());
+  CHECK(std::count_if(ap.begin(), ap.end(), [](const std::string& x) {
+          return x.rfind("plant.state_space: only in the second", 0) == 0;
+        }) == 1);
 }
