@@ -65,7 +65,11 @@ void RegisterCompare(CLI::App& app, Context& ctx) {
             fmt::print(stderr, "warning: gnuplot is not installed: no overlay plot (apt-get install gnuplot-nox)\n");
         } else if (!traces.empty()) {
           batch::PlotOptions po;
-          po.title = "compare";
+          po.title = "compare: " + [&] {
+            std::string t;
+            for (const auto& e : r.entries) t += (t.empty() ? "" : " vs ") + e.label;
+            return t;
+          }();
           for (const auto& w :
                batch::RenderPlot(out, [&](const std::string& tmp) { return batch::TracePlotScript(traces, tmp, po); }))
             if (!opt->quiet) fmt::print(stderr, "gnuplot: {}\n", w);

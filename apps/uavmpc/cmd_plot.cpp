@@ -27,7 +27,7 @@ namespace {
 
 struct PlotCliOptions {
   std::vector<std::string> inputs, labels, ys;
-  std::string output, style = "stairs", x, title, size, script, geometry;
+  std::string output, style = "stairs", x, title, size, script, geometry, log_x = "auto";
   double time_marks = 0.0;
   bool quiet = false, top_view = false, style_given = false;
 };
@@ -52,6 +52,7 @@ int Plot(const PlotCliOptions& o) {
   batch::PlotOptions po;
   po.title = o.title;
   po.style = o.style == "lines" ? batch::InputStyle::kLines : batch::InputStyle::kStairs;
+  po.log_x = o.log_x == "on" ? batch::LogAxis::kOn : o.log_x == "off" ? batch::LogAxis::kOff : batch::LogAxis::kAuto;
   if (!o.size.empty()) {
     int w = 0, h = 0;
     char sep = 0;
@@ -156,7 +157,9 @@ void RegisterPlot(CLI::App& app, Context& ctx) {
   cmd->add_option("--label", opt->labels, "Legend label of each trace, in order; repeatable");
   cmd->add_option("--x", opt->x, "Sweep plot: the x column (a grid key; default the first)");
   cmd->add_option("--y", opt->ys, "Sweep plot: the KPI column(s), e.g. p.settling_time; repeatable");
-  cmd->add_option("--title", opt->title, "Figure title");
+  cmd->add_option("--log-x", opt->log_x, "Sweep plot: logarithmic x axis: auto (log-spaced positive values), on or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  cmd->add_option("--title", opt->title, "Figure title (default: the scenario's name and description)");
   cmd->add_option("--size", opt->size, "WIDTHxHEIGHT in pixels");
   cmd->add_option("--script", opt->script,
                   "Write the gnuplot script to this file ('-' for stdout) instead of running gnuplot");

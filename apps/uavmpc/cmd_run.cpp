@@ -14,6 +14,7 @@
 #include "io/csv.hpp"
 #include "io/index_text.hpp"
 #include "io/runner.hpp"
+#include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
 
 namespace uavmpc::app {
@@ -64,11 +65,13 @@ int Run(const RunOptions& o, const Context& ctx) {
   const bool trace_to_file = !o.trace_path.empty() && o.trace_path != "-";
   const std::string geometry_path =
       trace_to_file && s.flight_mission.enabled ? io::GeometrySidecarPath(o.trace_path) : std::string();
-  io::CheckOutputs(s.input_files, {o.trace_path, o.summary_path, geometry_path});
-  std::optional<io::StagedFile> trace_file, summary_file, geometry_file;
+  const std::string meta_path = trace_to_file ? io::TraceMetaPath(o.trace_path) : std::string();
+  io::CheckOutputs(s.input_files, {o.trace_path, o.summary_path, geometry_path, meta_path});
+  std::optional<io::StagedFile> trace_file, summary_file, geometry_file, meta_file;
   if (!o.trace_path.empty()) trace_file.emplace(o.trace_path);
   if (!o.summary_path.empty()) summary_file.emplace(o.summary_path);
   if (!geometry_path.empty()) geometry_file.emplace(geometry_path);
+  if (!meta_path.empty()) meta_file.emplace(meta_path);
 
   io::RunParts parts;
   parts.summary = summary_file.has_value() || o.verbose;  // else only the trace (and geometry) is written
@@ -82,7 +85,8 @@ int Run(const RunOptions& o, const Context& ctx) {
   const nlohmann::json summary_doc = parts.summary ? nlohmann::json::parse(out.summary_json) : nlohmann::json();
   if (summary_file) summary_file->Write(summary_doc.dump(o.json_lines ? -1 : 2) + "\n");
   if (geometry_file && out.geometry) geometry_file->Write(io::GeometryJson(*out.geometry));
-  for (auto* f : {&trace_file, &geometry_file, &summary_file})
+  if (meta_file) meta_file->Write(io::TraceMetaJson(s, out.result.trace.columns()).dump(2) + "\n");
+  for (auto* f : {&trace_file, &geometry_file, &meta_file, &summary_file})
     if (f->has_value()) (*f)->Commit();
   if (o.verbose) PrintReport(s, out, summary_doc);
   if (out.result.health.diverged) {  // the record up to the divergence is written: it shows how

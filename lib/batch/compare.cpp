@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "io/csv.hpp"
 #include "io/runner.hpp"
+#include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
 
 namespace uavmpc::batch {
@@ -203,6 +204,8 @@ CompareResult RunCompare(const CompareOptions& o) {
       if (!o.dir.empty()) {
         io::WriteFileAtomic((dir / "scenario.yaml").string(), out.effective_yaml);
         trace_file->Commit();
+        io::WriteFileAtomic(io::TraceMetaPath(e.trace_path),
+                            io::TraceMetaJson(scenarios[i], out.result.trace.columns()).dump(2) + "\n");
         io::WriteFileAtomic((dir / "summary.json").string(), nlohmann::json::parse(out.summary_json).dump(2) + "\n");
       }
     } catch (const IoError&) {

@@ -17,13 +17,16 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "batch/grid.hpp"
 #include "batch/table.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/csv.hpp"
+#include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
 
 extern char** environ;
@@ -98,12 +101,46 @@ PlotFormat PlotFormatOf(const std::string& path) {
   throw UsageError(fmt::format("-o {}: the plot format comes from the extension: .png or .svg", path));
 }
 
+namespace {
+/// The colour and dash cycle of curves: ten colours (matplotlib's tab10), then the same ten dashed,
+/// dotted, … — 50 distinguishable curves before a repeat.
+constexpr const char* kCycleColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                         "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+std::string CurveStyle(std::size_t k) {
+  return fmt::format("lc rgb '{}' dt {}", kCycleColours[k % 10], 1 + (k / 10) % 5);
+}
+constexpr const char* kLimitColour = "#c62828";
+
+/// "name [unit]", or the name alone without a unit.
+std::string WithUnit(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : name + " [" + unit + "]";
+}
+
+/// A string member of a JSON object, or "".
+std::string Text(const nlohmann::json& j, const std::string& group, const std::string& key) {
+  const auto g = j.find(group);
+  if (g == j.end() || !g->is_object()) return "";
+  const auto v = g->find(key);
+  return v != g->end() && v->is_string() ? v->get<std::string>() : "";
+}
+
+/// The axis range of a panel: its data, the values that must be visible (0, limits), 5 % margins.
+std::string YRange(double lo, double hi) {
+  if (!(lo <= hi)) return "set autoscale y\n";
+  double pad = 0.05 * (hi - lo);
+  if (pad == 0.0) pad = std::max(0.05 * std::abs(hi), 1e-3);
+  return fmt::format("set yrange [{:.10g}:{:.10g}]\n", lo - pad, hi + pad);
+}
+}  // namespace
+
 std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::string& output, const PlotOptions& o) {
   if (traces.empty()) throw UsageError("plot: no traces");
   std::vector<sim::Trace> data;
+  std::vector<nlohmann::json> meta;
   std::vector<std::string> outputs, inputs;  // signal names, in order of first appearance
   for (const auto& t : traces) {
     data.push_back(io::ReadTraceCsv(t.path));
+    meta.push_back(io::ReadTraceMeta(t.path));
     const auto& cols = data.back().columns();
     if (cols.empty() || cols[0] != "t") throw UsageError(t.path + ": not a trace (the first column must be t)");
     if (data.back().num_rows() == 0) throw UsageError(t.path + ": no data rows to plot");
@@ -122,47 +159,99 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
     }
   }
   if (outputs.empty() && inputs.empty()) throw UsageError(traces[0].path + ": no y_* or u_* columns to plot");
+  // Units, limits and the title from the first trace's sidecar that has them (io/trace_meta.hpp).
+  auto unit_of = [&](const std::string& column) {
+    for (const auto& m : meta)
+      if (const auto u = m.find("units"); u != m.end() && u->contains(column)) return (*u)[column].get<std::string>();
+    return std::string();
+  };
+  auto limits_of = [&](const std::string& name) {
+    std::vector<std::pair<const char*, double>> out;
+    for (const auto& m : meta) {
+      const auto l = m.find("limits");
+      if (l == m.end() || !l->contains(name)) continue;
+      for (const char* side : {"min", "max"})
+        if ((*l)[name].contains(side)) out.emplace_back(side, (*l)[name][side].get<double>());
+      break;
+    }
+    return out;
+  };
   const int panels = static_cast<int>(outputs.size() + inputs.size());
   const int w = o.width > 0 ? o.width : 900;
-  const int h = o.height > 0 ? o.height : std::max(500, 250 * panels);
+  const int h = o.height > 0 ? o.height : std::max(500, 260 * panels);
   std::string s = "# uavmpc plot: traces in the style of the paper's Fig. 4\n";
   s += Terminal(PlotFormatOf(output), w, h);
   s += "set output " + GnuplotQuote(output) + "\n";
-  s += "set datafile separator ','\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 28\n";
-  const std::string title = !o.title.empty() ? o.title : traces.size() == 1 ? Label(traces[0]) : "";
-  s += fmt::format("set multiplot layout {},1 title {}\n", panels, GnuplotQuote(title));
+  s += "set datafile separator ','\nset grid\nset key above right horizontal samplen 3\nset lmargin 12\n"
+       "set rmargin 4\nset autoscale xfix\n";
+  std::string title = o.title;
+  if (title.empty()) {
+    const std::string name = Text(meta[0], "scenario", "name"), description = Text(meta[0], "scenario", "description");
+    title = traces.size() > 1 ? "" : !name.empty() ? name : Label(traces[0]);
+    if (traces.size() == 1 && !description.empty()) title += ": " + description;
+    if (traces.size() > 1)
+      for (std::size_t k = 0; k < traces.size(); ++k) title += (k ? " vs " : "") + Label(traces[k]);
+  }
+  s += fmt::format("set multiplot layout {},1 title {} font ',12'\n", panels, GnuplotQuote(title));
   const bool many = traces.size() > 1;
-  auto series_title = [&](const std::string& column, std::size_t k) {
-    return GnuplotQuote(many ? column + " (" + Label(traces[k]) + ")" : column);
-  };
   int panel = 0;
   auto xlabel = [&] { return ++panel == panels ? "set xlabel 't [s]'\n" : "unset xlabel\n"; };
+  // The range of one column over every trace (finite values only).
+  auto extent = [&](const std::string& column, double& lo, double& hi) {
+    for (const auto& d : data) {
+      if (!d.has_column(column)) continue;
+      const auto c = d.data().col(d.column(column));
+      for (Index r = 0; r < c.size(); ++r)
+        if (std::isfinite(c(r))) lo = std::min(lo, c(r)), hi = std::max(hi, c(r));
+    }
+  };
+  // Horizontal limit lines (dotted red, one legend entry per panel).
+  auto limit_lines = [&](const std::string& name, double& lo, double& hi) {
+    std::vector<std::string> parts;
+    for (const auto& [side, v] : limits_of(name)) {
+      lo = std::min(lo, v), hi = std::max(hi, v);
+      parts.push_back(fmt::format("{:.10g} with lines lw 1.5 dt 3 lc rgb '{}' {}", v, kLimitColour,
+                                  parts.empty() ? "title 'limit'" : "notitle"));
+    }
+    return parts;
+  };
   for (const auto& y : outputs) {
     s += xlabel();
-    s += fmt::format("set ylabel {}\n", GnuplotQuote("output " + y));
+    s += fmt::format("set ylabel {}\n", GnuplotQuote(WithUnit(y, unit_of("y_" + y))));
     std::vector<std::string> parts;
+    double lo = kInf, hi = -kInf;
+    extent("y_" + y, lo, hi);
+    extent("r_" + y, lo, hi);
     for (std::size_t k = 0; k < traces.size(); ++k) {
       const auto& d = data[k];
       const std::string file = GnuplotQuote(traces[k].path);
       if (d.has_column("y_" + y))
-        parts.push_back(fmt::format("{} skip 1 using 1:{} with lines lw 2 lc {} title {}", file, d.column("y_" + y) + 1,
-                                    k + 1, series_title("y_" + y, k)));
+        parts.push_back(fmt::format("{} skip 1 using 1:{} with lines lw 2 {} title {}", file, d.column("y_" + y) + 1,
+                                    CurveStyle(k), GnuplotQuote(many ? Label(traces[k]) : y)));
       if (d.has_column("r_" + y) && (k == 0 || !SameColumn(data[0], d, "r_" + y)))
-        parts.push_back(fmt::format("{} skip 1 using 1:{} with lines lw 1 dt 2 lc {} title {}", file,
-                                    d.column("r_" + y) + 1, k == 0 ? "rgb 'black'" : std::to_string(k + 1),
-                                    series_title("r_" + y, k)));
+        parts.push_back(fmt::format("{} skip 1 using 1:{} with lines lw 1.5 dt 2 lc {} title {}", file,
+                                    d.column("r_" + y) + 1,
+                                    k == 0 ? "rgb 'black'" : "rgb '" + std::string(kCycleColours[k % 10]) + "'",
+                                    GnuplotQuote(k == 0 ? "reference" : "reference (" + Label(traces[k]) + ")")));
     }
+    for (auto& l : limit_lines(y, lo, hi)) parts.push_back(std::move(l));
+    s += YRange(lo, hi);
     s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
   }
   const char* with = o.style == InputStyle::kStairs ? "steps" : "lines";
   for (const auto& u : inputs) {
     s += xlabel();
-    s += fmt::format("set ylabel {}\n", GnuplotQuote("input " + u));
+    s += fmt::format("set ylabel {}\n", GnuplotQuote(WithUnit(u, unit_of("u_" + u))));
     std::vector<std::string> parts;
+    double lo = 0.0, hi = 0.0;  // an input axis always shows 0
+    extent("u_" + u, lo, hi);
     for (std::size_t k = 0; k < traces.size(); ++k)
       if (data[k].has_column("u_" + u))
-        parts.push_back(fmt::format("{} skip 1 using 1:{} with {} lw 2 lc {} title {}", GnuplotQuote(traces[k].path),
-                                    data[k].column("u_" + u) + 1, with, k + 1, series_title("u_" + u, k)));
+        parts.push_back(fmt::format("{} skip 1 using 1:{} with {} lw 2 {} title {}", GnuplotQuote(traces[k].path),
+                                    data[k].column("u_" + u) + 1, with, CurveStyle(k),
+                                    GnuplotQuote(many ? Label(traces[k]) : u)));
+    for (auto& l : limit_lines(u, lo, hi)) parts.push_back(std::move(l));
+    s += YRange(lo, hi);
     s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
   }
   s += "unset multiplot\nset output\n";
@@ -246,48 +335,124 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
   auto xpos = [&](const std::string& v) {
     return numeric ? v : std::to_string(std::find(categories.begin(), categories.end(), v) - categories.begin());
   };
-  std::string s = "# uavmpc plot: KPI versus a sweep parameter, from " + summary_csv + "\n";
-  s += Terminal(PlotFormatOf(output), o.width > 0 ? o.width : 900, o.height > 0 ? o.height : 600);
-  s += "set output " + GnuplotQuote(output) + "\n";
-  bool any = false;
-  std::vector<std::string> plots;
-  int block = 0;
-  for (std::size_t yi = 0; yi < ys.size(); ++yi) {
-    for (const auto& g : group_order) {
-      auto idx = groups[g];
-      if (numeric)
-        std::stable_sort(idx.begin(), idx.end(),
-                         [&](std::size_t a, std::size_t b) { return std::stod(points[a].x) < std::stod(points[b].x); });
-      std::string data;
-      for (auto i : idx) {
-        if (points[i].y[yi].empty()) {
-          data += "\n";  // a gap in the line
-          continue;
-        }
-        data += xpos(points[i].x) + " " + points[i].y[yi] + "\n";
-        any = true;
-      }
-      s += fmt::format("$d{} << EOD\n{}EOD\n", block, data);
-      std::string title = header[yc[yi]];
-      if (!g.empty()) title = ys.size() > 1 ? title + ", " + g : g;
-      plots.push_back(fmt::format("$d{} using 1:2 with linespoints lw 2 pt 7 title {}", block, GnuplotQuote(title)));
-      ++block;
+  // Log axis: positive values spanning a factor >= 20, more evenly spaced in log than linearly.
+  bool log_x = false;
+  if (numeric && o.log_x != LogAxis::kOff) {
+    std::vector<double> xs;
+    for (const auto& c : categories) xs.push_back(std::stod(c));
+    std::sort(xs.begin(), xs.end());
+    xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+    auto spread = [](const std::vector<double>& v) {  // coefficient of variation of the steps
+      if (v.size() < 3) return 0.0;
+      double mean = 0, var = 0;
+      for (std::size_t i = 1; i < v.size(); ++i) mean += v[i] - v[i - 1];
+      mean /= static_cast<double>(v.size() - 1);
+      for (std::size_t i = 1; i < v.size(); ++i) var += (v[i] - v[i - 1] - mean) * (v[i] - v[i - 1] - mean);
+      return std::sqrt(var / static_cast<double>(v.size() - 1)) / mean;
+    };
+    const bool positive = !xs.empty() && xs.front() > 0;
+    if (o.log_x == LogAxis::kOn) {
+      if (!positive) throw UsageError(fmt::format("plot --log-x on: {} has values <= 0", header[xc]));
+      log_x = true;
+    } else if (positive && xs.size() >= 2 && xs.back() / xs.front() >= 20) {
+      std::vector<double> logs;
+      for (double v : xs) logs.push_back(std::log(v));
+      log_x = xs.size() == 2 || spread(logs) < spread(xs);
     }
+  } else if (!numeric && o.log_x == LogAxis::kOn) {
+    throw UsageError(fmt::format("plot --log-x on: {} is not numeric", header[xc]));
   }
-  if (!any)
-    throw UsageError(fmt::format("plot: {} has no ok point with a defined {}", summary_csv, fmt::join(ys, ", ")));
-  s += "set grid\nset key outside right top\n";
-  s += fmt::format("set title {}\n",
-                   GnuplotQuote(o.title.empty() ? fs::path(summary_csv).parent_path().string() : o.title));
-  s += fmt::format("set xlabel {}\nset ylabel {}\n", GnuplotQuote(header[xc]),
-                   GnuplotQuote(ys.size() == 1 ? header[yc[0]] : "KPI"));
+  // A series label: the varying keys by their last component ("prediction_horizon=10").
+  auto short_label = [](const std::string& g) {
+    std::string out, item;
+    std::stringstream ss(g);
+    while (std::getline(ss, item, ',')) {
+      const auto b = item.find_first_not_of(' ');
+      item = b == std::string::npos ? "" : item.substr(b);
+      const auto eq = item.find('=');
+      const auto dot = item.rfind('.', eq);
+      out += (out.empty() ? "" : ", ") + (dot != std::string::npos && dot < eq ? item.substr(dot + 1) : item);
+    }
+    return out;
+  };
+  auto kpi_unit = [](const std::string& name) -> std::string {
+    auto ends = [&](const char* suffix) {
+      const std::string x(suffix);
+      return name.size() >= x.size() && name.compare(name.size() - x.size(), x.size(), x) == 0;
+    };
+    if (name.find("_us.") != std::string::npos || ends("_us")) return "us";
+    if (ends("_percent")) return "%";
+    if (ends("_time") || ends(".time") || ends("time_in_saturation") || ends("time_inside_keep_out")) return "s";
+    return "";
+  };
+  const std::size_t panels = ys.size();
+  // The series are the same in every panel: one legend, on the first. Up to 8 series it sits above
+  // the panel; more go in a column to the right of every panel's (aligned) plot area.
+  const bool side_key = group_order.size() > 8;
+  std::string s = "# uavmpc plot: KPI versus a sweep parameter, from " + summary_csv + "\n";
+  // gnuplot keeps a key within its panel's height: a panel tall enough for every entry (~15 px).
+  const std::size_t panel_height = std::max<std::size_t>(380, side_key ? 15 * group_order.size() + 90 : 0);
+  s += Terminal(PlotFormatOf(output),
+                o.width > 0 ? o.width
+                : side_key  ? 1300
+                            : 900,
+                o.height > 0 ? o.height : static_cast<int>(std::max<std::size_t>(600, panel_height * panels)));
+  s += "set output " + GnuplotQuote(output) + "\n";
+  s += "set grid\nset lmargin 12\n";
+  s += side_key ? "set key outside right top vertical Left reverse samplen 3 font ',9' maxrows 60\nset rmargin at "
+                  "screen 0.7\n"
+                : "set key above right horizontal samplen 3\nset rmargin 4\n";
+  if (log_x) s += "set logscale x\n";
   if (!numeric) {
     std::vector<std::string> tics;
     for (std::size_t i = 0; i < categories.size(); ++i)
       tics.push_back(fmt::format("{} {}", GnuplotQuote(categories[i]), i));
     s += fmt::format("set xtics ({})\nset xrange [-0.5:{}]\n", fmt::join(tics, ", "), categories.size() - 0.5);
   }
-  s += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nset output\n";
+  const std::string title = o.title.empty() ? fs::path(summary_csv).parent_path().string() : o.title;
+  s += fmt::format("set multiplot layout {},1 title {} font ',12'\n", panels, GnuplotQuote(title));
+  bool any = false;
+  int block = 0;
+  for (std::size_t yi = 0; yi < ys.size(); ++yi) {
+    std::vector<std::string> plots;
+    std::size_t series = 0;
+    for (const auto& g : group_order) {
+      auto idx = groups[g];
+      if (numeric)
+        std::stable_sort(idx.begin(), idx.end(),
+                         [&](std::size_t a, std::size_t b) { return std::stod(points[a].x) < std::stod(points[b].x); });
+      std::string data;
+      bool has_point = false;
+      for (auto i : idx) {
+        if (points[i].y[yi].empty() || points[i].y[yi] == "nan") {
+          data += "\n";  // a gap in the line
+          continue;
+        }
+        data += xpos(points[i].x) + " " + points[i].y[yi] + "\n";
+        has_point = true;
+      }
+      if (!has_point) continue;  // nothing to draw (gnuplot would warn "Skipping data file")
+      any = true;
+      s += fmt::format("$d{} << EOD\n{}EOD\n", block, data);
+      const std::string label = g.empty() ? header[yc[yi]] : short_label(g);
+      plots.push_back(fmt::format("$d{} using 1:2 with linespoints lw 2 pt {} ps 0.8 {} {}", block,
+                                  5 + static_cast<int>(series % 4) * 2, CurveStyle(series),
+                                  yi == 0 ? "title " + GnuplotQuote(label) : std::string("notitle")));
+      ++block;
+      ++series;
+    }
+    s += yi + 1 == ys.size() ? fmt::format("set xlabel {}\n", GnuplotQuote(header[xc])) : "unset xlabel\n";
+    s += fmt::format("set ylabel {}\n", GnuplotQuote(WithUnit(header[yc[yi]], kpi_unit(header[yc[yi]]))));
+    if (plots.empty()) {  // this KPI is undefined everywhere: an empty panel that says so
+      s += "set label 1 'not defined at any ok point' at graph 0.5, graph 0.5 center\nunset key\n";
+      s += "plot [0:1] [0:1] NaN notitle\nunset label 1\nset key\n";
+      continue;
+    }
+    s += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\n";
+  }
+  if (!any)
+    throw UsageError(fmt::format("plot: {} has no ok point with a defined {}", summary_csv, fmt::join(ys, ", ")));
+  s += "unset multiplot\nset output\n";
   return s;
 }
 

@@ -15,9 +15,17 @@
 /// it differs from the first trace's.
 ///
 /// Sweep plot: KPI (y, one or more) versus a column of summary.csv (x, usually a grid key), one
-/// series per combination of the other grid keys that take more than one value; failed points and
-/// undefined KPIs are left out. A non-numeric x (e.g. list values) is plotted at positions 0, 1, …
-/// labelled with the values.
+/// panel per KPI (its unit on the axis where the KPI's name gives it: *_time s, *_percent %), one
+/// series per combination of the other grid keys that take more than one value (labelled by the
+/// keys' last components), in a colour and dash cycle that stays distinct for 50 series; failed
+/// points and undefined KPIs are left out, and a series with no point at all is not drawn. A
+/// non-numeric x (e.g. list values) is plotted at positions 0, 1, … labelled with the values. The
+/// x axis is logarithmic when the values are positive, span a factor ≥ 20 and are more evenly spaced
+/// in log than in linear (a log-spaced move-weight grid); PlotOptions::log_x overrides.
+///
+/// Trace plots read the sidecar TRACE.meta.json (io/trace_meta.hpp) when it is there: axis labels
+/// with units ("p [deg/s]"), the scenario's name and description as the title, and the limits as
+/// dotted red lines; input axes always include 0 and the limits. The legend sits above each panel.
 ///
 /// Top view of a mission (issue 11; docs/batch.md, "Top view"): north up, east to the right, equal
 /// scales (the ranges are widened so that a metre spans as many pixels north as east); the path
@@ -53,9 +61,13 @@ PlotFormat PlotFormatOf(const std::string& path);
 
 enum class InputStyle { kStairs, kLines };
 
+/// Sweep plots: a logarithmic x axis when the x values are log-spaced (auto), always, or never.
+enum class LogAxis { kAuto, kOn, kOff };
+
 struct PlotOptions {
   std::string title;
   InputStyle style = InputStyle::kStairs;
+  LogAxis log_x = LogAxis::kAuto;
   int width = 0, height = 0;  ///< pixels; 0: 900 × (250 per panel, at least 500)
 };
 

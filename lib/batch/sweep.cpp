@@ -26,6 +26,7 @@
 #include "io/csv.hpp"
 #include "io/runner.hpp"
 #include "io/summary.hpp"
+#include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
 
 namespace uavmpc::batch {
@@ -340,7 +341,11 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
         io::RunScenario(s, o.command_line + "  # point " + std::to_string(i) + ":" + point_label, parts);
     effective_yaml = std::move(out.effective_yaml);
     io::WriteFileAtomic((dir / "scenario.yaml").string(), effective_yaml);
-    if (trace_file) trace_file->Commit();
+    if (trace_file) {
+      trace_file->Commit();
+      io::WriteFileAtomic((dir / "trace.meta.json").string(),
+                          io::TraceMetaJson(s, out.result.trace.columns()).dump(2) + "\n");
+    }
     if (!out.warnings.empty()) {
       std::string w;
       for (const auto& x : out.warnings) w += "warning: " + x + "\n";

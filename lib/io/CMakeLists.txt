@@ -6,7 +6,7 @@ add_custom_target(uavmpc_version
   BYPRODUCTS ${UAVMPC_VERSION_HEADER}
   COMMENT "uavmpc version header")
 
-add_library(uavmpc_io staged_file.cpp csv.cpp summary.cpp index_text.cpp runner.cpp analyze.cpp design_report.cpp geometry.cpp src/mission_summary.cpp
+add_library(uavmpc_io staged_file.cpp csv.cpp summary.cpp index_text.cpp trace_meta.cpp runner.cpp analyze.cpp design_report.cpp geometry.cpp src/mission_summary.cpp
             src/record_source.cpp)
 add_dependencies(uavmpc_io uavmpc_version)
 uavmpc_unity_batches(uavmpc_io 3)

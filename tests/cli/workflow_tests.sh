@@ -114,7 +114,7 @@ grep "^p.overshoot_percent " "$tmp/out" | grep -q " 0 *0$" && ok || bad "compare
 for f in compare.csv compare.json paper_fig4/trace.csv paper_fig4_constrained/summary.json compare.svg; do [ -s "$tmp/cmp/$f" ] && ok || bad "compare: $f"; done
 contains compare-csv "$tmp/cmp/compare.csv" "kpi,paper_fig4,paper_fig4_constrained"
 contains compare-json "$tmp/cmp/compare.json" '"label": "paper_fig4_constrained"'
-contains compare-svg "$tmp/cmp/compare.svg" "y_p (paper_fig4_constrained)"
+contains compare-svg "$tmp/cmp/compare.svg" "paper_fig4_constrained"; contains compare-svg "$tmp/cmp/compare.svg" "limit"
 # variants of one scenario: own columns, own directories, same-task check, usage errors
 check compare-variant 0 "$uavmpc" compare "$fig4" --variant "P10:controller.prediction_horizon=10" --variant "M1 R0.1:controller.control_horizon=1;controller.move_weight=0.1" --kpi p.rise_time -o "$tmp/cmpv"
 head -n 1 "$tmp/out" | grep -q "^kpi  *paper_fig4  *P10  *M1_R0.1$" && ok || bad "compare --variant: table header"
@@ -144,18 +144,36 @@ if ! command -v gnuplot > /dev/null; then bad "gnuplot is not installed (apt-get
 t=$s/points/0000/trace.csv
 check plot-png 0 "$uavmpc" plot "$t" -o "$tmp/f.png";                 png_ok "$tmp/f.png" && ok || bad "plot-png: not a PNG"
 check plot-svg 0 "$uavmpc" plot "$t" -o "$tmp/f.svg";                 svg_ok "$tmp/f.svg" && ok || bad "plot-svg: not SVG"
-for series in y_p r_p u_delta_a "output p" "input delta_a"; do contains plot-svg "$tmp/f.svg" "$series"; done
+# Units from the trace's sidecar on the axes, readable legend labels, the scenario as the title.
+for series in "p [deg/s]" "delta_a [deg]" ">reference<" ">p<" ">delta_a<" "paper_fig4: Paper Fig. 4"; do contains plot-svg "$tmp/f.svg" "$series"; done
+[ -s "$tmp/err" ] && bad "plot-svg: gnuplot warned: $(cat "$tmp/err")" || ok
+# The input axis includes 0 (Fig. 4's u starts at 0, its first move is 3 deg): the range starts below 0.
+"$uavmpc" plot "$t" -o "$tmp/g.svg" --script - | grep "set yrange" | tail -n 1 | grep -q "set yrange \[-" && ok || bad "plot: the input axis does not include 0"
+# Without the sidecar (a CSV from elsewhere) the plot still works, with bare names.
+cp "$t" "$tmp/bare.csv"; check plot-bare 0 "$uavmpc" plot "$tmp/bare.csv" -o "$tmp/bare.svg"; contains plot-bare "$tmp/bare.svg" ">p<"
 ls "$tmp" | grep -q '\.tmp-' && bad "plot left a temporary file" || ok
 check plot-script 0 "$uavmpc" plot "$t" -o "$tmp/g.svg" --script "$tmp/stairs.gp"
 contains plot-script "$tmp/stairs.gp" "with steps";  [ -e "$tmp/g.svg" ] && bad "--script rendered" || ok
 check plot-lines 0 "$uavmpc" plot "$t" -o "$tmp/g.svg" --style lines --script -;  lacks plot-lines "$tmp/out" "with steps"
 check plot-overlay 0 "$uavmpc" plot "$s/points/0000/trace.csv" "$s/points/0005/trace.csv" --label "P 10" --label "P 20" -o "$tmp/o.svg"
 svg_ok "$tmp/o.svg" && ok || bad "plot-overlay: not SVG"
-contains plot-overlay "$tmp/o.svg" "y_p (P 10)"; contains plot-overlay "$tmp/o.svg" "u_delta_a (P 20)"
+contains plot-overlay "$tmp/o.svg" ">P 10<"; contains plot-overlay "$tmp/o.svg" ">P 20<"; contains plot-overlay "$tmp/o.svg" "P 10 vs P 20"
 check plot-compare-dir 0 "$uavmpc" plot "$tmp/cmp" -o "$tmp/c.png";  png_ok "$tmp/c.png" && ok || bad "plot-compare-dir"
 check plot-sweep 0 "$uavmpc" plot "$s" --x controller.move_weight --y p.settling_time -o "$tmp/k.svg"
 svg_ok "$tmp/k.svg" && ok || bad "plot-sweep: not SVG"
-contains plot-sweep "$tmp/k.svg" "controller.prediction_horizon=10"; contains plot-sweep "$tmp/k.svg" "controller.prediction_horizon=20"
+contains plot-sweep "$tmp/k.svg" "prediction_horizon=10"; contains plot-sweep "$tmp/k.svg" "prediction_horizon=20"
+contains plot-sweep "$tmp/k.svg" "p.settling_time [s]"; [ -s "$tmp/err" ] && bad "plot-sweep: gnuplot warned: $(cat "$tmp/err")" || ok
+# Log-spaced x: a log axis by default, not with --log-x off, never for the linear grid above.
+"$uavmpc" plot "$s" --y p.settling_time -o "$tmp/k.svg" --script - | grep -q "set logscale x" && bad "plot: log axis on a linear grid" || ok
+check sweep-log 0 "$uavmpc" sweep "$fig4" --grid controller.prediction_horizon=10,20,30,40 --grid controller.control_horizon=1:1:8 --grid controller.move_weight=0.01,0.1,1,10 -o "$tmp/slog" -q
+"$uavmpc" plot "$tmp/slog" --x controller.move_weight --y p.settling_time -o "$tmp/k.svg" --script "$tmp/log.gp"
+grep -q "set logscale x" "$tmp/log.gp" && ok || bad "plot: no log axis for a log-spaced grid"
+"$uavmpc" plot "$tmp/slog" --x controller.move_weight --y p.settling_time -o "$tmp/k.svg" --log-x off --script - | grep -q "set logscale x" && bad "plot --log-x off: log axis" || ok
+# 32 series: 32 distinct colour and dash pairs, every one in the legend; two KPIs: two panels.
+[ "$(grep -o "lc rgb '#[0-9a-f]*' dt [0-9]" "$tmp/log.gp" | sort -u | wc -l)" -eq 32 ] && ok || bad "plot: the 32 series do not have 32 distinct styles"
+check plot-sweep-many 0 "$uavmpc" plot "$tmp/slog" --x controller.move_weight --y p.settling_time --y p.overshoot_percent -o "$tmp/many.svg"
+[ -s "$tmp/err" ] && bad "plot-sweep-many: gnuplot warned: $(cat "$tmp/err")" || ok
+contains plot-sweep-many "$tmp/many.svg" "prediction_horizon=40, control_horizon=8"; contains plot-sweep-many "$tmp/many.svg" "p.overshoot_percent [%]"
 check plot-sweep-png 0 "$uavmpc" plot "$s" --y p.settling_time --y p.rise_time -o "$tmp/k.png";  png_ok "$tmp/k.png" && ok || bad "plot-sweep-png"
 check plot-sweep-lists 0 "$uavmpc" plot "$tmp/s6" --y p.iae -o "$tmp/l.svg";  contains plot-sweep-lists "$tmp/l.svg" "[1,2]"
 check plot-bad-kpi 64 "$uavmpc" plot "$s" --y p.settle -o "$tmp/k.svg";  contains plot-bad-kpi "$tmp/err" "--y p.settle: no such column"

@@ -1,0 +1,151 @@
+#include "io/trace_meta.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "scenario/controller_spec.hpp"
+
+namespace uavmpc::io {
+namespace {
+
+bool StartsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+const scenario::SignalInfo* Find(const std::vector<scenario::SignalInfo>& v, const std::string& name) {
+  for (const auto& x : v)
+    if (x.name == name) return &x;
+  return nullptr;
+}
+
+/// The prefixed column families: prefix, which signal list, and the label's suffix.
+struct Family {
+  const char* prefix;
+  enum { kOutput, kInput, kState, kDisturbance } list;
+  const char* label;
+};
+constexpr Family kFamilies[] = {
+    {"r_", Family::kOutput, " reference"},
+    {"y_", Family::kOutput, ""},
+    {"ym_", Family::kOutput, " measured"},
+    {"yhat_", Family::kOutput, " predicted"},
+    {"ua_", Family::kInput, " applied"},
+    {"u_", Family::kInput, ""},
+    {"du_", Family::kInput, " move"},
+    {"xhat_", Family::kState, " estimate"},
+    {"x_", Family::kState, ""},
+    {"d_", Family::kDisturbance, ""},
+};
+
+/// The family of a column and its signal name, or nullptr.
+const Family* FamilyOf(const std::string& column, std::string& name) {
+  for (const Family& f : kFamilies)
+    if (StartsWith(column, f.prefix)) {
+      name = column.substr(std::string(f.prefix).size());
+      return &f;
+    }
+  return nullptr;
+}
+
+std::string BankUnit(const scenario::Scenario& s) {
+  const auto* b = Find(s.plant.outputs, s.flight_mission.bank);
+  return b ? b->unit : "rad";
+}
+
+}  // namespace
+
+std::string TraceMetaPath(const std::string& trace_path) {
+  std::filesystem::path p(trace_path);
+  std::string ext = p.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".csv") p.replace_extension();
+  return p.string() + ".meta.json";
+}
+
+std::string ColumnUnit(const scenario::Scenario& s, const std::string& column) {
+  if (column == "t") return "s";
+  if (column == "qp_status" || column == "qp_iterations" || column == "qp_active") return "";
+  if (column == "north" || column == "east" || column == "along_track" || column == "cross_track" ||
+      StartsWith(column, "separation_"))
+    return "m";
+  if (column == "heading" || column == "course" || column == "heading_error") return "rad";
+  if (column == "bank_command") return BankUnit(s);
+  std::string name;
+  if (const Family* f = FamilyOf(column, name)) {
+    const scenario::SignalInfo* info = nullptr;
+    switch (f->list) {
+      case Family::kOutput:
+        info = Find(s.plant.outputs, name);
+        break;
+      case Family::kInput:
+        info = Find(s.plant.inputs, name);
+        break;
+      case Family::kState:
+        info = Find(s.plant.states, name);
+        break;
+      case Family::kDisturbance:
+        for (const auto& d : s.disturbances)
+          if (d.name == name) return d.unit;
+        if (name == "gust_u" || name == "gust_v" || name == "gust_w") return "m/s";
+        if (name == "gust_p" || name == "gust_q" || name == "gust_r") return "rad/s";
+        break;
+    }
+    if (info) return info->unit;
+  }
+  throw InvalidArgument("TraceMeta: no unit known for the trace column '" + column + "'");
+}
+
+nlohmann::json TraceMetaJson(const scenario::Scenario& s, const std::vector<std::string>& columns) {
+  using nlohmann::json;
+  json units = json::object(), signals = json::object();
+  for (const auto& c : columns) {
+    units[c] = ColumnUnit(s, c);
+    std::string name;
+    const Family* f = FamilyOf(c, name);
+    signals[c] = f ? name + f->label : c;
+  }
+  json limits = json::object();
+  auto add = [&](const std::string& name, double lo, double hi) {
+    json l = json::object();
+    if (std::isfinite(lo)) l["min"] = lo;
+    if (std::isfinite(hi)) l["max"] = hi;
+    if (!l.empty()) limits[name] = l;
+  };
+  for (const auto& i : s.plant.inputs) {
+    scenario::InputRange r = scenario::CommandLimits(s.controller, i.name);
+    if (const auto a = s.mission.actuators.find(i.name); a != s.mission.actuators.end()) {
+      r.min = std::max(r.min, a->second.min);
+      r.max = std::min(r.max, a->second.max);
+    }
+    add(i.name, r.min, r.max);
+  }
+  const auto& enforced = scenario::ControllerLimits(s.controller);
+  for (const auto& o : s.plant.outputs)
+    if (const auto it = enforced.find(o.name); it != enforced.end())
+      add(o.name, it->second.min.front(), it->second.max.front());
+  return {{"format", "uavmpc trace metadata"},
+          {"version", 1},
+          {"scenario", {{"name", s.name}, {"description", s.description}, {"file", s.source}}},
+          {"sample_time", s.simulation.sample_time},
+          {"units", units},
+          {"signals", signals},
+          {"limits", limits}};
+}
+
+nlohmann::json ReadTraceMeta(const std::string& trace_path) {
+  const std::string path = TraceMetaPath(trace_path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return nlohmann::json::object();
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    nlohmann::json j = nlohmann::json::parse(ss.str());
+    if (!j.is_object()) throw IoError(path + ": not a trace metadata object");
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    throw IoError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace uavmpc::io
