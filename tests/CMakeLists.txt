@@ -19,7 +19,7 @@ endif()
 # Unity batches of 8 test files (Catch2, Eigen and the library headers parsed once per batch). On
 # their own: the Catch2 main, the allocation counter (it replaces the global operator new) and the
 # files whose file-scope helpers or using-directives would clash with a neighbour's in one batch.
-set(UAVMPC_TESTS_OUTSIDE_UNITY unit/main.cpp support/allocation_counter.cpp unit/api/test_stepper.cpp unit/estimation/test_kalman_bucy.cpp unit/analysis/test_step_metrics.cpp unit/analysis/test_maneuvers.cpp
+set(UAVMPC_TESTS_OUTSIDE_UNITY unit/main.cpp support/allocation_counter.cpp unit/api/test_stepper.cpp unit/estimation/test_kalman_bucy.cpp unit/analysis/test_step_metrics.cpp unit/analysis/test_maneuvers.cpp unit/analysis/test_loop_response.cpp
     unit/batch/test_grid.cpp unit/batch/test_tune.cpp unit/control/test_dmc.cpp unit/control/test_laguerre.cpp unit/control/test_lq.cpp unit/guidance/test_path.cpp
     unit/io/test_geometry.cpp unit/sim/test_plant.cpp unit/sim/test_simulator.cpp)
 list(TRANSFORM UAVMPC_TESTS_OUTSIDE_UNITY PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

@@ -17,9 +17,11 @@
 #include "batch/table.hpp"
 #include "core/error.hpp"
 #include "exit_codes.hpp"
+#include "io/analyze.hpp"
 #include "io/csv.hpp"
 #include "io/geometry.hpp"
 #include "io/staged_file.hpp"
+#include "scenario/loader.hpp"
 
 namespace uavmpc::app {
 namespace fs = std::filesystem;
@@ -29,7 +31,8 @@ struct PlotCliOptions {
   std::vector<std::string> inputs, labels, ys;
   std::string output, style = "stairs", x, title, size, script, geometry, log_x = "auto";
   double time_marks = 0.0;
-  bool quiet = false, top_view = false, style_given = false;
+  bool quiet = false, top_view = false, style_given = false, bode = false;
+  std::vector<std::string> overrides;
 };
 
 /// The traces of a compare directory (its controllers in the order of compare.csv).
@@ -65,7 +68,15 @@ int Plot(const PlotCliOptions& o) {
   const bool dir = o.inputs.size() == 1 && fs::is_directory(o.inputs[0]);
   if (!o.top_view && (!o.geometry.empty() || o.time_marks != 0.0))
     throw batch::UsageError("plot: --geometry and --time-marks apply to --top-view");
-  if (o.top_view) {
+  if (!o.bode && !o.overrides.empty()) throw batch::UsageError("plot: --set applies to --bode SCENARIO.yaml");
+  if (o.bode) {
+    if (o.top_view || !o.x.empty() || !o.ys.empty() || o.style_given || !o.labels.empty())
+      throw batch::UsageError("plot --bode: --top-view, --x, --y, --style and --label do not apply");
+    if (o.inputs.size() != 1) throw batch::UsageError("plot --bode: one scenario YAML file");
+    auto figures =
+        std::make_shared<io::LoopFigures>(io::ComputeLoopFigures(scenario::LoadScenarioFile(o.inputs[0], o.overrides)));
+    script = [figures, &po](const std::string& out) { return batch::BodePlotScript(*figures, out, po); };
+  } else if (o.top_view) {
     if (!o.x.empty() || !o.ys.empty() || o.style_given)
       throw batch::UsageError("plot --top-view: --x, --y and --style do not apply to the top view");
     if (o.time_marks < 0.0) throw batch::UsageError("--time-marks: the interval must be positive (0: automatic)");
@@ -150,6 +161,10 @@ void RegisterPlot(CLI::App& app, Context& ctx) {
   cmd->add_flag("--top-view", opt->top_view,
                 "Top view of a mission (north up, equal scales): path, obstacles, intruders and the flown track(s); "
                 "the geometry from TRACE.geometry.json beside the first trace");
+  cmd->add_flag("--bode", opt->bode,
+                "Frequency-domain figure of a scenario's sampled loop: Bode magnitude and phase with the margins, "
+                "Nichols, |S| and |T| (the input is a scenario YAML)");
+  cmd->add_option("--set", opt->overrides, "--bode: override a scenario key, key.path=value; repeatable")->take_all();
   cmd->add_option("--geometry", opt->geometry,
                   "Top view: the mission geometry sidecar (default: beside the first trace)");
   cmd->add_option("--time-marks", opt->time_marks,

@@ -235,6 +235,74 @@ SisoDiscrete BreakLoopAtInput(const SampledPlant& plant, const control::LinearCo
   return L;
 }
 
+SisoDiscrete BreakLoopAtOutput(const SampledPlant& plant, const control::LinearControllerModel& c, Index output) {
+  CheckLoop(plant, c);
+  UAVMPC_DEMAND(!c.feeds_back_state, "a loop at a plant output needs an output-feedback controller");
+  const Index p = plant.C.rows();
+  UAVMPC_DEMAND(output >= 0 && output < p, "output index out of range");
+  const Index ns = plant.Phi.rows(), nc = c.A.rows();
+  Matrix P = Matrix::Identity(p, p);
+  P(output, output) = 0.0;
+  const Matrix PC = P * plant.C;
+  SisoDiscrete L;
+  L.sample_period = plant.sample_period;
+  L.A.resize(ns + nc, ns + nc);
+  L.A.topLeftCorner(ns, ns) = plant.Phi + plant.Gamma * c.Dy * PC;
+  L.A.topRightCorner(ns, nc) = plant.Gamma * c.C;
+  L.A.bottomLeftCorner(nc, ns) = c.By * PC;
+  L.A.bottomRightCorner(nc, nc) = c.A;
+  L.B.resize(ns + nc, 1);
+  L.B.topRows(ns) = plant.Gamma * c.Dy.col(output);
+  L.B.bottomRows(nc) = c.By.col(output);
+  L.C = Matrix::Zero(1, ns + nc);
+  L.C.leftCols(ns) = -plant.C.row(output);
+  L.D = 0.0;
+  return L;
+}
+
+LoopResponse ComputeLoopResponse(const SisoDiscrete& loop, const std::vector<double>& omega) {
+  const FrequencyResponse fr(loop);
+  const double nyquist = kPi / loop.sample_period;
+  LoopResponse r;
+  double previous = kNaN;
+  for (std::size_t k = 0; k < omega.size(); ++k) {
+    const double w = omega[k];
+    UAVMPC_DEMAND(w > 0.0 && w <= nyquist * (1.0 + 1e-12), "loop response frequencies must lie in (0, pi/dt]");
+    UAVMPC_DEMAND(k == 0 || w > omega[k - 1], "loop response frequencies must increase");
+    const Complex L = fr.At(w);
+    if (!std::isfinite(L.real()) || !std::isfinite(L.imag())) continue;
+    double phase = std::arg(L) * 180.0 / kPi;
+    if (std::isnan(previous)) {
+      if (phase <= -180.0) phase += 360.0;  // (−180°, 180°] at the first frequency
+    } else {
+      phase += 360.0 * std::round((previous - phase) / 360.0);  // continuous along ω
+    }
+    previous = phase;
+    r.omega.push_back(w);
+    r.magnitude_db.push_back(ToDecibel(std::abs(L)));
+    r.phase_deg.push_back(phase);
+    r.sensitivity_db.push_back(ToDecibel(1.0 / std::abs(1.0 + L)));
+    r.complementary_db.push_back(ToDecibel(std::abs(L / (1.0 + L))));
+  }
+  return r;
+}
+
+std::vector<double> LoopFrequencyGrid(double sample_period, int points_per_decade, double lowest_fraction,
+                                      const std::vector<double>& extra) {
+  UAVMPC_DEMAND(sample_period > 0 && points_per_decade > 0 && lowest_fraction > 0 && lowest_fraction < 1,
+                "invalid frequency grid");
+  const double nyquist = kPi / sample_period, lo = lowest_fraction * nyquist;
+  const int n = static_cast<int>(std::ceil(-std::log10(lowest_fraction) * points_per_decade));
+  std::vector<double> w;
+  for (int i = 0; i <= n; ++i) w.push_back(lo * std::pow(nyquist / lo, static_cast<double>(i) / n));
+  w.back() = nyquist;
+  for (double x : extra)
+    if (std::isfinite(x) && x >= lo && x <= nyquist) w.push_back(x);
+  std::sort(w.begin(), w.end());
+  w.erase(std::unique(w.begin(), w.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * b; }), w.end());
+  return w;
+}
+
 FrequencyResponse::FrequencyResponse(const SisoDiscrete& s) : d_(s.D), dt_(s.sample_period) {
   const Index n = s.A.rows();
   UAVMPC_DEMAND(s.A.cols() == n && s.B.rows() == n && s.B.cols() == 1 && s.C.rows() == 1 && s.C.cols() == n,

@@ -80,6 +80,14 @@ struct SisoDiscrete {
 /// with P = I − e_i e_iᵀ (every other input closed). Closing v = −(−w) gives ClosedLoopMatrix.
 SisoDiscrete BreakLoopAtInput(const SampledPlant& plant, const control::LinearControllerModel& controller, Index input);
 
+/// The loop transfer L_o,j(z) at plant output j, for an output-feedback controller (not
+/// feeds_back_state): the controller reads v in place of y_j (every other output closed), w = y_j:
+///   A_L = [Φ + Γ D_y P C, Γ C_c; B_y P C, A_c],  B_L = [Γ D_y e_j; B_y e_j],  C_L = −[e_jᵀ C, 0],
+/// with P = I − e_j e_jᵀ (p×p). Closing v = w gives ClosedLoopMatrix; for a SISO loop L_o = L_i.
+/// Throws InvalidArgument for a state-feedback controller (it reads no output).
+SisoDiscrete BreakLoopAtOutput(const SampledPlant& plant, const control::LinearControllerModel& controller,
+                               Index output);
+
 /// Frequency response of a SISO discrete system, O(n²) per frequency after one O(n³) reduction
 /// of A to Hessenberg form (Laub 1981, "Efficient multivariable frequency response computations").
 class FrequencyResponse {
@@ -150,6 +158,24 @@ LoopMargins ComputeMargins(const SisoDiscrete& loop, const Matrix& closed_loop =
 
 /// 20 log10(x).
 double ToDecibel(double absolute);
+
+/// The curves of one broken loop for Bode, Nichols and sensitivity figures (issue 14, item 3):
+/// on the frequencies ω (rad/s, increasing, in (0, π/Δt]), L = L(e^{jωΔt}), S = 1/(1+L),
+/// T = L/(1+L):
+///   magnitude_db = 20 log10 |L|, phase_deg = ∠L unwrapped along ω (continuous, starting from the
+///   principal value in (−180°, 180°] at the lowest frequency; MATLAB's bode unwraps the same
+///   way), sensitivity_db = 20 log10 |S|, complementary_db = 20 log10 |T|.
+/// Frequencies where L is not finite (a pole of L on the unit circle) are left out.
+struct LoopResponse {
+  std::vector<double> omega, magnitude_db, phase_deg, sensitivity_db, complementary_db;
+};
+/// The curves on `omega` (sorted increasing, each in (0, π/Δt]).
+LoopResponse ComputeLoopResponse(const SisoDiscrete& loop, const std::vector<double>& omega);
+/// A plotting grid: `points_per_decade` log-spaced from lowest_fraction·π/Δt to π/Δt, merged with
+/// the `extra` frequencies inside that range (e.g. the margins' crossings and peaks, so that a
+/// marker sits on its curve).
+std::vector<double> LoopFrequencyGrid(double sample_period, int points_per_decade, double lowest_fraction,
+                                      const std::vector<double>& extra = {});
 
 /// A discrete pole mapped to the s-plane by s = ln(z)/Δt (principal logarithm: a negative real
 /// z gives Im s = π/Δt), with MATLAB damp's definitions: ω_n = |s|, ζ = −Re(s)/|s|,

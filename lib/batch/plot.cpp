@@ -456,6 +456,122 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
   return s;
 }
 
+std::string BodePlotScript(const io::LoopFigures& f, const std::string& output, const PlotOptions& o) {
+  if (!f.available) throw UsageError("plot --bode: " + f.scenario + ": " + f.reason);
+  if (f.loops.empty()) throw UsageError("plot --bode: " + f.scenario + ": the controller closes no loop");
+  const double nyquist = kPi / f.sample_time;
+  std::string s = "# uavmpc plot --bode: the sampled, unconstrained loop of " + f.scenario + "\n";
+  s += Terminal(PlotFormatOf(output), o.width > 0 ? o.width : 1200, o.height > 0 ? o.height : 900);
+  s += "set output " + GnuplotQuote(output) + "\n";
+  double lo_w = kInf;
+  for (std::size_t k = 0; k < f.loops.size(); ++k) {
+    const auto& r = f.loops[k].response;
+    s += fmt::format("$L{} << EOD\n", k);
+    for (std::size_t i = 0; i < r.omega.size(); ++i)
+      s += fmt::format("{:.12g} {:.12g} {:.12g} {:.12g} {:.12g}\n", r.omega[i], r.magnitude_db[i], r.phase_deg[i],
+                       r.sensitivity_db[i], r.complementary_db[i]);
+    s += "EOD\n";
+    if (!r.omega.empty()) lo_w = std::min(lo_w, r.omega.front());
+  }
+  const std::string title =
+      !o.title.empty() ? o.title : f.scenario + ": loop transfer L of the unconstrained law, margins at the crossings";
+  s += "set grid\nset key above left vertical samplen 3 font ',9'\nset lmargin 11\nset rmargin 4\n";
+  s += fmt::format("set multiplot layout 2,2 title {} font ',12'\n", GnuplotQuote(title));
+  const std::string xaxis =
+      fmt::format("set xrange [{:.10g}:{:.10g}]\nset logscale x\nset xlabel 'frequency [rad/s]'\n", lo_w, nyquist);
+  // The legend (on the first panel) carries each loop's margins; the panels mark where they are.
+  auto legend = [&](std::size_t k) {
+    const auto& m = f.loops[k].margins;
+    auto db = [](double v) {
+      return std::isinf(v) ? std::string("inf") : fmt::format("{:.3g} dB", analysis::ToDecibel(v));
+    };
+    return fmt::format("{}: GM {}, PM {}, Ms {}", f.loops[k].name, db(m.gain_margin),
+                       std::isinf(m.phase_margin) ? std::string("inf") : fmt::format("{:.3g} deg", m.phase_margin),
+                       db(m.sensitivity_peak));
+  };
+  auto curve = [&](std::size_t k, int column, const std::string& extra, bool titled) {
+    return fmt::format("$L{} using 1:{} with lines lw 2 {}{} {}", k, column, CurveStyle(k), extra,
+                       titled ? "title " + GnuplotQuote(legend(k)) : std::string("notitle"));
+  };
+  auto value_at = [](const analysis::LoopResponse& r, double w, const std::vector<double>& v) {
+    // the grid holds every margin frequency: the nearest point is the one
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < r.omega.size(); ++i)
+      if (std::abs(r.omega[i] - w) < std::abs(r.omega[best] - w)) best = i;
+    return v.empty() ? kNaN : v[best];
+  };
+  // (1) magnitude with the gain margins.
+  s += xaxis + "set ylabel '|L| [dB]'\nunset arrow\nunset label\n";
+  for (std::size_t k = 0; k < f.loops.size(); ++k) {
+    const auto& m = f.loops[k].margins;
+    if (!std::isfinite(m.gain_margin) || !std::isfinite(m.gain_margin_frequency)) continue;
+    const double at = value_at(f.loops[k].response, m.gain_margin_frequency, f.loops[k].response.magnitude_db);
+    s += fmt::format("set arrow from {0:.10g},{1:.10g} to {0:.10g},0 nohead lw 2 lc rgb '{2}'\n",
+                     m.gain_margin_frequency, at, kCycleColours[k % 10]);
+  }
+  std::vector<std::string> parts;
+  for (std::size_t k = 0; k < f.loops.size(); ++k) parts.push_back(curve(k, 2, "", true));
+  parts.push_back("0 with lines lw 1 lc rgb 'black' dt 2 notitle");
+  s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
+  // (2) phase with the phase margins.
+  s += "unset arrow\nunset label\nset ylabel 'phase of L [deg]'\nset ytics 90\n";
+  double ph_lo = kInf, ph_hi = -kInf;
+  for (const auto& l : f.loops)
+    for (double p : l.response.phase_deg) ph_lo = std::min(ph_lo, p), ph_hi = std::max(ph_hi, p);
+  parts.clear();
+  for (std::size_t k = 0; k < f.loops.size(); ++k) {
+    const auto& m = f.loops[k].margins;
+    parts.push_back(curve(k, 3, "", false));
+    if (!std::isfinite(m.phase_margin) || !std::isfinite(m.phase_margin_frequency)) continue;
+    const double at = value_at(f.loops[k].response, m.phase_margin_frequency, f.loops[k].response.phase_deg);
+    const double line = -180.0 + 360.0 * std::round((at + 180.0) / 360.0);
+    s += fmt::format("set arrow from {0:.10g},{1:.10g} to {0:.10g},{2:.10g} nohead lw 2 lc rgb '{3}'\n",
+                     m.phase_margin_frequency, line, at, kCycleColours[k % 10]);
+  }
+  double line_lo = kInf, line_hi = -kInf;  // the -180 deg lines drawn, kept inside the axis
+  for (double c = -180.0 + 360.0 * std::floor((ph_lo + 180.0) / 360.0); c <= ph_hi + 360.0; c += 360.0)
+    if (c >= ph_lo - 90 && c <= ph_hi + 90) {
+      parts.push_back(fmt::format("{} with lines lw 1 lc rgb 'black' dt 2 notitle", c));
+      line_lo = std::min(line_lo, c), line_hi = std::max(line_hi, c);
+    }
+  s += fmt::format("set yrange [{:.10g}:{:.10g}]\n", std::min(ph_lo, line_lo) - 15.0, std::max(ph_hi, line_hi) + 15.0);
+  s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
+  // (3) Nichols.
+  s += fmt::format(
+      "unset arrow\nunset label\nunset logscale x\nset xrange [{}:{}]\nset xtics 90\nset xlabel 'phase of L [deg]'\n"
+      "set ylabel '|L| [dB]'\nset ytics autofreq\nset autoscale y\n",
+      90.0 * std::floor((std::min(ph_lo, -180.0) - 30.0) / 90.0), 90.0 * std::ceil((ph_hi + 30.0) / 90.0));
+  parts.clear();
+  for (std::size_t k = 0; k < f.loops.size(); ++k)
+    parts.push_back(fmt::format("$L{} using 3:2 with lines lw 2 {} notitle", k, CurveStyle(k)));
+  s += "$critical << EOD\n";
+  for (double c = -180.0 + 360.0 * std::floor((ph_lo + 180.0) / 360.0); c <= ph_hi + 360.0; c += 360.0)
+    if (c >= ph_lo - 90 && c <= ph_hi + 90) s += fmt::format("{} 0\n", c);
+  s += "EOD\n";
+  parts.push_back("$critical using 1:2 with points pt 1 ps 2 lw 2 lc rgb 'black' title 'critical point'");
+  s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
+  // (4) |S| and |T| with their peaks.
+  s += "unset label\nset xtics autofreq\n" + xaxis + "set ylabel '|S| (solid), |T| (dashed) [dB]'\n";
+  parts.clear();
+  s += "$peaks << EOD\n";
+  for (std::size_t k = 0; k < f.loops.size(); ++k) {
+    const auto& m = f.loops[k].margins;
+    for (const auto& [w, peak] : {std::pair{m.sensitivity_peak_frequency, m.sensitivity_peak},
+                                  std::pair{m.complementary_peak_frequency, m.complementary_peak}})
+      if (std::isfinite(w) && std::isfinite(peak) && w >= lo_w)
+        s += fmt::format("{:.10g} {:.10g}\n", w, analysis::ToDecibel(peak));
+  }
+  s += "EOD\n";
+  for (std::size_t k = 0; k < f.loops.size(); ++k) {
+    parts.push_back(curve(k, 4, "", false));
+    parts.push_back(fmt::format("$L{} using 1:5 with lines lw 1.5 lc rgb '{}' dt 2 notitle", k, kCycleColours[k % 10]));
+  }
+  parts.push_back("$peaks using 1:2 with points pt 7 ps 1 lc rgb 'black' title 'peaks'");
+  s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
+  s += "unset multiplot\nset output\n";
+  return s;
+}
+
 namespace {
 
 // --- top view ---------------------------------------------------------------------------------

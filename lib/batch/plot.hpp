@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "io/analyze.hpp"
 #include "io/geometry.hpp"
 
 namespace uavmpc::batch {
@@ -95,6 +96,19 @@ struct TopViewOptions {
 /// geometry. Throws UsageError for a trace without those columns, IoError for an unreadable trace.
 std::string TopViewScript(const std::vector<TraceInput>& traces, const io::MissionGeometry& geometry,
                           const std::string& output, const TopViewOptions& o);
+
+/// The frequency-domain figure of a scenario's sampled, unconstrained loop (`uavmpc plot --bode`;
+/// io::ComputeLoopFigures): four panels, one colour per broken loop (at each plant input and, for an
+/// output-feedback controller, each plant output it reads):
+///   Bode magnitude 20 log10|L| [dB] with the 0 dB line and each gain margin drawn as a segment
+///   from the curve to 0 dB at the phase crossing, labelled "GM 10.7 dB";
+///   Bode phase ∠L [deg] (unwrapped) with the −180° lines and each phase margin as a segment from
+///   −180° to the curve at the gain crossing, "PM 69.9°";
+///   Nichols (phase, magnitude) with the critical points (−180° + k·360°, 0 dB);
+///   |S| (solid) and |T| (dashed) [dB] with their peaks M_s, M_t marked.
+/// Frequencies in rad/s on log axes up to the Nyquist frequency π/Δt. Throws UsageError when the
+/// controller has no linear model (the reason given).
+std::string BodePlotScript(const io::LoopFigures& figures, const std::string& output, const PlotOptions& o);
 
 /// Runs gnuplot on script_for(tmp), where tmp is the temporary output it must write; renames tmp
 /// to output. Returns gnuplot's warnings (stderr lines). Throws ToolMissing, PlotFailed, IoError.

@@ -269,6 +269,51 @@ json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command
   return report;
 }
 
+LoopFigures ComputeLoopFigures(const scenario::Scenario& s, int points_per_decade, double lowest_fraction) {
+  LoopFigures f;
+  f.scenario = s.name;
+  f.description = s.description;
+  f.sample_time = s.simulation.sample_time;
+  auto setup = scenario::BuildRun(s);
+  auto lin = setup.controller->Linearize();
+  if (lin && lin->feeds_back_state && setup.settings.estimator)  // as in AnalyzeScenarioJson
+    lin = analysis::ComposeWithEstimator(*lin, *setup.settings.estimator, static_cast<Index>(s.plant.outputs.size()));
+  if (!lin) {
+    f.reason = "controller type '" + std::string(scenario::ControllerType(s.controller)) +
+               "' provides no equivalent linear model";
+    return f;
+  }
+  f.available = true;
+  const auto path = analysis::ControlPathOf(setup.plant);
+  const auto sampled = analysis::SamplePlant(path.plant, path.input_delays, f.sample_time);
+  const Matrix Acl = analysis::ClosedLoopMatrix(sampled, *lin);
+  auto add = [&](const char* at, const std::string& signal, analysis::SisoDiscrete L) {
+    LoopFigure x;
+    x.at = at;
+    x.signal = signal;
+    x.name = std::string(at) + " " + signal;
+    x.margins = analysis::ComputeMargins(L, Acl);
+    const auto& m = x.margins;
+    std::vector<double> extra{m.gain_margin_frequency, m.phase_margin_frequency, m.sensitivity_peak_frequency,
+                              m.complementary_peak_frequency};
+    for (const auto& c : m.gain_crossings) extra.push_back(c.frequency);
+    for (const auto& c : m.phase_crossings) extra.push_back(c.frequency);
+    x.response = analysis::ComputeLoopResponse(
+        L, analysis::LoopFrequencyGrid(f.sample_time, points_per_decade, lowest_fraction, extra));
+    x.loop = std::move(L);
+    f.loops.push_back(std::move(x));
+  };
+  for (Index i = 0; i < setup.plant.num_control_inputs; ++i)
+    add("input", s.plant.inputs[static_cast<std::size_t>(i)].name, analysis::BreakLoopAtInput(sampled, *lin, i));
+  // For a SISO plant the loop at the output is the loop at the input (L_o = L_i): drawn once.
+  const bool siso = setup.plant.num_control_inputs == 1 && s.plant.outputs.size() == 1;
+  if (!lin->feeds_back_state && !siso)
+    for (Index j = 0; j < static_cast<Index>(s.plant.outputs.size()); ++j)
+      if (!lin->Dy.col(j).isZero(0.0) || !lin->By.col(j).isZero(0.0))  // an output the controller reads
+        add("output", s.plant.outputs[static_cast<std::size_t>(j)].name, analysis::BreakLoopAtOutput(sampled, *lin, j));
+  return f;
+}
+
 std::string AnalyzeScenario(const scenario::Scenario& s, const std::string& command_line, bool loop_matrices,
                             std::vector<std::string>* warnings) {
   return AnalyzeScenarioJson(s, command_line, loop_matrices, warnings).dump();

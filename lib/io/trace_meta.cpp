@@ -65,7 +65,8 @@ std::string TraceMetaPath(const std::string& trace_path) {
 
 std::string ColumnUnit(const scenario::Scenario& s, const std::string& column) {
   if (column == "t") return "s";
-  if (column == "qp_status" || column == "qp_iterations" || column == "qp_active") return "";
+  if (column == "qp_status" || column == "qp_iterations" || column == "qp_active" || StartsWith(column, "fault_"))
+    return "";  // codes and counts
   if (column == "north" || column == "east" || column == "along_track" || column == "cross_track" ||
       StartsWith(column, "separation_"))
     return "m";

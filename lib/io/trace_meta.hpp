@@ -15,8 +15,8 @@
 /// Units come from the scenario's `unit:` of each signal, for every column family of
 /// sim/trace_layout.hpp: t [s]; r_, y_, ym_, yhat_ (the output's unit); u_, du_, ua_ (the input's);
 /// d_ (the disturbance's; gusts m/s or rad/s); x_, xhat_ (the state's); qp_status, qp_iterations,
-/// qp_active (""); and the flight-path mission's columns (north, east, along_track, cross_track,
-/// separation_* [m]; heading, course, heading_error [rad]; bank_command in the bank output's unit).
+/// qp_active, fault_* ("": codes and counts); and the flight-path mission's columns (north, east, along_track,
+/// cross_track, separation_* [m]; heading, course, heading_error [rad]; bank_command in the bank output's unit).
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>

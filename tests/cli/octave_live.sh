@@ -12,3 +12,4 @@ fi
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 bash "$src/data/octave/regenerate.sh" "$build" "$tmp/oracle.json"
 UAVMPC_ORACLE="$tmp/oracle.json" "$unit" "analysis: margins and closed-loop modes agree with the Octave oracle"
+UAVMPC_BODE_ORACLE="$tmp/bode_oracle.json" "$unit" "analysis: the Bode curves agree with the Octave oracle"

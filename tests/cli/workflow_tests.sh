@@ -176,6 +176,18 @@ check plot-sweep-many 0 "$uavmpc" plot "$tmp/slog" --x controller.move_weight --
 contains plot-sweep-many "$tmp/many.svg" "prediction_horizon=40, control_horizon=8"; contains plot-sweep-many "$tmp/many.svg" "p.overshoot_percent [%]"
 check plot-sweep-png 0 "$uavmpc" plot "$s" --y p.settling_time --y p.rise_time -o "$tmp/k.png";  png_ok "$tmp/k.png" && ok || bad "plot-sweep-png"
 check plot-sweep-lists 0 "$uavmpc" plot "$tmp/s6" --y p.iae -o "$tmp/l.svg";  contains plot-sweep-lists "$tmp/l.svg" "[1,2]"
+# Frequency-domain figure of the sampled loop: margins in the legend, marked on the curves.
+check plot-bode 0 "$uavmpc" plot --bode "$fig4" -o "$tmp/bode.svg"; svg_ok "$tmp/bode.svg" && ok || bad "plot --bode: not SVG"
+[ -s "$tmp/err" ] && bad "plot --bode: gnuplot warned: $(cat "$tmp/err")" || ok
+for t in "input delta_a: GM 10.7 dB, PM 69.7 deg, Ms 3.01 dB" "critical point" "|S| (solid), |T| (dashed) [dB]" "phase of L [deg]"; do contains plot-bode "$tmp/bode.svg" "$t"; done
+check plot-bode-mimo 0 "$uavmpc" plot --bode "$src/configs/trainer60_spiral_mpc_kalman.yaml" -o "$tmp/bode2.png" --set controller.move_weight=2
+png_ok "$tmp/bode2.png" && ok || bad "plot --bode (MIMO): not a PNG"
+"$uavmpc" plot --bode "$src/configs/trainer60_spiral_mpc_kalman.yaml" -o "$tmp/b.svg" --script - > "$tmp/bode.gp"
+for t in "input delta_a:" "input delta_r:" "output phi:" "output r:"; do contains plot-bode-mimo "$tmp/bode.gp" "$t"; done
+check plot-bode-path 64 "$uavmpc" plot --bode "$src/configs/mission_route_mpc.yaml" -o "$tmp/n.svg"
+contains plot-bode-path "$tmp/err" "controller type 'path_mpc' provides no equivalent linear model"
+check plot-bode-x 64 "$uavmpc" plot --bode "$fig4" --x a -o "$tmp/n.svg"
+check plot-set-trace 64 "$uavmpc" plot "$t" --set a=1 -o "$tmp/n.svg"; contains plot-set-trace "$tmp/err" "--set applies to --bode"
 check plot-bad-kpi 64 "$uavmpc" plot "$s" --y p.settle -o "$tmp/k.svg";  contains plot-bad-kpi "$tmp/err" "--y p.settle: no such column"
 check plot-bad-ext 64 "$uavmpc" plot "$t" -o "$tmp/f.jpg";  contains plot-bad-ext "$tmp/err" ".png or .svg"
 check plot-bad-trace 4 "$uavmpc" plot "$tmp/none.csv" -o "$tmp/n.svg"
