@@ -80,8 +80,12 @@ json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command
                           {"command_line", command_line}};
   auto setup = scenario::BuildRun(s);
   *warnings = setup.warnings;
-  const auto result = sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,
-                                    setup.measured, setup.names, setup.settings);
+  // A flight-path mission flies its kinematic plant (as io::RunScenario), else the linear one.
+  const auto result = setup.flight.plant
+                          ? sim::Simulate(setup.flight, *setup.controller, setup.references, setup.disturbances,
+                                          setup.measured, setup.names, setup.settings)
+                          : sim::Simulate(setup.plant, *setup.controller, setup.references, setup.disturbances,
+                                          setup.measured, setup.names, setup.settings);
   report["time_domain"] = TimeDomainSummary(s, result);
 
   // The plant from u to y: the model's states and the control inputs only.

@@ -25,8 +25,9 @@ struct LoopFigure {
 
 /// The frequency-domain figures of a scenario (`uavmpc plot --bode`): every loop broken at a plant
 /// input (analysis::BreakLoopAtInput) and, for an output-feedback controller, at every plant
-/// output it reads (BreakLoopAtOutput; not for a SISO plant, where it equals the input loop). `available` false (with `reason`) for a controller without
-/// an equivalent linear model. No simulation is run. Throws ScenarioError (design), NumericalError.
+/// output it reads (BreakLoopAtOutput; not for a SISO plant, where it equals the input loop). `available` false (with
+/// `reason`) for a controller without an equivalent linear model. No simulation is run. Throws ScenarioError (design),
+/// NumericalError.
 struct LoopFigures {
   std::string scenario, description;
   double sample_time = 0.0;

@@ -203,6 +203,12 @@ sys.exit(0 if exact and corrected else 1)
 PY
 then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL yhat: the DMC model prediction column is wrong"; fi
 
+# A flight-path mission is analysed on the plant it flies (was an internal error: the linear plant
+# has no north/east states for the mission's hooks).
+check analyze-mission 0 "$uavmpc" analyze "$src/configs/mission_route_mpc.yaml"
+contains analyze-mission "provides no equivalent linear model"
+check analyze-mission-l1 0 "$uavmpc" analyze "$src/configs/mission_route_l1.yaml"
+contains analyze-mission-l1 "Loop margins"
 # Per-manoeuvre indices (issue 14, item 4): the PID's 0 -> 30 deg -> 0 bank sequence has no net
 # step (its whole-run step indices are null with a reason, never NaN in print) and two manoeuvres.
 pid=$src/configs/trainer60_bank_pid.yaml
