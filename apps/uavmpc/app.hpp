@@ -87,6 +87,7 @@ void RegisterPlot(CLI::App& app, Context& context);
 void RegisterAnalyze(CLI::App& app, Context& context);
 void RegisterMetrics(CLI::App& app, Context& context);
 void RegisterTune(CLI::App& app, Context& context);
+void RegisterReport(CLI::App& app, Context& context);
 
 /// 69 (EX_UNAVAILABLE): a required external program (gnuplot, for `plot`) is not installed.
 /// (Belongs in exit_codes.hpp; kept here until that file is edited.)

@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune),\n"
       "6 the closed loop diverged (run; trace and summary written), 7 points missing (collect --require-complete),\n"
+      "8 a requirement not met (report; the report is written), "
       "64 usage error, 69 gnuplot missing (plot), "
       "70 internal error, 124 --timeout reached.");
 
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
       {"run", app::RegisterRun},     {"validate", app::RegisterValidate}, {"info", app::RegisterInfo},
       {"sweep", app::RegisterSweep}, {"collect", app::RegisterCollect},   {"compare", app::RegisterCompare},
       {"plot", app::RegisterPlot},   {"analyze", app::RegisterAnalyze},   {"metrics", app::RegisterMetrics},
-      {"tune", app::RegisterTune}};
+      {"tune", app::RegisterTune},   {"report", app::RegisterReport}};
   const std::string first = argc > 1 ? argv[1] : "";
   const bool version_only = argc == 2 && first == "--version";
   const auto invoked = std::find_if(std::begin(commands), std::end(commands),

@@ -43,6 +43,24 @@ constexpr MarginField kMarginFields[] = {
     {"complementary_sensitivity_peak", "complementary_sensitivity_peak", nullptr, true},
 };
 
+std::string ValueText(double v, bool integer) { return integer ? fmt::format("{}", std::llround(v)) : CsvNumber(v); }
+
+/// What one evaluation produced, beside what the optimiser sees.
+struct PointRecord {
+  std::vector<double> values;  ///< the parameter values as run (rounded for integer keys)
+  double objective = std::nan("");
+  std::vector<double> requirement_values;
+  std::string error;
+};
+
+std::string MetricList(const Kpis& metrics) {
+  std::string s;
+  for (const auto& m : metrics) s += (s.empty() ? "" : ", ") + m.first;
+  return s;
+}
+
+}  // namespace
+
 Kpis MarginMetrics(const json& linear) {
   Kpis out;
   if (!linear.value("available", false)) return out;
@@ -68,24 +86,6 @@ Kpis MarginMetrics(const json& linear) {
   }
   return out;
 }
-
-std::string ValueText(double v, bool integer) { return integer ? fmt::format("{}", std::llround(v)) : CsvNumber(v); }
-
-/// What one evaluation produced, beside what the optimiser sees.
-struct PointRecord {
-  std::vector<double> values;  ///< the parameter values as run (rounded for integer keys)
-  double objective = std::nan("");
-  std::vector<double> requirement_values;
-  std::string error;
-};
-
-std::string MetricList(const Kpis& metrics) {
-  std::string s;
-  for (const auto& m : metrics) s += (s.empty() ? "" : ", ") + m.first;
-  return s;
-}
-
-}  // namespace
 
 double ToOptimizer(const TuneParameter& p, double value) { return p.log ? std::log10(value) : value; }
 double FromOptimizer(const TuneParameter& p, double x) {

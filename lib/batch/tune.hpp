@@ -26,6 +26,7 @@
 /// requirement's metric is undefined (NaN, e.g. a settling time of a run that never settles) or the
 /// objective is infinite; NLopt then sees a large finite penalty (OptimizeOptions::penalty).
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,9 @@ struct Requirement {
 };
 /// Parses METRIC<=V or METRIC>=V. Throws UsageError quoting the spec.
 Requirement ParseRequirement(const std::string& spec);
+
+/// The loop-margin metrics (margins.*, see above) of the `linear` block of an analyze report.
+Kpis MarginMetrics(const nlohmann::json& linear);
 
 struct TuneOptions {
   std::string scenario_path;

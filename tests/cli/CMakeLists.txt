@@ -28,3 +28,6 @@ add_test(NAME "cli: faults mid-run (compare, sweep, trace columns, --set)" COMMA
 # Hostile option values of sweep, compare, metrics, plot, collect and tune (issue 18 item 3): no
 # internal error, crash or hang.
 add_test(NAME "cli: hostile options (no exit 70, crash or hang)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_options_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+# The HTML sign-off report (uavmpc report, issue 14 item 6), rendered and printed by headless Chromium.
+add_test(NAME "cli: report (HTML in a headless browser)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+set_tests_properties("cli: report (HTML in a headless browser)" PROPERTIES TIMEOUT 600)
