@@ -1,9 +1,10 @@
-// uavmpc report SCENARIO.yaml -o report.html [--set k=v]... [--require METRIC<=V]... [--title T]
+// uavmpc report SCENARIO.yaml|DIR -o report.html [--set k=v]... [--require METRIC<=V]... [--title T]
 // One self-contained HTML sign-off report of a scenario (lib/batch/report.hpp): the run, the
 // design, requirements with pass/fail, time- and frequency-domain figures and indices, margins,
 // flying qualities and provenance. Exit 8 when a requirement is not met (the report is written).
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "app.hpp"
@@ -22,7 +23,9 @@ void RegisterReport(CLI::App& app, Context& ctx) {
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
       "report", "Write a self-contained HTML sign-off report of a scenario (figures, indices, margins, requirements)");
-  cmd->add_option("scenario", opt->scenario, "Scenario YAML file")->required();
+  cmd->add_option("scenario", opt->scenario,
+                  "Scenario YAML file, or a compare, sweep or run directory (compare.json, sweep.json, scenario.yaml)")
+      ->required();
   cmd->add_option("-o,--output", opt->output, "The HTML file to write ('-' for stdout)")->required();
   cmd->add_option("--set", opt->overrides, "Override a scenario key: key.path=value; repeatable")->take_all();
   cmd->add_option("--require", opt->requirements,
@@ -40,7 +43,9 @@ void RegisterReport(CLI::App& app, Context& ctx) {
       ro.requirements = opt->requirements;
       ro.command_line = ctx.command_line;
       ro.title = opt->title;
-      const batch::ReportResult r = batch::BuildScenarioReport(ro);
+      const batch::ReportResult r = std::filesystem::is_directory(opt->scenario)
+                                        ? batch::BuildDirectoryReport(ro, opt->scenario)
+                                        : batch::BuildScenarioReport(ro);
       out.Write(r.html);
       out.Commit();
       if (!opt->quiet)

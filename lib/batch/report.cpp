@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "analysis/flying_qualities.hpp"
+#include "batch/compare.hpp"
 #include "batch/grid.hpp"
 #include "batch/plot.hpp"
 #include "batch/table.hpp"
@@ -230,6 +231,44 @@ std::string Figure(const std::string& id, const std::string& svg, const std::str
                      HtmlEscape(caption));
 }
 
+/// The page around a body: head with the styles, the title and description, the data block.
+std::string Page(const std::string& title, const std::string& description, const std::string& body, const json& data) {
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" + HtmlEscape(title) +
+                  "</title>\n<style>" + kStyle + "</style></head><body>\n<h1>" + HtmlEscape(title) + "</h1>\n";
+  if (!description.empty()) h += "<p class=\"description\">" + HtmlEscape(description) + "</p>\n";
+  h += body;
+  // The data block: JSON in a script element (never executed); "</" escaped so it cannot end it.
+  std::string text = data.dump();
+  for (std::size_t p = text.find("</"); p != std::string::npos; p = text.find("</", p + 2)) text.replace(p, 2, "<\\/");
+  return h + "<script type=\"application/json\" id=\"uavmpc-report-data\">" + text + "</script>\n</body></html>\n";
+}
+
+/// One requirement on one set of metrics: the data block's entry (value null when not defined).
+json Evaluate(const Requirement& q, const Kpis& metrics, const std::string& where) {
+  const auto it = std::find_if(metrics.begin(), metrics.end(), [&](const auto& m) { return m.first == q.metric; });
+  if (it == metrics.end())
+    throw UsageError(
+        fmt::format("--require {}: no metric '{}' in {} (see `uavmpc tune --help` for the names: the "
+                    "summary KPIs and margins.*)",
+                    q.spec, q.metric, where));
+  const double v = it->second;
+  const bool met = !std::isnan(v) && (q.at_most ? v <= q.bound : v >= q.bound);
+  return {{"spec", q.spec},   {"metric", q.metric},           {"comparison", q.at_most ? "<=" : ">="},
+          {"bound", q.bound}, {"value", io::ReportNumber(v)}, {"met", met}};
+}
+
+std::string ResultCell(const json& q) {
+  const double v = io::ReportValue(q["value"]);
+  const bool met = q["met"].get<bool>();
+  return fmt::format("<td class=\"num\">{}</td><td class=\"{}\">{}</td>", Number(v), met ? "pass" : "fail",
+                     met ? "pass" : (std::isnan(v) ? "FAIL (not defined)" : "FAIL"));
+}
+
+std::string VerdictHtml(bool all_met) {
+  return fmt::format("<p class=\"verdict {0}\" id=\"verdict\">{1}</p>", all_met ? "pass" : "fail",
+                     all_met ? "all requirements met" : "requirements NOT met");
+}
+
 }  // namespace
 
 ReportResult BuildScenarioReport(const ReportOptions& o) {
@@ -261,21 +300,8 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
   for (auto& m : MarginMetrics(analysis["linear"])) metrics.push_back(std::move(m));
   json req = json::array();
   for (const auto& q : requirements) {
-    const auto it = std::find_if(metrics.begin(), metrics.end(), [&](const auto& m) { return m.first == q.metric; });
-    if (it == metrics.end())
-      throw UsageError(
-          fmt::format("--require {}: no metric '{}' in this scenario's run (see `uavmpc tune --help` "
-                      "for the names: the summary KPIs and margins.*)",
-                      q.spec, q.metric));
-    const double v = it->second;
-    const bool met = !std::isnan(v) && (q.at_most ? v <= q.bound : v >= q.bound);
-    r.all_met = r.all_met && met;
-    req.push_back({{"spec", q.spec},
-                   {"metric", q.metric},
-                   {"comparison", q.at_most ? "<=" : ">="},
-                   {"bound", q.bound},
-                   {"value", io::ReportNumber(v)},
-                   {"met", met}});
+    req.push_back(Evaluate(q, metrics, "this scenario's run"));
+    r.all_met = r.all_met && req.back()["met"].get<bool>();
   }
 
   // Figures (gnuplot SVG, inlined).
@@ -298,10 +324,7 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
 
   // The page.
   const std::string title = o.title.empty() ? s.name + ": design report" : o.title;
-  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" + HtmlEscape(title) +
-                  "</title>\n<style>" + kStyle + "</style></head><body>\n";
-  h += "<h1>" + HtmlEscape(title) + "</h1>\n";
-  if (!s.description.empty()) h += "<p class=\"description\">" + HtmlEscape(s.description) + "</p>\n";
+  std::string h;
 
   const auto& qp = summary["qp"];
   const auto& step = summary["controller_step_time_us"];
@@ -324,16 +347,11 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
   if (req.empty()) {
     h += "<p>No requirement was given (<code>--require METRIC&lt;=V</code>, as for <code>uavmpc tune</code>).</p>";
   } else {
-    h += fmt::format("<p class=\"verdict {0}\" id=\"verdict\">{1}</p>", r.all_met ? "pass" : "fail",
-                     r.all_met ? "all requirements met" : "requirements NOT met");
+    h += VerdictHtml(r.all_met);
     h += "<table id=\"requirements-table\"><tr><th>requirement</th><th>value</th><th>result</th></tr>";
-    for (const auto& q : req) {
-      const double v = io::ReportValue(q["value"]);
-      h += fmt::format(
-          "<tr data-metric=\"{}\"><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"{}\">{}</td></tr>",
-          HtmlEscape(q["metric"]), HtmlEscape(q["spec"]), Number(v), q["met"].get<bool>() ? "pass" : "fail",
-          q["met"].get<bool>() ? "pass" : (std::isnan(v) ? "FAIL (not defined)" : "FAIL"));
-    }
+    for (const auto& q : req)
+      h += fmt::format("<tr data-metric=\"{}\"><td><code>{}</code></td>{}</tr>", HtmlEscape(q["metric"]),
+                       HtmlEscape(q["spec"]), ResultCell(q));
     h += "</table>";
   }
   h += "</section>\n";
@@ -415,12 +433,272 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
             {"sections", json::array({"summary", "requirements", "design", "time-domain", "frequency-domain"})}};
   if (analysis.contains("flying_qualities")) r.data["sections"].push_back("flying-qualities");
   r.data["sections"].push_back("provenance");
-  // The data block: JSON in a script element (never executed); "</" escaped so it cannot end it.
-  std::string data = r.data.dump();
-  for (std::size_t p = data.find("</"); p != std::string::npos; p = data.find("</", p + 2)) data.replace(p, 2, "<\\/");
-  h += "<script type=\"application/json\" id=\"uavmpc-report-data\">" + data + "</script>\n</body></html>\n";
-  r.html = std::move(h);
+  r.html = Page(title, s.description, h, r.data);
   return r;
+}
+
+namespace {
+
+/// A compare directory (compare.json): the controllers side by side.
+ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
+                           const std::vector<Requirement>& requirements) {
+  ReportResult r;
+  const json cmp = json::parse(ReadFile((fs::path(dir) / "compare.json").string()));
+  const json& controllers = cmp.at("controllers");
+  bool needs_margins = false;
+  for (const auto& q : requirements) needs_margins = needs_margins || q.metric.rfind("margins.", 0) == 0;
+  // Each controller's metrics (its KPIs from compare.json; the margins from its scenario.yaml).
+  std::vector<Kpis> metrics;
+  std::vector<io::LoopFigures> loops;
+  for (const auto& c : controllers) {
+    Kpis k;
+    for (auto it = c["kpis"].begin(); it != c["kpis"].end(); ++it)
+      k.emplace_back(it.key(), it->is_number() ? it->get<double>() : kNaN);
+    const std::string yaml = (fs::path(dir) / c["label"].get<std::string>() / "scenario.yaml").string();
+    io::LoopFigures f;
+    if (c["status"] == "ok" && fs::exists(yaml)) {
+      const auto sc = scenario::LoadScenarioFile(yaml);
+      if (needs_margins) {
+        std::vector<std::string> warnings;
+        for (auto& m : MarginMetrics(io::AnalyzeScenarioJson(sc, "", false, &warnings)["linear"]))
+          k.push_back(std::move(m));
+      }
+      f = io::ComputeLoopFigures(sc, 100);
+    }
+    metrics.push_back(std::move(k));
+    loops.push_back(std::move(f));
+  }
+  json req = json::array();
+  for (std::size_t i = 0; i < controllers.size(); ++i)
+    for (const auto& q : requirements) {
+      if (controllers[i]["status"] != "ok") {
+        req.push_back({{"spec", q.spec},
+                       {"metric", q.metric},
+                       {"controller", controllers[i]["label"]},
+                       {"value", nullptr},
+                       {"met", false}});
+      } else {
+        json e = Evaluate(q, metrics[i], "the run of " + controllers[i]["label"].get<std::string>());
+        e["controller"] = controllers[i]["label"];
+        req.push_back(e);
+      }
+      r.all_met = r.all_met && req.back()["met"].get<bool>();
+    }
+  std::string h =
+      "<section id=\"summary\"><h2>Controllers</h2><table><tr><th>controller</th><th>scenario</th><th>status</th></tr>";
+  for (const auto& c : controllers)
+    h += fmt::format("<tr><th>{}</th><td>{}</td><td>{}</td></tr>", HtmlEscape(c["label"]), HtmlEscape(c["file"]),
+                     HtmlEscape(c["status"].get<std::string>() +
+                                (c["error"].get<std::string>().empty() ? "" : ": " + c["error"].get<std::string>())));
+  h += "</table></section>\n<section id=\"requirements\"><h2>Requirements</h2>";
+  if (requirements.empty()) {
+    h += "<p>No requirement was given (<code>--require METRIC&lt;=V</code>, as for <code>uavmpc tune</code>).</p>";
+  } else {
+    h += VerdictHtml(r.all_met);
+    h += "<table "
+         "id=\"requirements-table\"><tr><th>controller</th><th>requirement</th><th>value</th><th>result</th></tr>";
+    for (const auto& q : req)
+      h += fmt::format("<tr data-metric=\"{}\"><th>{}</th><td><code>{}</code></td>{}</tr>", HtmlEscape(q["metric"]),
+                       HtmlEscape(q["controller"]), HtmlEscape(q["spec"]), ResultCell(q));
+    h += "</table>";
+  }
+  h += "</section>\n";
+  // The overlay of the traces.
+  TempDir tmp;
+  std::vector<TraceInput> traces;
+  for (const auto& c : controllers) {
+    const auto t = fs::path(dir) / c["label"].get<std::string>() / "trace.csv";
+    if (fs::exists(t)) traces.push_back({t.string(), c["label"]});
+  }
+  std::vector<std::string> figures;
+  h += "<section id=\"time-domain\"><h2>Time domain</h2>";
+  if (!traces.empty()) {
+    const std::string out = tmp / "overlay.svg";
+    PlotOptions po;
+    for (const auto& w : RenderPlot(out, [&](const std::string& t) { return TracePlotScript(traces, t, po); }))
+      r.warnings.push_back("gnuplot: " + w);
+    h += Figure("fig-time-domain", InlineSvg(ReadFile(out), "overlay-"), "The controllers' runs overlaid.");
+    figures.push_back("fig-time-domain");
+  }
+  // The headline KPIs side by side.
+  h += "<table id=\"kpi-table\"><tr><th>KPI</th>";
+  for (const auto& c : controllers) h += "<th>" + HtmlEscape(c["label"]) + "</th>";
+  h += "</tr>";
+  for (const auto& name : cmp.at("kpis")) {
+    const std::string n = name.get<std::string>();
+    if (!IsHeadlineKpi(n)) continue;
+    bool any = false;
+    std::string row = "<tr><th>" + HtmlEscape(n) + "</th>";
+    for (const auto& c : controllers) {
+      const bool has = c["kpis"].contains(n) && c["kpis"][n].is_number();
+      double v = has ? c["kpis"][n].get<double>() : kNaN;
+      if (n.size() > 8 && n.compare(n.size() - 8, 8, "_percent") == 0 && std::abs(v) < 1e-6) v = 0.0;
+      any = any || !std::isnan(v);
+      row += "<td class=\"num\">" + (has ? Number(v) : std::string("&ndash;")) + "</td>";
+    }
+    if (any) h += row + "</tr>";
+  }
+  h += "</table></section>\n<section id=\"frequency-domain\"><h2>Frequency domain</h2>";
+  h += "<table id=\"margins-table\"><tr><th>controller</th><th>loop</th><th>GM [dB]</th><th>PM "
+       "[deg]</th><th>M<sub>s</sub> [dB]</th><th>MIL-F-9490D</th></tr>";
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    if (!loops[i].available) {
+      h += fmt::format("<tr><th>{}</th><td colspan=\"5\">{}</td></tr>", HtmlEscape(controllers[i]["label"]),
+                       HtmlEscape(loops[i].reason.empty() ? "no run" : loops[i].reason));
+      continue;
+    }
+    for (const auto& l : loops[i].loops) {
+      const auto& m = l.margins;
+      const bool mil =
+          m.closed_loop_stable && analysis::MeetsMilF9490D(analysis::ToDecibel(m.gain_margin), m.phase_margin);
+      h += fmt::format(
+          "<tr><th>{}</th><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td "
+          "class=\"{}\">{}</td></tr>",
+          HtmlEscape(controllers[i]["label"]), HtmlEscape(l.name), Number(analysis::ToDecibel(m.gain_margin)),
+          Number(m.phase_margin), Number(analysis::ToDecibel(m.sensitivity_peak)), mil ? "pass" : "fail",
+          mil ? "met" : "NOT met");
+    }
+  }
+  h += "</table></section>\n<section id=\"provenance\"><h2>Provenance</h2><table class=\"kv\"><tr><th>compare "
+       "directory</th><td>" +
+       HtmlEscape(dir) + "</td></tr><tr><th>report command line</th><td><code>" + HtmlEscape(o.command_line) +
+       "</code></td></tr></table></section>\n";
+  r.data = {{"format", "uavmpc report"},
+            {"version", 1},
+            {"kind", "compare"},
+            {"requirements", req},
+            {"all_met", r.all_met},
+            {"figures", figures},
+            {"sections", json::array({"summary", "requirements", "time-domain", "frequency-domain", "provenance"})}};
+  std::string title = o.title;
+  if (title.empty()) {
+    title = "compare: ";
+    for (std::size_t i = 0; i < controllers.size(); ++i)
+      title += (i ? " vs " : "") + controllers[i]["label"].get<std::string>();
+  }
+  r.html = Page(title, "", h, r.data);
+  return r;
+}
+
+/// A sweep directory (sweep.json, summary.csv): every point against the requirements.
+ReportResult SweepReport(const ReportOptions& o, const std::string& dir, const std::vector<Requirement>& requirements) {
+  ReportResult r;
+  const json sweep = json::parse(ReadFile((fs::path(dir) / "sweep.json").string()));
+  const std::string csv = (fs::path(dir) / "summary.csv").string();
+  std::ifstream in(csv);
+  if (!in) throw IoError(csv + ": cannot read (run `uavmpc collect` on the sweep directory first?)");
+  std::string line;
+  std::getline(in, line);
+  const auto header = ParseCsvRow(line);
+  auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), n) - header.begin());
+  };
+  const std::size_t point_col = col("point"), status_col = col("status");
+  if (point_col >= header.size() || status_col >= header.size()) throw IoError(csv + ": not a sweep summary");
+  for (const auto& q : requirements) {
+    if (q.metric.rfind("margins.", 0) == 0)
+      throw UsageError("--require " + q.spec +
+                       ": the margins are not in a sweep's summary.csv; report on a point's "
+                       "scenario.yaml (or use `uavmpc tune`)");
+    if (col(q.metric) >= header.size())
+      throw UsageError(fmt::format("--require {}: no column '{}' in {}", q.spec, q.metric, csv));
+  }
+  json points = json::array();
+  std::size_t ok = 0, passing = 0;
+  std::string rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto cells = ParseCsvRow(line);
+    if (cells.size() < header.size()) continue;
+    const bool run_ok = cells[status_col] == "ok";
+    ok += run_ok;
+    bool met = run_ok;
+    std::string row = "<tr><th>" + HtmlEscape(cells[point_col]) + "</th>";
+    for (std::size_t c = point_col + 1; c < status_col; ++c) row += "<td>" + HtmlEscape(cells[c]) + "</td>";
+    row += "<td>" + HtmlEscape(cells[status_col]) + "</td>";
+    json entry = {{"point", cells[point_col]}, {"status", cells[status_col]}, {"requirements", json::array()}};
+    for (const auto& q : requirements) {
+      const std::string& text = cells[col(q.metric)];
+      double v = kNaN;
+      if (run_ok && !text.empty() && text != "nan") v = std::stod(text);
+      const bool m = !std::isnan(v) && (q.at_most ? v <= q.bound : v >= q.bound);
+      met = met && m;
+      json e = {{"spec", q.spec}, {"metric", q.metric}, {"value", io::ReportNumber(v)}, {"met", m}};
+      row += ResultCell(e);
+      entry["requirements"].push_back(e);
+    }
+    entry["met"] = met;
+    passing += met;
+    points.push_back(entry);
+    rows += fmt::format("<tr data-met=\"{}\"", met ? "1" : "0") + row.substr(3) + "</tr>";
+  }
+  r.all_met = !points.empty() && passing == points.size();
+  std::string h = fmt::format(
+      "<section id=\"summary\"><h2>Sweep</h2><table class=\"kv\"><tr><th>directory</th><td>{}</td></tr>"
+      "<tr><th>scenario</th><td>{}</td></tr><tr><th>points</th><td>{} ({} ok)</td></tr>"
+      "<tr><th>command line</th><td><code>{}</code></td></tr></table></section>\n",
+      HtmlEscape(dir), HtmlEscape(sweep.value("scenario", "")), points.size(), ok,
+      HtmlEscape(sweep.value("command_line", "")));
+  h += "<section id=\"requirements\"><h2>Requirements</h2>";
+  if (!requirements.empty()) {
+    h += VerdictHtml(r.all_met) + fmt::format("<p>{} of {} points meet every requirement.</p>", passing, points.size());
+  } else {
+    h += "<p>No requirement was given: every point is listed with its status.</p>";
+  }
+  h += "<table id=\"points-table\"><tr><th>point</th>";
+  for (std::size_t c = point_col + 1; c < status_col; ++c) h += "<th>" + HtmlEscape(header[c]) + "</th>";
+  h += "<th>status</th>";
+  for (const auto& q : requirements) h += "<th colspan=\"2\"><code>" + HtmlEscape(q.spec) + "</code></th>";
+  h += "</tr>" + rows + "</table></section>\n";
+  std::vector<std::string> figures;
+  std::vector<std::string> ys;
+  for (const auto& q : requirements)
+    if (std::find(ys.begin(), ys.end(), q.metric) == ys.end()) ys.push_back(q.metric);
+  h += "<section id=\"figures\"><h2>Figures</h2>";
+  if (!ys.empty() && ok > 0 && status_col > point_col + 1) {
+    TempDir tmp;
+    const std::string out = tmp / "sweep.svg";
+    PlotOptions po;
+    for (const auto& w :
+         RenderPlot(out, [&](const std::string& t) { return SweepPlotScript(csv, header[point_col + 1], ys, t, po); }))
+      r.warnings.push_back("gnuplot: " + w);
+    h += Figure("fig-sweep", InlineSvg(ReadFile(out), "sweep-"), "The required KPIs against the first grid key.");
+    figures.push_back("fig-sweep");
+  } else {
+    h += "<p>Give <code>--require</code> to plot the required KPIs against the first grid key.</p>";
+  }
+  h += "</section>\n";
+  r.data = {{"format", "uavmpc report"}, {"version", 1},
+            {"kind", "sweep"},           {"points", points},
+            {"all_met", r.all_met},      {"passing", passing},
+            {"figures", figures},        {"sections", json::array({"summary", "requirements", "figures"})}};
+  r.html = Page(o.title.empty() ? "sweep: " + fs::path(dir).filename().string() : o.title, "", h, r.data);
+  return r;
+}
+
+}  // namespace
+
+ReportResult BuildDirectoryReport(const ReportOptions& o, const std::string& dir) {
+  std::vector<Requirement> requirements;
+  for (const auto& spec : o.requirements) requirements.push_back(ParseRequirement(spec));
+  const fs::path d(dir);
+  if (fs::exists(d / "compare.json")) return CompareReport(o, dir, requirements);
+  if (fs::exists(d / "sweep.json")) return SweepReport(o, dir, requirements);
+  if (fs::exists(d / "scenario.yaml")) {  // a run directory of compare or sweep: its scenario, rerun
+    ReportOptions ro = o;
+    ro.scenario_path = (d / "scenario.yaml").string();
+    ReportResult r = BuildScenarioReport(ro);
+    if (fs::exists(d / "summary.json")) {
+      const json saved = json::parse(ReadFile((d / "summary.json").string()));
+      const std::string hash = saved["scenario"].value("hash_fnv1a64", "");
+      if (hash != r.data.value("scenario_hash", ""))
+        r.warnings.push_back(dir + ": the rerun's scenario hash " + r.data.value("scenario_hash", "") +
+                             " differs from the directory's summary.json (" + hash + ")");
+    }
+    return r;
+  }
+  throw UsageError(dir +
+                   ": not a compare directory (compare.json), a sweep (sweep.json) or a run directory (scenario.yaml)");
 }
 
 }  // namespace uavmpc::batch

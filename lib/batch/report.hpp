@@ -1,5 +1,5 @@
 #pragma once
-/// `uavmpc report SCENARIO.yaml` (issue 14, item 6): one self-contained HTML file to sign a design
+/// `uavmpc report SCENARIO.yaml|DIR` (issue 14, item 6): one self-contained HTML file to sign a design
 /// off — no network access needed (figures are inline SVG, styles inline, no script but the data
 /// block), printable to PDF (print styles: one section per page break, no interactive element).
 ///
@@ -46,6 +46,14 @@ struct ReportResult {
 };
 
 ReportResult BuildScenarioReport(const ReportOptions& options);
+
+/// The report of a directory: a compare directory (compare.json: the controllers' requirements
+/// side by side, the overlay, the headline KPIs, every loop's margins), a sweep (sweep.json and
+/// summary.csv: every point against the requirements, the required KPIs plotted against the first
+/// grid key; margins.* are refused: they are not in summary.csv), or a run directory of either
+/// (scenario.yaml: its scenario report, rerun, with a warning if the scenario hash differs from its
+/// summary.json). options.scenario_path is ignored. Throws UsageError for any other directory.
+ReportResult BuildDirectoryReport(const ReportOptions& options, const std::string& dir);
 
 /// Text for HTML: & < > " ' escaped.
 std::string HtmlEscape(const std::string& text);

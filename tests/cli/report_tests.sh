@@ -28,11 +28,23 @@ check report-path 0 "$uavmpc" report "$src/configs/mission_route_mpc.yaml" -o "$
 contains report-path "$tmp/path.html" "provides no equivalent linear model"
 check report-bad-scenario 2 "$uavmpc" report "$tmp/missing.yaml" -o "$tmp/none.html"; [ -e "$tmp/none.html" ] && bad "report of a missing scenario wrote" || ok
 
+# Directories: a compare (controllers side by side), a sweep (every point against the
+# requirements), a run directory of either (its scenario.yaml, rerun), anything else refused.
+"$uavmpc" compare "$src/configs/trainer60_bank_lqr.yaml" "$src/configs/trainer60_bank_pid.yaml" -o "$tmp/cmpdir" > /dev/null 2>&1
+check report-compare 8 "$uavmpc" report "$tmp/cmpdir" -o "$tmp/cmp.html" --require "phi.maneuvers.0.settling_time<=2" --require "margins.phase_margin_deg>=45"
+"$uavmpc" sweep "$fig4" --grid controller.move_weight=0.01,0.1,1,10 -o "$tmp/sw" -q
+check report-sweep 8 "$uavmpc" report "$tmp/sw" -o "$tmp/sweep.html" --require "p.settling_time<=0.5"
+check report-sweep-margins 64 "$uavmpc" report "$tmp/sw" -o "$tmp/none.html" --require "margins.phase_margin_deg>=45"
+contains report-sweep-margins "$tmp/err" "the margins are not in a sweep's summary.csv"
+check report-run-dir 0 "$uavmpc" report "$tmp/sw/points/0001" -o "$tmp/point.html"
+lacks report-run-dir "$tmp/err" "differs from the directory's summary.json"
+check report-other-dir 64 "$uavmpc" report "$tmp" -o "$tmp/none.html"; contains report-other-dir "$tmp/err" "not a compare directory"
+
 browser=$(command -v chromium-headless-shell || command -v chromium || true)
 if [ -z "$browser" ]; then
   bad "no headless Chromium (apt-get install chromium-headless-shell): the report is tested in a browser"
 else
-  for page in lqr fig4 path; do
+  for page in lqr fig4 path cmp sweep; do
     # --dump-dom: the DOM after the browser parsed and laid out the page (no network: a proxy that does not exist).
     timeout 120 "$browser" --headless --no-sandbox --disable-gpu --proxy-server=127.0.0.1:9 --dump-dom \
       "file://$tmp/$page.html" > "$tmp/$page.dom" 2> "$tmp/$page.browser.log"
@@ -44,7 +56,7 @@ class P(html.parser.HTMLParser):
     def __init__(self):
         super().__init__(); self.stack = []; self.ids = []; self.refs = []; self.figures = {}; self.external = []
         self.data = None; self.in_data = False; self.rows = []; self.row = None; self.cell = None; self.verdict = None
-        self.in_verdict = False; self.sections = []
+        self.in_verdict = False; self.sections = []; self.point_rows = []
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         if "id" in a: self.ids.append(a["id"])
@@ -61,6 +73,7 @@ class P(html.parser.HTMLParser):
                 if f[0] == "figure" and f[1] in self.figures: self.figures[f[1]] += 1; break
         if tag == "script" and a.get("id") == "uavmpc-report-data": self.in_data = True; self.data = ""
         if tag == "tr" and a.get("data-metric"): self.row = [a["data-metric"]]
+        if tag == "tr" and a.get("data-met") is not None: self.point_rows.append(a["data-met"] == "1")
         if tag == "td" and self.row is not None: self.cell = ""
         if tag == "p" and a.get("id") == "verdict": self.in_verdict = True; self.verdict = ""
         if tag not in ("meta", "br", "img", "input", "use", "path", "rect", "circle", "line", "feFlood", "feComposite"):
@@ -82,7 +95,7 @@ data = json.loads(p.data)
 if sorted(p.figures) != sorted(data["figures"]): errors.append(f"figures {sorted(p.figures)} vs data {data['figures']}")
 for f, n in p.figures.items():
     if n != 1: errors.append(f"figure {f} holds {n} svg elements")
-want = {"lqr": 2, "fig4": 2, "path": 1}[page]
+want = {"lqr": 2, "fig4": 2, "path": 1, "cmp": 1, "sweep": 1}[page]
 if len(p.figures) != want: errors.append(f"{len(p.figures)} figures, expected {want}")
 dup = {i for i in p.ids if p.ids.count(i) > 1}
 if dup: errors.append(f"duplicate ids: {sorted(dup)[:5]}")
@@ -90,6 +103,13 @@ broken = sorted({r for r in p.refs if r not in p.ids})
 if broken: errors.append(f"broken references: {broken[:5]}")
 if p.external: errors.append(f"references outside the file: {p.external[:5]}")
 if p.sections != data["sections"]: errors.append(f"sections {p.sections} vs {data['sections']}")
+if page == "sweep":  # one row per point, its pass/fail the data block's
+    met = [e["met"] for e in data["points"]]
+    if p.point_rows != met: errors.append(f"point rows {p.point_rows} vs data {met}")
+    if met != [True, True, True, False]: errors.append(f"settling <= 0.5 s per move weight: {met}")
+    if data["passing"] != 3 or data["all_met"]: errors.append("passing count or verdict")
+    for e in errors: print(f"FAIL {page}: {e}")
+    sys.exit(1 if errors else 0)
 # The pass/fail table is the data block's requirements, row by row.
 req = data["requirements"]
 if len(p.rows) != len(req): errors.append(f"{len(p.rows)} requirement rows, {len(req)} in the data")
@@ -99,6 +119,8 @@ for row, q in zip(p.rows, req):
 if req:
     if (p.verdict or "").strip() != ("all requirements met" if data["all_met"] else "requirements NOT met"):
         errors.append(f"verdict '{p.verdict}' vs all_met {data['all_met']}")
+if page == "cmp" and [(q["controller"], q["met"]) for q in req] != [("trainer60_bank_lqr", False), ("trainer60_bank_lqr", True), ("trainer60_bank_pid", True), ("trainer60_bank_pid", True)]:
+    errors.append(f"compare requirements {[(q['controller'], q['met']) for q in req]}")
 if page == "lqr" and [q["met"] for q in req] != [True, True, False, False]:
     errors.append(f"lqr requirements {[q['met'] for q in req]}, expected met, met, not met, not defined")
 if page == "lqr" and req[3]["value"] is not None: errors.append("phi.rise_time of a 0 -> 30 -> 0 deg run is defined?")
