@@ -16,6 +16,7 @@
 #include "io/csv.hpp"
 #include "io/index_text.hpp"
 #include "io/src/report_json.hpp"
+#include "io/trace_meta.hpp"
 
 namespace uavmpc::app {
 namespace {
@@ -111,8 +112,14 @@ int Metrics(const MetricsOptions& o) {
   opt.rise_low = o.rise_limits[0];
   opt.rise_high = o.rise_limits[1];
   json out = io::StepIndicesJson(t, r, y, y_init, y_final, opt);
+  // The output's unit: from the trace's metadata sidecar, if it has one (io/trace_meta.hpp).
+  const nlohmann::json meta = io::ReadTraceMeta(o.path);
+  std::string unit;
+  if (meta.contains("units") && meta["units"].contains(ycol) && meta["units"][ycol].is_string())
+    unit = meta["units"][ycol].get<std::string>();
   out["file"] = o.path;
   out["column"] = ycol;
+  out["unit"] = meta.contains("units") ? json(unit) : json(nullptr);
   out["rows"] = t.size();
   out["window"] = {{"from", t(0)}, {"to", t(t.size() - 1)}, {"first_row", k0 + 2}, {"last_row", k1 + 2}};
   if (!rcol.empty()) out["maneuvers"] = io::ManeuversJson(t, r, y, opt);
@@ -139,15 +146,27 @@ int Metrics(const MetricsOptions& o) {
     Emit("-", out.dump(2) + "\n");
     return kOk;
   }
-  fmt::print("{}: {} ({} rows, t {:.6g} to {:.6g} s), initial {:.6g} ({}), final {:.6g} ({})\n", o.path, ycol, t.size(),
-             t(0), t(t.size() - 1), y_init, out["initial_value_source"].get<std::string>(), y_final, final_source);
+  fmt::print("{}: {}{} ({} rows, t {:.6g} to {:.6g} s), initial {:.6g} ({}), final {:.6g} ({})\n", o.path, ycol,
+             unit.empty() ? "" : " [" + unit + "]", t.size(), t(0), t(t.size() - 1), y_init,
+             out["initial_value_source"].get<std::string>(), y_final, final_source);
+  // Units from the trace's sidecar (TRACE.meta.json) when it is there.
+  const std::string u = unit;
+  auto unit_of = [&u](const std::string& key) -> std::string {
+    if (key.size() > 5 && key.compare(key.size() - 5, 5, "_time") == 0) return "s";
+    if (u.empty() || key.find("percent") != std::string::npos) return "";
+    if (key == "iae") return u + "·s";
+    if (key == "ise") return u + "²·s";
+    if (key == "itae") return u + "·s²";
+    if (key == "itse") return u + "²·s²";
+    return u;
+  };
   for (const char* key :
        {"rise_time", "transient_time", "settling_time", "settling_min", "settling_max", "overshoot_percent",
         "undershoot_percent", "peak", "peak_time", "steady_state_error", "iae", "ise", "itae", "itse"})
-    fmt::print("  {:<20} {}\n", key, io::IndexText(out, key, ""));
+    fmt::print("  {:<20} {}\n", key, io::IndexText(out, key, unit_of(key)));
   if (out.contains("maneuvers")) {
     fmt::print("  manoeuvres of {} ({}):\n", rcol, out["maneuvers"].size());
-    for (const auto& line : io::ManeuverLines(out, "")) fmt::print("    {}\n", line);
+    for (const auto& line : io::ManeuverLines(out, u)) fmt::print("    {}\n", line);
   }
   for (auto it = inputs.begin(); it != inputs.end(); ++it)
     fmt::print("  {}: control effort {:.6g}, total variation {:.6g}, range [{:.6g}, {:.6g}]\n", it.key(),

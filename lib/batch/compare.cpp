@@ -167,6 +167,8 @@ CompareResult RunCompare(const CompareOptions& o) {
                     o.files[0], d.size(), d.size() == 1 ? "" : "s", list));
   }
   CompareResult r;
+  for (const auto& x : scenarios[0].plant.outputs) r.signal_units.emplace_back(x.name, x.unit);
+  for (const auto& x : scenarios[0].plant.inputs) r.signal_units.emplace_back(x.name, x.unit);
   std::set<std::string> labels;
   std::unordered_map<std::string, bool> known;
   if (!o.dir.empty()) {
@@ -294,12 +296,15 @@ std::string FormatCompareTable(const CompareResult& r, const std::vector<std::st
                                std::size_t* hidden) {
   if (hidden) *hidden = 0;
   std::vector<std::vector<std::string>> rows;
+  // The unit is the last column, so that scripts reading "KPI value value …" keep working.
   std::vector<std::string> header{"kpi"};
   for (const auto& e : r.entries) header.push_back(e.label);
+  header.push_back("unit");
   rows.push_back(header);
   std::vector<std::string> status{"status"};
   for (const auto& e : r.entries)
     status.push_back(e.status == "ok" || e.status == "diverged" ? e.status : fmt::format("failed ({})", e.exit_code));
+  status.push_back("");  // the unit column
   rows.push_back(status);
   std::vector<std::unordered_map<std::string, double>> maps;
   for (const auto& e : r.entries) maps.emplace_back(e.kpis.begin(), e.kpis.end());
@@ -326,16 +331,26 @@ std::string FormatCompareTable(const CompareResult& r, const std::vector<std::st
       const auto it = m.find(name);
       c.push_back(it == m.end() ? "-" : Fmt6(percent && std::abs(it->second) < 1e-6 ? 0.0 : it->second));
     }
+    c.push_back(KpiUnit(name, r.signal_units));
     rows.push_back(c);
   }
+  // Widths in characters (a unit like "deg²·s" has multi-byte UTF-8 characters).
+  auto chars = [](const std::string& t) {
+    std::size_t n = 0;
+    for (unsigned char c : t) n += (c & 0xC0) != 0x80;
+    return n;
+  };
   std::vector<std::size_t> width(header.size(), 0);
   for (const auto& row : rows)
-    for (std::size_t k = 0; k < row.size(); ++k) width[k] = std::max(width[k], row[k].size());
+    for (std::size_t k = 0; k < row.size(); ++k) width[k] = std::max(width[k], chars(row[k]));
   std::string out;
   for (const auto& row : rows) {
     std::string line;
-    for (std::size_t k = 0; k < row.size(); ++k)
-      line += k == 0 ? fmt::format("{:<{}}", row[k], width[k]) : fmt::format("  {:>{}}", row[k], width[k]);
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      const std::string pad(width[k] - chars(row[k]), ' ');
+      line += k == 0 || k + 1 == row.size() ? (k ? "  " : "") + row[k] + pad : "  " + pad + row[k];  // unit: left
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
     out += line + "\n";
   }
   return out;

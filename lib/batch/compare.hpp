@@ -59,7 +59,8 @@ struct CompareEntry {
 
 struct CompareResult {
   std::vector<CompareEntry> entries;
-  std::vector<std::string> kpi_names;  ///< union, in order of first appearance
+  std::vector<std::string> kpi_names;                             ///< union, in order of first appearance
+  std::vector<std::pair<std::string, std::string>> signal_units;  ///< the task's inputs and outputs → unit
 };
 
 /// Loads all scenarios (ScenarioError, exit 2, on any that does not load), checks that they

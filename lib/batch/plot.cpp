@@ -26,6 +26,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/csv.hpp"
+#include "io/staged_file.hpp"
 #include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
 
@@ -290,6 +291,7 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
     std::string group;
   };
   std::vector<Point> points;
+  std::vector<std::string> ok_summaries;  // the ok points' summary.json (for the signals' units)
   std::vector<std::set<std::string>> distinct(params.size());
   std::vector<std::vector<std::string>> group_values;
   int line_no = 1;
@@ -312,6 +314,9 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
     Point p{cells[xc], {}, ""};
     for (auto c : yc) p.y.push_back(cells[status_col] == "ok" ? cells[c] : "");
     points.push_back(p);
+    if (cells[status_col] == "ok")
+      ok_summaries.push_back(
+          (fs::path(summary_csv).parent_path() / "points" / cells[point_col] / "summary.json").string());
   }
   // Group label: the other grid keys that vary.
   std::map<std::string, std::vector<std::size_t>> groups;
@@ -375,16 +380,16 @@ std::string SweepPlotScript(const std::string& summary_csv, const std::string& x
     }
     return out;
   };
-  auto kpi_unit = [](const std::string& name) -> std::string {
-    auto ends = [&](const char* suffix) {
-      const std::string x(suffix);
-      return name.size() >= x.size() && name.compare(name.size() - x.size(), x.size(), x) == 0;
-    };
-    if (name.find("_us.") != std::string::npos || ends("_us")) return "us";
-    if (ends("_percent")) return "%";
-    if (ends("_time") || ends(".time") || ends("time_in_saturation") || ends("time_inside_keep_out")) return "s";
-    return "";
-  };
+  // The signals' units from the first point's summary that is there (KpiUnit).
+  std::vector<std::pair<std::string, std::string>> signal_units;
+  for (const auto& p : ok_summaries) {
+    try {
+      signal_units = SignalUnits(io::ReadTextFile(p));
+      break;
+    } catch (const std::exception&) {  // an unfinished or failed point: try the next
+    }
+  }
+  auto kpi_unit = [&](const std::string& name) { return KpiUnit(name, signal_units); };
   const std::size_t panels = ys.size();
   // The series are the same in every panel: one legend, on the first. Up to 8 series it sits above
   // the panel; more go in a column to the right of every panel's (aligned) plot area.

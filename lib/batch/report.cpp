@@ -22,6 +22,7 @@
 #include "io/index_text.hpp"
 #include "io/runner.hpp"
 #include "io/src/report_json.hpp"
+#include "io/staged_file.hpp"
 #include "io/trace_meta.hpp"
 #include "scenario/build.hpp"
 #include "scenario/controller_spec.hpp"
@@ -81,14 +82,6 @@ class TempDir {
  private:
   fs::path path_;
 };
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// A gnuplot SVG made inline: the XML declaration dropped, and every id (gnuplot names them
 /// gpPt0, gnuplot_canvas, … in every file) and every reference to one prefixed with `prefix`, so
@@ -310,7 +303,7 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
   auto render = [&](const std::string& name, const std::function<std::string(const std::string&)>& script) {
     const std::string out = tmp / name;
     for (const auto& w : RenderPlot(out, script)) r.warnings.push_back("gnuplot: " + w);
-    return InlineSvg(ReadFile(out), name.substr(0, name.find('.')) + "-");
+    return InlineSvg(io::ReadTextFile(out), name.substr(0, name.find('.')) + "-");
   };
   const std::string trace_svg = render("trace.svg", [&](const std::string& out) {
     return TracePlotScript({{trace_path, s.name}}, out, po);
@@ -443,7 +436,7 @@ namespace {
 ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
                            const std::vector<Requirement>& requirements) {
   ReportResult r;
-  const json cmp = json::parse(ReadFile((fs::path(dir) / "compare.json").string()));
+  const json cmp = json::parse(io::ReadTextFile((fs::path(dir) / "compare.json").string()));
   const json& controllers = cmp.at("controllers");
   bool needs_margins = false;
   for (const auto& q : requirements) needs_margins = needs_margins || q.metric.rfind("margins.", 0) == 0;
@@ -517,18 +510,26 @@ ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
     PlotOptions po;
     for (const auto& w : RenderPlot(out, [&](const std::string& t) { return TracePlotScript(traces, t, po); }))
       r.warnings.push_back("gnuplot: " + w);
-    h += Figure("fig-time-domain", InlineSvg(ReadFile(out), "overlay-"), "The controllers' runs overlaid.");
+    h += Figure("fig-time-domain", InlineSvg(io::ReadTextFile(out), "overlay-"), "The controllers' runs overlaid.");
     figures.push_back("fig-time-domain");
   }
-  // The headline KPIs side by side.
-  h += "<table id=\"kpi-table\"><tr><th>KPI</th>";
+  // The headline KPIs side by side, with their units (the signals' from a controller's summary).
+  std::vector<std::pair<std::string, std::string>> units;
+  for (const auto& c : controllers) {
+    const auto f = fs::path(dir) / c["label"].get<std::string>() / "summary.json";
+    if (c["status"] == "ok" && fs::exists(f)) {
+      units = SignalUnits(io::ReadTextFile(f.string()));
+      break;
+    }
+  }
+  h += "<table id=\"kpi-table\"><tr><th>KPI</th><th>unit</th>";
   for (const auto& c : controllers) h += "<th>" + HtmlEscape(c["label"]) + "</th>";
   h += "</tr>";
   for (const auto& name : cmp.at("kpis")) {
     const std::string n = name.get<std::string>();
     if (!IsHeadlineKpi(n)) continue;
     bool any = false;
-    std::string row = "<tr><th>" + HtmlEscape(n) + "</th>";
+    std::string row = "<tr><th>" + HtmlEscape(n) + "</th><td>" + HtmlEscape(KpiUnit(n, units)) + "</td>";
     for (const auto& c : controllers) {
       const bool has = c["kpis"].contains(n) && c["kpis"][n].is_number();
       double v = has ? c["kpis"][n].get<double>() : kNaN;
@@ -583,7 +584,7 @@ ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
 /// A sweep directory (sweep.json, summary.csv): every point against the requirements.
 ReportResult SweepReport(const ReportOptions& o, const std::string& dir, const std::vector<Requirement>& requirements) {
   ReportResult r;
-  const json sweep = json::parse(ReadFile((fs::path(dir) / "sweep.json").string()));
+  const json sweep = json::parse(io::ReadTextFile((fs::path(dir) / "sweep.json").string()));
   const std::string csv = (fs::path(dir) / "summary.csv").string();
   std::ifstream in(csv);
   if (!in) throw IoError(csv + ": cannot read (run `uavmpc collect` on the sweep directory first?)");
@@ -662,7 +663,8 @@ ReportResult SweepReport(const ReportOptions& o, const std::string& dir, const s
     for (const auto& w :
          RenderPlot(out, [&](const std::string& t) { return SweepPlotScript(csv, header[point_col + 1], ys, t, po); }))
       r.warnings.push_back("gnuplot: " + w);
-    h += Figure("fig-sweep", InlineSvg(ReadFile(out), "sweep-"), "The required KPIs against the first grid key.");
+    h += Figure("fig-sweep", InlineSvg(io::ReadTextFile(out), "sweep-"),
+                "The required KPIs against the first grid key.");
     figures.push_back("fig-sweep");
   } else {
     h += "<p>Give <code>--require</code> to plot the required KPIs against the first grid key.</p>";
@@ -689,7 +691,7 @@ ReportResult BuildDirectoryReport(const ReportOptions& o, const std::string& dir
     ro.scenario_path = (d / "scenario.yaml").string();
     ReportResult r = BuildScenarioReport(ro);
     if (fs::exists(d / "summary.json")) {
-      const json saved = json::parse(ReadFile((d / "summary.json").string()));
+      const json saved = json::parse(io::ReadTextFile((d / "summary.json").string()));
       const std::string hash = saved["scenario"].value("hash_fnv1a64", "");
       if (hash != r.data.value("scenario_hash", ""))
         r.warnings.push_back(dir + ": the rerun's scenario hash " + r.data.value("scenario_hash", "") +

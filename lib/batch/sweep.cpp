@@ -35,14 +35,6 @@ namespace {
 
 constexpr const char* kFormat = "uavmpc-sweep-1";
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string PointName(std::size_t index, std::size_t n) {
   std::size_t width = 1;
   for (std::size_t m = n > 0 ? n - 1 : 0; m >= 10; m /= 10) ++width;
@@ -117,7 +109,7 @@ nlohmann::json ReadSweepJson(const std::string& dir) {
   const std::string path = (fs::path(dir) / "sweep.json").string();
   if (!fs::exists(path)) throw UsageError(dir + ": not a sweep directory (no sweep.json)");
   try {
-    auto j = nlohmann::json::parse(ReadText(path));
+    auto j = nlohmann::json::parse(io::ReadTextFile(path));
     if (!j.is_object() || j.value("format", "") != kFormat) throw UsageError(path + ": not a uavmpc sweep file");
     return j;
   } catch (const nlohmann::json::exception& e) {
@@ -408,7 +400,7 @@ PointStatus ReadPointStatus(const std::string& point_dir) {
   }
   if (fs::exists(dir / "summary.json", ec)) {
     try {
-      const std::string text = ReadText((dir / "summary.json").string());
+      const std::string text = io::ReadTextFile((dir / "summary.json").string());
       const auto summary = nlohmann::json::parse(text);
       if (summary.value("run_status", "ok") == "diverged") {
         st.status = "diverged";
@@ -428,12 +420,12 @@ PointStatus ReadPointStatus(const std::string& point_dir) {
   if (fs::exists(dir / "exit_code", ec)) {
     st.status = "failed";
     try {
-      st.exit_code = std::stoi(ReadText((dir / "exit_code").string()));
+      st.exit_code = std::stoi(io::ReadTextFile((dir / "exit_code").string()));
     } catch (const std::exception&) {
       st.exit_code = kPointInternal;
     }
     if (fs::exists(dir / "error.txt", ec)) {
-      st.message = ReadText((dir / "error.txt").string());
+      st.message = io::ReadTextFile((dir / "error.txt").string());
       while (!st.message.empty() && (st.message.back() == '\n' || st.message.back() == '\r')) st.message.pop_back();
     }
     return st;

@@ -42,6 +42,57 @@ nlohmann::json ParseSummary(const std::string& text) {
 
 }  // namespace
 
+std::string KpiUnit(const std::string& name, const std::vector<std::pair<std::string, std::string>>& signal_units) {
+  auto ends = [&](const char* suffix) {
+    const std::string x(suffix);
+    return name.size() >= x.size() && name.compare(name.size() - x.size(), x.size(), x) == 0;
+  };
+  const std::string last = name.substr(name.rfind('.') == std::string::npos ? 0 : name.rfind('.') + 1);
+  if (name.rfind("controller_step_time_us.", 0) == 0) return "us";
+  if (ends("_percent")) return "%";
+  if (last == "fraction" || last == "intervals" || last == "violation_samples") return "";
+  if (ends("_time") || last == "time" || last == "time_in_saturation" || last == "violation_duration" ||
+      last == "time_inside_keep_out" || last == "time_to_double")
+    return "s";
+  if (name.rfind("mission.", 0) == 0) {
+    if (last == "max_bank") return "deg";
+    if (last == "airspeed") return "m/s";
+    if (last == "capture_band" || name.find("cross_track") != std::string::npos || ends("length") ||
+        ends("along_track_final") || name.find("separation") != std::string::npos)
+      return "m";
+    return "";
+  }
+  // <signal>.…: the signal's unit (outputs./inputs. prefixes where a name collides with a group).
+  std::string rest = name;
+  for (const char* group : {"outputs.", "inputs."})
+    if (rest.rfind(group, 0) == 0) rest = rest.substr(std::string(group).size());
+  std::string u;
+  for (const auto& [signal, unit] : signal_units)
+    if (rest.rfind(signal + ".", 0) == 0) u = unit;
+  if (u.empty()) return "";
+  if (last == "iae") return u + "·s";
+  if (last == "ise" || last == "control_effort") return u + "²·s";
+  if (last == "itae") return u + "·s²";
+  if (last == "itse") return u + "²·s²";
+  static const char* const kSame[] = {"peak", "steady_state_error", "settling_min", "settling_max",     "min",
+                                      "max",  "final_value",        "largest_move", "total_variation",  "from",
+                                      "to",   "initial_value",      "limit",        "largest_violation"};
+  for (const char* k : kSame)
+    if (last == k) return u;
+  return "";
+}
+
+std::vector<std::pair<std::string, std::string>> SignalUnits(const std::string& summary_json) {
+  const nlohmann::json summary = ParseSummary(summary_json);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const char* group : {"outputs", "inputs"})
+    if (summary.contains(group) && summary[group].is_object())
+      for (auto it = summary[group].begin(); it != summary[group].end(); ++it)
+        if (it->is_object() && it->contains("unit") && (*it)["unit"].is_string())
+          out.emplace_back(it.key(), (*it)["unit"].get<std::string>());
+  return out;
+}
+
 Kpis FlattenSummary(const std::string& summary_json) {
   const nlohmann::json summary = ParseSummary(summary_json);
   Kpis out;

@@ -31,6 +31,19 @@ Kpis FlattenSummary(const std::string& summary_json);
 /// would name it); other names unchanged.
 std::string KpiName(const std::string& summary_json, const std::string& full_path);
 
+/// The unit of a KPI named as FlattenSummary names it, from its last component and the unit of
+/// its signal (signal_units: signal name → unit, e.g. the scenario's inputs and outputs): *_time,
+/// *.time, time_in_saturation, violation_duration, capture/completion times [s]; *_percent [%];
+/// peak, steady_state_error, settling_min/max, min, max, final_value, largest_move, total_variation,
+/// from, to, initial_value and the limits' values [the signal's unit]; iae [u·s], ise and
+/// control_effort [u²·s], itae [u·s²], itse [u²·s²]; the mission's distances [m], max_bank
+/// [deg], airspeed [m/s]; controller_step_time_us.* [us]; "" for counts, fractions and what it
+/// cannot tell.
+std::string KpiUnit(const std::string& name, const std::vector<std::pair<std::string, std::string>>& signal_units);
+
+/// signal → unit of a run summary's `outputs` and `inputs` (each entry's `unit`), for KpiUnit.
+std::vector<std::pair<std::string, std::string>> SignalUnits(const std::string& summary_json);
+
 std::string CsvCell(const std::string& text);
 std::string CsvNumber(double v);
 /// One CSV record (no trailing newline) from cells (quoted as needed).

@@ -287,13 +287,7 @@ GeometryIntruder ReadIntruder(const Reader& r, const Json& j0, const std::string
 
 }  // namespace
 
-std::string GeometrySidecarPath(const std::string& trace_path) {
-  std::filesystem::path p(trace_path);
-  std::string ext = p.extension().string();
-  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".csv") p.replace_extension();
-  return p.string() + ".geometry.json";
-}
+std::string GeometrySidecarPath(const std::string& trace_path) { return SidecarPath(trace_path, ".geometry.json"); }
 
 std::string GeometryJson(const MissionGeometry& g) {
   OrderedJson root;

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/error.hpp"
 
@@ -167,6 +169,23 @@ void StagedFile::Commit() {
     throw;
   }
   if (::close(fd) != 0 && errno != EINTR) Fail(path_, std::strerror(errno));
+}
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot read: " + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw IoError(path + ": cannot read: " + std::strerror(errno));
+  return ss.str();
+}
+
+std::string SidecarPath(const std::string& trace_path, const std::string& suffix) {
+  std::filesystem::path p(trace_path);
+  std::string ext = p.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".csv") p.replace_extension();
+  return p.string() + suffix;
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {

@@ -51,6 +51,13 @@ class StagedFile {
 /// Writes content to path through a StagedFile, committed at once. Throws IoError.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
+/// The whole content of a file. Throws IoError ("PATH: cannot read: <reason>").
+std::string ReadTextFile(const std::string& path);
+
+/// The sidecar of a trace file: TRACE.csv → TRACE<suffix> (any other name: NAME<suffix>), e.g.
+/// suffix ".meta.json" (io/trace_meta.hpp) or ".geometry.json" (io/geometry.hpp).
+std::string SidecarPath(const std::string& trace_path, const std::string& suffix);
+
 /// An output that would overwrite one of the command's inputs, or two outputs that are one file.
 class OutputConflict : public std::runtime_error {
  public:

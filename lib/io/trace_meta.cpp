@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/staged_file.hpp"
 #include "scenario/controller_spec.hpp"
 
 namespace uavmpc::io {
@@ -55,13 +56,7 @@ std::string BankUnit(const scenario::Scenario& s) {
 
 }  // namespace
 
-std::string TraceMetaPath(const std::string& trace_path) {
-  std::filesystem::path p(trace_path);
-  std::string ext = p.extension().string();
-  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".csv") p.replace_extension();
-  return p.string() + ".meta.json";
-}
+std::string TraceMetaPath(const std::string& trace_path) { return SidecarPath(trace_path, ".meta.json"); }
 
 std::string ColumnUnit(const scenario::Scenario& s, const std::string& column) {
   if (column == "t") return "s";
@@ -136,12 +131,9 @@ nlohmann::json TraceMetaJson(const scenario::Scenario& s, const std::vector<std:
 
 nlohmann::json ReadTraceMeta(const std::string& trace_path) {
   const std::string path = TraceMetaPath(trace_path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return nlohmann::json::object();
-  std::stringstream ss;
-  ss << in.rdbuf();
+  if (!std::filesystem::exists(path)) return nlohmann::json::object();
   try {
-    nlohmann::json j = nlohmann::json::parse(ss.str());
+    nlohmann::json j = nlohmann::json::parse(ReadTextFile(path));
     if (!j.is_object()) throw IoError(path + ": not a trace metadata object");
     return j;
   } catch (const nlohmann::json::exception& e) {

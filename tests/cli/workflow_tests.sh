@@ -99,7 +99,7 @@ check collect-not-sweep 64 "$uavmpc" collect "$tmp";  contains collect-not-sweep
 
 # --- compare ------------------------------------------------------------------------------------
 check compare 0 "$uavmpc" compare "$fig4" "$src/configs/paper_fig4_constrained.yaml" -o "$tmp/cmp" --all
-head -n 1 "$tmp/out" | grep -q "^kpi  *paper_fig4  *paper_fig4_constrained$" && ok || { bad "compare: table header"; head -n 2 "$tmp/out"; }
+head -n 1 "$tmp/out" | grep -q "^kpi  *paper_fig4  *paper_fig4_constrained  *unit$" && ok || { bad "compare: table header"; head -n 2 "$tmp/out"; }
 contains compare "$tmp/out" "p.rise_time"
 grep "^p.rise_time " "$tmp/out" | grep -q "0.203379 *0.379977" && ok || bad "compare: rise times on the dense output (README: 0.20 s and 0.38 s)"
 grep "^p.at_samples.rise_time " "$tmp/out" | grep -q "0.206625 *0.36696" && ok || bad "compare: rise times between samples (README: 0.21 s and 0.37 s)"
@@ -108,16 +108,18 @@ check compare-headline 0 "$uavmpc" compare "$fig4" "$src/configs/paper_fig4_cons
 contains compare-headline "$tmp/out" "p.rise_time"; contains compare-headline "$tmp/out" "delta_a.time_in_saturation"
 lacks compare-headline "$tmp/out" "integrator."; lacks compare-headline "$tmp/out" "p.at_samples"
 contains compare-headline "$tmp/err" "more KPIs: --all"
+# Units in the table: from the KPI's name and its signal's unit (deg, deg/s in Fig. 4).
+grep -q "^p.settling_time  .*  s$" "$tmp/out" && grep -q "^delta_a.control_effort  .*  deg²·s$" "$tmp/out" && grep -q "^p.iae  .*  deg/s·s$" "$tmp/out" && ok || bad "compare: units column"
 [ "$(wc -l < "$tmp/out")" -lt 30 ] && ok || bad "compare: the headline table has $(wc -l < "$tmp/out") rows"
 # Round-off is printed as 0: Fig. 4's overshoot is 0 within 1e-11 %.
-grep "^p.overshoot_percent " "$tmp/out" | grep -q " 0 *0$" && ok || bad "compare: overshoot round-off not printed as 0"
+grep "^p.overshoot_percent " "$tmp/out" | grep -q " 0  *0  *%$" && ok || bad "compare: overshoot round-off not printed as 0"
 for f in compare.csv compare.json paper_fig4/trace.csv paper_fig4_constrained/summary.json compare.svg; do [ -s "$tmp/cmp/$f" ] && ok || bad "compare: $f"; done
 contains compare-csv "$tmp/cmp/compare.csv" "kpi,paper_fig4,paper_fig4_constrained"
 contains compare-json "$tmp/cmp/compare.json" '"label": "paper_fig4_constrained"'
 contains compare-svg "$tmp/cmp/compare.svg" "paper_fig4_constrained"; contains compare-svg "$tmp/cmp/compare.svg" "limit"
 # variants of one scenario: own columns, own directories, same-task check, usage errors
 check compare-variant 0 "$uavmpc" compare "$fig4" --variant "P10:controller.prediction_horizon=10" --variant "M1 R0.1:controller.control_horizon=1;controller.move_weight=0.1" --kpi p.rise_time -o "$tmp/cmpv"
-head -n 1 "$tmp/out" | grep -q "^kpi  *paper_fig4  *P10  *M1_R0.1$" && ok || bad "compare --variant: table header"
+head -n 1 "$tmp/out" | grep -q "^kpi  *paper_fig4  *P10  *M1_R0.1  *unit$" && ok || bad "compare --variant: table header"
 [ -s "$tmp/cmpv/P10/trace.csv" ] && [ -s "$tmp/cmpv/M1_R0.1/summary.json" ] && ok || bad "compare --variant: per-variant directories"
 grep -q "^ *control_horizon: 1$" "$tmp/cmpv/M1_R0.1/scenario.yaml" && grep -q "^ *delta_a: 0.1$" "$tmp/cmpv/M1_R0.1/scenario.yaml" && ok || bad "compare --variant: both overrides applied"
 check compare-variant-task 2 "$uavmpc" compare "$fig4" --variant "short:simulation.duration=3";  contains compare-variant-task "$tmp/err" "simulation.duration: 6 vs 3"

@@ -238,3 +238,24 @@ TEST_CASE("Compare: the same task is required, every difference is named with it
           return x.rfind("plant.state_space: only in the second", 0) == 0;
         }) == 1);
 }
+
+TEST_CASE("KPI units: from the index name and its signal's unit", "[batch]") {
+  const std::vector<std::pair<std::string, std::string>> u{{"p", "deg/s"}, {"delta_a", "deg"}, {"phi", "rad"}};
+  CHECK(KpiUnit("p.settling_time", u) == "s");
+  CHECK(KpiUnit("p.overshoot_percent", u) == "%");
+  CHECK(KpiUnit("p.peak", u) == "deg/s");
+  CHECK(KpiUnit("p.iae", u) == "deg/s·s");
+  CHECK(KpiUnit("p.ise", u) == "deg/s²·s");
+  CHECK(KpiUnit("phi.maneuvers.1.steady_state_error", u) == "rad");
+  CHECK(KpiUnit("phi.maneuvers.1.rise_time", u) == "s");
+  CHECK(KpiUnit("delta_a.control_effort", u) == "deg²·s");
+  CHECK(KpiUnit("delta_a.saturation.fraction", u) == "");
+  CHECK(KpiUnit("delta_a.saturation.command.time", u) == "s");
+  CHECK(KpiUnit("delta_a.limits.max.limit", u) == "deg");
+  CHECK(KpiUnit("outputs.p.peak", u) == "deg/s");
+  CHECK(KpiUnit("qp.infeasible", u) == "");
+  CHECK(KpiUnit("controller_step_time_us.max", u) == "us");
+  CHECK(KpiUnit("mission.cross_track.rms", u) == "m");
+  CHECK(KpiUnit("mission.capture_time", u) == "s");
+  CHECK(KpiUnit("unknown.thing", u) == "");
+}
