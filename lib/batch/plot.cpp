@@ -183,7 +183,7 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
   std::string s = "# uavmpc plot: traces in the style of the paper's Fig. 4\n";
   s += Terminal(PlotFormatOf(output), w, h);
   s += "set output " + GnuplotQuote(output) + "\n";
-  s += "set datafile separator ','\nset grid\nset key above right horizontal samplen 3\nset lmargin 12\n"
+  s += "set datafile separator ','\nset grid\nset key below horizontal samplen 3 height 0.5\nset lmargin 12\n"
        "set rmargin 4\nset autoscale xfix\n";
   std::string title = o.title;
   if (title.empty()) {

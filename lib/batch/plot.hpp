@@ -25,7 +25,7 @@
 ///
 /// Trace plots read the sidecar TRACE.meta.json (io/trace_meta.hpp) when it is there: axis labels
 /// with units ("p [deg/s]"), the scenario's name and description as the title, and the limits as
-/// dotted red lines; input axes always include 0 and the limits. The legend sits above each panel.
+/// dotted red lines; input axes always include 0 and the limits. The legend sits below each panel, under its time axis.
 ///
 /// Top view of a mission (issue 11; docs/batch.md, "Top view"): north up, east to the right, equal
 /// scales (the ranges are widened so that a metre spans as many pixels north as east); the path

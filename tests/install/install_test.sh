@@ -38,8 +38,11 @@ complete_words() {  # WORD... : the completions of the last word
   bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); _uavmpc; printf "%s\n" "${COMPREPLY[@]}"' \
     _ "$prefix/share/bash-completion/completions/uavmpc" "$@"
 }
-complete_words "$tool" r | grep -qx run || fail "completion: 'uavmpc r' does not offer run"
-complete_words "$tool" s | grep -qx sweep || fail "completion: 'uavmpc s' does not offer sweep"
+# (captured first: `grep -q` closing the pipe early would SIGPIPE the completion under pipefail)
+out=$(complete_words "$tool" r)
+grep -qx run <<< "$out" && grep -qx report <<< "$out" || fail "completion: 'uavmpc r' does not offer run and report"
+out=$(complete_words "$tool" s)
+grep -qx sweep <<< "$out" || fail "completion: 'uavmpc s' does not offer sweep"
 out=$(complete_words "$tool" run --s)
 grep -qx -- --set <<< "$out" && grep -qx -- --summary <<< "$out" || fail "completion: 'uavmpc run --s' gave: $out"
 
