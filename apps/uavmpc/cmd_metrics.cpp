@@ -12,6 +12,7 @@
 #include "analysis/step_metrics.hpp"
 #include "analysis/time_domain.hpp"
 #include "app.hpp"
+#include "batch/table.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
 #include "io/index_text.hpp"
@@ -150,23 +151,14 @@ int Metrics(const MetricsOptions& o) {
              unit.empty() ? "" : " [" + unit + "]", t.size(), t(0), t(t.size() - 1), y_init,
              out["initial_value_source"].get<std::string>(), y_final, final_source);
   // Units from the trace's sidecar (TRACE.meta.json) when it is there.
-  const std::string u = unit;
-  auto unit_of = [&u](const std::string& key) -> std::string {
-    if (key.size() > 5 && key.compare(key.size() - 5, 5, "_time") == 0) return "s";
-    if (u.empty() || key.find("percent") != std::string::npos) return "";
-    if (key == "iae") return u + "·s";
-    if (key == "ise") return u + "²·s";
-    if (key == "itae") return u + "·s²";
-    if (key == "itse") return u + "²·s²";
-    return u;
-  };
+  auto unit_of = [&](const std::string& key) { return batch::KpiUnit(ycol + "." + key, {{ycol, unit}}); };
   for (const char* key :
        {"rise_time", "transient_time", "settling_time", "settling_min", "settling_max", "overshoot_percent",
         "undershoot_percent", "peak", "peak_time", "steady_state_error", "iae", "ise", "itae", "itse"})
     fmt::print("  {:<20} {}\n", key, io::IndexText(out, key, unit_of(key)));
   if (out.contains("maneuvers")) {
     fmt::print("  manoeuvres of {} ({}):\n", rcol, out["maneuvers"].size());
-    for (const auto& line : io::ManeuverLines(out, u)) fmt::print("    {}\n", line);
+    for (const auto& line : io::ManeuverLines(out, unit)) fmt::print("    {}\n", line);
   }
   for (auto it = inputs.begin(); it != inputs.end(); ++it)
     fmt::print("  {}: control effort {:.6g}, total variation {:.6g}, range [{:.6g}, {:.6g}]\n", it.key(),

@@ -16,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "io/csv.hpp"
+#include "io/index_text.hpp"
 #include "io/runner.hpp"
 #include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
@@ -325,11 +326,10 @@ std::string FormatCompareTable(const CompareResult& r, const std::vector<std::st
       if (hidden) ++*hidden;
       continue;
     }
-    const bool percent = name.size() > 8 && name.compare(name.size() - 8, 8, "_percent") == 0;
     std::vector<std::string> c{name};
     for (const auto& m : maps) {
       const auto it = m.find(name);
-      c.push_back(it == m.end() ? "-" : Fmt6(percent && std::abs(it->second) < 1e-6 ? 0.0 : it->second));
+      c.push_back(it == m.end() ? "-" : Fmt6(io::ShownValue(name, it->second)));
     }
     c.push_back(KpiUnit(name, r.signal_units));
     rows.push_back(c);

@@ -494,8 +494,8 @@ std::string BodePlotScript(const io::LoopFigures& f, const std::string& output, 
                        std::isinf(m.phase_margin) ? std::string("inf") : fmt::format("{:.3g} deg", m.phase_margin),
                        db(m.sensitivity_peak));
   };
-  auto curve = [&](std::size_t k, int column, const std::string& extra, bool titled) {
-    return fmt::format("$L{} using 1:{} with lines lw 2 {}{} {}", k, column, CurveStyle(k), extra,
+  auto curve = [&](std::size_t k, int column, bool titled) {
+    return fmt::format("$L{} using 1:{} with lines lw 2 {} {}", k, column, CurveStyle(k),
                        titled ? "title " + GnuplotQuote(legend(k)) : std::string("notitle"));
   };
   auto value_at = [](const analysis::LoopResponse& r, double w, const std::vector<double>& v) {
@@ -515,7 +515,7 @@ std::string BodePlotScript(const io::LoopFigures& f, const std::string& output, 
                      m.gain_margin_frequency, at, kCycleColours[k % 10]);
   }
   std::vector<std::string> parts;
-  for (std::size_t k = 0; k < f.loops.size(); ++k) parts.push_back(curve(k, 2, "", true));
+  for (std::size_t k = 0; k < f.loops.size(); ++k) parts.push_back(curve(k, 2, true));
   parts.push_back("0 with lines lw 1 lc rgb 'black' dt 2 notitle");
   s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
   // (2) phase with the phase margins.
@@ -523,22 +523,24 @@ std::string BodePlotScript(const io::LoopFigures& f, const std::string& output, 
   double ph_lo = kInf, ph_hi = -kInf;
   for (const auto& l : f.loops)
     for (double p : l.response.phase_deg) ph_lo = std::min(ph_lo, p), ph_hi = std::max(ph_hi, p);
+  // The critical phases -180 deg + k 360 deg within 90 deg of the curves (phase lines, Nichols points).
+  std::vector<double> critical;
+  for (double c = -180.0 + 360.0 * std::floor((ph_lo + 180.0) / 360.0); c <= ph_hi + 360.0; c += 360.0)
+    if (c >= ph_lo - 90 && c <= ph_hi + 90) critical.push_back(c);
   parts.clear();
   for (std::size_t k = 0; k < f.loops.size(); ++k) {
     const auto& m = f.loops[k].margins;
-    parts.push_back(curve(k, 3, "", false));
+    parts.push_back(curve(k, 3, false));
     if (!std::isfinite(m.phase_margin) || !std::isfinite(m.phase_margin_frequency)) continue;
     const double at = value_at(f.loops[k].response, m.phase_margin_frequency, f.loops[k].response.phase_deg);
     const double line = -180.0 + 360.0 * std::round((at + 180.0) / 360.0);
     s += fmt::format("set arrow from {0:.10g},{1:.10g} to {0:.10g},{2:.10g} nohead lw 2 lc rgb '{3}'\n",
                      m.phase_margin_frequency, line, at, kCycleColours[k % 10]);
   }
-  double line_lo = kInf, line_hi = -kInf;  // the -180 deg lines drawn, kept inside the axis
-  for (double c = -180.0 + 360.0 * std::floor((ph_lo + 180.0) / 360.0); c <= ph_hi + 360.0; c += 360.0)
-    if (c >= ph_lo - 90 && c <= ph_hi + 90) {
-      parts.push_back(fmt::format("{} with lines lw 1 lc rgb 'black' dt 2 notitle", c));
-      line_lo = std::min(line_lo, c), line_hi = std::max(line_hi, c);
-    }
+  for (double c : critical) parts.push_back(fmt::format("{} with lines lw 1 lc rgb 'black' dt 2 notitle", c));
+  // The drawn -180 deg lines stay inside the axis.
+  const double line_lo = critical.empty() ? ph_lo : critical.front(),
+               line_hi = critical.empty() ? ph_hi : critical.back();
   s += fmt::format("set yrange [{:.10g}:{:.10g}]\n", std::min(ph_lo, line_lo) - 15.0, std::max(ph_hi, line_hi) + 15.0);
   s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
   // (3) Nichols.
@@ -550,8 +552,7 @@ std::string BodePlotScript(const io::LoopFigures& f, const std::string& output, 
   for (std::size_t k = 0; k < f.loops.size(); ++k)
     parts.push_back(fmt::format("$L{} using 3:2 with lines lw 2 {} notitle", k, CurveStyle(k)));
   s += "$critical << EOD\n";
-  for (double c = -180.0 + 360.0 * std::floor((ph_lo + 180.0) / 360.0); c <= ph_hi + 360.0; c += 360.0)
-    if (c >= ph_lo - 90 && c <= ph_hi + 90) s += fmt::format("{} 0\n", c);
+  for (double c : critical) s += fmt::format("{} 0\n", c);
   s += "EOD\n";
   parts.push_back("$critical using 1:2 with points pt 1 ps 2 lw 2 lc rgb 'black' title 'critical point'");
   s += "plot " + fmt::format("{}", fmt::join(parts, ", \\\n     ")) + "\n";
@@ -568,7 +569,7 @@ std::string BodePlotScript(const io::LoopFigures& f, const std::string& output, 
   }
   s += "EOD\n";
   for (std::size_t k = 0; k < f.loops.size(); ++k) {
-    parts.push_back(curve(k, 4, "", false));
+    parts.push_back(curve(k, 4, false));
     parts.push_back(fmt::format("$L{} using 1:5 with lines lw 1.5 lc rgb '{}' dt 2 notitle", k, kCycleColours[k % 10]));
   }
   parts.push_back("$peaks using 1:2 with points pt 7 ps 1 lc rgb 'black' title 'peaks'");

@@ -245,7 +245,7 @@ json Evaluate(const Requirement& q, const Kpis& metrics, const std::string& wher
                     "summary KPIs and margins.*)",
                     q.spec, q.metric, where));
   const double v = it->second;
-  const bool met = !std::isnan(v) && (q.at_most ? v <= q.bound : v >= q.bound);
+  const bool met = q.Met(v);
   return {{"spec", q.spec},   {"metric", q.metric},           {"comparison", q.at_most ? "<=" : ">="},
           {"bound", q.bound}, {"value", io::ReportNumber(v)}, {"met", met}};
 }
@@ -439,7 +439,7 @@ ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
   const json cmp = json::parse(io::ReadTextFile((fs::path(dir) / "compare.json").string()));
   const json& controllers = cmp.at("controllers");
   bool needs_margins = false;
-  for (const auto& q : requirements) needs_margins = needs_margins || q.metric.rfind("margins.", 0) == 0;
+  for (const auto& q : requirements) needs_margins = needs_margins || IsMarginMetric(q.metric);
   // Each controller's metrics (its KPIs from compare.json; the margins from its scenario.yaml).
   std::vector<Kpis> metrics;
   std::vector<io::LoopFigures> loops;
@@ -532,8 +532,7 @@ ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
     std::string row = "<tr><th>" + HtmlEscape(n) + "</th><td>" + HtmlEscape(KpiUnit(n, units)) + "</td>";
     for (const auto& c : controllers) {
       const bool has = c["kpis"].contains(n) && c["kpis"][n].is_number();
-      double v = has ? c["kpis"][n].get<double>() : kNaN;
-      if (n.size() > 8 && n.compare(n.size() - 8, 8, "_percent") == 0 && std::abs(v) < 1e-6) v = 0.0;
+      const double v = io::ShownValue(n, has ? c["kpis"][n].get<double>() : kNaN);
       any = any || !std::isnan(v);
       row += "<td class=\"num\">" + (has ? Number(v) : std::string("&ndash;")) + "</td>";
     }
@@ -597,7 +596,7 @@ ReportResult SweepReport(const ReportOptions& o, const std::string& dir, const s
   const std::size_t point_col = col("point"), status_col = col("status");
   if (point_col >= header.size() || status_col >= header.size()) throw IoError(csv + ": not a sweep summary");
   for (const auto& q : requirements) {
-    if (q.metric.rfind("margins.", 0) == 0)
+    if (IsMarginMetric(q.metric))
       throw UsageError("--require " + q.spec +
                        ": the margins are not in a sweep's summary.csv; report on a point's "
                        "scenario.yaml (or use `uavmpc tune`)");
@@ -622,7 +621,7 @@ ReportResult SweepReport(const ReportOptions& o, const std::string& dir, const s
       const std::string& text = cells[col(q.metric)];
       double v = kNaN;
       if (run_ok && !text.empty() && text != "nan") v = std::stod(text);
-      const bool m = !std::isnan(v) && (q.at_most ? v <= q.bound : v >= q.bound);
+      const bool m = q.Met(v);
       met = met && m;
       json e = {{"spec", q.spec}, {"metric", q.metric}, {"value", io::ReportNumber(v)}, {"met", m}};
       row += ResultCell(e);

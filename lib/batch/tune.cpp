@@ -413,7 +413,7 @@ TuneResult RunTune(const TuneOptions& o) {
   for (std::size_t k = 0; k < o.requirements.size(); ++k) {
     const auto& r = o.requirements[k];
     const double v = best ? best->requirement_values[k] : std::nan("");
-    const bool met = !std::isnan(v) && (r.at_most ? v <= r.bound : v >= r.bound);
+    const bool met = r.Met(v);
     reqs.push_back({{"requirement", r.spec},
                     {"metric", r.metric},
                     {"comparison", r.at_most ? "<=" : ">="},

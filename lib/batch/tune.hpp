@@ -25,6 +25,7 @@
 /// A point is infeasible when its run fails (ScenarioError, NumericalError) or the objective or a
 /// requirement's metric is undefined (NaN, e.g. a settling time of a run that never settles) or the
 /// objective is infinite; NLopt then sees a large finite penalty (OptimizeOptions::penalty).
+#include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -58,6 +59,8 @@ struct Requirement {
   bool at_most = true;  ///< METRIC<=V (else METRIC>=V)
   double bound = 0.0;
   std::string spec;
+  /// Whether `value` meets it; a value that is not defined (NaN) never does.
+  bool Met(double value) const { return !std::isnan(value) && (at_most ? value <= bound : value >= bound); }
 };
 /// Parses METRIC<=V or METRIC>=V. Throws UsageError quoting the spec.
 Requirement ParseRequirement(const std::string& spec);

@@ -6,6 +6,12 @@
 
 namespace uavmpc::io {
 
+bool IsPercent(const std::string& key) { return key.size() > 8 && key.compare(key.size() - 8, 8, "_percent") == 0; }
+
+double ShownValue(const std::string& key, double value) {
+  return IsPercent(key) && std::abs(value) < 1e-6 ? 0.0 : value;
+}
+
 std::string IndexText(const nlohmann::json& indices, const std::string& key, const std::string& unit) {
   const auto it = indices.find(key);
   if (it == indices.end() || !it->is_number()) {
@@ -13,10 +19,8 @@ std::string IndexText(const nlohmann::json& indices, const std::string& key, con
     if (why != indices.end() && why->contains(key)) return "not defined (" + (*why)[key].get<std::string>() + ")";
     return "not defined";
   }
-  double v = it->get<double>();
-  const bool percent = key.size() > 8 && key.compare(key.size() - 8, 8, "_percent") == 0;
-  if (percent && std::abs(v) < 1e-6) v = 0.0;
-  const std::string u = percent ? "%" : unit;
+  const double v = ShownValue(key, it->get<double>());
+  const std::string u = IsPercent(key) ? "%" : unit;
   return u.empty() ? fmt::format("{:.4g}", v) : fmt::format("{:.4g} {}", v, u);
 }
 

@@ -84,13 +84,19 @@ struct OutputIndices {
   }
 };
 
-/// The JSON of one set of step indices, with `not_defined` naming why each null one is null
-/// (never a bare NaN in a report: issue 14, item 4).
+/// Adds `not_defined` to out: why each null step index of info is null (never a bare NaN in a
+/// report: issue 14, item 4).
+void AddReasons(nlohmann::json& out, const analysis::StepInfo& info, double y_init, double y_final,
+                const analysis::StepInfoOptions& opt) {
+  const auto why = analysis::UndefinedStepIndices(info, y_init, y_final, opt);
+  if (!why.empty()) out["not_defined"] = why;
+}
+
+/// The JSON of one output's step indices with their reasons.
 nlohmann::json IndicesWithReasons(const OutputIndices& x, double y_init, double y_final,
                                   const analysis::StepInfoOptions& opt) {
   nlohmann::json out = x.Json();
-  const auto why = analysis::UndefinedStepIndices(x.step.Result(), y_init, y_final, opt);
-  if (!why.empty()) out["not_defined"] = why;
+  AddReasons(out, x.step.Result(), y_init, y_final, opt);
   return out;
 }
 
@@ -133,8 +139,7 @@ nlohmann::json StepIndicesJson(const Vector& t, const Vector& r, const Vector& y
                                const analysis::StepInfoOptions& opt) {
   const analysis::StepInfo si = analysis::ComputeStepInfo(t, y, y_init, y_final, opt);
   nlohmann::json out = IndicesJson(si, analysis::ComputeIntegralIndices(t, r, y));
-  const auto why = analysis::UndefinedStepIndices(si, y_init, y_final, opt);
-  if (!why.empty()) out["not_defined"] = why;
+  AddReasons(out, si, y_init, y_final, opt);
   return out;
 }
 
@@ -220,9 +225,9 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
   // Manoeuvres: segmented on the controller samples (r as the controller saw it), measured on the
   // record the main indices use.
   std::vector<OutputManeuvers> maneuvers(ny);
-  std::vector<Vector> sample_t;
+  Vector tv;  // the sample times (K >= 2)
   if (K >= 2) {
-    Vector tv(K);
+    tv.resize(K);
     Matrix rv(K, static_cast<Index>(ny)), yv(K, static_cast<Index>(ny));
     Index k = 0;
     rec.ForEachSample([&](const double* row) {
@@ -245,7 +250,6 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
         for (std::size_t j = 0; j < om.list.size(); ++j)
           for (Index i = om.list[j].first; i <= om.list[j].last; ++i) om.indices[j].Add(tv(i), rv(i, c), yv(i, c));
     }
-    sample_t.push_back(tv);
   }
   if (use_dense) {  // y from the integrator, r the scenario's reference signal at each time
     std::vector<const signals::Signal*> ref(ny, nullptr);
@@ -348,7 +352,6 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
       out["limits"] = main.Limits();
       json list = json::array();
       const OutputManeuvers& om = maneuvers[oi];
-      const Vector& tv = sample_t.front();
       for (std::size_t j = 0; j < om.list.size(); ++j) {
         const analysis::Maneuver& m = om.list[j];
         list.push_back(ManeuverEntry(m, tv(m.first), tv(m.last), om.y_init[j],
@@ -380,19 +383,15 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
       if (x.command || x.surface) {
         v["time_in_saturation"] = x.either_time;
         json sat = {{"time", x.either_time}, {"fraction", x.either_time / duration}};
-        const auto& columns = rec.columns();
-        if (x.command)
-          sat["command"] = {{"signal", columns[static_cast<std::size_t>(x.u)]},
-                            {"min", Num(x.lo)},
-                            {"max", Num(x.hi)},
-                            {"time", x.command->Result()},
-                            {"fraction", x.command->Result() / duration}};
-        if (x.surface)
-          sat["surface"] = {{"signal", columns[static_cast<std::size_t>(x.ua)]},
-                            {"min", Num(x.act_lo)},
-                            {"max", Num(x.act_hi)},
-                            {"time", x.surface->Result()},
-                            {"fraction", x.surface->Result() / duration}};
+        auto part = [&](Index column, double lo, double hi, const analysis::SaturationAccumulator& acc) {
+          return json{{"signal", rec.columns()[static_cast<std::size_t>(column)]},
+                      {"min", Num(lo)},
+                      {"max", Num(hi)},
+                      {"time", acc.Result()},
+                      {"fraction", acc.Result() / duration}};
+        };
+        if (x.command) sat["command"] = part(x.u, x.lo, x.hi, *x.command);
+        if (x.surface) sat["surface"] = part(x.ua, x.act_lo, x.act_hi, *x.surface);
         v["saturation"] = sat;
       }
       if (std::isfinite(x.rate_max) && x.ua >= 0) {
