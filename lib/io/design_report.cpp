@@ -425,6 +425,15 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, std
   j["estimator_tail_gain"] = std::vector<double>(d.tail_gain.data(), d.tail_gain.data() + d.tail_gain.size());
   j["estimator_tail_decay"] = std::vector<double>(d.tail_decay.data(), d.tail_decay.data() + d.tail_decay.size());
   j["step_response_last"] = Rows(d.S.bottomRows(d.ny));
+  // The QP's constraint rows, and per output the prediction step from which the settled horizon
+  // is folded into one or two rows (null: not folded).
+  j["qp_rows"] = c.num_qp_rows();
+  json settled = json::array();
+  for (int o = 0; o < d.ny; ++o) {
+    const bool folded = d.folded && d.settled[static_cast<std::size_t>(o)].from <= d.P;
+    settled.push_back(folded ? json(d.settled[static_cast<std::size_t>(o)].from) : json(nullptr));
+  }
+  j["settled_from"] = settled;
   json out;
   out["controller"] = j;
   out["warnings"] = json::array();
@@ -434,6 +443,14 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, std
                fmt::join(d.move_times, ", "), d.nv, d.has_constraints ? "constrained" : "unconstrained");
     fmt::print(print, "  move Hessian condition number {:.4g}{}\n", d.hessian_condition,
                d.hessian_regularised ? " (regularised)" : "");
+    if (d.has_constraints) fmt::print(print, "  {} QP constraint row(s)\n", c.num_qp_rows());
+    for (int o = 0; o < d.ny && d.folded; ++o) {
+      const auto& f = d.settled[static_cast<std::size_t>(o)];
+      if (f.from > d.P) continue;
+      fmt::print(print,
+                 "  output {}: prediction steps {}..{} settled (folded into {} limit row(s), {} cost column(s))\n",
+                 s.plant.outputs[static_cast<std::size_t>(o)].name, f.from, d.P, f.keep_last ? 2 : 1, f.affine ? 2 : 1);
+    }
     PrintMatrix(print, "  S_N (steady-state gain of the model):", d.S.bottomRows(d.ny));
     PrintMatrix(print, "  first-move gain on a constant reference (K_r):", d.K_reference_now);
     fmt::print(print, "  estimator gains K_1..K_3 per output: ");

@@ -41,10 +41,12 @@ using namespace uavmpc;
 
 std::string Config(const char* name) { return std::string(UAVMPC_SOURCE_DIR) + "/configs/" + name + ".yaml"; }
 
-void ControllerStep(benchmark::State& state, const char* name, const std::vector<std::string>& overrides = {}) {
+void ControllerStep(benchmark::State& state, const char* name, const std::vector<std::string>& overrides = {},
+                    bool fold_settled_horizon = true) {
   const auto s = scenario::LoadScenarioFile(Config(name), overrides);
   const auto model = scenario::BuildDmcModel(s);
-  const auto settings = scenario::BuildDmcSettings(s);
+  auto settings = scenario::BuildDmcSettings(s);
+  settings.fold_settled_horizon = fold_settled_horizon;
   const auto plant = models::DiscretizeZoh(scenario::ToLti(s.plant.model).model, s.simulation.sample_time);
   auto controller = std::make_unique<control::DmcController>(model, settings);
   const int P = controller->preview_length();
@@ -75,6 +77,7 @@ void ControllerStep(benchmark::State& state, const char* name, const std::vector
   }
   state.counters["allocations_per_step"] = static_cast<double>(allocations) / std::max(1L, steps);
   state.counters["qp_iterations_per_step"] = static_cast<double>(qp_iterations) / std::max(1L, steps);
+  state.counters["qp_rows"] = static_cast<double>(controller->num_qp_rows());
 }
 
 void BM_DmcStep_paper_fig4_unconstrained(benchmark::State& s) { ControllerStep(s, "paper_fig4"); }
@@ -83,15 +86,34 @@ void BM_DmcStep_paper_fig4_output_limit(benchmark::State& s) { ControllerStep(s,
 BENCHMARK(BM_DmcStep_paper_fig4_unconstrained);
 BENCHMARK(BM_DmcStep_paper_fig4_constrained);
 BENCHMARK(BM_DmcStep_paper_fig4_output_limit);
-// Issue 16 item 4: a long horizon with the output limit on every predicted sample (500 rows).
+// Issue 16 item 4: a long horizon with the output limit on every predicted sample (500 steps, N = 60).
+// The settled horizon folded (the default: 80 QP rows) against its baseline, every step its own row
+// and cost column (`_unfolded`: 500 rows), in the same run.
 void BM_DmcStep_output_limit_P500_M20(benchmark::State& s) {
   ControllerStep(s, "paper_fig4_output_limit", {"controller.prediction_horizon=500", "controller.control_horizon=20"});
+}
+void BM_DmcStep_output_limit_P500_M20_unfolded(benchmark::State& s) {
+  ControllerStep(s, "paper_fig4_output_limit", {"controller.prediction_horizon=500", "controller.control_horizon=20"},
+                 false);
 }
 void BM_DmcStep_output_limit_P100_M20(benchmark::State& s) {
   ControllerStep(s, "paper_fig4_output_limit", {"controller.prediction_horizon=100", "controller.control_horizon=20"});
 }
+void BM_DmcStep_output_limit_P100_M20_unfolded(benchmark::State& s) {
+  ControllerStep(s, "paper_fig4_output_limit", {"controller.prediction_horizon=100", "controller.control_horizon=20"},
+                 false);
+}
+// No settled steps to fold: the model horizon covers the prediction horizon (N = P = 500).
+void BM_DmcStep_output_limit_P500_M20_N500(benchmark::State& s) {
+  ControllerStep(
+      s, "paper_fig4_output_limit",
+      {"controller.prediction_horizon=500", "controller.control_horizon=20", "controller.model_horizon=500"});
+}
 BENCHMARK(BM_DmcStep_output_limit_P500_M20);
+BENCHMARK(BM_DmcStep_output_limit_P500_M20_unfolded);
 BENCHMARK(BM_DmcStep_output_limit_P100_M20);
+BENCHMARK(BM_DmcStep_output_limit_P100_M20_unfolded);
+BENCHMARK(BM_DmcStep_output_limit_P500_M20_N500);
 
 void BM_RunInProcess_paper_fig4(benchmark::State& state) {
   for (auto _ : state) {

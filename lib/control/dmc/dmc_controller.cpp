@@ -233,6 +233,42 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
   d.estimator_gain_flat = Eigen::Map<const Vector>(Matrix(d.estimator_gain.transpose()).data(), N * ny);
   d.S_step = d.S.bottomRows(N * ny);
 
+  // The settled horizon (DmcSettledFold): per output, the step J from which S_u's row, the weight
+  // and the limits stop changing; folded when at least two steps lie beyond it.
+  if (s.fold_settled_horizon) {
+    d.settled.assign(static_cast<std::size_t>(ny), DmcSettledFold{P + 1, false, false});
+    const int moves_settle = N + d.move_times.back();  // j − t_b ≥ N for every move b
+    for (int o = 0; o < ny; ++o) {
+      const bool integrating = s.integrating_outputs[static_cast<std::size_t>(o)];
+      const bool tail = d.tail_gain(o) != 0.0;
+      if (integrating && tail) continue;  // neither affine nor monotone in j
+      const int J = std::max({moves_settle, static_cast<int>(s.output_weight.rows()), static_cast<int>(s.y_min.rows()),
+                              static_cast<int>(s.y_max.rows())});
+      if (J >= P) continue;
+      d.settled[static_cast<std::size_t>(o)] = DmcSettledFold{J, integrating, integrating || tail};
+      d.folded = true;
+    }
+    if (!d.folded) d.settled.clear();
+  }
+  if (d.folded) {
+    for (int j = 1; j <= P; ++j)
+      for (int o = 0; o < ny; ++o)
+        if (j < d.settled[static_cast<std::size_t>(o)].from) d.cost_elements.push_back((j - 1) * ny + o);
+    Index extra = 0;
+    for (const auto& f : d.settled) extra += f.from > P ? 0 : (f.affine ? 2 : 1);
+    d.G_folded.resize(nmove, static_cast<Index>(d.cost_elements.size()) + extra);
+    Index c = 0;
+    for (const int e : d.cost_elements) d.G_folded.col(c++) = d.G.col(e);
+    for (int o = 0; o < ny; ++o) {
+      const auto& f = d.settled[static_cast<std::size_t>(o)];
+      if (f.from > P) continue;
+      const int eJ = (f.from - 1) * ny + o;
+      d.G_folded.col(c++) = d.G.col(eJ);                                   // g_J
+      if (f.affine) d.G_folded.col(c++) = d.G.col(eJ + ny) - d.G.col(eJ);  // Δg = g_{J+1} − g_J
+    }
+    d.settled_ramp = Vector::LinSpaced(P, 0.0, P - 1.0);
+  }
+
   // Constraints.
   const bool soft = s.soft_output_limits;
   bool any_u = false, any_du = false, any_y = false;
@@ -268,6 +304,7 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   for (int k = 0; k < N; ++k) Y_.segment(k * ny, ny) = s.initial_output;
   Yf_ = Vector::Zero(P * ny);
   E_ = Vector::Zero(P * ny);
+  E_folded_ = Vector::Zero(d.G_folded.cols());
   du_ = Vector::Zero(nu);
   u_prev_ = s.initial_input;
   u_ = u_prev_;
@@ -309,6 +346,10 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   n_u_rows_ = static_cast<int>(rows.size());
   for (int j = 1; j <= P; ++j)
     for (int o = 0; o < ny; ++o) {
+      if (d.folded) {  // the settled horizon: the rows at J (and P) imply those between
+        const auto& f = d.settled[static_cast<std::size_t>(o)];
+        if (j > f.from && !(j == P && f.keep_last)) continue;
+      }
       const int e = (j - 1) * ny + o;
       const double l = RowValue(s.y_min, j - 1, o), h = RowValue(s.y_max, j - 1, o);
       RowVector r = RowVector::Zero(d.nv);
@@ -358,6 +399,8 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
 }
 
 DmcController::~DmcController() = default;
+
+Index DmcController::num_qp_rows() const { return qp_ ? qp_->rows().size() : 0; }
 
 std::optional<LinearControllerModel> DmcController::Linearize() const {
   const auto& d = design_;
@@ -474,14 +517,18 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
     // 3. Free response over the prediction horizon, and the error E = R − Y_f.
     const int held = std::min(P, N - 1);  // prediction steps read directly from Y
     Yf_.head(held * ny) = Y_.segment(ny, held * ny);
-    for (int j = held + 1; j <= P; ++j) {
-      for (int o = 0; o < ny; ++o) {
-        double v = Y_((N - 1) * ny + o);
-        if (settings_.integrating_outputs[static_cast<std::size_t>(o)])
-          v += (j - N + 1) * (Y_((N - 1) * ny + o) - Y_((N - 2) * ny + o));
-        Yf_((j - 1) * ny + o) = v;
+    if (P > held)
+      for (int o = 0; o < ny; ++o) {  // beyond N − 1: the last element held, or extrapolated
+        const double last = Y_((N - 1) * ny + o);
+        Eigen::Map<Vector, 0, Eigen::InnerStride<>> beyond(Yf_.data() + held * ny + o, P - held,
+                                                           Eigen::InnerStride<>(ny));
+        if (!settings_.integrating_outputs[static_cast<std::size_t>(o)]) {
+          beyond.setConstant(last);
+        } else {
+          const double slope = last - Y_((N - 2) * ny + o);
+          for (int j = held + 1; j <= P; ++j) beyond(j - held - 1) = last + (j - N + 1) * slope;
+        }
       }
-    }
     if (d.has_tail && P >= N) Yf_.tail((P - N + 1) * ny).noalias() += d.T_tail.bottomRows((P - N + 1) * ny) * tail_;
     if (settings_.preview && r.outerStride() == ny) {
       E_ = Eigen::Map<const Vector>(r.data() + ny, P * ny) - Yf_;
@@ -521,7 +568,23 @@ void DmcController::SolveConstrained() {
   const auto& d = design_;
   const int nu = d.nu;
   const int nmove = nu * d.nb;
-  f_.head(nmove).noalias() = -d.G * E_;
+  if (!d.folded) {
+    f_.head(nmove).noalias() = -d.G * E_;
+  } else {  // f = −G E with the settled steps folded (DmcSettledFold): Σ_{j≥J} E_j (, Σ (j−J) E_j)
+    const int ny = d.ny, P = d.P;
+    Index c = 0;
+    for (const int e : d.cost_elements) E_folded_(c++) = E_(e);
+    for (int o = 0; o < ny; ++o) {
+      const auto& fold = d.settled[static_cast<std::size_t>(o)];
+      if (fold.from > P) continue;
+      const int count = P - fold.from + 1;
+      const Eigen::Map<const Vector, 0, Eigen::InnerStride<>> settled(E_.data() + (fold.from - 1) * ny + o, count,
+                                                                      Eigen::InnerStride<>(ny));
+      E_folded_(c++) = settled.sum();
+      if (fold.affine) E_folded_(c++) = settled.dot(d.settled_ramp.head(count));  // Σ (j − J) E_j
+    }
+    f_.head(nmove).noalias() = -d.G_folded * E_folded_;
+  }
   Vector& shift = qp_->rows().shift();  // the y rows: Y_f (the u rows' u(k−1) is set by Solve)
   for (std::size_t r = 0; r < y_row_index_.size(); ++r) shift(n_u_rows_ + static_cast<Index>(r)) = Yf_(y_row_index_[r]);
   if (qp_->Solve(f_, u_prev_, info_)) {

@@ -54,6 +54,10 @@ struct DmcSettings {
   Vector initial_output;                  ///< ŷ(0|−1) for every prediction element, ny (default 0)
   qp::QpSettings qp;
   QpFallback fallback = QpFallback::kHold;
+  /// Fold the settled horizon (DmcDesign::settled): the same QP solution with fewer rows and cost
+  /// columns when P reaches beyond N + the last move. false: every prediction step its own row
+  /// and column (the textbook formulation; kept as the reference of the tests and benchmarks).
+  bool fold_settled_horizon = true;
 };
 
 /// Scalar control horizon M → blocks [1, …, 1, P−M+1] (free moves at the first M samples).
@@ -63,6 +67,24 @@ std::vector<int> BlocksFromControlHorizon(int control_horizon, int prediction_ho
 ///   f_a = 1 − e^{−Δt/τf}, α = e^{−Δt/τd}, f_b = α f_a² / (1 + α − α f_a), K_j = f_a + f_b Σ_{l=0}^{j−2} α^l.
 /// τf = 0 → f_a = 1; τd = 0 → α = 0. K_j multiplies element j−1 of Y, i.e. ŷ(k+j−1|k).
 Vector DmcEstimatorGains(double sample_period, double noise_filter_tc, double disturbance_tc, int model_horizon);
+
+/// The settled horizon of one output (docs/algorithms.md, DMC, "The settled horizon"). From the
+/// prediction step J = `from` on (J ≥ N + the last move time, and past the last listed row of the
+/// output's weight and limits) every move has reached the end of the step response, so for j ≥ J
+///   stable output:       the row S_u(j) is S_u(J) and the weight and limits are constant;
+///                        Y_f(j) is constant (held), or monotone in j with the disturbance-lag tail;
+///   integrating output:  S_u(j) and Y_f(j) are affine in j (without the tail).
+/// Hence ŷ(j) = Y_f(j) + S_u(j)ΔU is constant, monotone or affine in j, and the limits at the steps
+/// J+1 … P−1 are implied by those at J and P (at J alone when constant): the QP keeps one row (or
+/// two). The cost Σ_{j≥J} w² (S_u(j)ΔU − E_j)² enters f through G = S_uᵀΓ² only, whose columns are
+/// constant (or affine) in j there: f's part is g_J Σ_j E_j (+ Δg Σ_j (j−J)E_j), so one (two)
+/// folded columns replace P − J + 1. `from` = P + 1: not folded (P too short, or an integrating
+/// output with the tail, whose prediction is neither affine nor monotone in j).
+struct DmcSettledFold {
+  int from = 0;            ///< J (1-based prediction step), P + 1 when not folded
+  bool affine = false;     ///< integrating output: two cost columns (Σ E_j and Σ (j−J) E_j)
+  bool keep_last = false;  ///< the limit rows at J and at P (affine or monotone), else at J only
+};
 
 /// Everything that depends only on the design, computed once.
 struct DmcDesign {
@@ -89,6 +111,12 @@ struct DmcDesign {
   Matrix T_tail;                 ///< P·ny × ny: Y_f += T_tail z (prediction steps j ≥ N)
   Matrix K_tail;                 ///< nu × ny: K_unconstrained T_tail (Δu_0 −= K_tail z)
   Matrix S_step;                 ///< N·ny × nu: S_1 … S_N (the prediction update)
+  /// The folded settled horizon (DmcSettledFold), ny entries (empty when not folding).
+  std::vector<DmcSettledFold> settled;
+  bool folded = false;             ///< some output folded: the QP's f uses G_folded
+  std::vector<int> cost_elements;  ///< the prediction elements (j−1)·ny + o whose G columns stay
+  Matrix G_folded;  ///< nu·nb × (|cost_elements| + folded columns): G's kept columns, then per folded output g_J (, Δg)
+  Vector settled_ramp;  ///< P: 0, 1, 2, … (the weights j − J of the affine fold's moment)
   bool has_constraints = false;
   bool hessian_regularised = false;
   double hessian_condition = 0;  ///< σ_max/σ_min of the move Hessian
@@ -130,6 +158,8 @@ class DmcController final : public Controller {
   const DmcSettings& settings() const { return settings_; }
   /// The prediction state Y(k) after the last update (ny·N, time-major).
   const Vector& prediction() const { return Y_; }
+  /// The QP's constraint rows (input rows, then output-limit rows; 0 without constraints).
+  Index num_qp_rows() const;
 
  private:
   void SolveConstrained();
@@ -141,7 +171,7 @@ class DmcController final : public Controller {
   int n_u_rows_ = 0;
   std::vector<int> y_row_index_;  ///< per y row: prediction element (j−1)·ny + o
   // Per-step storage (allocation-free Step()).
-  Vector Y_, Yf_, E_, f_, du_, u_, u_prev_, d_prev_, shift_tmp_, e_;
+  Vector Y_, Yf_, E_, E_folded_, f_, du_, u_, u_prev_, d_prev_, shift_tmp_, e_;
   Vector tail_;  ///< z (ny): the disturbance-lag tail beyond the model horizon
   Vector yhat_;  ///< ŷ(k|k−1) (ny), model_prediction()
   StepInfo info_;

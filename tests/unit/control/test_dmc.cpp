@@ -3,10 +3,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "control/conditioning.hpp"
 #include "control/dmc/dmc_controller.hpp"
 #include "core/error.hpp"
+#include "models/discretize.hpp"
 #include "models/transfer_function.hpp"
 
 using namespace uavmpc;
@@ -382,4 +384,143 @@ TEST_CASE("DMC accepts a zero move weight where the move Hessian stays positive 
   CHECK_THROWS_WITH(DmcController(PaperModel(), singular), Catch::Contains("condition number"));
   singular.move_weight = Matrix::Constant(1, 1, 0.1);  // a positive weight keeps it strictly convex
   CHECK_NOTHROW(DmcController(PaperModel(), singular));
+}
+
+namespace dmc_fold_test {
+/// A closed loop of a DMC controller on an exactly discretised plant (ZOH, independent of the
+/// controller's model, which may differ from it), with an output step disturbance from sample 30.
+struct FoldRun {
+  std::vector<Vector> u;
+  int constrained_steps = 0;  // samples with an active constraint
+  int solved_steps = 0;
+  Index rows = 0;  // the QP's constraint rows
+  DmcDesign design;
+};
+FoldRun RunFoldLoop(const DmcModel& model, DmcSettings s, bool fold, const models::ContinuousLti& plant,
+                    const Vector& r, const Vector& disturbance) {
+  s.fold_settled_horizon = fold;
+  DmcController c(model, s);
+  const auto p = models::DiscretizeZoh(plant, s.sample_period);
+  Vector x = Vector::Zero(p.Phi.rows());
+  const Matrix R = r.replicate(1, c.preview_length() + 1);
+  FoldRun run;
+  run.rows = c.num_qp_rows();
+  run.design = c.design();
+  for (int k = 0; k < 160; ++k) {
+    Vector y = p.C * x;
+    if (k >= 30) y += disturbance;
+    const Vector u = c.Step(y, R, Vector());
+    run.u.push_back(u);
+    if (c.last_step().active > 0) ++run.constrained_steps;
+    if (c.last_step().status == StepStatus::kSolved) ++run.solved_steps;
+    x = p.Phi * x + p.Gamma * u;
+  }
+  return run;
+}
+
+/// Two first-order lags with a cross coupling (2 inputs, 2 outputs), gains k, time constants tau.
+models::ContinuousLti TwoByTwo(double k, double tau) {
+  Matrix A(2, 2), B(2, 2), C = Matrix::Identity(2, 2), D = Matrix::Zero(2, 2);
+  A << -1 / tau, 0, 0, -1 / (2 * tau);
+  B << k / tau, 0.3 * k / tau, -0.2 * k / (2 * tau), k / (2 * tau);
+  return {A, B, C, D};
+}
+}  // namespace dmc_fold_test
+
+TEST_CASE("DMC folds the settled horizon into one or two rows without changing the moves", "[dmc]") {
+  // Beyond J = N + the last move time every move has reached the end of the step response: the
+  // rows there are equal (stable), affine (integrating) or monotone (disturbance lag) in j, so the
+  // folded QP must give the moves of the textbook one with every step its own row, on closed loops
+  // where the output limit binds. Independent of the fold: the unfolded controller.
+  using namespace dmc_fold_test;
+  struct Case {
+    const char* name;
+    DmcModel model;
+    models::ContinuousLti plant;
+    DmcSettings settings;
+    Vector r, disturbance;
+    Index full_rows, folded_rows;  // expected QP rows without and with the fold
+    bool folds;
+  };
+  std::vector<Case> cases;
+  const auto lag = [](double k) { return models::ToStateSpace({{k}, {T, 1.0}, 0.0}); };
+  {  // the paper's lag, an output limit below the set-point: rows J … P equal, one kept
+    auto s = PaperSettings();
+    s.prediction_horizon = 200;
+    s.move_blocks = BlocksFromControlHorizon(10, 200);
+    s.y_max = Matrix::Constant(1, 1, 4.8);
+    cases.push_back(
+        {"stable", PaperModel(), lag(K), s, Vector::Constant(1, 5.0), Vector::Constant(1, 0.3), 200, 69, true});
+    // A disturbance lag and a plant gain 10 % off: the tail z ≠ 0, rows J and P kept.
+    s.noise_filter_time_constant = Vector::Constant(1, 0.2);
+    s.disturbance_time_constant = Vector::Constant(1, 3.0);  // α^(N−1) = 0.14: a tail that matters
+    // The limit from step 31 on only, so that the early rows do not fix the first move alone.
+    s.y_max = (Matrix(31, 1) << Matrix::Constant(30, 1, kInf), 4.8).finished();
+    cases.push_back({"stable, disturbance lag", PaperModel(), lag(1.1 * K), s, Vector::Constant(1, 5.0),
+                     Vector::Constant(1, 0.3), 170, 40, true});
+    // Horizon-varying limits, then weights: J moves past their last listed row.
+    s.y_max = (Matrix(80, 1) << Matrix::Constant(30, 1, kInf), Matrix::Constant(49, 1, 4.9), 4.8).finished();
+    cases.push_back({"listed limits", PaperModel(), lag(1.1 * K), s, Vector::Constant(1, 5.0), Vector::Constant(1, 0.3),
+                     170, 51, true});  // J = 80: rows 31 … 80 and P
+    s.y_max = Matrix::Constant(1, 1, kInf);
+    s.u_max = Matrix::Constant(1, 1, 1e6);  // a QP whose limit never binds: the cost decides
+    s.output_weight = (Matrix(85, 1) << Matrix::Constant(84, 1, 2.0), 1.0).finished();
+    cases.push_back({"listed weights", PaperModel(), lag(1.1 * K), s, Vector::Constant(1, 5.0),
+                     Vector::Constant(1, 0.3), 10, 10, true});  // the 10 input rows only
+  }
+  {  // an integrating output (1/s): rows affine in j, J and P kept, two cost columns
+    auto s = PaperSettings();
+    s.model_horizon = 20;
+    s.prediction_horizon = 120;
+    s.move_blocks = BlocksFromControlHorizon(3, 120);
+    s.integrating_outputs = {true};
+    s.y_max = Matrix::Constant(1, 1, 1.9);
+    const DmcModel model{models::ToStateSpace({{1.0}, {1.0, 0.0}, 0.0}), {}, {}};
+    cases.push_back({"integrating", model, models::ToStateSpace({{1.2}, {1.0, 0.0}, 0.0}), s, Vector::Constant(1, 2.0),
+                     Vector::Constant(1, 0.1), 120, 22 + 1, true});  // J = N + 2
+    // With the disturbance lag an integrating output's prediction is neither affine nor monotone.
+    s.noise_filter_time_constant = Vector::Constant(1, 0.2);
+    s.disturbance_time_constant = Vector::Constant(1, 0.5);
+    cases.push_back({"integrating, disturbance lag", model, models::ToStateSpace({{1.2}, {1.0, 0.0}, 0.0}), s,
+                     Vector::Constant(1, 2.0), Vector::Constant(1, 0.1), 120, 120, false});
+  }
+  {  // two inputs, two outputs, soft limits on both (two rows per kept step and output)
+    DmcSettings s;
+    s.sample_period = 0.1;
+    s.model_horizon = 40;
+    s.prediction_horizon = 150;
+    s.move_blocks = BlocksFromControlHorizon(4, 150);
+    s.output_weight = Matrix::Ones(1, 2);
+    s.move_weight = Matrix::Constant(1, 2, 0.5);
+    s.u_min = Matrix::Constant(1, 2, -kInf);
+    s.u_max = Matrix::Constant(1, 2, kInf);
+    s.du_max = Matrix::Constant(1, 2, kInf);
+    s.y_min = Matrix::Constant(1, 2, -1.0);
+    s.y_max = (Matrix(1, 2) << 0.8, 1.5).finished();
+    s.soft_output_limits = true;
+    const DmcModel model{TwoByTwo(1.0, 0.3), {}, {}};
+    cases.push_back({"2x2 soft", model, TwoByTwo(1.15, 0.35), s, (Vector(2) << 1.0, -0.5).finished(),
+                     (Vector(2) << 0.05, 0.1).finished(), 2 * 2 * 150, 2 * 2 * 43, true});
+  }
+  for (const auto& c : cases) {
+    INFO(c.name);
+    const FoldRun folded = RunFoldLoop(c.model, c.settings, true, c.plant, c.r, c.disturbance);
+    const FoldRun full = RunFoldLoop(c.model, c.settings, false, c.plant, c.r, c.disturbance);
+    CHECK(folded.design.folded == c.folds);
+    CHECK_FALSE(full.design.folded);
+    CHECK(full.rows == c.full_rows);
+    CHECK(folded.rows == c.folded_rows);
+    // The output limit binds (the test means something), every QP solved in both.
+    CHECK((std::string(c.name) == "listed weights" ? full.constrained_steps == 0 : full.constrained_steps >= 20));
+    CHECK(folded.constrained_steps == full.constrained_steps);
+    CHECK(folded.solved_steps == 160);
+    CHECK(full.solved_steps == 160);
+    double worst = 0, scale = 0;
+    for (std::size_t k = 0; k < full.u.size(); ++k) {
+      worst = std::max(worst, (folded.u[k] - full.u[k]).cwiseAbs().maxCoeff());
+      scale = std::max(scale, full.u[k].cwiseAbs().maxCoeff());
+    }
+    INFO("worst move difference " << worst << " of " << scale);
+    CHECK(worst <= 1e-10 * scale);
+  }
 }

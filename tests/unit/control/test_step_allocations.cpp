@@ -12,7 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "allocation_counter.hpp"
+#include "control/dmc/dmc_controller.hpp"
 #include "estimation/kalman_filter.hpp"
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
@@ -169,4 +173,31 @@ TEST_CASE("control: no allocation in any Step() or Kalman Update() after the fir
     CHECK(covered.count(e) == 1);
   }
   CHECK(filtered_runs >= 4);  // the Kalman variants ran in the loops of the configurations with an estimator
+}
+
+TEST_CASE("control: no allocation in a DMC Step() with the settled horizon folded", "[alloc][control]") {
+  // No shipped configuration reaches past N + M, so the folded path (DmcSettledFold) is run here:
+  // stable, with the disturbance-lag tail (two rows), and integrating (two cost columns).
+  const std::string path = std::string(UAVMPC_SOURCE_DIR) + "/configs/paper_fig4_output_limit.yaml";
+  const std::vector<std::string> common = {"simulation.duration=3", "controller.prediction_horizon=200",
+                                           "controller.control_horizon=10"};
+  for (const auto& extra : std::vector<std::vector<std::string>>{
+           {},
+           {"controller.estimator.noise_filter_time_constant=0.2", "controller.estimator.disturbance_time_constant=3"},
+           {"controller.integrating_outputs=[p]"}}) {
+    auto overrides = common;
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
+    const auto s = scenario::LoadScenarioFile(path, overrides);
+    auto setup = scenario::BuildRun(s);
+    const auto& dmc = dynamic_cast<const control::DmcController&>(*setup.controller);
+    REQUIRE(dmc.design().folded);
+    CountingController counting(*setup.controller, {});
+    sim::Simulate(setup.plant, counting, setup.references, setup.disturbances, setup.measured, setup.names,
+                  setup.settings);
+    INFO(fmt::format("{}: {} samples, {} with a QP", fmt::join(overrides, " "), counting.samples(),
+                     counting.qp_samples()));
+    CHECK(counting.samples() >= 30);
+    CHECK(counting.qp_samples() > 0);
+    CHECK(counting.step_allocations() == 0);
+  }
 }
