@@ -61,6 +61,9 @@ class Controller {
   /// that step's correction (DMC: the first element of its prediction state, the legacy cmpc's
   /// `ym`); nullptr for a controller without one.
   virtual const Vector* model_prediction() const { return nullptr; }
+  /// The steady-state target the controller tracked at the last Step (ny, the target calculation
+  /// of the two-layer structure for the current reference r(t_k)); nullptr without one.
+  virtual const Vector* setpoint_target() const { return nullptr; }
   virtual void ObservePlantState(const Eigen::Ref<const Vector>& model_state) { (void)model_state; }
 
   /// The equivalent linear controller when no constraint is active; empty if not available.

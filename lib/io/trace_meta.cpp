@@ -31,6 +31,7 @@ constexpr Family kFamilies[] = {
     {"y_", Family::kOutput, ""},
     {"ym_", Family::kOutput, " measured"},
     {"yhat_", Family::kOutput, " predicted"},
+    {"target_", Family::kOutput, " target"},
     {"ua_", Family::kInput, " applied"},
     {"u_", Family::kInput, ""},
     {"du_", Family::kInput, " move"},

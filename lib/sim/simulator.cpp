@@ -268,6 +268,10 @@ class ClosedLoop {
       const Vector* p = controller_.model_prediction();
       for (Index o = 0; o < ny_; ++o) trace.at(c.yhat + o) = p ? (*p)(o) : kNaN;
     }
+    if (c.target >= 0) {
+      const Vector* p = controller_.setpoint_target();
+      for (Index o = 0; o < ny_; ++o) trace.at(c.target + o) = p ? (*p)(o) : kNaN;
+    }
     if (c.x >= 0)
       for (Index i = 0; i < model_states_; ++i) {
         trace.at(c.x + i) = z_(i);

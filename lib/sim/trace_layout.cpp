@@ -27,6 +27,7 @@ TraceLayout::TraceLayout(const SignalNames& names, const std::vector<std::string
   if (names.measured_outputs) ym = Append(columns, "ym_", names.outputs);
   if (names.applied_inputs) ua = Append(columns, "ua_", names.inputs);
   if (names.model_predictions) yhat = Append(columns, "yhat_", names.outputs);
+  if (names.targets) target = Append(columns, "target_", names.outputs);
   if (!estimated_states.empty()) {
     x = Append(columns, "x_", estimated_states);
     xhat = Append(columns, "xhat_", estimated_states);

@@ -5,6 +5,7 @@
 ///   t | r_<y> | y_<y> | u_<u> | du_<u> | d_<d> | qp_status qp_iterations qp_active
 ///     | ym_<y> (names.measured_outputs) | ua_<u> (names.applied_inputs)
 ///     | yhat_<y> (names.model_predictions: the controller's ŷ(k|k−1))
+///     | target_<y> (names.targets: the steady-state target the controller tracked at t_k)
 ///     | x_<s> xhat_<s> (with an estimator) | the plant's recorded names | each hook's columns
 ///
 /// with ny outputs y, nu control inputs u, nd disturbance inputs d and ns estimated states s.
@@ -27,6 +28,9 @@ struct SignalNames {
   /// add yhat_<y> columns: the controller's model prediction ŷ(k|k−1) of y(k), before its
   /// correction (Controller::model_prediction; the legacy cmpc's `ym`)
   bool model_predictions = false;
+  /// add target_<y> columns: the steady-state target of the two-layer structure for r(t_k)
+  /// (Controller::setpoint_target)
+  bool targets = false;
 };
 
 struct TraceLayout {
@@ -38,7 +42,7 @@ struct TraceLayout {
   /// First column of each block (a block of n columns occupies [offset, offset + n)). Optional
   /// blocks that are absent have offset −1.
   Index t = 0, r = 0, y = 0, u = 0, du = 0, d = 0, qp_status = 0, qp_iterations = 0, qp_active = 0;
-  Index ym = -1, ua = -1, yhat = -1, x = -1, xhat = -1;
+  Index ym = -1, ua = -1, yhat = -1, target = -1, x = -1, xhat = -1;
   Index recorded = 0;        ///< the plant's recorded signals
   std::vector<Index> hooks;  ///< one per hook
 };

@@ -43,6 +43,7 @@ struct BuiltController {
   std::vector<std::string> warnings;
   std::vector<std::shared_ptr<sim::SampleHook>> hooks;
   bool trace_model_prediction = false;  ///< the trace gets yhat_<y> (sim::SignalNames::model_predictions)
+  bool trace_target = false;            ///< the trace gets target_<y> (sim::SignalNames::targets)
 };
 
 }  // namespace uavmpc::scenario

@@ -144,6 +144,7 @@ RunSetup BuildRun(const Scenario& s) {
     r.warnings = std::move(built.warnings);
     controller_hooks = std::move(built.hooks);
     r.names.model_predictions = built.trace_model_prediction;
+    r.names.targets = built.trace_target;
   } catch (const InvalidArgument& e) {
     throw ScenarioError(s.source, "controller", std::string("the design failed: ") + e.what());
   } catch (const NumericalError& e) {

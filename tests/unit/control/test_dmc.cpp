@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "control/conditioning.hpp"
@@ -522,5 +523,185 @@ TEST_CASE("DMC folds the settled horizon into one or two rows without changing t
     }
     INFO("worst move difference " << worst << " of " << scale);
     CHECK(worst <= 1e-10 * scale);
+  }
+}
+
+namespace dmc_target_test {
+/// The steady-state target by enumeration (independent of the controller's QP): the convex
+/// problem min ‖W(y∞ + SΔ − r)‖² over the half-spaces u_lo ≤ u_prev + Δ ≤ u_hi, y_lo ≤ y∞ + SΔ ≤ y_hi
+/// (Δ ∈ R², S of full column rank) has its minimiser at the least-squares point of some face:
+/// none, one or two active half-spaces. Every feasible candidate is tried; the best one wins.
+Vector TargetByEnumeration(const Matrix& S, const Vector& w, const Vector& yinf, const Vector& r, const Vector& u_prev,
+                           const Vector& u_lo, const Vector& u_hi, const Vector& y_lo, const Vector& y_hi) {
+  const Index nu = S.cols(), ny = S.rows();
+  REQUIRE(nu == 2);
+  // Half-spaces a·Δ ≤ b.
+  std::vector<std::pair<Vector, double>> rows;
+  for (Index i = 0; i < nu; ++i) {
+    const Vector e = Vector::Unit(nu, i);
+    if (std::isfinite(u_hi(i))) rows.push_back({e, u_hi(i) - u_prev(i)});
+    if (std::isfinite(u_lo(i))) rows.push_back({-e, u_prev(i) - u_lo(i)});
+  }
+  for (Index o = 0; o < ny; ++o) {
+    const Vector a = S.row(o).transpose();
+    if (std::isfinite(y_hi(o))) rows.push_back({a, y_hi(o) - yinf(o)});
+    if (std::isfinite(y_lo(o))) rows.push_back({-a, yinf(o) - y_lo(o)});
+  }
+  const Matrix WS = w.asDiagonal() * S;
+  const Vector We = w.asDiagonal() * (r - yinf);
+  auto cost = [&](const Vector& d) { return (WS * d - We).squaredNorm(); };
+  auto feasible = [&](const Vector& d) {
+    for (const auto& [a, b] : rows)
+      if (a.dot(d) > b + 1e-9) return false;
+    return true;
+  };
+  // Least squares on the affine set {Δ : a_iᵀΔ = b_i, i ∈ active} by the KKT system.
+  auto solve_on = [&](const std::vector<std::size_t>& active) -> std::optional<Vector> {
+    const Index m = static_cast<Index>(active.size());
+    Matrix K = Matrix::Zero(nu + m, nu + m);
+    Vector rhs = Vector::Zero(nu + m);
+    K.topLeftCorner(nu, nu) = WS.transpose() * WS;
+    rhs.head(nu) = WS.transpose() * We;
+    for (Index k = 0; k < m; ++k) {
+      K.block(0, nu + k, nu, 1) = rows[active[static_cast<std::size_t>(k)]].first;
+      K.block(nu + k, 0, 1, nu) = rows[active[static_cast<std::size_t>(k)]].first.transpose();
+      rhs(nu + k) = rows[active[static_cast<std::size_t>(k)]].second;
+    }
+    const Eigen::FullPivLU<Matrix> lu(K);
+    if (!lu.isInvertible()) return std::nullopt;
+    return Vector(lu.solve(rhs).head(nu));
+  };
+  std::vector<std::vector<std::size_t>> faces = {{}};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    faces.push_back({i});
+    for (std::size_t j = i + 1; j < rows.size(); ++j) faces.push_back({i, j});
+  }
+  double best = kInf;
+  Vector best_d;
+  for (const auto& f : faces) {
+    const auto d = solve_on(f);
+    if (d && feasible(*d) && cost(*d) < best) {
+      best = cost(*d);
+      best_d = *d;
+    }
+  }
+  REQUIRE(std::isfinite(best));
+  return yinf + S * best_d;
+}
+}  // namespace dmc_target_test
+
+TEST_CASE("DMC steady-state target: the closest reachable steady state, as a closed form and by enumeration",
+          "[dmc][target]") {
+  using namespace dmc_target_test;
+  SECTION("SISO: r above an output limit and an input limit, the target is min(r, y_max, y_inf + K(u_max - u))") {
+    auto s = PaperSettings();
+    s.y_max = Matrix::Constant(1, 1, 4.8);
+    s.u_max = Matrix::Constant(1, 1, 4.3);  // y = K·4.3 = 5.14 reachable, then the disturbance takes it
+    s.target.enabled = true;
+    DmcController c(PaperModel(), s);
+    ExactLag plant;
+    const Matrix R = Matrix::Constant(1, c.preview_length() + 1, 5.0);
+    double u_prev = 0, worst = 0;
+    int output_bound = 0, input_bound = 0;
+    for (int k = 0; k < 120; ++k) {
+      const double dist = k >= 40 ? -0.8 : 0.0;  // an output step: y_inf drops, the input limit binds
+      const Vector y = Vector::Constant(1, plant.y + dist);
+      const Vector& Yprev = c.prediction();
+      const double yinf = Yprev(s.model_horizon - 1) + (y(0) - Yprev(0));  // K_j = 1: e added to all
+      const double by_input = yinf + K * (4.3 - u_prev);
+      const double expected = std::min({5.0, 4.8, by_input});
+      const double u = c.Step(y, R, Vector())(0);
+      REQUIRE(c.setpoint_target() != nullptr);
+      worst = std::max(worst, std::abs((*c.setpoint_target())(0) - expected));
+      output_bound += expected == 4.8;
+      input_bound += expected == by_input;
+      u_prev = u;
+      plant.Step(u);
+    }
+    INFO("worst target error " << worst);
+    CHECK(worst < 1e-7);
+    CHECK(output_bound >= 20);
+    CHECK(input_bound >= 20);
+    CHECK(plant.y - 0.8 == Approx(K * 4.3 - 0.8).margin(1e-6));  // settled at the input limit's steady state
+  }
+  SECTION("SISO: a reachable set-point is the target itself and the moves do not change") {
+    auto s = PaperSettings();
+    s.y_max = Matrix::Constant(1, 1, 4.8);
+    DmcController plain(PaperModel(), s);
+    s.target.enabled = true;
+    DmcController targeted(PaperModel(), s);
+    const Matrix R = Matrix::Constant(1, s.prediction_horizon + 1, 3.0);
+    ExactLag p1, p2;
+    double worst_u = 0, worst_target = 0;
+    for (int k = 0; k < 80; ++k) {
+      const double u1 = plain.Step(Vector::Constant(1, p1.y), R, Vector())(0);
+      const double u2 = targeted.Step(Vector::Constant(1, p2.y), R, Vector())(0);
+      worst_u = std::max(worst_u, std::abs(u1 - u2));
+      worst_target = std::max(worst_target, std::abs((*targeted.setpoint_target())(0) - 3.0));
+      p1.Step(u1);
+      p2.Step(u2);
+    }
+    CHECK(worst_u < 1e-12);
+    CHECK(worst_target < 1e-12);
+    CHECK(plain.setpoint_target() == nullptr);
+  }
+  SECTION("2 inputs, 3 outputs: more outputs than inputs, against the enumeration at every sample") {
+    // Three first-order lags driven by two inputs: steady-state gain B (3 × 2), no exact solution.
+    Matrix A = Matrix::Zero(3, 3), B(3, 2), C = Matrix::Identity(3, 3), D = Matrix::Zero(3, 2);
+    A.diagonal() << -1 / 0.3, -1 / 0.4, -1 / 0.5;
+    Matrix gain(3, 2);
+    gain << 1.0, 0.4, -0.3, 1.2, 0.5, 0.8;
+    for (int i = 0; i < 3; ++i) B.row(i) = -A(i, i) * gain.row(i);
+    const models::ContinuousLti lti(A, B, C, D);
+    DmcSettings s;
+    s.sample_period = 0.1;
+    s.model_horizon = 60;
+    s.prediction_horizon = 30;
+    s.move_blocks = BlocksFromControlHorizon(3, 30);
+    s.output_weight = Matrix::Ones(1, 3);
+    s.move_weight = Matrix::Constant(1, 2, 0.3);
+    s.u_min = Matrix::Constant(1, 2, -kInf);
+    // The unconstrained compromise is u = (0.62, 0.55), y = (0.83, 0.47, 0.74): every limit below cuts it.
+    s.u_max = (Matrix(1, 2) << 0.5, 1.0).finished();
+    s.du_max = Matrix::Constant(1, 2, kInf);
+    s.y_min = (Matrix(1, 3) << -kInf, -kInf, -0.2).finished();
+    s.y_max = (Matrix(1, 3) << 0.7, kInf, 0.6).finished();
+    s.target.enabled = true;
+    s.target.output_weight = (Vector(3) << 1.0, 2.0, 0.5).finished();
+    DmcController c({lti, {}, {}}, s);
+    const auto p = models::DiscretizeZoh(lti, s.sample_period);
+    Vector x = Vector::Zero(3), u_prev = Vector::Zero(2);
+    const Vector r = (Vector(3) << 1.0, 0.5, -0.3).finished();
+    const Matrix SN = c.design().S.bottomRows(3);  // the model's steady-state gain (gain, to 1e-5)
+    REQUIRE((SN - gain).cwiseAbs().maxCoeff() < 1e-4);
+    const Matrix R = r.replicate(1, s.prediction_horizon + 1);
+    const Vector u_lo = Vector::Constant(2, -kInf), u_hi = s.u_max.row(0).transpose();
+    const Vector y_lo = s.y_min.row(0).transpose(), y_hi = s.y_max.row(0).transpose();
+    double worst = 0;
+    int limited = 0;
+    for (int k = 0; k < 100; ++k) {
+      Vector y = p.C * x;
+      if (k >= 50) y += (Vector(3) << 0.2, -0.1, 0.3).finished();
+      const Vector Yprev = c.prediction();
+      const Vector yinf = Yprev.segment(59 * 3, 3) + (y - Yprev.head(3));
+      const Vector expected = TargetByEnumeration(SN, s.target.output_weight, yinf, r, u_prev, u_lo, u_hi, y_lo, y_hi);
+      const Vector u = c.Step(y, R, Vector());
+      worst = std::max(worst, (*c.setpoint_target() - expected).cwiseAbs().maxCoeff());
+      const Matrix W2 = s.target.output_weight.array().square().matrix().asDiagonal();
+      const Vector unconstrained =
+          yinf + SN * (SN.transpose() * W2 * SN).ldlt().solve(SN.transpose() * W2 * (r - yinf));
+      limited += (unconstrained - expected).norm() > 1e-6;
+      u_prev = u;
+      x = p.Phi * x + p.Gamma * u;
+    }
+    INFO("worst target error " << worst << ", " << limited << " samples with a limit deciding");
+    CHECK(worst < 1e-7);
+    CHECK(limited >= 50);
+  }
+  SECTION("an integrating output has no steady state: refused") {
+    auto s = PaperSettings();
+    s.integrating_outputs = {true};
+    s.target.enabled = true;
+    CHECK_THROWS_AS(DmcController(PaperModel(), s), InvalidArgument);
   }
 }

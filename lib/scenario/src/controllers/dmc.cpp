@@ -117,6 +117,20 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
               .Doc("outputs whose step response is extrapolated linearly beyond N")
               .DefaultText("none"));
   a.Visit(Bool("preview", &d.preview).Doc("use future reference samples r(k+j) over the horizon; otherwise r(k)"));
+  a.Visit(Map("target", [&](Archive& t) {
+    t.Visit(Bool("enabled", &d.target.enabled)
+                .Doc("the steady-state target layer (the paper's Fig. 1): each sample, the closest steady state "
+                     "the input and output limits allow replaces the reference, and the trace gets target_<y>"));
+    t.Visit(PerSignal<double>("output_weight", &d.target.output_weight, c.outs,
+                              [](const Node& v) {
+                                const double w = v.AsFinite();
+                                if (!(w > 0)) v.FailGot("must be > 0");
+                                return w;
+                              })
+                .Form(PerSignalForm::kNumberOrList)
+                .Initial(1.0)
+                .Doc("the target's weight per output (> 0): which set-points it favours when not all can be held"));
+  }));
   a.Visit(Map("qp", [&](Archive& b) { Serialize(b, d.qp); }));
 }
 
@@ -212,6 +226,10 @@ control::DmcSettings BuildDmcSettings(const Scenario& s) {
         std::find(d.integrating_outputs.begin(), d.integrating_outputs.end(), name) != d.integrating_outputs.end();
   }
   c.preview = d.preview;
+  c.target.enabled = d.target.enabled;
+  c.target.output_weight.resize(ny);
+  for (Index o = 0; o < ny; ++o)
+    c.target.output_weight(o) = d.target.output_weight.at(outs[static_cast<std::size_t>(o)].name);
   c.initial_input = s.plant.initial_input;
   const auto plant = ToLti(s.plant.model).model;
   c.initial_output = plant.C() * s.plant.initial_state + plant.D() * s.plant.initial_input;
@@ -226,6 +244,7 @@ BuiltController BuildController(const DmcSpec& spec, const Scenario& s) {
   auto warnings = ReviewStepModel(spec, *dmc, s);
   BuiltController built{std::move(dmc), std::move(warnings), {}};
   built.trace_model_prediction = spec.trace_prediction;
+  built.trace_target = spec.target.enabled;
   return built;
 }
 
