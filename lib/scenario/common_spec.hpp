@@ -1,4 +1,6 @@
 #pragma once
+#include <map>
+#include <string>
 /// Scenario structs shared by several blocks: signal names, linear models, per-signal limits and the
 /// QP and soft-limit settings of the predictive controllers.
 #include <limits>
@@ -42,6 +44,12 @@ struct QpSpec {
   int max_iterations = 200;
   double tolerance = 1e-9;  ///< primal feasibility
   control::QpFallback fallback = control::QpFallback::kHold;
+};
+
+/// `target:` of dmc and mpc: the steady-state target layer (control/steady_state_target.hpp).
+struct TargetSpec {
+  bool enabled = false;
+  std::map<std::string, double> output_weight;  ///< per output, > 0
 };
 
 /// Output limits softened by one slack ε ≥ 0 with cost ρ ε + ½σ ε².

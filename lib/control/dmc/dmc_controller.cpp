@@ -314,43 +314,22 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   tail_ = Vector::Zero(ny);
   yhat_ = Y_.head(ny);
 
-  if (s.target.enabled) {  // the steady-state target layer (DmcTargetSettings)
+  if (s.target.enabled) {  // the steady-state target layer (control/steady_state_target.hpp)
     for (int o = 0; o < ny; ++o)
       UAVMPC_DEMAND(!s.integrating_outputs[static_cast<std::size_t>(o)],
                     "the steady-state target needs every output stable (an integrating output has no steady state)");
-    const Vector w = s.target.output_weight.size() ? s.target.output_weight : Vector::Ones(ny);
-    UAVMPC_DEMAND(w.size() == ny && w.allFinite() && (w.array() > 0).all(),
-                  "the target's output weights must be finite and > 0, one per output");
-    target_S_ = d.S.bottomRows(ny);  // S_N
-    target_w2_ = w.array().square();
-    const Matrix WS = w.asDiagonal() * target_S_;
-    const Eigen::CompleteOrthogonalDecomposition<Matrix> cod(WS);
-    target_gain_ = cod.pseudoInverse() * w.asDiagonal();
-    target_reaches_all_ = cod.rank() == ny;
-    Matrix H = target_S_.transpose() * target_w2_.asDiagonal() * target_S_;
-    H.diagonal().array() += 1e-10 * std::max(1.0, H.norm());  // ties between inputs only
-    Matrix A(nu + ny, nu);
-    A << Matrix::Identity(nu, nu), target_S_;
-    target_qp_ =
-        std::make_unique<qp::DualActiveSetSolver>(H, A, Vector::Constant(nu, -kInf), Vector::Constant(nu, kInf), s.qp);
-    u_lo_.resize(nu);
-    u_hi_.resize(nu);
-    y_lo_.resize(ny);
-    y_hi_.resize(ny);
-    for (int i = 0; i < nu; ++i) {  // the limits on the last move: those of the steady state
-      u_lo_(i) = RowValue(s.u_min, d.nb - 1, i);
-      u_hi_(i) = RowValue(s.u_max, d.nb - 1, i);
+    Vector u_lo(nu), u_hi(nu), y_lo(ny), y_hi(ny);
+    for (int i = 0; i < nu; ++i) {  // the limits of the last move and prediction step: the steady state's
+      u_lo(i) = RowValue(s.u_min, d.nb - 1, i);
+      u_hi(i) = RowValue(s.u_max, d.nb - 1, i);
     }
     for (int o = 0; o < ny; ++o) {
-      y_lo_(o) = RowValue(s.y_min, P - 1, o);
-      y_hi_(o) = RowValue(s.y_max, P - 1, o);
+      y_lo(o) = RowValue(s.y_min, P - 1, o);
+      y_hi(o) = RowValue(s.y_max, P - 1, o);
     }
-    target_f_ = Vector::Zero(nu);
-    target_delta_ = Vector::Zero(nu);
+    target_ =
+        std::make_unique<SteadyStateTarget>(d.S.bottomRows(ny), s.target.output_weight, u_lo, u_hi, y_lo, y_hi, s.qp);
     target_yinf_ = Vector::Zero(ny);
-    target_e_ = Vector::Zero(ny);
-    target_row_lo_ = Vector::Zero(nu + ny);
-    target_row_hi_ = Vector::Zero(nu + ny);
     target_R_ = Matrix::Zero(ny, P + 1);
     target_now_ = Vector::Zero(ny);
   }
@@ -446,7 +425,7 @@ Index DmcController::num_qp_rows() const { return qp_ ? qp_->rows().size() : 0; 
 std::optional<LinearControllerModel> DmcController::Linearize() const {
   // With the target layer the law below holds when the target is r itself: r reachable (rank
   // W S_N = ny) and no limit active. Otherwise y_s depends on the prediction: no linear model.
-  if (settings_.target.enabled && !target_reaches_all_) return std::nullopt;
+  if (target_ && !target_->reaches_every_output()) return std::nullopt;
   const auto& d = design_;
   const Index ny = d.ny, nu = d.nu, N = d.N, nY = N * ny;
   // Estimator gains as a matrix G_e (nY × ny) and M = I − G_e E_0 (Y' = M Y + G_e y).
@@ -516,56 +495,6 @@ std::optional<LinearControllerModel> DmcController::Linearize() const {
   return lin;
 }
 
-void DmcController::SteadyStateTarget(const Eigen::Ref<const Vector>& r, Eigen::Ref<Vector> y_s) {
-  const auto& d = design_;
-  const int ny = d.ny, nu = d.nu, N = d.N;
-  // y_∞: the prediction with u held, settled N samples after the last move, plus what the
-  // disturbance-lag tail still adds (Σ_i α^i z = z/(1 − α)).
-  for (int o = 0; o < ny; ++o) {
-    target_yinf_(o) = Y_((N - 1) * ny + o);
-    if (d.has_tail) target_yinf_(o) += tail_(o) / (1.0 - d.tail_decay(o));
-  }
-  target_e_ = r - target_yinf_;
-  target_delta_.noalias() = target_gain_ * target_e_;  // the minimum-norm least-squares step
-  const double tol = settings_.qp.primal_tolerance;
-  bool within = true;
-  for (int i = 0; i < nu; ++i) {
-    const double u = u_prev_(i) + target_delta_(i);
-    within = within && u >= u_lo_(i) - tol && u <= u_hi_(i) + tol;
-  }
-  y_s = target_yinf_;
-  y_s.noalias() += target_S_ * target_delta_;
-  for (int o = 0; o < ny; ++o) within = within && y_s(o) >= y_lo_(o) - tol && y_s(o) <= y_hi_(o) + tol;
-  if (within) return;
-  // The limits bind: min ½Δᵀ(S_NᵀW²S_N + εI)Δ − (S_NᵀW²e)ᵀΔ over the rows [Δ; S_N Δ].
-  target_f_.noalias() = -target_S_.transpose() * (target_w2_.asDiagonal() * target_e_);
-  target_row_lo_.head(nu) = u_lo_ - u_prev_;
-  target_row_hi_.head(nu) = u_hi_ - u_prev_;
-  target_row_lo_.tail(ny) = y_lo_ - target_yinf_;
-  target_row_hi_.tail(ny) = y_hi_ - target_yinf_;
-  qp::QpStatus status = target_qp_->Solve(target_f_, target_row_lo_, target_row_hi_);
-  if (status != qp::QpStatus::kSolved) {  // the output limits cannot be met: the inputs' box alone
-    target_row_lo_.tail(ny).setConstant(-kInf);
-    target_row_hi_.tail(ny).setConstant(kInf);
-    status = target_qp_->Solve(target_f_, target_row_lo_, target_row_hi_);
-  }
-  if (status != qp::QpStatus::kSolved) return;  // (the box always has a solution) keep the LS step
-  y_s = target_yinf_;
-  y_s.noalias() += target_S_ * target_qp_->solution();
-}
-
-void DmcController::ComputeTargets(const Eigen::Ref<const Matrix>& R) {
-  const int columns = settings_.preview ? design_.P + 1 : 1;
-  for (int j = 0; j < columns; ++j) {
-    if (j > 0 && R.col(j) == R.col(j - 1)) {
-      target_R_.col(j) = target_R_.col(j - 1);
-      continue;
-    }
-    SteadyStateTarget(R.col(j), target_R_.col(j));
-  }
-  target_now_ = target_R_.col(0);
-}
-
 const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>& reference,
                                   const Eigen::Ref<const Vector>& measured_disturbance) {
   const auto& d = design_;
@@ -589,9 +518,16 @@ const Vector& DmcController::Step(const Eigen::Ref<const Vector>& y, const Eigen
     Y_.array() += d.estimator_gain_flat.array() * e_.replicate(N, 1).array();
   }
   if (d.has_tail) tail_.array() += d.tail_gain.array() * e_.array();  // the correction beyond K_N
-  // The target layer (DmcTargetSettings): the dynamic layer below tracks y_s instead of r.
-  if (settings_.target.enabled) ComputeTargets(reference);
-  const Eigen::Ref<const Matrix> r = settings_.target.enabled ? Eigen::Ref<const Matrix>(target_R_) : reference;
+  // The target layer (control/steady_state_target.hpp): the dynamic layer below tracks y_s, not r.
+  if (target_) {  // y_∞: settled N samples after the last move, plus what the tail still adds (z/(1 − α))
+    for (int o = 0; o < ny; ++o) {
+      target_yinf_(o) = Y_((N - 1) * ny + o);
+      if (d.has_tail) target_yinf_(o) += tail_(o) / (1.0 - d.tail_decay(o));
+    }
+    target_->SolveColumns(target_yinf_, u_prev_, reference, settings_.preview ? P + 1 : 1, target_R_);
+    target_now_ = target_R_.col(0);
+  }
+  const Eigen::Ref<const Matrix> r = target_ ? Eigen::Ref<const Matrix>(target_R_) : reference;
   info_ = StepInfo{};
   if (!d.has_constraints) {
     // 3–4 unconstrained: Δu_0 = K R − K_Y Y (the free response folded into K_Y at design time).

@@ -20,6 +20,7 @@
 
 #include "control/constrained_step.hpp"  // QpFallback
 #include "control/controller.hpp"
+#include "control/steady_state_target.hpp"
 #include "models/continuous_lti.hpp"
 #include "qp/dual_active_set.hpp"
 
@@ -31,22 +32,6 @@ struct DmcModel {
   models::ContinuousLti plant;                  ///< ny outputs × nu inputs
   std::vector<double> input_delays;             ///< per input, [s] (empty: none)
   std::vector<models::ContinuousLti> measured;  ///< one ny-output, 1-input model per measured disturbance
-};
-
-/// The steady-state target calculation above the dynamic layer (the paper's Fig. 1; docs/algorithms.md,
-/// DMC, "Steady-state target"). At each sample, for each distinct reference column r of the preview,
-///   min_Δ  ‖W (y_s − r)‖² + ε‖Δ‖²,   y_s = y_∞ + S_N Δ,   u_s = u(k−1) + Δ
-///   s.t.   u_min ≤ u_s ≤ u_max,  y_min ≤ y_s ≤ y_max     (the limits' last rows; ±inf: none)
-/// with y_∞ (ny) the predicted steady state with u held (Y_{N−1}, plus the disturbance-lag tail's
-/// z/(1 − α)) and S_N (ny × nu) the model's steady-state gain; the dynamic layer then tracks y_s
-/// instead of r. When the minimum-norm least-squares step Δ = (W S_N)⁺ W (r − y_∞) keeps every limit
-/// it is the target (then y_s = r whenever r is reachable); otherwise the small QP above decides,
-/// ε = 1e−10·max(1, ‖S_NᵀW²S_N‖) only breaking ties between inputs. Output limits that cannot be
-/// met with the input limits are dropped (the inputs' box always has a solution). Every output must
-/// be stable (no integrating output: it has no steady state).
-struct DmcTargetSettings {
-  bool enabled = false;
-  Vector output_weight;  ///< W's diagonal (ny, > 0; default 1): which outputs the target favours
 };
 
 struct DmcSettings {
@@ -74,7 +59,10 @@ struct DmcSettings {
   /// columns when P reaches beyond N + the last move. false: every prediction step its own row
   /// and column (the textbook formulation; kept as the reference of the tests and benchmarks).
   bool fold_settled_horizon = true;
-  DmcTargetSettings target;  ///< the steady-state target layer (off by default)
+  /// The steady-state target layer (control/steady_state_target.hpp; off by default) with
+  /// y_∞ = Y_{N−1} (+ z/(1 − α) with the disturbance-lag tail), S = S_N, the limits of the last
+  /// move and of the last prediction step; every output must be stable (not integrating).
+  TargetSettings target;
 };
 
 /// Scalar control horizon M → blocks [1, …, 1, P−M+1] (free moves at the first M samples).
@@ -182,10 +170,6 @@ class DmcController final : public Controller {
 
  private:
   void SolveConstrained();
-  /// The target layer: y_s for the reference column r (ny) into y_s (DmcTargetSettings).
-  void SteadyStateTarget(const Eigen::Ref<const Vector>& r, Eigen::Ref<Vector> y_s);
-  /// The targets of every preview column (each distinct column solved once) into target_R_.
-  void ComputeTargets(const Eigen::Ref<const Matrix>& reference_preview);
 
   DmcSettings settings_;
   DmcDesign design_;
@@ -198,16 +182,11 @@ class DmcController final : public Controller {
   Vector tail_;  ///< z (ny): the disturbance-lag tail beyond the model horizon
   Vector yhat_;  ///< ŷ(k|k−1) (ny), model_prediction()
   StepInfo info_;
-  // The target layer (DmcTargetSettings): design-time data and per-step storage.
-  Matrix target_gain_;                                  ///< nu × ny: (W S_N)⁺ W, the minimum-norm least-squares step
-  Matrix target_S_;                                     ///< ny × nu: S_N
-  Vector target_w2_;                                    ///< ny: W²
-  std::unique_ptr<qp::DualActiveSetSolver> target_qp_;  ///< rows [Δ (nu); S_N Δ (ny)]
-  Vector target_lo_, target_hi_, target_f_, target_delta_, target_yinf_, target_e_, target_row_lo_, target_row_hi_;
-  Vector u_lo_, u_hi_, y_lo_, y_hi_;  ///< the limits' last rows (ny / nu)
-  Matrix target_R_;                   ///< ny × (P+1): the targets of the preview columns
-  Vector target_now_;                 ///< ny: the target of column 0 (setpoint_target())
-  bool target_reaches_all_ = true;    ///< rank(W S_N) = ny: an unconstrained target is r itself
+  // The target layer (TargetSettings).
+  std::unique_ptr<SteadyStateTarget> target_;
+  Vector target_yinf_;  ///< ny: y_∞
+  Matrix target_R_;     ///< ny × (P+1): the targets of the preview columns
+  Vector target_now_;   ///< ny: the target of column 0 (setpoint_target())
 };
 
 }  // namespace uavmpc::control

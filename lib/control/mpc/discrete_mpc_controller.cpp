@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "core/constants.hpp"
 #include "core/error.hpp"
 
@@ -39,6 +41,20 @@ DiscreteMpcController::DiscreteMpcController(const models::ContinuousLti& plant,
   if (s.initial_input.size() == 0) s.initial_input = Vector::Zero(nu);
   UAVMPC_DEMAND(s.initial_input.size() == nu, "initial_input needs one entry per input");
   Phi_inv_ = zoh_.Phi.inverse();
+  if (s.target.enabled) {  // the steady-state target layer (control/steady_state_target.hpp)
+    const double radius = zoh_.Phi.eigenvalues().cwiseAbs().maxCoeff();
+    UAVMPC_DEMAND(radius < 1.0 - 1e-9, fmt::format("the steady-state target needs a stable model (the discrete model's "
+                                                   "spectral radius is {:.6g}, an integrator has no steady state)",
+                                                   radius));
+    const Eigen::PartialPivLU<Matrix> lu(Matrix::Identity(nm, nm) - zoh_.Phi);
+    const Matrix gain = zoh_.C * lu.solve(zoh_.Gamma);  // C_m (I − Φ)⁻¹ Γ
+    target_free_ = zoh_.C * lu.solve(zoh_.Phi);         // C_m (I − Φ)⁻¹ Φ = C_m Φ (I − Φ)⁻¹
+    target_ =
+        std::make_unique<SteadyStateTarget>(gain, s.target.output_weight, s.u_min, s.u_max, s.y_min, s.y_max, s.qp);
+    target_yinf_ = Vector::Zero(ny);
+    target_now_ = Vector::Zero(ny);
+    target_R_ = Matrix::Zero(ny, Np + 1);
+  }
 
   const int Ncon = s.constraint_horizon > 0 ? s.constraint_horizon : Np;
   // Samples j < Nmove that carry Δu and u rows: Laguerre every j < N_con; classical/blocked only the
@@ -191,9 +207,9 @@ void DiscreteMpcController::Reconfigure(int index) {
   active_ = &next;
 }
 
-const Vector& DiscreteMpcController::Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>& r,
+const Vector& DiscreteMpcController::Step(const Eigen::Ref<const Vector>& y, const Eigen::Ref<const Matrix>& reference,
                                           const Eigen::Ref<const Vector>& measured_disturbance) {
-  if (active_ != this) return active_->Step(y, r, measured_disturbance);
+  if (active_ != this) return active_->Step(y, reference, measured_disturbance);
   const auto& d = design_;
   const int nm = d.model.nm, ny = d.model.ny, Np = d.Np;
   if (first_) {  // x_m(−1) = Φ⁻¹ (x_m(0) − Γ u(−1))
@@ -207,6 +223,15 @@ const Vector& DiscreteMpcController::Step(const Eigen::Ref<const Vector>& y, con
   x_.head(nm) = xm_ - xm_prev_;
   x_.tail(ny) = y;  // the measured output (= C_m x_m without output disturbances or noise)
   xr_.head(n) = x_;
+  // The target layer: the free response summed to infinity, y_∞ = y + C_m Φ (I − Φ)⁻¹ Δx_m, and
+  // the closest reachable steady state for each distinct preview column, tracked instead of r.
+  if (target_) {
+    target_yinf_ = y;
+    target_yinf_.noalias() += target_free_ * x_.head(nm);
+    target_->SolveColumns(target_yinf_, u_prev_, reference, settings_.preview ? Np + 1 : 1, target_R_);
+    target_now_ = target_R_.col(0);
+  }
+  const Eigen::Ref<const Matrix> r = target_ ? Eigen::Ref<const Matrix>(target_R_) : reference;
   // 2. Reference over the horizon: a preview that is constant (the usual case) takes the folded
   // gains K_r0, G_r0 (exactly K_r R = K_r0 r); otherwise R = [r(k+1); …; r(k+Np)].
   bool constant = true;
@@ -267,6 +292,9 @@ void DiscreteMpcController::SolveConstrained() {
 }
 
 std::optional<LinearControllerModel> DiscreteMpcController::Linearize() const {
+  // With the target layer the law below holds when the target is r itself (r reachable, no limit
+  // active); a target that depends on the state (rank W S < ny) has no linear model here.
+  if (target_ && !target_->reaches_every_output()) return std::nullopt;
   const auto& d = design_;
   const int nm = d.model.nm, nu = d.model.nu, ny = d.model.ny;
   const Matrix Kdx = d.K_x.leftCols(nm);

@@ -30,6 +30,7 @@
 #include "control/constrained_step.hpp"
 #include "control/controller.hpp"
 #include "control/mpc/discrete_mpc_design.hpp"
+#include "control/steady_state_target.hpp"
 #include "qp/dual_active_set.hpp"
 
 namespace uavmpc::control {
@@ -47,6 +48,10 @@ struct DiscreteMpcSettings {
   qp::QpSettings qp;
   QpFallback fallback = QpFallback::kHold;
   Vector initial_input;  ///< u(−1), nu
+  /// The steady-state target layer (control/steady_state_target.hpp; off by default) with
+  /// y_∞ = y(k) + C_m Φ (I − Φ)⁻¹ Δx_m(k) (the free response with u held, summed to infinity),
+  /// S = C_m (I − Φ)⁻¹ Γ and the limits u_min/u_max, y_min/y_max; the model must be stable.
+  TargetSettings target;
 };
 
 class DiscreteMpcController final : public Controller {
@@ -61,6 +66,8 @@ class DiscreteMpcController final : public Controller {
   const Vector& Step(const Eigen::Ref<const Vector>& measurement, const Eigen::Ref<const Matrix>& reference_preview,
                      const Eigen::Ref<const Vector>& measured_disturbance) override;
   const StepInfo& last_step() const override { return active_->info_; }
+  /// The steady-state target for r(t_k) (settings().target.enabled), else nullptr.
+  const Vector* setpoint_target() const override { return active_->target_ ? &active_->target_now_ : nullptr; }
   bool wants_plant_state() const override { return true; }
   void ObservePlantState(const Eigen::Ref<const Vector>& model_state) override { active_->xm_ = model_state; }
   int PrepareReconfiguration(const Vector& input_gains) override;
@@ -99,6 +106,11 @@ class DiscreteMpcController final : public Controller {
   Vector xm_, xm_prev_, scratch_, xr_, x_, R_, f_, yshift_, du_, u_, u_prev_, z_;
   bool first_ = true, constant_reference_ = true;
   StepInfo info_;
+  // The target layer (TargetSettings).
+  std::unique_ptr<SteadyStateTarget> target_;
+  Matrix target_free_;  ///< ny × nm: C_m Φ (I − Φ)⁻¹, y_∞ = y + target_free_ Δx_m
+  Vector target_yinf_, target_now_;
+  Matrix target_R_;  ///< ny × (Np+1): the targets of the preview columns
 };
 
 }  // namespace uavmpc::control

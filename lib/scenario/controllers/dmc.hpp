@@ -23,10 +23,7 @@ struct DmcSpec {
   std::vector<std::string> integrating_outputs;
   bool preview = true;
   bool trace_prediction = false;  ///< estimator.trace_prediction: yhat_<y> columns in the trace
-  struct Target {                 ///< target: the steady-state target layer (control::DmcTargetSettings)
-    bool enabled = false;
-    std::map<std::string, double> output_weight;  ///< per output, > 0
-  } target;
+  TargetSpec target;              ///< target: the steady-state target layer
   QpSpec qp;
 };
 

@@ -25,6 +25,7 @@ struct MpcSpec {
   int constraint_horizon = 0;                    ///< N_con (0: Np)
   SoftLimitsSpec soft;
   bool preview = true;
+  TargetSpec target;  ///< target: the steady-state target layer
   QpSpec qp;
 };
 

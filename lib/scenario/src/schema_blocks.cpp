@@ -25,6 +25,23 @@ void Serialize(Archive& a, SoftLimitsSpec& soft) {
   a.Visit(Double("soft_quadratic_penalty", &soft.soft_quadratic_penalty).Positive("must be > 0").Doc("σ > 0"));
 }
 
+void Serialize(Archive& a, TargetSpec& target, const std::vector<std::string>& outputs) {
+  a.Visit(Map("target", [&](Archive& t) {
+    t.Visit(Bool("enabled", &target.enabled)
+                .Doc("the steady-state target layer (the paper's Fig. 1): each sample, the closest steady state "
+                     "the input and output limits allow replaces the reference, and the trace gets target_<y>"));
+    t.Visit(PerSignal<double>("output_weight", &target.output_weight, outputs,
+                              [](const Node& v) {
+                                const double w = v.AsFinite();
+                                if (!(w > 0)) v.FailGot("must be > 0");
+                                return w;
+                              })
+                .Form(PerSignalForm::kNumberOrList)
+                .Initial(1.0)
+                .Doc("the target's weight per output (> 0): which set-points it favours when not all can be held"));
+  }));
+}
+
 namespace {
 void Serialize(Archive& a, ode::IntegratorSettings& is) {
   a.Visit(Choice<ode::Method>("method", &is.method,

@@ -13,6 +13,8 @@ namespace uavmpc::scenario::schema {
 // Shared blocks (schema_blocks.cpp).
 void Serialize(Archive& a, QpSpec& qp);
 void Serialize(Archive& a, SoftLimitsSpec& soft);  ///< its keys sit in the enclosing block
+/// target: of dmc and mpc; outputs: the plant's outputs (the weight per output).
+void Serialize(Archive& a, TargetSpec& target, const std::vector<std::string>& outputs);
 
 // Top-level blocks (schema_blocks.cpp).
 void Serialize(Archive& a, SimulationSpec& sim);

@@ -2,6 +2,7 @@
 // independent Riccati recursion, Laguerre a = 0 ≡ classical, exponential weighting, constraints,
 // soft limits, the linearised law, move blocking (all ones ≡ scalar Nc, a brute-force held-input
 // cost, limits and held moves in the QP).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -14,6 +15,7 @@
 #include "core/error.hpp"
 #include "estimation/riccati.hpp"
 #include "models/discretize.hpp"
+#include "target_enumeration.hpp"
 
 using namespace uavmpc;
 using namespace uavmpc::control;
@@ -681,4 +683,126 @@ TEST_CASE("Discrete MPC: Wang's Example 1.2 with r_w = 0 gives the dead-beat mov
   CHECK_THROWS_WITH(DesignMpc(p, stable), Catch::Contains("exponential_weighting: plain"));
   stable.weighting = ExponentialWeighting::kPlain;
   CHECK_NOTHROW(DesignMpc(p, stable));
+}
+
+namespace mpc_target_test {
+/// The steady state with the input held, by simulating the exact discrete plant long enough
+/// (independent of the controller's (I − Φ)⁻¹ formula): y_∞ = C x_∞ + the output disturbance.
+Vector SettledOutput(const models::DiscreteLti& p, Vector x, const Vector& u, const Vector& disturbance) {
+  for (int j = 0; j < 3000; ++j) x = p.Phi * x + p.Gamma * u;
+  return p.C * x + disturbance;
+}
+}  // namespace mpc_target_test
+
+TEST_CASE("Discrete MPC steady-state target: the closed form and the enumeration, y_inf by a long simulation",
+          "[mpc][target]") {
+  using namespace mpc_target_test;
+  const double K = 1.1965, T = 0.0502;
+  const models::ContinuousLti lag(Matrix::Constant(1, 1, -1 / T), Matrix::Constant(1, 1, K / T), Matrix::Ones(1, 1),
+                                  Matrix::Zero(1, 1));
+  auto siso = [&](bool target, double y_max) {
+    DiscreteMpcSettings s;
+    s.sample_period = 0.1;
+    s.design.prediction_horizon = 30;
+    s.design.control_horizon = 3;
+    s.design.Q = Matrix::Zero(2, 2);
+    s.design.Q(1, 1) = 1.0;
+    s.design.move_weight = Vector::Ones(1);
+    s.u_max = Vector::Constant(1, 4.3);
+    s.y_max = Vector::Constant(1, y_max);
+    s.target.enabled = target;
+    return s;
+  };
+  SECTION("SISO: min(r, y_max, y_inf + K(u_max - u)) at every sample, output then input limit deciding") {
+    DiscreteMpcController c(lag, siso(true, 4.8));
+    const auto p = models::DiscretizeZoh(lag, 0.1);
+    const Matrix R = Matrix::Constant(1, c.preview_length() + 1, 5.0);
+    Vector x = Vector::Zero(1), u_prev = Vector::Zero(1);
+    double worst = 0;
+    int output_bound = 0, input_bound = 0;
+    for (int k = 0; k < 120; ++k) {
+      const Vector dist = Vector::Constant(1, k >= 40 ? -0.8 : 0.0);
+      const Vector y = p.C * x + dist;
+      const double yinf = SettledOutput(p, x, u_prev, dist)(0);
+      const double by_input = yinf + K * (4.3 - u_prev(0));
+      const double expected = std::min({5.0, 4.8, by_input});
+      c.ObservePlantState(x);
+      const Vector u = c.Step(y, R, Vector());
+      REQUIRE(c.setpoint_target() != nullptr);
+      worst = std::max(worst, std::abs((*c.setpoint_target())(0) - expected));
+      output_bound += std::abs(expected - 4.8) < 1e-12;
+      input_bound += std::abs(expected - by_input) < 1e-12;
+      u_prev = u;
+      x = p.Phi * x + p.Gamma * u;
+    }
+    INFO("worst target error " << worst);
+    CHECK(worst < 1e-7);
+    CHECK(output_bound >= 20);
+    CHECK(input_bound >= 20);
+    CHECK((p.C * x)(0) - 0.8 == Approx(K * 4.3 - 0.8).margin(1e-6));
+  }
+  SECTION("SISO: a reachable set-point is the target itself and the moves do not change") {
+    DiscreteMpcController plain(lag, siso(false, 4.8)), targeted(lag, siso(true, 4.8));
+    const auto p = models::DiscretizeZoh(lag, 0.1);
+    const Matrix R = Matrix::Constant(1, 31, 3.0);
+    Vector x1 = Vector::Zero(1), x2 = Vector::Zero(1);
+    double worst_u = 0, worst_target = 0;
+    for (int k = 0; k < 80; ++k) {
+      plain.ObservePlantState(x1);
+      targeted.ObservePlantState(x2);
+      const Vector u1 = plain.Step(p.C * x1, R, Vector());
+      const Vector u2 = targeted.Step(p.C * x2, R, Vector());
+      worst_u = std::max(worst_u, (u1 - u2).cwiseAbs().maxCoeff());
+      worst_target = std::max(worst_target, std::abs((*targeted.setpoint_target())(0) - 3.0));
+      x1 = p.Phi * x1 + p.Gamma * u1;
+      x2 = p.Phi * x2 + p.Gamma * u2;
+    }
+    CHECK(worst_u < 1e-12);
+    CHECK(worst_target < 1e-12);
+    CHECK(plain.setpoint_target() == nullptr);
+  }
+  SECTION("2 inputs, 3 outputs against the enumeration at every sample") {
+    Matrix A = Matrix::Zero(3, 3), B(3, 2), gain(3, 2);
+    A.diagonal() << -1 / 0.3, -1 / 0.4, -1 / 0.5;
+    gain << 1.0, 0.4, -0.3, 1.2, 0.5, 0.8;
+    for (int i = 0; i < 3; ++i) B.row(i) = -A(i, i) * gain.row(i);
+    const models::ContinuousLti lti(A, B, Matrix::Identity(3, 3), Matrix::Zero(3, 2));
+    DiscreteMpcSettings s;
+    s.sample_period = 0.1;
+    s.design.prediction_horizon = 30;
+    s.design.control_horizon = 3;
+    s.design.Q = Matrix::Zero(6, 6);
+    s.design.Q.bottomRightCorner(3, 3).setIdentity();
+    s.design.move_weight = Vector::Constant(2, 0.3);
+    s.u_max = (Vector(2) << 0.5, 1.0).finished();
+    s.y_min = (Vector(3) << -kInf, -kInf, -0.2).finished();
+    s.y_max = (Vector(3) << 0.7, kInf, 0.6).finished();
+    s.target.enabled = true;
+    s.target.output_weight = (Vector(3) << 1.0, 2.0, 0.5).finished();
+    DiscreteMpcController c(lti, s);
+    const auto p = models::DiscretizeZoh(lti, s.sample_period);
+    const Vector r = (Vector(3) << 1.0, 0.5, -0.3).finished();
+    const Matrix R = r.replicate(1, 31);
+    Vector x = Vector::Zero(3), u_prev = Vector::Zero(2);
+    double worst = 0;
+    for (int k = 0; k < 100; ++k) {
+      const Vector dist = k >= 50 ? Vector((Vector(3) << 0.2, -0.1, 0.3).finished()) : Vector(Vector::Zero(3));
+      const Vector y = p.C * x + dist;
+      const Vector yinf = SettledOutput(p, x, u_prev, dist);
+      const Vector expected = uavmpc::test::TargetByEnumeration(gain, s.target.output_weight, yinf, r, u_prev,
+                                                                Vector::Constant(2, -kInf), s.u_max, s.y_min, s.y_max);
+      c.ObservePlantState(x);
+      const Vector u = c.Step(y, R, Vector());
+      worst = std::max(worst, (*c.setpoint_target() - expected).cwiseAbs().maxCoeff());
+      u_prev = u;
+      x = p.Phi * x + p.Gamma * u;
+    }
+    INFO("worst target error " << worst);
+    CHECK(worst < 1e-7);
+  }
+  SECTION("an integrator has no steady state: refused") {
+    const models::ContinuousLti integrator(Matrix::Zero(1, 1), Matrix::Ones(1, 1), Matrix::Ones(1, 1),
+                                           Matrix::Zero(1, 1));
+    CHECK_THROWS_AS(DiscreteMpcController(integrator, siso(true, 4.8)), InvalidArgument);
+  }
 }

@@ -117,20 +117,7 @@ void Serialize(schema::Archive& a, DmcSpec& d, const ControllerContext& c) {
               .Doc("outputs whose step response is extrapolated linearly beyond N")
               .DefaultText("none"));
   a.Visit(Bool("preview", &d.preview).Doc("use future reference samples r(k+j) over the horizon; otherwise r(k)"));
-  a.Visit(Map("target", [&](Archive& t) {
-    t.Visit(Bool("enabled", &d.target.enabled)
-                .Doc("the steady-state target layer (the paper's Fig. 1): each sample, the closest steady state "
-                     "the input and output limits allow replaces the reference, and the trace gets target_<y>"));
-    t.Visit(PerSignal<double>("output_weight", &d.target.output_weight, c.outs,
-                              [](const Node& v) {
-                                const double w = v.AsFinite();
-                                if (!(w > 0)) v.FailGot("must be > 0");
-                                return w;
-                              })
-                .Form(PerSignalForm::kNumberOrList)
-                .Initial(1.0)
-                .Doc("the target's weight per output (> 0): which set-points it favours when not all can be held"));
-  }));
+  Serialize(a, d.target, c.outs);
   a.Visit(Map("qp", [&](Archive& b) { Serialize(b, d.qp); }));
 }
 

@@ -175,6 +175,7 @@ void Serialize(Archive& a, MpcSpec& m, const ControllerContext& c) {
   Serialize(a, m.soft);
   a.Visit(
       Bool("preview", &m.preview).Doc("use the future references r(k+1) … r(k+Np); otherwise r(k) over the horizon"));
+  Serialize(a, m.target, c.outs);
   a.Visit(Map("qp", [&](Archive& b) { Serialize(b, m.qp); }));
 }
 
@@ -226,6 +227,10 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
   c.soft_linear_penalty = m.soft.soft_penalty;
   c.soft_quadratic_penalty = m.soft.soft_quadratic_penalty;
   c.preview = m.preview;
+  c.target.enabled = m.target.enabled;
+  c.target.output_weight.resize(ny);
+  for (Index o = 0; o < ny; ++o)
+    c.target.output_weight(o) = m.target.output_weight.at(outs[static_cast<std::size_t>(o)].name);
   c.qp.max_iterations = m.qp.max_iterations;
   c.qp.primal_tolerance = m.qp.tolerance;
   c.fallback = m.qp.fallback;
@@ -233,10 +238,13 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
   return c;
 }
 
-BuiltController BuildController(const MpcSpec&, const Scenario& s) {
-  return {std::make_unique<control::DiscreteMpcController>(ToLti(DesignModel(s)).model, BuildDiscreteMpcSettings(s)),
-          {},
-          {}};
+BuiltController BuildController(const MpcSpec& spec, const Scenario& s) {
+  BuiltController built{
+      std::make_unique<control::DiscreteMpcController>(ToLti(DesignModel(s)).model, BuildDiscreteMpcSettings(s)),
+      {},
+      {}};
+  built.trace_target = spec.target.enabled;
+  return built;
 }
 
 const SignalLimitsMap* EnforcedLimits(const MpcSpec& spec) { return &spec.constraints; }
