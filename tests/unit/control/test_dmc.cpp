@@ -38,6 +38,24 @@ DmcSettings PaperSettings() {
 }
 DmcModel PaperModel() { return {models::ToStateSpace({{K}, {T, 1.0}, 0.0}), {}, {}}; }
 
+/// Settings for nu inputs and ny outputs without limits: horizons N, P, M, unit output weights and
+/// one move weight.
+DmcSettings Unlimited(int nu, int ny, int N, int P, int M, double move_weight) {
+  DmcSettings s;
+  s.sample_period = dt;
+  s.model_horizon = N;
+  s.prediction_horizon = P;
+  s.move_blocks = BlocksFromControlHorizon(M, P);
+  s.output_weight = Matrix::Ones(1, ny);
+  s.move_weight = Matrix::Constant(1, nu, move_weight);
+  s.u_min = Matrix::Constant(1, nu, -kInf);
+  s.u_max = Matrix::Constant(1, nu, kInf);
+  s.du_max = Matrix::Constant(1, nu, kInf);
+  s.y_min = Matrix::Constant(1, ny, -kInf);
+  s.y_max = Matrix::Constant(1, ny, kInf);
+  return s;
+}
+
 /// The dynamic matrix of the paper's lag built independently: S_k = K (1 − e^{−k Δt/T}), moves at
 /// samples 0 … M−1 (P × M).
 Matrix PaperDynamicMatrix(int P, int M) {
@@ -487,16 +505,7 @@ TEST_CASE("DMC folds the settled horizon into one or two rows without changing t
                      Vector::Constant(1, 2.0), Vector::Constant(1, 0.1), 120, 120, false});
   }
   {  // two inputs, two outputs, soft limits on both (two rows per kept step and output)
-    DmcSettings s;
-    s.sample_period = 0.1;
-    s.model_horizon = 40;
-    s.prediction_horizon = 150;
-    s.move_blocks = BlocksFromControlHorizon(4, 150);
-    s.output_weight = Matrix::Ones(1, 2);
-    s.move_weight = Matrix::Constant(1, 2, 0.5);
-    s.u_min = Matrix::Constant(1, 2, -kInf);
-    s.u_max = Matrix::Constant(1, 2, kInf);
-    s.du_max = Matrix::Constant(1, 2, kInf);
+    auto s = Unlimited(2, 2, 40, 150, 4, 0.5);
     s.y_min = Matrix::Constant(1, 2, -1.0);
     s.y_max = (Matrix(1, 2) << 0.8, 1.5).finished();
     s.soft_output_limits = true;
@@ -590,17 +599,9 @@ TEST_CASE("DMC steady-state target: the closest reachable steady state, as a clo
     gain << 1.0, 0.4, -0.3, 1.2, 0.5, 0.8;
     for (int i = 0; i < 3; ++i) B.row(i) = -A(i, i) * gain.row(i);
     const models::ContinuousLti lti(A, B, C, D);
-    DmcSettings s;
-    s.sample_period = 0.1;
-    s.model_horizon = 60;
-    s.prediction_horizon = 30;
-    s.move_blocks = BlocksFromControlHorizon(3, 30);
-    s.output_weight = Matrix::Ones(1, 3);
-    s.move_weight = Matrix::Constant(1, 2, 0.3);
-    s.u_min = Matrix::Constant(1, 2, -kInf);
+    auto s = Unlimited(2, 3, 60, 30, 3, 0.3);
     // The unconstrained compromise is u = (0.62, 0.55), y = (0.83, 0.47, 0.74): every limit below cuts it.
     s.u_max = (Matrix(1, 2) << 0.5, 1.0).finished();
-    s.du_max = Matrix::Constant(1, 2, kInf);
     s.y_min = (Matrix(1, 3) << -kInf, -kInf, -0.2).finished();
     s.y_max = (Matrix(1, 3) << 0.7, kInf, 0.6).finished();
     s.target.enabled = true;
