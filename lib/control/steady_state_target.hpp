@@ -43,7 +43,6 @@ class SteadyStateTarget {
                     const Eigen::Ref<const Matrix>& R, int columns, Eigen::Ref<Matrix> T);
   /// rank(W S) = ny: every reference is reachable without limits (the target is then r itself).
   bool reaches_every_output() const { return reaches_all_; }
-  const Matrix& gain() const { return S_; }
 
  private:
   Matrix S_;   ///< ny × nu

@@ -430,7 +430,7 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, std
   j["qp_rows"] = c.num_qp_rows();
   json settled = json::array();
   for (int o = 0; o < d.ny; ++o) {
-    const bool folded = d.folded && d.settled[static_cast<std::size_t>(o)].from <= d.P;
+    const bool folded = d.folded() && d.settled[static_cast<std::size_t>(o)].from <= d.P;
     settled.push_back(folded ? json(d.settled[static_cast<std::size_t>(o)].from) : json(nullptr));
   }
   j["settled_from"] = settled;
@@ -444,7 +444,7 @@ json DmcReport(const scenario::Scenario& s, const control::DmcController& c, std
     fmt::print(print, "  move Hessian condition number {:.4g}{}\n", d.hessian_condition,
                d.hessian_regularised ? " (regularised)" : "");
     if (d.has_constraints) fmt::print(print, "  {} QP constraint row(s)\n", c.num_qp_rows());
-    for (int o = 0; o < d.ny && d.folded; ++o) {
+    for (int o = 0; o < d.ny && d.folded(); ++o) {
       const auto& f = d.settled[static_cast<std::size_t>(o)];
       if (f.from > d.P) continue;
       fmt::print(print,

@@ -237,6 +237,7 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
   // and the limits stop changing; folded when at least two steps lie beyond it.
   if (s.fold_settled_horizon) {
     d.settled.assign(static_cast<std::size_t>(ny), DmcSettledFold{P + 1, false, false});
+    bool any = false;
     const int moves_settle = N + d.move_times.back();  // j − t_b ≥ N for every move b
     for (int o = 0; o < ny; ++o) {
       const bool integrating = s.integrating_outputs[static_cast<std::size_t>(o)];
@@ -246,11 +247,11 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
                               static_cast<int>(s.y_max.rows())});
       if (J >= P) continue;
       d.settled[static_cast<std::size_t>(o)] = DmcSettledFold{J, integrating, integrating || tail};
-      d.folded = true;
+      any = true;
     }
-    if (!d.folded) d.settled.clear();
+    if (!any) d.settled.clear();
   }
-  if (d.folded) {
+  if (d.folded()) {
     for (int j = 1; j <= P; ++j)
       for (int o = 0; o < ny; ++o)
         if (j < d.settled[static_cast<std::size_t>(o)].from) d.cost_elements.push_back((j - 1) * ny + o);
@@ -366,7 +367,7 @@ DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(s
   n_u_rows_ = static_cast<int>(rows.size());
   for (int j = 1; j <= P; ++j)
     for (int o = 0; o < ny; ++o) {
-      if (d.folded) {  // the settled horizon: the rows at J (and P) imply those between
+      if (d.folded()) {  // the settled horizon: the rows at J (and P) imply those between
         const auto& f = d.settled[static_cast<std::size_t>(o)];
         if (j > f.from && !(j == P && f.keep_last)) continue;
       }
@@ -601,7 +602,7 @@ void DmcController::SolveConstrained() {
   const auto& d = design_;
   const int nu = d.nu;
   const int nmove = nu * d.nb;
-  if (!d.folded) {
+  if (!d.folded()) {
     f_.head(nmove).noalias() = -d.G * E_;
   } else {  // f = −G E with the settled steps folded (DmcSettledFold): Σ_{j≥J} E_j (, Σ (j−J) E_j)
     const int ny = d.ny, P = d.P;

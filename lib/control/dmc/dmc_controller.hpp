@@ -116,10 +116,10 @@ struct DmcDesign {
   Matrix T_tail;                 ///< P·ny × ny: Y_f += T_tail z (prediction steps j ≥ N)
   Matrix K_tail;                 ///< nu × ny: K_unconstrained T_tail (Δu_0 −= K_tail z)
   Matrix S_step;                 ///< N·ny × nu: S_1 … S_N (the prediction update)
-  /// The folded settled horizon (DmcSettledFold), ny entries (empty when not folding).
+  /// The folded settled horizon (DmcSettledFold), ny entries (empty when no output is folded).
   std::vector<DmcSettledFold> settled;
-  bool folded = false;             ///< some output folded: the QP's f uses G_folded
-  std::vector<int> cost_elements;  ///< the prediction elements (j−1)·ny + o whose G columns stay
+  bool folded() const { return !settled.empty(); }  ///< some output folded: the QP's f uses G_folded
+  std::vector<int> cost_elements;                   ///< the prediction elements (j−1)·ny + o whose G columns stay
   Matrix G_folded;  ///< nu·nb × (|cost_elements| + folded columns): G's kept columns, then per folded output g_J (, Δg)
   Vector settled_ramp;  ///< P: 0, 1, 2, … (the weights j − J of the affine fold's moment)
   bool has_constraints = false;

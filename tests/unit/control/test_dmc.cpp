@@ -461,6 +461,7 @@ TEST_CASE("DMC folds the settled horizon into one or two rows without changing t
     Vector r, disturbance;
     Index full_rows, folded_rows;  // expected QP rows without and with the fold
     bool folds;
+    bool binds = true;  // a limit binds at 20 samples or more (else none ever does)
   };
   std::vector<Case> cases;
   const auto lag = [](double k) { return models::ToStateSpace({{k}, {T, 1.0}, 0.0}); };
@@ -486,7 +487,7 @@ TEST_CASE("DMC folds the settled horizon into one or two rows without changing t
     s.u_max = Matrix::Constant(1, 1, 1e6);  // a QP whose limit never binds: the cost decides
     s.output_weight = (Matrix(85, 1) << Matrix::Constant(84, 1, 2.0), 1.0).finished();
     cases.push_back({"listed weights", PaperModel(), lag(1.1 * K), s, Vector::Constant(1, 5.0),
-                     Vector::Constant(1, 0.3), 10, 10, true});  // the 10 input rows only
+                     Vector::Constant(1, 0.3), 10, 10, true, false});  // the 10 input rows only
   }
   {  // an integrating output (1/s): rows affine in j, J and P kept, two cost columns
     auto s = PaperSettings();
@@ -517,12 +518,12 @@ TEST_CASE("DMC folds the settled horizon into one or two rows without changing t
     INFO(c.name);
     const FoldRun folded = RunFoldLoop(c.model, c.settings, true, c.plant, c.r, c.disturbance);
     const FoldRun full = RunFoldLoop(c.model, c.settings, false, c.plant, c.r, c.disturbance);
-    CHECK(folded.design.folded == c.folds);
-    CHECK_FALSE(full.design.folded);
+    CHECK(folded.design.folded() == c.folds);
+    CHECK_FALSE(full.design.folded());
     CHECK(full.rows == c.full_rows);
     CHECK(folded.rows == c.folded_rows);
     // The output limit binds (the test means something), every QP solved in both.
-    CHECK((std::string(c.name) == "listed weights" ? full.constrained_steps == 0 : full.constrained_steps >= 20));
+    CHECK((c.binds ? full.constrained_steps >= 20 : full.constrained_steps == 0));
     CHECK(folded.constrained_steps == full.constrained_steps);
     CHECK(folded.solved_steps == 160);
     CHECK(full.solved_steps == 160);

@@ -190,7 +190,7 @@ TEST_CASE("control: no allocation in a DMC Step() with the settled horizon folde
     const auto s = scenario::LoadScenarioFile(path, overrides);
     auto setup = scenario::BuildRun(s);
     const auto& dmc = dynamic_cast<const control::DmcController&>(*setup.controller);
-    REQUIRE(dmc.design().folded);
+    REQUIRE(dmc.design().folded());
     CountingController counting(*setup.controller, {});
     sim::Simulate(setup.plant, counting, setup.references, setup.disturbances, setup.measured, setup.names,
                   setup.settings);

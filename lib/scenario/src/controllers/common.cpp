@@ -12,6 +12,15 @@
 
 namespace uavmpc::scenario {
 
+control::TargetSettings BuildTargetSettings(const TargetSpec& target, const std::vector<SignalInfo>& outputs) {
+  control::TargetSettings t;
+  t.enabled = target.enabled;
+  t.output_weight.resize(static_cast<Index>(outputs.size()));
+  for (std::size_t o = 0; o < outputs.size(); ++o)
+    t.output_weight(static_cast<Index>(o)) = target.output_weight.at(outputs[o].name);
+  return t;
+}
+
 ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root) {
   const detail::Node at = !root.defined() ? root : s.controller_model ? root["controller"]["model"] : root["plant"];
   ControllerContext c{s, root, DesignModel(s), at, detail::Names(s.plant.inputs), detail::Names(s.plant.outputs), {}};

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "control/steady_state_target.hpp"
 #include "scenario/scenario.hpp"
 #include "schema.hpp"
 
@@ -27,6 +28,10 @@ struct ControllerContext {
 /// The lqr, rhlq and pid controllers need a design model without dead time and no measured
 /// disturbance (`who` names the controller in the message; common.cpp).
 void RejectDeadTimeAndFeedForward(const ControllerContext& c, const char* who);
+
+/// controller.target of dmc and mpc as the controllers take it: W's diagonal in the order of
+/// `outputs` (common.cpp).
+control::TargetSettings BuildTargetSettings(const TargetSpec& target, const std::vector<SignalInfo>& outputs);
 
 /// The context of s (root: undefined for emitting and documenting).
 ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& root);

@@ -213,10 +213,7 @@ control::DmcSettings BuildDmcSettings(const Scenario& s) {
         std::find(d.integrating_outputs.begin(), d.integrating_outputs.end(), name) != d.integrating_outputs.end();
   }
   c.preview = d.preview;
-  c.target.enabled = d.target.enabled;
-  c.target.output_weight.resize(ny);
-  for (Index o = 0; o < ny; ++o)
-    c.target.output_weight(o) = d.target.output_weight.at(outs[static_cast<std::size_t>(o)].name);
+  c.target = BuildTargetSettings(d.target, outs);
   c.initial_input = s.plant.initial_input;
   const auto plant = ToLti(s.plant.model).model;
   c.initial_output = plant.C() * s.plant.initial_state + plant.D() * s.plant.initial_input;

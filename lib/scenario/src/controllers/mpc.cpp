@@ -227,10 +227,7 @@ control::DiscreteMpcSettings BuildDiscreteMpcSettings(const Scenario& s) {
   c.soft_linear_penalty = m.soft.soft_penalty;
   c.soft_quadratic_penalty = m.soft.soft_quadratic_penalty;
   c.preview = m.preview;
-  c.target.enabled = m.target.enabled;
-  c.target.output_weight.resize(ny);
-  for (Index o = 0; o < ny; ++o)
-    c.target.output_weight(o) = m.target.output_weight.at(outs[static_cast<std::size_t>(o)].name);
+  c.target = BuildTargetSettings(m.target, outs);
   c.qp.max_iterations = m.qp.max_iterations;
   c.qp.primal_tolerance = m.qp.tolerance;
   c.fallback = m.qp.fallback;
