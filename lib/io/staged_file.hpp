@@ -5,18 +5,21 @@
 /// writes them, then commits them together; an error in between leaves nothing under a final
 /// name. Three kinds of target:
 ///   * a regular file, or a path that does not exist yet: written to an unnamed file in the
-///     target's directory (O_TMPFILE), which Commit names `<target>.tmp-<pid>` and renames onto
-///     the target (rename(2) is atomic); a process killed before Commit leaves nothing. Where the
-///     filesystem has no O_TMPFILE the named temporary is written from the start. A symbolic link
-///     is followed, so the file it points to is replaced and the link kept; an existing file keeps
-///     its permission bits.
+///     target's directory (O_TMPFILE). Commit links it under the target's name when there is no
+///     such file (linkat(2) fails rather than replace one: the name appears with the whole
+///     content), else names it `<target>.tmp-<pid>` and renames that onto the target (rename(2)
+///     is atomic); a process killed before Commit leaves nothing. Where the filesystem has no
+///     O_TMPFILE the named temporary is written from the start. A symbolic link is followed, so
+///     the file it points to is replaced and the link kept; an existing file keeps its
+///     permission bits, a new one gets 0666 less the process's umask (read once per process).
+///     The content is buffered here (64 kB) and written with write(2): no stdio stream, whose
+///     set-up costs two system calls a file (a sweep point writes four files).
 ///   * an existing special file (a device such as /dev/null, a FIFO, a socket): staged in an
 ///     anonymous temporary file and copied into the special file, opened in place, at Commit.
 ///     Renaming onto it would replace the device node with a regular file.
 ///   * "-": standard output, staged the same way.
 /// A directory, or an existing file without write permission, is an IoError at construction.
 #include <cstddef>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -38,14 +41,18 @@ class StagedFile {
 
  private:
   enum class Kind { kRegular, kSpecial, kStdout };
+  void Flush();  ///< writes the buffer to fd_
   void CopyStagedTo(int fd);
-  std::string path_;      ///< as given (messages)
-  std::string target_;    ///< the file renamed onto (symbolic links resolved)
-  std::string tmp_;       ///< the temporary's name beside target_ (kRegular only)
-  bool unnamed_ = false;  ///< kRegular: the file is an O_TMPFILE, named tmp_ only at Commit
+  std::string TmpName() const;  ///< `<target>.tmp-<pid>`
+  void Close();                 ///< closes fd_ (and forgets it)
+  std::string path_;            ///< as given (messages)
+  std::string target_;          ///< the file renamed onto (symbolic links resolved)
+  bool unnamed_ = false;        ///< kRegular: the file is an O_TMPFILE, named only at Commit
+  bool named_tmp_ = false;      ///< kRegular: a `<target>.tmp-<pid>` exists (removed unless committed)
   Kind kind_ = Kind::kRegular;
-  unsigned mode_ = 0;  ///< the permission bits of an existing target (0: a new file)
-  std::FILE* file_ = nullptr;
+  unsigned mode_ = 0;   ///< the permission bits of an existing target (0: a new file)
+  int fd_ = -1;         ///< the staging file (-1: committed)
+  std::string buffer_;  ///< content not yet written to fd_
 };
 
 /// Writes content to path through a StagedFile, committed at once. Throws IoError.

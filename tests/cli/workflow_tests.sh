@@ -27,6 +27,14 @@ grep -q "prediction_horizon: 20" "$s/points/0004/scenario.yaml" && grep -q "delt
 # the point's scenario reproduces its trace
 check sweep-reproduce 0 "$uavmpc" run "$s/points/0004/scenario.yaml" -o "$tmp/p4.csv"
 cmp -s "$tmp/p4.csv" "$s/points/0004/trace.csv" && ok || bad "sweep: point 4 does not reproduce"
+# Files and directories get 0666 / 0777 less the umask, also from two threads: the umask is read
+# once, never set and restored (which raced with the other thread's files: some came out
+# world-writable in a 1000-point sweep).
+sm=$tmp/s_mode
+(umask 022 && "$uavmpc" sweep "$fig4" --grid controller.move_weight=0.01:0.01:2 -j 2 -o "$sm" --quiet) >/dev/null 2>&1 && ok || bad "sweep-mode: the sweep failed"
+[ -z "$(find "$sm" -perm /022 -print -quit)" ] && ok || bad "sweep-mode: group/other-writable: $(find "$sm" -perm /022 | head -3)"
+[ "$(stat -c %a "$sm/points/0100/summary.json")" = 644 ] && [ "$(stat -c %a "$sm/points/0100")" = 755 ] && ok || bad "sweep-mode: modes"
+rm -rf "$sm"
 # the settling time differs with the move weight (the override took effect)
 [ "$(csv_col "$s/summary.csv" p.settling_time | sort -u | wc -l)" -ge 3 ] && ok || bad "sweep: KPIs do not vary"
 

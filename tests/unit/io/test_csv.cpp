@@ -95,7 +95,8 @@ TEST_CASE("A streamed trace CSV is the formatted text, and a staged file appears
 
 TEST_CASE("A staged file has no name in its directory until it is committed", "[io]") {
   // O_TMPFILE staging: a process killed while it writes (kill -9) leaves nothing behind, not even
-  // a <target>.tmp-<pid>; the committed file has the mode a new file gets under the umask.
+  // a <target>.tmp-<pid>; the committed file has the mode a new file gets under the process's
+  // umask (which StagedFile reads once: this test reads it the same way, single-threaded).
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("uavmpc_staged_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -112,17 +113,16 @@ TEST_CASE("A staged file has no name in its directory until it is committed", "[
     CHECK(names().empty());
   }
   CHECK(names().empty());
-  const mode_t mask = ::umask(022);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
   {
     io::StagedFile file(path);
     file.Write("a,b\n");
     CHECK(names().empty());
     file.Commit();
   }
-  ::umask(mask);
   CHECK(names() == std::vector<std::string>{"out.csv"});
-  CHECK((fs::status(path).permissions() & fs::perms::all) ==
-        (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read));
+  CHECK(static_cast<mode_t>(fs::status(path).permissions() & fs::perms::all) == (0666 & ~mask));
   std::ifstream in(path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK(text == "a,b\n");
