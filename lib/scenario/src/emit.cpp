@@ -9,6 +9,32 @@
 #include "loader_detail.hpp"
 #include "scenario/loader.hpp"
 #include "schema_blocks.hpp"
+#include "yaml_emit.hpp"
+
+namespace uavmpc::scenario::detail {
+/// The argument of the emitter specialisation below: a string yaml-cpp would write plain.
+struct VerbatimScalar {
+  const std::string* text;
+};
+}  // namespace uavmpc::scenario::detail
+
+namespace YAML {
+// An explicit specialisation of the emitter's public member template WriteIntegralType for a type
+// of ours. Its body is Emitter::Write's own branch for a plain scalar of at most 1024 characters
+// (PrepareNode, the text, StartedScalar), without the regular-expression test that decides the
+// branch (yaml_emit.hpp) and without the std::stringstream the generic template would build (its
+// locale look-ups were a tenth of a sweep point). It uses members of yaml-cpp 0.7's emitter.h: a
+// version without them fails to compile here rather than write something else.
+template <>
+Emitter& Emitter::WriteIntegralType<uavmpc::scenario::detail::VerbatimScalar>(
+    uavmpc::scenario::detail::VerbatimScalar value) {
+  if (!good()) return *this;
+  PrepareNode(EmitterNodeType::Scalar);
+  m_stream << *value.text;
+  StartedScalar();
+  return *this;
+}
+}  // namespace YAML
 
 namespace uavmpc::scenario {
 namespace detail {
@@ -18,15 +44,36 @@ std::string Num(double v) {
   return fmt::format("{}", v);
 }
 
+bool IsCertainlyPlain(const std::string& text, bool block_context) {
+  if (text.empty() || text.size() > 1024 || text == "-" || text == "null" || text == "Null" || text == "NULL")
+    return false;
+  auto word = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+           c == '+' || c == '-' || c == '/' || c == '(' || c == ')' || c == ' ';
+  };
+  if (!word(text[0])) return false;
+  for (const char c : text) {
+    const bool ok = block_context ? (c >= 0x20 && c <= 0x7e && c != ':' && c != '#') : word(c);
+    if (!ok) return false;
+  }
+  // A blank may not open or close a plain scalar, nor follow an opening '-'.
+  return text.front() != ' ' && text.back() != ' ' && !(text[0] == '-' && text[1] == ' ');
+}
+
+YAML::Emitter& operator<<(YAML::Emitter& e, const YamlText& s) {
+  if (IsCertainlyPlain(s.text, s.block_context)) return e.WriteIntegralType(VerbatimScalar{&s.text});
+  return e << s.text;
+}
+
 void EmitList(YAML::Emitter& e, const std::vector<double>& v) {
   e << YAML::Flow << YAML::BeginSeq;
-  for (double x : v) e << Num(x);
+  for (double x : v) e << YamlNum(x);
   e << YAML::EndSeq;
 }
 
 void EmitHorizon(YAML::Emitter& e, const std::vector<double>& v) {
   if (v.size() == 1)
-    e << Num(v[0]);
+    e << YamlNum(v[0]);
   else
     EmitList(e, v);
 }
@@ -35,7 +82,7 @@ void EmitMatrix(YAML::Emitter& e, const Matrix& m) {
   e << YAML::BeginSeq;
   for (Index r = 0; r < m.rows(); ++r) {
     e << YAML::Flow << YAML::BeginSeq;
-    for (Index c = 0; c < m.cols(); ++c) e << Num(m(r, c));
+    for (Index c = 0; c < m.cols(); ++c) e << YamlNum(m(r, c));
     e << YAML::EndSeq;
   }
   e << YAML::EndSeq;
@@ -43,24 +90,24 @@ void EmitMatrix(YAML::Emitter& e, const Matrix& m) {
 
 void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
   if (m.kind == ModelSpec::Kind::kTransferFunction) {
-    e << YAML::Key << "transfer_function" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "numerator" << YAML::Value;
+    e << YAML::Key << YamlText{"transfer_function"} << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << YamlText{"numerator"} << YAML::Value;
     EmitList(e, m.tf.numerator);
-    e << YAML::Key << "denominator" << YAML::Value;
+    e << YAML::Key << YamlText{"denominator"} << YAML::Value;
     EmitList(e, m.tf.denominator);
-    e << YAML::Key << "dead_time" << YAML::Value << Num(m.tf.dead_time);
+    e << YAML::Key << YamlText{"dead_time"} << YAML::Value << YamlNum(m.tf.dead_time);
     e << YAML::EndMap;
   } else {
-    e << YAML::Key << "state_space" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "A" << YAML::Value;
+    e << YAML::Key << YamlText{"state_space"} << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << YamlText{"A"} << YAML::Value;
     EmitMatrix(e, m.A);
-    e << YAML::Key << "B" << YAML::Value;
+    e << YAML::Key << YamlText{"B"} << YAML::Value;
     EmitMatrix(e, m.B);
-    e << YAML::Key << "C" << YAML::Value;
+    e << YAML::Key << YamlText{"C"} << YAML::Value;
     EmitMatrix(e, m.C);
-    e << YAML::Key << "D" << YAML::Value;
+    e << YAML::Key << YamlText{"D"} << YAML::Value;
     EmitMatrix(e, m.D);
-    e << YAML::Key << "input_delays" << YAML::Value;
+    e << YAML::Key << YamlText{"input_delays"} << YAML::Value;
     EmitList(e, m.input_delays);
     e << YAML::EndMap;
   }
@@ -69,7 +116,7 @@ void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
 void EmitSquare(YAML::Emitter& e, const Matrix& m) {
   if (m.isDiagonal(0.0)) {
     e << YAML::Flow << YAML::BeginSeq;
-    for (Index i = 0; i < m.rows(); ++i) e << Num(m(i, i));
+    for (Index i = 0; i < m.rows(); ++i) e << YamlNum(m(i, i));
     e << YAML::EndSeq;
   } else {
     EmitMatrix(e, m);
@@ -84,8 +131,8 @@ using namespace detail;
 void EmitSignals(YAML::Emitter& e, const std::vector<SignalInfo>& v) {
   e << YAML::BeginSeq;
   for (const auto& s : v) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name;
-    if (!s.unit.empty()) e << YAML::Key << "unit" << YAML::Value << s.unit;
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"name"} << YAML::Value << YamlText{s.name};
+    if (!s.unit.empty()) e << YAML::Key << YamlText{"unit"} << YAML::Value << YamlText{s.unit};
     e << YAML::EndMap;
   }
   e << YAML::EndSeq;
@@ -94,59 +141,65 @@ void EmitSignals(YAML::Emitter& e, const std::vector<SignalInfo>& v) {
 void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
   using K = signals::SignalComponent::Kind;
   auto one = [&](const signals::SignalComponent& c) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"type"} << YAML::Value
       << (c.kind == K::kHeld ? "turbulence" : signals::ToString(c.kind));
     switch (c.kind) {
       case K::kConstant:
-        e << YAML::Key << "value" << YAML::Value << Num(c.value);
+        e << YAML::Key << YamlText{"value"} << YAML::Value << YamlNum(c.value);
         break;
       case K::kStep:
-        e << YAML::Key << "time" << YAML::Value << Num(c.time) << YAML::Key << "value" << YAML::Value << Num(c.value);
+        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"value"}
+          << YAML::Value << YamlNum(c.value);
         break;
       case K::kSequence:
-        e << YAML::Key << "times" << YAML::Value;
+        e << YAML::Key << YamlText{"times"} << YAML::Value;
         EmitList(e, c.times);
-        e << YAML::Key << "values" << YAML::Value;
+        e << YAML::Key << YamlText{"values"} << YAML::Value;
         EmitList(e, c.values);
         break;
       case K::kRamp:
-        e << YAML::Key << "time" << YAML::Value << Num(c.time) << YAML::Key << "slope" << YAML::Value << Num(c.value);
-        if (std::isfinite(c.duration)) e << YAML::Key << "duration" << YAML::Value << Num(c.duration);
+        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"slope"}
+          << YAML::Value << YamlNum(c.value);
+        if (std::isfinite(c.duration)) e << YAML::Key << YamlText{"duration"} << YAML::Value << YamlNum(c.duration);
         break;
       case K::kExponential:
-        e << YAML::Key << "time" << YAML::Value << Num(c.time) << YAML::Key << "value" << YAML::Value << Num(c.value)
-          << YAML::Key << "tau" << YAML::Value << Num(c.tau);
+        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"value"}
+          << YAML::Value << YamlNum(c.value) << YAML::Key << YamlText{"tau"} << YAML::Value << YamlNum(c.tau);
         break;
       case K::kDoublet:
-        e << YAML::Key << "time" << YAML::Value << Num(c.time) << YAML::Key << "amplitude" << YAML::Value
-          << Num(c.value) << YAML::Key << "width" << YAML::Value << Num(c.width);
+        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"amplitude"}
+          << YAML::Value << YamlNum(c.value) << YAML::Key << YamlText{"width"} << YAML::Value << YamlNum(c.width);
         break;
       case K::kSegments:
-        e << YAML::Key << "initial" << YAML::Value << Num(c.value) << YAML::Key << "segments" << YAML::Value
-          << YAML::BeginSeq;
+        e << YAML::Key << YamlText{"initial"} << YAML::Value << YamlNum(c.value) << YAML::Key << YamlText{"segments"}
+          << YAML::Value << YAML::BeginSeq;
         for (const auto& sg : c.segments) {
-          e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << Num(sg.time) << YAML::Key << "type"
-            << YAML::Value << signals::ToString(sg.kind) << YAML::Key << "value" << YAML::Value << Num(sg.value);
-          if (sg.kind == signals::Segment::Kind::kRamp) e << YAML::Key << "duration" << YAML::Value << Num(sg.duration);
-          if (sg.kind == signals::Segment::Kind::kExponential) e << YAML::Key << "tau" << YAML::Value << Num(sg.tau);
+          e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(sg.time)
+            << YAML::Key << YamlText{"type"} << YAML::Value << YamlText{signals::ToString(sg.kind)} << YAML::Key
+            << YamlText{"value"} << YAML::Value << YamlNum(sg.value);
+          if (sg.kind == signals::Segment::Kind::kRamp)
+            e << YAML::Key << YamlText{"duration"} << YAML::Value << YamlNum(sg.duration);
+          if (sg.kind == signals::Segment::Kind::kExponential)
+            e << YAML::Key << YamlText{"tau"} << YAML::Value << YamlNum(sg.tau);
           e << YAML::EndMap;
         }
         e << YAML::EndSeq;
         break;
       case K::kHeld:  // only turbulence gusts are held sequences in a scenario
-        e << YAML::Key << "gust" << YAML::Value << c.column << YAML::Key << "gain" << YAML::Value << Num(c.value);
+        e << YAML::Key << YamlText{"gust"} << YAML::Value << YamlText{c.column} << YAML::Key << YamlText{"gain"}
+          << YAML::Value << YamlNum(c.value);
         break;
       case K::kTable:
-        e << YAML::Key << "file" << YAML::Value << c.source;
-        if (!c.column.empty()) e << YAML::Key << "column" << YAML::Value << c.column;
+        e << YAML::Key << YamlText{"file"} << YAML::Value << YamlText{c.source};
+        if (!c.column.empty()) e << YAML::Key << YamlText{"column"} << YAML::Value << YamlText{c.column};
         break;
     }
     e << YAML::EndMap;
   };
   const auto& parts = s.components();
   if (parts.empty()) {  // zero: written as the constant it reads back as (--print-config is idempotent)
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value << "constant" << YAML::Key << "value"
-      << YAML::Value << 0 << YAML::EndMap;
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"type"} << YAML::Value << YamlText{"constant"}
+      << YAML::Key << YamlText{"value"} << YAML::Value << 0 << YAML::EndMap;
   } else if (parts.size() == 1) {
     one(parts[0]);
   } else {
@@ -161,48 +214,49 @@ void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
 std::string ToYaml(const Scenario& s) {
   YAML::Emitter e;
   e << YAML::BeginMap;
-  e << YAML::Key << "name" << YAML::Value << s.name;
-  e << YAML::Key << "description" << YAML::Value << s.description;
-  e << YAML::Key << "plant" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << YamlText{"name"} << YAML::Value << YamlText{s.name, true};
+  e << YAML::Key << YamlText{"description"} << YAML::Value << YamlText{s.description, true};
+  e << YAML::Key << YamlText{"plant"} << YAML::Value << YAML::BeginMap;
   EmitModel(e, s.plant.model);
-  e << YAML::Key << "inputs" << YAML::Value;
+  e << YAML::Key << YamlText{"inputs"} << YAML::Value;
   EmitSignals(e, s.plant.inputs);
-  e << YAML::Key << "outputs" << YAML::Value;
+  e << YAML::Key << YamlText{"outputs"} << YAML::Value;
   EmitSignals(e, s.plant.outputs);
   if (s.plant.model.kind == ModelSpec::Kind::kStateSpace) {
-    e << YAML::Key << "states" << YAML::Value;
+    e << YAML::Key << YamlText{"states"} << YAML::Value;
     EmitSignals(e, s.plant.states);
   }
-  e << YAML::Key << "initial_state" << YAML::Value;
+  e << YAML::Key << YamlText{"initial_state"} << YAML::Value;
   EmitList(e, std::vector<double>(s.plant.initial_state.data(),
                                   s.plant.initial_state.data() + s.plant.initial_state.size()));
-  e << YAML::Key << "initial_input" << YAML::Value;
+  e << YAML::Key << YamlText{"initial_input"} << YAML::Value;
   EmitList(e, std::vector<double>(s.plant.initial_input.data(),
                                   s.plant.initial_input.data() + s.plant.initial_input.size()));
   e << YAML::EndMap;
 
-  e << YAML::Key << "disturbances" << YAML::Value << YAML::BeginSeq;
+  e << YAML::Key << YamlText{"disturbances"} << YAML::Value << YAML::BeginSeq;
   for (const auto& d : s.disturbances) {
     e << YAML::BeginMap;
-    e << YAML::Key << "name" << YAML::Value << d.name << YAML::Key << "unit" << YAML::Value << d.unit;
-    if (!d.output.empty()) e << YAML::Key << "output" << YAML::Value << d.output;
-    if (!d.input.empty()) e << YAML::Key << "input" << YAML::Value << d.input;
-    if (!d.state.empty()) e << YAML::Key << "state" << YAML::Value << d.state;
+    e << YAML::Key << YamlText{"name"} << YAML::Value << YamlText{d.name} << YAML::Key << YamlText{"unit"}
+      << YAML::Value << YamlText{d.unit};
+    if (!d.output.empty()) e << YAML::Key << YamlText{"output"} << YAML::Value << YamlText{d.output};
+    if (!d.input.empty()) e << YAML::Key << YamlText{"input"} << YAML::Value << YamlText{d.input};
+    if (!d.state.empty()) e << YAML::Key << YamlText{"state"} << YAML::Value << YamlText{d.state};
     if (d.has_filter) {
-      e << YAML::Key << "filter" << YAML::Value << YAML::BeginMap;
+      e << YAML::Key << YamlText{"filter"} << YAML::Value << YAML::BeginMap;
       EmitModel(e, d.filter);
       e << YAML::EndMap;
     }
-    e << YAML::Key << "measured" << YAML::Value << d.measured;
-    e << YAML::Key << "signal" << YAML::Value;
+    e << YAML::Key << YamlText{"measured"} << YAML::Value << d.measured;
+    e << YAML::Key << YamlText{"signal"} << YAML::Value;
     EmitSignal(e, d.signal);
     e << YAML::EndMap;
   }
   e << YAML::EndSeq;
 
-  e << YAML::Key << "references" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << YamlText{"references"} << YAML::Value << YAML::BeginMap;
   for (const auto& o : s.plant.outputs) {
-    e << YAML::Key << o.name << YAML::Value;
+    e << YAML::Key << YamlText{o.name} << YAML::Value;
     EmitSignal(e, s.references.at(o.name));
   }
   e << YAML::EndMap;
@@ -212,10 +266,10 @@ std::string ToYaml(const Scenario& s) {
   schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
     a.Visit(schema::Map("simulation", [&](schema::Archive& b) { schema::Serialize(b, spec.simulation); }));
   });
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << YamlText{"controller"} << YAML::Value << YAML::BeginMap;
   std::visit(
       [&](const auto& spec) {
-        e << YAML::Key << "type" << YAML::Value << spec.kType;
+        e << YAML::Key << YamlText{"type"} << YAML::Value << YamlText{spec.kType};
         schema::EmitController(e, spec, s);  // its Serialize: controllers/<type>.cpp
       },
       s.controller);

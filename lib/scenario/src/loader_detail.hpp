@@ -14,6 +14,7 @@
 
 #include "scenario/build.hpp"
 #include "scenario/scenario.hpp"
+#include "yaml_emit.hpp"
 #include "yaml_node.hpp"
 
 namespace uavmpc::scenario::detail {
@@ -35,7 +36,6 @@ HorizonValues ParseHorizon(const Node& n, bool allow_inf);
 
 // ---- shared emission helpers (defined in emit.cpp) ----
 
-std::string Num(double v);  ///< shortest round-trip text; ±inf as .inf / -.inf
 void EmitList(YAML::Emitter& e, const std::vector<double>& v);
 void EmitHorizon(YAML::Emitter& e, const std::vector<double>& v);  ///< one value as a scalar
 void EmitMatrix(YAML::Emitter& e, const Matrix& m);

@@ -26,7 +26,7 @@ NorthEastPair ReadPair(const Node& n, const char* what) {
 }
 
 void WritePair(YAML::Emitter& e, const NorthEastPair& p) {
-  e << YAML::Flow << YAML::BeginSeq << Num(p[0]) << Num(p[1]) << YAML::EndSeq;
+  e << YAML::Flow << YAML::BeginSeq << YamlNum(p[0]) << YamlNum(p[1]) << YAML::EndSeq;
 }
 
 /// A key holding (north, east) or (v_N, v_E).

@@ -88,7 +88,7 @@ void EmitArchive::EmitKeys(YAML::Emitter& e, const Keys& keys, bool sorted) {
 
 void EmitArchive::Visit(const Key& key) {
   if (!key.emitted || !key.emit || (only_ && key.name != *only_)) return;
-  e_ << YAML::Key << key.name << YAML::Value;
+  e_ << YAML::Key << YamlText{key.name} << YAML::Value;
   key.emit(e_);
 }
 
@@ -102,13 +102,13 @@ void EmitArchive::EmitMap(YAML::Emitter& e, const Keys& keys, bool flow, bool so
 void DocArchive::Visit(const Key& key) {
   if (!key.documented) return;
   const std::string name = prefix_ + (key.doc_name.empty() ? key.name : key.doc_name);
-  if (key.children && key.meaning.empty()) {
+  if (key.children && !key.has_meaning()) {
     DocArchive child(name + ".");
     key.children(child);
     rows_.insert(rows_.end(), child.rows_.begin(), child.rows_.end());
     return;
   }
-  rows_.push_back({name, key.meaning, key.required ? "(required)" : key.default_text ? key.default_text() : ""});
+  rows_.push_back({name, key.Meaning(), key.required ? "(required)" : key.default_text ? key.default_text() : ""});
 }
 
 std::string DocArchive::Markdown() const {
@@ -142,7 +142,7 @@ DoubleList::operator Key() const {
   };
   k.emit = [field](YAML::Emitter& e) {
     e << YAML::Flow << YAML::BeginSeq;
-    for (double x : *field) e << Num(x);
+    for (double x : *field) e << YamlNum(x);
     e << YAML::EndSeq;
   };
   return k;
@@ -168,7 +168,7 @@ FixedVector::operator Key() const {
   };
   k.emit = [field](YAML::Emitter& e) {
     e << YAML::Flow << YAML::BeginSeq;
-    for (Index i = 0; i < field->size(); ++i) e << Num((*field)(i));
+    for (Index i = 0; i < field->size(); ++i) e << YamlNum((*field)(i));
     e << YAML::EndSeq;
   };
   if (!k.default_text) k.default_text = [] { return "zeros"; };
@@ -225,7 +225,7 @@ NameList::operator Key() const {
   };
   k.emit = [field](YAML::Emitter& e) {
     e << YAML::Flow << YAML::BeginSeq;
-    for (const auto& x : *field) e << x;
+    for (const auto& x : *field) e << YamlText{x};
     e << YAML::EndSeq;
   };
   return k;

@@ -31,11 +31,8 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "yaml_emit.hpp"
 #include "yaml_node.hpp"
-
-namespace uavmpc::scenario::detail {
-std::string Num(double v);  // defined in emit.cpp, declared with its contract in loader_detail.hpp
-}  // namespace uavmpc::scenario::detail
 
 namespace uavmpc::scenario::schema {
 
@@ -52,10 +49,16 @@ struct Key {
   std::function<std::string()> default_text;  ///< the reference table's default column
   Keys children;                              ///< a nested block: its keys, for the reference table
   std::string meaning;                        ///< the reference table's meaning column (with units)
-  std::string doc_name;                       ///< its name in the reference table (default: name)
-  std::function<void(const Node&)> before;    ///< before the parse: checks on other keys' values
-  std::function<void(const Node&)> then;      ///< after the parse: checks on the stored value
-  std::string emit_after;                     ///< --print-config writes it right after this key of its block
+  /// The same given as a string literal (static storage): kept as the pointer, because every
+  /// parse and every --print-config builds every key again, and the text is read only by the
+  /// reference table (a copy of each meaning was 4 % of a sweep point).
+  const char* meaning_literal = nullptr;
+  std::string Meaning() const { return meaning_literal != nullptr ? std::string(meaning_literal) : meaning; }
+  bool has_meaning() const { return meaning_literal != nullptr || !meaning.empty(); }
+  std::string doc_name;                     ///< its name in the reference table (default: name)
+  std::function<void(const Node&)> before;  ///< before the parse: checks on other keys' values
+  std::function<void(const Node&)> then;    ///< after the parse: checks on the stored value
+  std::string emit_after;                   ///< --print-config writes it right after this key of its block
   bool required = false;
   bool parse_first = false;  ///< parsed in a first pass, before the block's other keys
   bool emitted = true;       ///< false: --print-config leaves it out
@@ -76,14 +79,22 @@ class Archive {
 // Typed keys. Each reads like the loader always has and fails with the message given (FailGot
 // appends "(got X)"); the checks run on given values only (the defaults are valid).
 
-using detail::Num;  ///< --print-config's number text: shortest round trip, ±inf as .inf (loader_detail.hpp)
+using detail::Num;  ///< --print-config's number text: shortest round trip, ±inf as .inf (yaml_emit.hpp)
+using detail::YamlNum;
+using detail::YamlText;
 
 /// The common options of every builder.
 template <typename Self>
 class KeyBuilder {
  public:
   Self& Required() { return key_.required = true, self(); }
-  Self& Doc(std::string meaning) { return key_.meaning = std::move(meaning), self(); }
+  /// A literal (static storage: see Key::meaning_literal), or a composed text.
+  Self& Doc(const char* meaning) { return key_.meaning.clear(), key_.meaning_literal = meaning, self(); }
+  Self& Doc(std::string meaning) { return key_.meaning_literal = nullptr, key_.meaning = std::move(meaning), self(); }
+  Self& DefaultText(const char* text) {  // a literal: the closure holds the pointer only
+    key_.default_text = [text] { return std::string(text); };
+    return self();
+  }
   Self& DefaultText(std::string text) {
     key_.default_text = [text] { return text; };
     return self();
@@ -175,7 +186,7 @@ class Choice : public KeyBuilder<Choice<E>> {
         if (value == *field) return t;
       return std::string("?");
     };
-    k.emit = [text](YAML::Emitter& e) { e << text(); };
+    k.emit = [text](YAML::Emitter& e) { e << YamlText{text()}; };
     if (!k.default_text) k.default_text = [text] { return "`" + text() + "`"; };
     return k;
   }

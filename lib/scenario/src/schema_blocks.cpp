@@ -107,7 +107,7 @@ Key OutputValues(const char* name, std::map<std::string, double>* field, const s
              },
              [field](YAML::Emitter& e) {
                e << YAML::BeginMap;
-               for (const auto& [k, v] : *field) e << YAML::Key << k << YAML::Value << Num(v);
+               for (const auto& [k, v] : *field) e << YAML::Key << YamlText{k} << YAML::Value << YamlNum(v);
                e << YAML::EndMap;
              })
       .EmitIf(!field->empty())
@@ -130,7 +130,7 @@ void Serialize(Archive& a, OutputSpec& out, const std::vector<std::string>& outp
                 out.rise_high = v[1];
               },
               [&out](YAML::Emitter& e) {
-                e << YAML::Flow << YAML::BeginSeq << Num(out.rise_low) << Num(out.rise_high) << YAML::EndSeq;
+                e << YAML::Flow << YAML::BeginSeq << YamlNum(out.rise_low) << YamlNum(out.rise_high) << YAML::EndSeq;
               })
               .Doc("`[low, high]` fractions for the rise time")
               .DefaultText(fmt::format("`[{}, {}]`", Num(out.rise_low), Num(out.rise_high))));

@@ -25,14 +25,14 @@ T Read(const Node& n, bool allow_inf) {
 inline void Write(YAML::Emitter& e, int v) { e << v; }
 inline void Write(YAML::Emitter& e, long v) { e << v; }
 inline void Write(YAML::Emitter& e, std::uint64_t v) { e << v; }
-inline void Write(YAML::Emitter& e, double v) { e << Num(v); }
+inline void Write(YAML::Emitter& e, double v) { e << YamlNum(v); }
 inline void Write(YAML::Emitter& e, bool v) { e << v; }
-inline void Write(YAML::Emitter& e, const std::string& v) { e << v; }
+inline void Write(YAML::Emitter& e, const std::string& v) { e << YamlText{v}; }
 /// A horizon list: one value as a scalar, several as a flow list.
 inline void Write(YAML::Emitter& e, const std::vector<double>& v) {
-  if (v.size() == 1) return void(e << Num(v[0]));
+  if (v.size() == 1) return void(e << YamlNum(v[0]));
   e << YAML::Flow << YAML::BeginSeq;
-  for (double x : v) e << Num(x);
+  for (double x : v) e << YamlNum(x);
   e << YAML::EndSeq;
 }
 
@@ -51,10 +51,8 @@ template <typename T>
 Scalar<T>::operator Key() const {
   Key k = this->key_;
   T* field = field_;
-  const bool allow_inf = allow_inf_;
-  const auto checks = checks_;
-  const bool required = k.required;
-  k.parse = [=](const Node& n) {
+  // The checks are copied once, into the closure (a named copy captured by value was a second).
+  k.parse = [field, allow_inf = allow_inf_, required = k.required, checks = checks_](const Node& n) {
     if (!n.defined()) {
       if (required) n.Fail("is required but missing");
       return;
@@ -103,9 +101,9 @@ PerSignal<V>::operator Key() const {
     if (!block) e << YAML::Flow;
     e << YAML::BeginMap;
     for (const auto& [name, v] : *field) {
-      e << YAML::Key << name << YAML::Value;
+      e << YAML::Key << YamlText{name} << YAML::Value;
       if constexpr (std::is_same_v<V, int>)
-        e << Num(static_cast<double>(v));
+        e << YamlNum(static_cast<double>(v));
       else
         impl::Write(e, v);
     }
@@ -145,7 +143,7 @@ NamedMaps<V>::operator Key() const {
   k.emit = [field, keys](YAML::Emitter& e) {
     e << YAML::BeginMap;
     for (auto& [name, entry] : *field) {
-      e << YAML::Key << name << YAML::Value;
+      e << YAML::Key << YamlText{name} << YAML::Value;
       auto& value = entry;
       const auto& key = name;
       EmitArchive::EmitMap(

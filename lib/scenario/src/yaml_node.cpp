@@ -13,6 +13,28 @@
 
 namespace uavmpc::scenario::detail {
 namespace {
+/// A map key for yaml-cpp's lookup that is not streamable: with a std::string key, yaml-cpp formats
+/// every key it does not find into a std::stringstream (the text its invalid node would carry into
+/// an error message we never use), and most keys of a scenario are missing, their defaults taken:
+/// 2 % of a sweep point. The search itself is yaml-cpp's (a scalar key equal to the text).
+struct MapKey {
+  std::string text;
+  bool operator==(const MapKey& other) const { return text == other.text; }
+};
+}  // namespace
+}  // namespace uavmpc::scenario::detail
+
+template <>
+struct YAML::convert<uavmpc::scenario::detail::MapKey> {
+  static bool decode(const Node& node, uavmpc::scenario::detail::MapKey& key) {
+    if (!node.IsScalar()) return false;
+    key.text = node.Scalar();
+    return true;
+  }
+};
+
+namespace uavmpc::scenario::detail {
+namespace {
 std::string Join(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
@@ -23,7 +45,7 @@ Node Node::operator[](const std::string& key) const {
   if (!node_.IsDefined() || node_.IsNull())
     return Node(YAML::Node(YAML::NodeType::Undefined), Join(path_, key), context_,
                 node_.IsDefined() ? node_.Mark() : parent_mark_);
-  return Node(node_[key], Join(path_, key), context_, node_.Mark());
+  return Node(node_[MapKey{key}], Join(path_, key), context_, node_.Mark());
 }
 
 Node Node::at(std::size_t index) const {
