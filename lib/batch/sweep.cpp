@@ -306,7 +306,7 @@ class SummaryWriter {
 };
 
 /// Runs one point in its directory. Never throws for a failure of the point itself.
-PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const Grid& grid, std::size_t i) {
+PointStatus RunPoint(const SweepOptions& o, scenario::ScenarioLoader& loader, const Grid& grid, std::size_t i) {
   const fs::path dir = fs::path(o.dir) / "points" / PointName(i, grid.num_points());
   PointStatus st;
   const auto overrides = PointOverrides(o, grid, i);
@@ -314,16 +314,18 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
   for (const auto& s : grid.Overrides(i)) point_label += " " + s;
   try {
     std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw IoError(dir.string() + ": cannot create the directory: " + ec.message());
-    for (const char* f : {"summary.json", "exit_code", "error.txt", "warnings.txt"}) RemoveIfExists(dir / f);
+    // A directory just made holds nothing to remove (a fresh sweep: four system calls fewer a point).
+    if (!fs::create_directories(dir, ec)) {
+      if (ec) throw IoError(dir.string() + ": cannot create the directory: " + ec.message());
+      for (const char* f : {"summary.json", "exit_code", "error.txt", "warnings.txt"}) RemoveIfExists(dir / f);
+    }
   } catch (...) {
     auto [code, msg] = Classify(std::current_exception());
     return {"failed", code, msg, 0, {}};
   }
   std::string effective_yaml;
   try {
-    const scenario::Scenario s = scenario::LoadScenarioText(base_text, o.scenario_path, overrides);
+    const scenario::Scenario s = loader.Load(overrides);
     io::RunParts parts;
     parts.max_record_bytes = o.max_record_bytes;
     parts.stream = true;  // the point's trace straight to its file: memory flat in the mission length
@@ -353,10 +355,9 @@ PointStatus RunPoint(const SweepOptions& o, const std::string& base_text, const 
     } else {
       st.status = "ok";
       st.exit_code = kPointOk;
-      st.kpis = FlattenSummary(out.summary_json);
+      st.kpis = FlattenSummary(out.summary);
     }
-    io::WriteFileAtomic((dir / "summary.json").string(),
-                        nlohmann::json::parse(out.summary_json).dump(2) + "\n");  // last: "finished"
+    io::WriteFileAtomic((dir / "summary.json").string(), out.summary.dump(2) + "\n");  // last: "finished"
     return st;
   } catch (const TimeLimitExceeded&) {
     throw;  // ends the sweep (--timeout); the finished points stay for --resume
@@ -462,6 +463,7 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
   std::size_t done = 0, lowest_failed = n;
 
   auto worker = [&] {
+    scenario::ScenarioLoader loader(base_text, o.scenario_path);  // the base text parsed once per thread
     for (std::size_t i = next++; i < n && !stop; i = next++) {
       PointStatus st;
       bool skipped = false;
@@ -471,7 +473,7 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
       }
       if (!skipped) {
         try {
-          st = RunPoint(o, base_text, grid, i);
+          st = RunPoint(o, loader, grid, i);
         } catch (...) {  // --timeout
           std::lock_guard<std::mutex> lock(mu);
           if (!fatal) fatal = std::current_exception();
@@ -502,7 +504,7 @@ SweepReport RunSweep(const SweepOptions& o, const std::function<void(const Sweep
         if (!fatal) fatal = std::current_exception();
         stop = true;
       }
-      cv.notify_one();
+      if (done == n || stop) cv.notify_one();  // progress polls every 100 ms: no wake-up per point
     }
   };
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::min<std::size_t>(n, 1024))));

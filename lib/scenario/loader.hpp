@@ -3,6 +3,7 @@
 /// located as `file:line:col: key.path: what is wrong (got X)`. Overrides `key.path=value` are
 /// applied to the YAML tree before validation, so they are checked exactly like the file; an error
 /// in an overridden value is located as `--set key.path=value`.
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,32 @@ Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string
 std::string ReadScenarioText(const std::string& path);
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
                           const std::vector<std::string>& overrides = {});
+
+/// One scenario text loaded many times with new values for the same override keys (sweep points,
+/// tune evaluations). The text is parsed into a YAML tree once, and each Load applies its
+/// overrides to that tree in place and validates it. Overriding the same key paths in the same
+/// order as the call before leaves the tree a fresh parse plus these overrides would give (each
+/// override replaces the whole node at its path; a map an override created exists again after the
+/// first), so Load(o) returns exactly LoadScenarioText(text, source_name, o), errors included
+/// (tests/unit/scenario/test_scenario_loader.cpp). Another key list, an error, and every
+/// kLoadsPerParse-th call parse the text again: yaml-cpp keeps every node a tree was given until
+/// the tree goes, so memory stays flat in the number of calls. Parsing the text was 18 % of a
+/// sweep point's instructions (docs/performance.md, "Sweeps"). Not thread-safe: one per thread.
+class ScenarioLoader {
+ public:
+  static constexpr int kLoadsPerParse = 256;
+  ScenarioLoader(std::string text, std::string source_name);
+  ~ScenarioLoader();
+  ScenarioLoader(ScenarioLoader&&) noexcept;
+  ScenarioLoader& operator=(ScenarioLoader&&) noexcept;
+  /// Throws ScenarioError, as LoadScenarioText.
+  Scenario Load(const std::vector<std::string>& overrides);
+
+ private:
+  struct Tree;
+  std::string text_, source_;
+  std::unique_ptr<Tree> tree_;
+};
 
 /// The effective scenario as YAML, every default filled in; loading it again gives the same scenario.
 std::string ToYaml(const Scenario& scenario);

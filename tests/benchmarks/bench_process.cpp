@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -70,6 +71,42 @@ void BM_Process_run_paper_fig4_trace_only(benchmark::State& state) {
   state.SetLabel("uavmpc run configs/paper_fig4.yaml -o CSV (no summary: issue 16 asks <= 2 ms above /bin/true)");
 }
 BENCHMARK(BM_Process_run_paper_fig4_trace_only)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Issue 16 item 3: a 1000-point sweep of paper_fig4 on two threads, a trace, a summary, the
+/// effective scenario and the trace's sidecar written per point (into a fresh directory each
+/// time: the directory's removal is outside the timing). The counter runs_per_s is the throughput
+/// (target >= 3000 runs/s on 2 cores).
+void BM_Process_sweep_paper_fig4_1000(benchmark::State& state) {
+  const std::string dir = Tmp("sweep");
+  const std::vector<std::string> args = {UAVMPC_BINARY,
+                                         "sweep",
+                                         UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml",
+                                         "--grid",
+                                         "controller.move_weight=0.001:0.001:1",
+                                         "-j",
+                                         "2",
+                                         "-o",
+                                         dir,
+                                         "--quiet"};
+  try {
+    std::filesystem::remove_all(dir);
+    SpawnAndWait(args);  // warm the page cache once
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove_all(dir);
+    state.ResumeTiming();
+    SpawnAndWait(args);
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["runs_per_s"] =
+      benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel("uavmpc sweep paper_fig4, 1000 points, -j 2 (issue 16: >= 3000 runs/s)");
+}
+BENCHMARK(BM_Process_sweep_paper_fig4_1000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 void BM_Process_version(benchmark::State& state) {
   RunProcess(state, {UAVMPC_BINARY, "--version"});

@@ -645,9 +645,8 @@ void ApplyOverride(YAML::Node& root, const std::string& arg, Context& ctx) {
   ctx.overrides[norm] = arg;
 }
 
-Scenario LoadFromText(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
-  Context ctx;
-  ctx.file = source;
+/// The checked YAML tree of a scenario text. Throws ScenarioError.
+YAML::Node LoadTree(const std::string& text, const std::string& source) {
   detail::CheckText(text, source);
   YAML::Node yaml;
   try {
@@ -658,12 +657,32 @@ Scenario LoadFromText(const std::string& text, const std::string& source, const 
   }
   if (!yaml.IsDefined() || yaml.IsNull()) throw ScenarioError(source + ":1:1", "", "the scenario is empty");
   detail::CheckTree(yaml, source);
+  return yaml;
+}
+
+/// Applies the overrides to the tree (in place) and validates it.
+Scenario ParseTree(YAML::Node& yaml, const std::string& source, const std::vector<std::string>& overrides) {
+  Context ctx;
+  ctx.file = source;
   for (const auto& o : overrides) ApplyOverride(yaml, o, ctx);
   try {
     return Parse(yaml, ctx);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(source, "", std::string("YAML error: ") + e.msg);
   }
+}
+
+Scenario LoadFromText(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+  YAML::Node yaml = LoadTree(text, source);
+  return ParseTree(yaml, source, overrides);
+}
+
+/// What an override list changes: the text before each '=' (the whole argument without one), in order.
+std::vector<std::string> OverrideKeys(const std::vector<std::string>& overrides) {
+  std::vector<std::string> keys;
+  keys.reserve(overrides.size());
+  for (const auto& o : overrides) keys.push_back(o.substr(0, o.find('=')));
+  return keys;
 }
 
 }  // namespace
@@ -698,6 +717,31 @@ Matrix ParseSquareMatrix(const Node& n, Index size, const char* what) { return P
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
                           const std::vector<std::string>& overrides) {
   return LoadFromText(text, source_name, overrides);
+}
+
+struct ScenarioLoader::Tree {
+  YAML::Node root;
+  std::vector<std::string> keys;  ///< the override keys applied to root, in order
+  int loads = 0;                  ///< Load calls on root since it was parsed
+};
+
+ScenarioLoader::ScenarioLoader(std::string text, std::string source_name)
+    : text_(std::move(text)), source_(std::move(source_name)) {}
+ScenarioLoader::~ScenarioLoader() = default;
+ScenarioLoader::ScenarioLoader(ScenarioLoader&&) noexcept = default;
+ScenarioLoader& ScenarioLoader::operator=(ScenarioLoader&&) noexcept = default;
+
+Scenario ScenarioLoader::Load(const std::vector<std::string>& overrides) {
+  std::vector<std::string> keys = OverrideKeys(overrides);
+  if (tree_ && (tree_->keys != keys || tree_->loads >= kLoadsPerParse)) tree_.reset();
+  if (!tree_) tree_ = std::make_unique<Tree>(Tree{LoadTree(text_, source_), std::move(keys), 0});
+  ++tree_->loads;
+  try {
+    return ParseTree(tree_->root, source_, overrides);
+  } catch (...) {
+    tree_.reset();  // an override may have stopped half-way: the next call parses the text again
+    throw;
+  }
 }
 
 std::optional<std::string> ScalarAtKeyPath(const std::string& yaml_text, const std::string& key_path) {
