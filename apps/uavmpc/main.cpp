@@ -63,8 +63,16 @@ std::vector<batch::UncertainParameter> UncertainParameters(const std::vector<std
 
 int main(int argc, char** argv) {
   using namespace uavmpc;
+  const std::string version = std::string("uavmpc ") + UAVMPC_VERSION + " (" + UAVMPC_GIT_REVISION + ")";
+  // A bare --version is answered before the command line is built: CLI11 reports its version flag
+  // by throwing, and the unwinding reads pages of the binary nothing else of this answer needs
+  // (issue 16: the start-up alone against /bin/true; docs/performance.md, "Whole process").
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::fputs((version + "\n").c_str(), stdout);
+    return std::fflush(stdout) == 0 ? 0 : 1;
+  }
   CLI::App app{"uavmpc: model predictive control of small fixed-wing UAVs in flight-path tracking missions"};
-  app.set_version_flag("--version", std::string("uavmpc ") + UAVMPC_VERSION + " (" + UAVMPC_GIT_REVISION + ")");
+  app.set_version_flag("--version", version);
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune),\n"
@@ -77,7 +85,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) ctx.command_line += (i ? " " : "") + std::string(argv[i]);
   // Registering a subcommand's options costs more than the rest of a short run (CLI11 parses every
   // option name; 1.1 M instructions for all ten): register only the one invoked when argv[1] names
-  // it, none for a bare --version, all of them otherwise (help, usage errors).
+  // it, all of them otherwise (help, usage errors; a bare --version is answered above).
   using Register = void (*)(CLI::App&, app::Context&);
   const std::pair<const char*, Register> commands[] = {
       {"run", app::RegisterRun},     {"validate", app::RegisterValidate}, {"info", app::RegisterInfo},
@@ -85,17 +93,16 @@ int main(int argc, char** argv) {
       {"plot", app::RegisterPlot},   {"analyze", app::RegisterAnalyze},   {"metrics", app::RegisterMetrics},
       {"tune", app::RegisterTune},   {"report", app::RegisterReport}};
   const std::string first = argc > 1 ? argv[1] : "";
-  const bool version_only = argc == 2 && first == "--version";
   const auto invoked = std::find_if(std::begin(commands), std::end(commands),
                                     [&first](const auto& command) { return first == command.first; });
   if (invoked != std::end(commands))
     invoked->second(app, ctx);
-  else if (!version_only)
+  else
     for (const auto& [name, add] : commands) add(app, ctx);
 
   // A command name that is none of them: say so in the `error:` form of every other error, with
   // the nearest command (CLI11 would only say "A subcommand is required").
-  if (invoked == std::end(commands) && !version_only) {
+  if (invoked == std::end(commands)) {
     std::vector<std::string> names;
     for (const auto& command : commands) names.emplace_back(command.first);
     if (argc < 2) {
