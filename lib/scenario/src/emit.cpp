@@ -127,6 +127,11 @@ void EmitSquare(YAML::Emitter& e, const Matrix& m) {
 
 namespace {
 using namespace detail;
+void EmitSignal(YAML::Emitter& e, const signals::Signal& s);
+}  // namespace
+void detail::EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s) { EmitSignal(e, s); }
+
+namespace {
 
 void EmitSignals(YAML::Emitter& e, const std::vector<SignalInfo>& v) {
   e << YAML::BeginSeq;
@@ -142,7 +147,7 @@ void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
   using K = signals::SignalComponent::Kind;
   auto one = [&](const signals::SignalComponent& c) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"type"} << YAML::Value
-      << (c.kind == K::kHeld ? "turbulence" : signals::ToString(c.kind));
+      << YamlText{c.kind == K::kHeld ? std::string("turbulence") : signals::ToString(c.kind)};
     switch (c.kind) {
       case K::kConstant:
         e << YAML::Key << YamlText{"value"} << YAML::Value << YamlNum(c.value);
@@ -234,25 +239,9 @@ std::string ToYaml(const Scenario& s) {
                                   s.plant.initial_input.data() + s.plant.initial_input.size()));
   e << YAML::EndMap;
 
-  e << YAML::Key << YamlText{"disturbances"} << YAML::Value << YAML::BeginSeq;
-  for (const auto& d : s.disturbances) {
-    e << YAML::BeginMap;
-    e << YAML::Key << YamlText{"name"} << YAML::Value << YamlText{d.name} << YAML::Key << YamlText{"unit"}
-      << YAML::Value << YamlText{d.unit};
-    if (!d.output.empty()) e << YAML::Key << YamlText{"output"} << YAML::Value << YamlText{d.output};
-    if (!d.input.empty()) e << YAML::Key << YamlText{"input"} << YAML::Value << YamlText{d.input};
-    if (!d.state.empty()) e << YAML::Key << YamlText{"state"} << YAML::Value << YamlText{d.state};
-    if (d.has_filter) {
-      e << YAML::Key << YamlText{"filter"} << YAML::Value << YAML::BeginMap;
-      EmitModel(e, d.filter);
-      e << YAML::EndMap;
-    }
-    e << YAML::Key << YamlText{"measured"} << YAML::Value << d.measured;
-    e << YAML::Key << YamlText{"signal"} << YAML::Value;
-    EmitSignal(e, d.signal);
-    e << YAML::EndMap;
-  }
-  e << YAML::EndSeq;
+  e << YAML::Key << YamlText{"disturbances"} << YAML::Value;
+  // The schema's block (schema_blocks.cpp); emitting leaves the specs as they are.
+  schema::DisturbancesKey(const_cast<Scenario&>(s), nullptr).emit(e);
 
   e << YAML::Key << YamlText{"references"} << YAML::Value << YAML::BeginMap;
   for (const auto& o : s.plant.outputs) {

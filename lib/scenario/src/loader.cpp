@@ -459,62 +459,8 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
         plant.Fail("signal names must be unique across inputs and outputs (got '" + n + "' twice)");
   }
 
-  // Disturbances.
-  const Node dist = root["disturbances"];
-  if (dist.defined()) {
-    dist.RequireSequence();
-    for (std::size_t i = 0; i < dist.size(); ++i) {
-      const Node dn = dist.at(i);
-      if (!dn.is_map()) dn.FailGot("must be a map");
-      dn.CheckKeys({"name", "unit", "output", "input", "state", "filter", "measured", "signal"});
-      DisturbanceSpec d;
-      const Node name = dn.Required("name");
-      d.name = name.AsString();
-      if (!IsIdentifier(d.name)) name.FailGot("must be an identifier (letters, digits, _)");
-      if (std::find(names.begin(), names.end(), d.name) != names.end())
-        name.FailGot("names must be unique across inputs, outputs and disturbances");
-      names.push_back(d.name);
-      d.unit = dn.Required("unit").AsString();
-      // Where it enters: an output (through the filter), an input, or a state's derivative.
-      const Node out = dn["output"], in = dn["input"], st = dn["state"];
-      if (out.defined() + in.defined() + st.defined() != 1)
-        dn.Fail("needs exactly one of 'output', 'input' or 'state' (where the disturbance enters)");
-      if (out.defined()) {
-        d.output = out.AsString();
-        if (std::find(outs.begin(), outs.end(), d.output) == outs.end())
-          out.Fail("unknown output '" + d.output + "'" + Suggest(d.output, outs));
-      } else if (in.defined()) {
-        d.input = in.AsString();
-        const auto ins = detail::Names(s.plant.inputs);
-        if (std::find(ins.begin(), ins.end(), d.input) == ins.end())
-          in.Fail("unknown input '" + d.input + "'" + Suggest(d.input, ins));
-      } else {
-        d.state = st.AsString();
-        if (s.plant.model.kind != ModelSpec::Kind::kStateSpace)
-          st.Fail("needs a state_space plant (named states); for a transfer function use input or output");
-        const auto states = detail::Names(s.plant.states);
-        if (std::find(states.begin(), states.end(), d.state) == states.end())
-          st.Fail("unknown state '" + d.state + "'" + Suggest(d.state, states));
-      }
-      const Node filter = dn["filter"];
-      if (filter.defined()) {
-        filter.CheckKeys({"transfer_function", "state_space"});
-        d.has_filter = true;
-        d.filter = ParseModel(filter, "a disturbance filter");
-        if (ModelInputs(d.filter) != 1 || ModelOutputs(d.filter) != 1)
-          filter.Fail("must have one input and one output");
-        try {
-          if (d.filter.kind == ModelSpec::Kind::kStateSpace)
-            models::ContinuousLti(d.filter.A, d.filter.B, d.filter.C, d.filter.D);
-        } catch (const InvalidArgument& e) {
-          filter.Fail(e.what());
-        }
-      }
-      d.measured = dn.Bool("measured", false);
-      d.signal = ParseSignal(dn.Required("signal"));
-      s.disturbances.push_back(d);
-    }
-  }
+  // Disturbances: the schema's block (schema_blocks.cpp); names collects them for the uniqueness check.
+  schema::DisturbancesKey(s, &names).parse(root["disturbances"]);
 
   // References.
   for (const auto& o : outs) s.references[o] = signals::Signal();
@@ -688,6 +634,8 @@ std::vector<std::string> OverrideKeys(const std::vector<std::string>& overrides)
 }  // namespace
 
 namespace detail {  // the shared helpers for the schema files (loader_detail.hpp; SuggestName above)
+bool IsIdentifier(const std::string& s) { return scenario::IsIdentifier(s); }
+signals::Signal ParseSignalSpec(const Node& n) { return ParseSignal(n); }
 void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time) {
   auto check = [sample_time](const Node& key, double delay) {
     if (delay / sample_time > limits::kMaxDelaySamples)

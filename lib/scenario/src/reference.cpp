@@ -39,6 +39,12 @@ std::vector<Block> ControllerBlocks(std::index_sequence<I...>) {
 const std::vector<Block>& Blocks() {
   static const std::vector<Block> blocks = [] {
     std::vector<Block> b = {
+        {"disturbances",
+         [](Archive& a) {
+           static const Scenario none;
+           DisturbanceSpec d;
+           schema::Serialize(a, d, none, nullptr);
+         }},
         {"simulation",
          [](Archive& a) {
            SimulationSpec s;

@@ -3,7 +3,10 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
 #include "core/text.hpp"
+#include "loader_detail.hpp"
+#include "models/continuous_lti.hpp"
 #include "scenario/limits.hpp"
 
 namespace uavmpc::scenario::schema {
@@ -144,6 +147,104 @@ void Serialize(Archive& a, OutputSpec& out, const std::vector<std::string>& outp
   a.Visit(
       OutputValues("initial_value", &out.initial_value, outputs, "map output → explicit y_init of the step indices"));
   a.Visit(OutputValues("final_value", &out.final_value, outputs, "map output → explicit y_final of the step indices"));
+}
+
+Key DisturbancesKey(Scenario& s, std::vector<std::string>* names) {
+  return ListOfMaps<DisturbanceSpec>("disturbances", &s.disturbances,
+                                     [&s, names](Archive& a, DisturbanceSpec& d) { Serialize(a, d, s, names); })
+      .Doc("list of disturbance inputs, each a map of the keys below")
+      .DefaultText("none");
+}
+
+void Serialize(Archive& a, DisturbanceSpec& d, const Scenario& s, std::vector<std::string>* names) {
+  const std::vector<std::string> outs = detail::Names(s.plant.outputs), ins = detail::Names(s.plant.inputs),
+                                 states = detail::Names(s.plant.states);
+  const bool state_space = s.plant.model.kind == ModelSpec::Kind::kStateSpace;
+  a.Visit(String("name", &d.name)
+              .Required()
+              .Check([names](const Node& n, const std::string& name) {
+                if (!detail::IsIdentifier(name)) n.FailGot("must be an identifier (letters, digits, _)");
+                if (names == nullptr) return;
+                if (std::find(names->begin(), names->end(), name) != names->end())
+                  n.FailGot("names must be unique across inputs, outputs and disturbances");
+                names->push_back(name);
+              })
+              .Doc("the disturbance signal's name (an identifier, unique across inputs, outputs and disturbances)")
+              .DefaultText("(required)"));
+  a.Visit(String("unit", &d.unit).Required().Doc("its unit").DefaultText("(required)"));
+  // Where it enters: an output (through the filter), an input, or a state's derivative; exactly
+  // one, checked on the item's map before any of the three is read.
+  const Node item = a.node();
+  auto exactly_one = [item](const Node&) {
+    if (item["output"].defined() + item["input"].defined() + item["state"].defined() != 1)
+      item.Fail("needs exactly one of 'output', 'input' or 'state' (where the disturbance enters)");
+  };
+  a.Visit(String("output", &d.output)
+              .Before(exactly_one)
+              .Check([outs](const Node& n, const std::string& v) {
+                if (std::find(outs.begin(), outs.end(), v) == outs.end())
+                  n.Fail("unknown output '" + v + "'" + Suggest(v, outs));
+              })
+              .EmitIf(!d.output.empty())
+              .Doc("the output it enters: the filter's output adds to y; exactly one of `output`, `input` and "
+                   "`state`")
+              .DefaultText(""));
+  a.Visit(String("input", &d.input)
+              .Check([ins](const Node& n, const std::string& v) {
+                if (std::find(ins.begin(), ins.end(), v) == ins.end())
+                  n.Fail("unknown input '" + v + "'" + Suggest(v, ins));
+              })
+              .EmitIf(!d.input.empty())
+              .Doc("or the input it enters: the filter's output f adds to that input as applied to the plant "
+                   "(after the actuator model, not limited by it): ẋ += B[:, i] f, y += D[:, i] f; e.g. an aileron "
+                   "bias or a surface misrigging")
+              .DefaultText(""));
+  a.Visit(String("state", &d.state)
+              .Check([states, state_space](const Node& n, const std::string& v) {
+                if (!state_space)
+                  n.Fail("needs a state_space plant (named states); for a transfer function use input or output");
+                if (std::find(states.begin(), states.end(), v) == states.end())
+                  n.Fail("unknown state '" + v + "'" + Suggest(v, states));
+              })
+              .EmitIf(!d.state.empty())
+              .Doc("or the state whose derivative it enters (`state_space` plants): ẋ_j += f; e.g. a rolling "
+                   "moment into ṗ [rad/s²]")
+              .DefaultText(""));
+  a.Visit(Custom(
+              "filter",
+              [&d](const Node& filter) {
+                if (!filter.defined()) return;
+                filter.CheckKeys({"transfer_function", "state_space"});
+                d.has_filter = true;
+                d.filter = detail::ParseModelSpec(filter, "a disturbance filter");
+                if (detail::ModelInputs(d.filter) != 1 || detail::ModelOutputs(d.filter) != 1)
+                  filter.Fail("must have one input and one output");
+                try {
+                  if (d.filter.kind == ModelSpec::Kind::kStateSpace)
+                    models::ContinuousLti(d.filter.A, d.filter.B, d.filter.C, d.filter.D);
+                } catch (const InvalidArgument& e) {
+                  filter.Fail(e.what());
+                }
+              },
+              [&d](YAML::Emitter& e) {
+                e << YAML::BeginMap;
+                detail::EmitModel(e, d.filter);
+                e << YAML::EndMap;
+              })
+              .EmitIf(d.has_filter)
+              .Doc("its model: `transfer_function` or `state_space`, one input and one output (the paper's Y_d(s) "
+                   "= 0.1/(0.01 s + 1))")
+              .DefaultText("static gain 1"));
+  a.Visit(Bool("measured", &d.measured).Doc("fed forward to the controller (legacy \"measured disturbance\")"));
+  a.Visit(Custom(
+              "signal",
+              [&d](const Node& n) {
+                if (!n.defined()) n.Fail("is required but missing");
+                d.signal = detail::ParseSignalSpec(n);
+              },
+              [&d](YAML::Emitter& e) { detail::EmitSignalSpec(e, d.signal); })
+              .Doc("its time signal (required), see Signals")
+              .DefaultText("(required)"));
 }
 
 void Serialize(Archive& a, AnalysisSpec& an, const std::vector<SignalInfo>& states) {

@@ -23,6 +23,13 @@ void Serialize(Archive& a, OutputSpec& out, const std::vector<std::string>& outp
 /// states: the plant's states (flying_qualities.states).
 void Serialize(Archive& a, AnalysisSpec& an, const std::vector<SignalInfo>& states);
 
+/// disturbances[] (schema_blocks.cpp): the list of DisturbanceSpec of s, against s's plant (the
+/// names of its inputs, outputs and states). names: while parsing, the signal names so far, to
+/// which each disturbance adds its own (unique across inputs, outputs and disturbances); nullptr
+/// when emitting or documenting.
+Key DisturbancesKey(Scenario& s, std::vector<std::string>* names);
+void Serialize(Archive& a, DisturbanceSpec& d, const Scenario& s, std::vector<std::string>* names);
+
 /// The top-level estimator (schema_estimator.cpp); s: the plant.
 void Serialize(Archive& a, EstimatorSpec& est, const Scenario& s);
 
