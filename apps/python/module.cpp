@@ -155,7 +155,7 @@ PYBIND11_MODULE(_uavmpc, m) {
           out = uavmpc::io::RunScenario(p.s, "python: uavmpc.run(" + p.source + ")", parts);
         }
         const auto& trace = out.result.trace;
-        return py::make_tuple(trace.columns(), CopyMatrix(trace.data()), out.summary.dump(), out.warnings,
+        return py::make_tuple(trace.columns(), CopyMatrix(trace.data()), out.summary_json, out.warnings,
                               out.result.health.diverged, out.result.health.message);
       },
       py::arg("scenario"), py::arg("summary") = true);

@@ -82,7 +82,7 @@ int Run(const RunOptions& o, const Context& ctx) {
   if (trace_file) parts.trace_file = &*trace_file;
   const io::RunOutput out = io::RunScenario(s, ctx.command_line, parts);
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
-  const nlohmann::json& summary_doc = out.summary;  // null without parts.summary
+  const nlohmann::json summary_doc = parts.summary ? nlohmann::json::parse(out.summary_json) : nlohmann::json();
   if (summary_file) summary_file->Write(summary_doc.dump(o.json_lines ? -1 : 2) + "\n");
   if (geometry_file && out.geometry) geometry_file->Write(io::GeometryJson(*out.geometry));
   if (meta_file) meta_file->Write(io::TraceMetaJson(s, out.result.trace.columns()).dump(2) + "\n");

@@ -202,14 +202,14 @@ CompareResult RunCompare(const CompareOptions& o) {
       if (out.result.health.diverged) {  // its indices cover a run cut short: not comparable
         e.status = "diverged", e.exit_code = 6, e.error = "diverged: " + out.result.health.message;
       } else {
-        e.kpis = FlattenSummary(out.summary);
+        e.kpis = FlattenSummary(out.summary_json);
       }
       if (!o.dir.empty()) {
         io::WriteFileAtomic((dir / "scenario.yaml").string(), out.effective_yaml);
         trace_file->Commit();
         io::WriteFileAtomic(io::TraceMetaPath(e.trace_path),
                             io::TraceMetaJson(scenarios[i], out.result.trace.columns()).dump(2) + "\n");
-        io::WriteFileAtomic((dir / "summary.json").string(), out.summary.dump(2) + "\n");
+        io::WriteFileAtomic((dir / "summary.json").string(), nlohmann::json::parse(out.summary_json).dump(2) + "\n");
       }
     } catch (const IoError&) {
       throw;

@@ -275,7 +275,7 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
   io::RunParts parts;
   const io::RunOutput run = io::RunScenario(s, o.command_line, parts);
   for (const auto& w : run.warnings) r.warnings.push_back(w);
-  const json& summary = run.summary;
+  const json summary = json::parse(run.summary_json);
   const std::string trace_path = tmp / "trace.csv";
   io::WriteTraceCsv(run.result.trace, trace_path);
   {
@@ -289,7 +289,7 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
   const io::LoopFigures loops = io::ComputeLoopFigures(s);
 
   // Requirements: the metrics of `uavmpc tune`.
-  Kpis metrics = FlattenSummary(run.summary);
+  Kpis metrics = FlattenSummary(run.summary_json);
   for (auto& m : MarginMetrics(analysis["linear"])) metrics.push_back(std::move(m));
   json req = json::array();
   for (const auto& q : requirements) {

@@ -93,9 +93,8 @@ std::vector<std::pair<std::string, std::string>> SignalUnits(const std::string& 
   return out;
 }
 
-Kpis FlattenSummary(const std::string& summary_json) { return FlattenSummary(ParseSummary(summary_json)); }
-
-Kpis FlattenSummary(const nlohmann::json& summary) {
+Kpis FlattenSummary(const std::string& summary_json) {
+  const nlohmann::json summary = ParseSummary(summary_json);
   Kpis out;
   if (!summary.is_object()) return out;
   auto signals = [&](const char* group) {

@@ -1,5 +1,5 @@
 #pragma once
-/// KPI tables: the summary JSON (io::RunOutput::summary, or its text) of a run flattened to named numbers, and the CSV
+/// KPI tables: the summary JSON (text, io::RunOutput::summary_json) of a run flattened to named numbers, and the CSV
 /// cells of the sweep and comparison tables.
 ///
 /// Flattening (FlattenSummary), generic so that new summary keys appear without code changes:
@@ -16,7 +16,6 @@
 /// CSV (RFC 4180): cells with a comma, quote, CR or LF are quoted, quotes doubled. Numbers are
 /// written in the shortest form that reads back to the same double; NaN (undefined, JSON null, or
 /// a KPI the row does not have) is an EMPTY cell.
-#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,8 +26,6 @@ using Kpis = std::vector<std::pair<std::string, double>>;
 
 /// Throws InvalidArgument if summary_json is not JSON (e.g. a file truncated while written).
 Kpis FlattenSummary(const std::string& summary_json);
-/// The same, of the parsed document (io::RunOutput::summary).
-Kpis FlattenSummary(const nlohmann::json& summary);
 
 /// `outputs.p.rise_time` → `p.rise_time` for a summary whose outputs include p (what FlattenSummary
 /// would name it); other names unchanged.

@@ -154,7 +154,7 @@ Kpis EvaluateMetrics(const std::string& scenario_text, const std::string& source
   parts.stream = true;  // only the summary is read
   const io::RunOutput run = io::RunScenario(s, "", parts);
   if (diverged && run.result.health.diverged) *diverged = run.result.health.message;
-  Kpis metrics = FlattenSummary(run.summary);
+  Kpis metrics = FlattenSummary(run.summary_json);
   if (with_margins) {
     std::vector<std::string> warnings;
     const json report = io::AnalyzeScenarioJson(s, "", false, &warnings);

@@ -71,7 +71,7 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
   out.last_row = record.last_row();
   if (parts.summary) {
     const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
-    out.summary = BuildSummaryJson(s, out.result, record, prov);
+    out.summary_json = BuildSummaryJson(s, out.result, record, prov).dump();
   }
   if (s.flight_mission.enabled) {
     out.geometry = MissionGeometryOf(s, out.result.samples);

@@ -1,7 +1,6 @@
 #pragma once
 /// One run of a scenario in process: build, simulate, summarise. Thread-safe (no shared state),
 /// so batch tools may call it from several threads.
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,12 +13,10 @@
 namespace uavmpc::io {
 
 struct RunOutput {
-  std::string effective_yaml;    ///< the scenario as run (scenario::ToYaml); empty without summary
-  sim::SimulationResult result;  ///< trace and statistics (with RunParts::stream: no trace rows)
-  std::vector<double> last_row;  ///< the trace's last row (empty when streamed without a summary)
-  /// BuildSummaryJson(...): the run summary (null without RunParts::summary). Kept as the document,
-  /// not its text: a sweep point flattens and writes it without parsing it back.
-  nlohmann::json summary;
+  std::string effective_yaml;         ///< the scenario as run (scenario::ToYaml); empty without summary
+  sim::SimulationResult result;       ///< trace and statistics (with RunParts::stream: no trace rows)
+  std::vector<double> last_row;       ///< the trace's last row (empty when streamed without a summary)
+  std::string summary_json;           ///< BuildSummary(...): the run summary as compact JSON text (or empty)
   std::vector<std::string> warnings;  ///< design review warnings (located)
   /// A flight-path mission's geometry (path, obstacles, intruder tracks at the trace's times), for
   /// the sidecar beside the trace (GeometrySidecarPath); empty without `mission:`.

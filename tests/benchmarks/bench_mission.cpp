@@ -38,7 +38,7 @@ void RunLong(benchmark::State& state, const std::string& config, std::vector<std
     const auto out = uavmpc::io::RunScenario(s, "bench", parts);
     if (!stream) uavmpc::io::WriteTraceCsv(out.result.trace, trace);
     trace.Commit();
-    benchmark::DoNotOptimize(out.summary.size());
+    benchmark::DoNotOptimize(out.summary_json.size());
     state.counters["samples"] = static_cast<double>(out.result.samples);
   }
   std::remove(csv.c_str());

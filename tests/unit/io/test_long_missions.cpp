@@ -48,7 +48,7 @@ TEST_CASE("Long missions: zoh and CVODE give the same 60 s trace within 1e-6", "
       CAPTURE(name, column, worst, at);
       CHECK(worst <= bound);
     }
-    const auto &sa = zoh.summary, &sb = cvode.summary;
+    const auto sa = nlohmann::json::parse(zoh.summary_json), sb = nlohmann::json::parse(cvode.summary_json);
     CHECK(sa["integrator"]["method"] == "zoh");
     // One exponential per piece length (Δt or Δt/10 between dense points, and Δt/20 for the RK4
     // stages of the mission plant), however long the run: ulps of t must not add more.

@@ -75,7 +75,7 @@ void CheckStreamedEqualsHeld(const scenario::Scenario& s, const std::string& lab
   CHECK(streamed.result.health.diverged == held.result.health.diverged);
   CHECK(ReadFile(path) == io::FormatTraceCsv(held.result.trace));
   std::remove(path.c_str());
-  RequireSameSummary(streamed.summary, held.summary, "");
+  RequireSameSummary(nlohmann::json::parse(streamed.summary_json), nlohmann::json::parse(held.summary_json), "");
   REQUIRE(streamed.last_row.size() == static_cast<std::size_t>(held.result.trace.num_columns()));
   for (Index c = 0; c < held.result.trace.num_columns(); ++c)
     CHECK(streamed.last_row[static_cast<std::size_t>(c)] == held.result.trace.at(held.result.trace.num_rows() - 1, c));
