@@ -189,6 +189,8 @@ CompareResult RunCompare(const CompareOptions& o) {
       // The trace streams into its file when one is written (memory flat in the mission length).
       io::RunParts parts;
       parts.stream = true;
+      parts.summary_indent = 2;  // summary.json as written
+      parts.summary_kpis = true;
       std::optional<io::StagedFile> trace_file;
       if (!o.dir.empty()) {
         std::error_code ec;
@@ -197,19 +199,19 @@ CompareResult RunCompare(const CompareOptions& o) {
         e.trace_path = (dir / "trace.csv").string();
         parts.trace_file = &trace_file.emplace(e.trace_path);
       }
-      const io::RunOutput out = io::RunScenario(scenarios[i], o.command_line, parts);
+      io::RunOutput out = io::RunScenario(scenarios[i], o.command_line, parts);
       e.status = "ok";
       if (out.result.health.diverged) {  // its indices cover a run cut short: not comparable
         e.status = "diverged", e.exit_code = 6, e.error = "diverged: " + out.result.health.message;
       } else {
-        e.kpis = FlattenSummary(out.summary_json);
+        e.kpis = std::move(out.summary_kpis);
       }
       if (!o.dir.empty()) {
         io::WriteFileAtomic((dir / "scenario.yaml").string(), out.effective_yaml);
         trace_file->Commit();
         io::WriteFileAtomic(io::TraceMetaPath(e.trace_path),
                             io::TraceMetaJson(scenarios[i], out.result.trace.columns()).dump(2) + "\n");
-        io::WriteFileAtomic((dir / "summary.json").string(), nlohmann::json::parse(out.summary_json).dump(2) + "\n");
+        io::WriteFileAtomic((dir / "summary.json").string(), out.summary_json + "\n");
       }
     } catch (const IoError&) {
       throw;

@@ -328,7 +328,9 @@ PointStatus RunPoint(const SweepOptions& o, scenario::ScenarioLoader& loader, co
     const scenario::Scenario s = loader.Load(overrides);
     io::RunParts parts;
     parts.max_record_bytes = o.max_record_bytes;
-    parts.stream = true;  // the point's trace straight to its file: memory flat in the mission length
+    parts.stream = true;       // the point's trace straight to its file: memory flat in the mission length
+    parts.summary_indent = 2;  // summary.json as written
+    parts.summary_kpis = true;
     std::optional<io::StagedFile> trace_file;
     if (o.write_traces) parts.trace_file = &trace_file.emplace((dir / "trace.csv").string());
     io::RunOutput out =
@@ -355,9 +357,9 @@ PointStatus RunPoint(const SweepOptions& o, scenario::ScenarioLoader& loader, co
     } else {
       st.status = "ok";
       st.exit_code = kPointOk;
-      st.kpis = FlattenSummary(out.summary);
+      st.kpis = std::move(out.summary_kpis);
     }
-    io::WriteFileAtomic((dir / "summary.json").string(), out.summary.dump(2) + "\n");  // last: "finished"
+    io::WriteFileAtomic((dir / "summary.json").string(), out.summary_json + "\n");  // last: "finished"
     return st;
   } catch (const TimeLimitExceeded&) {
     throw;  // ends the sweep (--timeout); the finished points stay for --resume

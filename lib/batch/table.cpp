@@ -10,27 +10,10 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "io/summary.hpp"
 
 namespace uavmpc::batch {
 namespace {
-
-void Walk(const nlohmann::json& node, const std::string& path, Kpis& out) {
-  if (node.is_object()) {
-    for (auto it = node.begin(); it != node.end(); ++it) Walk(*it, path + "." + it.key(), out);
-  } else if (node.is_array()) {
-    for (std::size_t i = 0; i < node.size(); ++i) Walk(node[i], path + "." + std::to_string(i), out);
-  } else if (node.is_number()) {
-    out.emplace_back(path, node.get<double>());
-  } else if (node.is_boolean()) {
-    out.emplace_back(path, node.get<bool>() ? 1.0 : 0.0);
-  } else if (node.is_null()) {
-    out.emplace_back(path, kNaN);
-  }  // strings: descriptive, not KPIs
-}
-
-bool IsMetadata(const std::string& key) {
-  return key == "scenario" || key == "provenance" || key == "divergence";  // run health: the status column
-}
 
 nlohmann::json ParseSummary(const std::string& text) {
   try {
@@ -93,31 +76,7 @@ std::vector<std::pair<std::string, std::string>> SignalUnits(const std::string& 
   return out;
 }
 
-Kpis FlattenSummary(const std::string& summary_json) {
-  const nlohmann::json summary = ParseSummary(summary_json);
-  Kpis out;
-  if (!summary.is_object()) return out;
-  auto signals = [&](const char* group) {
-    if (!summary.contains(group) || !summary[group].is_object()) return;
-    for (auto it = summary[group].begin(); it != summary[group].end(); ++it) {
-      const std::string prefix = summary.contains(it.key()) ? std::string(group) + "." + it.key() : it.key();
-      if (it->is_object()) {
-        for (auto leaf = it->begin(); leaf != it->end(); ++leaf) Walk(*leaf, prefix + "." + leaf.key(), out);
-      } else {
-        Walk(*it, prefix, out);
-      }
-    }
-  };
-  signals("outputs");
-  signals("inputs");
-  if (summary.contains("qp") && summary["qp"].is_object()) Walk(summary["qp"], "qp", out);
-  for (auto it = summary.begin(); it != summary.end(); ++it) {
-    const std::string& k = it.key();
-    if (k == "outputs" || k == "inputs" || k == "qp" || IsMetadata(k) || !it->is_object()) continue;
-    Walk(*it, k, out);
-  }
-  return out;
-}
+Kpis FlattenSummary(const std::string& summary_json) { return io::FlattenSummary(summary_json); }
 
 std::string KpiName(const std::string& summary_json, const std::string& full_path) {
   const nlohmann::json summary = ParseSummary(summary_json);

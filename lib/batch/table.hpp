@@ -2,7 +2,9 @@
 /// KPI tables: the summary JSON (text, io::RunOutput::summary_json) of a run flattened to named numbers, and the CSV
 /// cells of the sweep and comparison tables.
 ///
-/// Flattening (FlattenSummary), generic so that new summary keys appear without code changes:
+/// Flattening (FlattenSummary; the walk itself is io::FlattenSummary, io/summary.hpp, which a run
+/// can also apply to its summary document, RunParts::summary_kpis), generic so that new summary
+/// keys appear without code changes:
 ///  * every top-level object of the summary except `scenario` and `provenance` (metadata) is walked;
 ///    top-level scalars (`samples`, `sample_time`, …) are configuration, not KPIs, and are skipped;
 ///  * numeric leaves become columns named by their dotted path, booleans become 1/0, strings are

@@ -71,7 +71,9 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
   out.last_row = record.last_row();
   if (parts.summary) {
     const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
-    out.summary_json = BuildSummaryJson(s, out.result, record, prov).dump();
+    const nlohmann::json summary = BuildSummaryJson(s, out.result, record, prov);
+    if (parts.summary_kpis) out.summary_kpis = FlattenSummaryDocument(summary);
+    out.summary_json = summary.dump(parts.summary_indent);
   }
   if (s.flight_mission.enabled) {
     out.geometry = MissionGeometryOf(s, out.result.samples);

@@ -7,16 +7,20 @@
 
 #include "io/geometry.hpp"
 #include "io/staged_file.hpp"
+#include "io/summary.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/simulator.hpp"
 
 namespace uavmpc::io {
 
 struct RunOutput {
-  std::string effective_yaml;         ///< the scenario as run (scenario::ToYaml); empty without summary
-  sim::SimulationResult result;       ///< trace and statistics (with RunParts::stream: no trace rows)
-  std::vector<double> last_row;       ///< the trace's last row (empty when streamed without a summary)
-  std::string summary_json;           ///< BuildSummary(...): the run summary as compact JSON text (or empty)
+  std::string effective_yaml;    ///< the scenario as run (scenario::ToYaml); empty without summary
+  sim::SimulationResult result;  ///< trace and statistics (with RunParts::stream: no trace rows)
+  std::vector<double> last_row;  ///< the trace's last row (empty when streamed without a summary)
+  std::string summary_json;      ///< BuildSummary(...): the run summary as JSON text (or empty)
+  /// With RunParts::summary_kpis: the summary flattened to named numbers (io::FlattenSummary of
+  /// summary_json, taken from the document before it became text).
+  SummaryKpis summary_kpis;
   std::vector<std::string> warnings;  ///< design review warnings (located)
   /// A flight-path mission's geometry (path, obstacles, intruder tracks at the trace's times), for
   /// the sidecar beside the trace (GeometrySidecarPath); empty without `mission:`.
@@ -43,6 +47,12 @@ struct RunParts {
   /// columns and no row.
   bool stream = false;
   StagedFile* trace_file = nullptr;  ///< with stream: where the trace CSV goes (not committed here)
+  /// The summary text's indentation: -1 compact, 2 as the summary files of a sweep or `run
+  /// --summary` are written.
+  int summary_indent = -1;
+  /// Also fill RunOutput::summary_kpis. A sweep point needs both the text and the numbers:
+  /// parsing its own text back was a tenth of the point (docs/performance.md, "Sweeps").
+  bool summary_kpis = false;
 };
 /// Throws ScenarioError (design failures), NumericalError (integrator failures).
 RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line, const RunParts& parts = {});

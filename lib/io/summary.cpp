@@ -13,6 +13,7 @@
 #include "analysis/step_metrics.hpp"
 #include "analysis/time_domain.hpp"
 #include "core/constants.hpp"
+#include "core/error.hpp"
 #include "io/src/mission_summary.hpp"
 #include "io/src/record_source.hpp"
 #include "signals/turbulence.hpp"
@@ -508,6 +509,62 @@ nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::Simulati
 nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
                                 const Provenance& provenance) {
   return BuildSummaryJson(s, result, detail::MemoryRecord(result), provenance);
+}
+
+namespace {
+void Walk(const nlohmann::json& node, const std::string& path, SummaryKpis& out) {
+  if (node.is_object()) {
+    for (auto it = node.begin(); it != node.end(); ++it) Walk(*it, path + "." + it.key(), out);
+  } else if (node.is_array()) {
+    for (std::size_t i = 0; i < node.size(); ++i) Walk(node[i], path + "." + std::to_string(i), out);
+  } else if (node.is_number()) {
+    out.emplace_back(path, node.get<double>());
+  } else if (node.is_boolean()) {
+    out.emplace_back(path, node.get<bool>() ? 1.0 : 0.0);
+  } else if (node.is_null()) {
+    out.emplace_back(path, kNaN);
+  }  // strings: descriptive, not KPIs
+}
+
+bool IsMetadata(const std::string& key) {
+  return key == "scenario" || key == "provenance" || key == "divergence";  // run health: the status column
+}
+
+}  // namespace
+
+SummaryKpis FlattenSummaryDocument(const nlohmann::json& summary) {
+  SummaryKpis out;
+  if (!summary.is_object()) return out;
+  auto signals = [&](const char* group) {
+    if (!summary.contains(group) || !summary[group].is_object()) return;
+    for (auto it = summary[group].begin(); it != summary[group].end(); ++it) {
+      const std::string prefix = summary.contains(it.key()) ? std::string(group) + "." + it.key() : it.key();
+      if (it->is_object()) {
+        for (auto leaf = it->begin(); leaf != it->end(); ++leaf) Walk(*leaf, prefix + "." + leaf.key(), out);
+      } else {
+        Walk(*it, prefix, out);
+      }
+    }
+  };
+  signals("outputs");
+  signals("inputs");
+  if (summary.contains("qp") && summary["qp"].is_object()) Walk(summary["qp"], "qp", out);
+  for (auto it = summary.begin(); it != summary.end(); ++it) {
+    const std::string& k = it.key();
+    if (k == "outputs" || k == "inputs" || k == "qp" || IsMetadata(k) || !it->is_object()) continue;
+    Walk(*it, k, out);
+  }
+  return out;
+}
+
+SummaryKpis FlattenSummary(const std::string& summary_json) {
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(summary_json);
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidArgument(std::string("the run summary is not valid JSON: ") + e.what());
+  }
+  return FlattenSummaryDocument(summary);
 }
 
 std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,

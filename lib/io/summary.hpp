@@ -2,6 +2,8 @@
 /// The run summary (JSON text; io/src/report_json.hpp builds it): step indices and integral costs per output, control
 /// effort per input, QP and integrator statistics, controller step timing, provenance.
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "analysis/step_metrics.hpp"
 #include "scenario/scenario.hpp"
@@ -15,6 +17,13 @@ struct Provenance {
 
 /// FNV-1a 64-bit hash of text, as 16 hex digits (used for the scenario's effective configuration).
 std::string Fnv1a64(const std::string& text);
+
+/// A summary's numbers, each named by its path (batch::FlattenSummary, batch/table.hpp, has the rules).
+using SummaryKpis = std::vector<std::pair<std::string, double>>;
+
+/// The summary JSON text flattened to named numbers (the rules: batch/table.hpp). Throws
+/// InvalidArgument if the text is not JSON (e.g. a file truncated while written).
+SummaryKpis FlattenSummary(const std::string& summary_json);
 
 /// The whole run summary as compact JSON text (the `--summary` file, docs/outputs.md).
 std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,

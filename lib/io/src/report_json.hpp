@@ -65,4 +65,7 @@ nlohmann::json TimeDomainSummary(const scenario::Scenario& s, const detail::Reco
 nlohmann::json BuildSummaryJson(const scenario::Scenario& s, const sim::SimulationResult& result,
                                 const detail::RecordSource& record, const Provenance& provenance);
 
+/// FlattenSummary (summary.hpp) of the document itself.
+SummaryKpis FlattenSummaryDocument(const nlohmann::json& summary);
+
 }  // namespace uavmpc::io
