@@ -3,9 +3,11 @@
 #include "batch/montecarlo.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -314,9 +316,14 @@ PointStatus RunPoint(const SweepOptions& o, scenario::ScenarioLoader& loader, co
   for (const auto& s : grid.Overrides(i)) point_label += " " + s;
   try {
     std::error_code ec;
-    // A directory just made holds nothing to remove (a fresh sweep: four system calls fewer a point).
-    if (!fs::create_directories(dir, ec)) {
+    // A directory just made holds nothing to remove (a fresh sweep: four system calls fewer a
+    // point). mkdir(2) first: its parent `points/` exists in every sweep (create_directories would
+    // stat the path and its parent before making it).
+    const bool made = ::mkdir(dir.c_str(), 0777) == 0;
+    if (!made && !(errno == EEXIST && fs::is_directory(dir, ec))) {
+      fs::create_directories(dir, ec);
       if (ec) throw IoError(dir.string() + ": cannot create the directory: " + ec.message());
+    } else if (!made) {
       for (const char* f : {"summary.json", "exit_code", "error.txt", "warnings.txt"}) RemoveIfExists(dir / f);
     }
   } catch (...) {
