@@ -127,11 +127,6 @@ void EmitSquare(YAML::Emitter& e, const Matrix& m) {
 
 namespace {
 using namespace detail;
-void EmitSignal(YAML::Emitter& e, const signals::Signal& s);
-}  // namespace
-void detail::EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s) { EmitSignal(e, s); }
-
-namespace {
 
 void EmitSignals(YAML::Emitter& e, const std::vector<SignalInfo>& v) {
   e << YAML::BeginSeq;
@@ -215,6 +210,8 @@ void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
 }
 
 }  // namespace
+
+void detail::EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s) { EmitSignal(e, s); }
 
 std::string ToYaml(const Scenario& s) {
   YAML::Emitter e;

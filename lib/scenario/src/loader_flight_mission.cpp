@@ -60,16 +60,10 @@ Custom Pairs(const char* name, std::vector<NorthEastPair>* field, const char* wh
       });
 }
 
-bool IsIdentifier(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  return std::all_of(s.begin(), s.end(),
-                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-}
-
 Key NameKey(std::string* field) {
   return String("name", field)
       .Required()
-      .Check([](const std::string& v) { return IsIdentifier(v); }, "must be an identifier (letters, digits, _)")
+      .Check([](const std::string& v) { return detail::IsIdentifier(v); }, "must be an identifier (letters, digits, _)")
       .Doc("unique among obstacles and intruders; the trace column is `separation_<name>`")
       .DefaultText("(required)");
 }

@@ -478,6 +478,14 @@ class KeyCollector : public Archive {
 /// "; did you mean 'x'?" or "; known: a b c".
 std::string Suggest(const std::string& name, const std::vector<std::string>& candidates);
 
+/// A String check: the value is one of names, else "unknown <what> 'v'" with Suggest's hint.
+inline std::function<void(const Node&, const std::string&)> NameIn(std::vector<std::string> names, std::string what) {
+  return [names = std::move(names), what = std::move(what)](const Node& n, const std::string& v) {
+    if (std::find(names.begin(), names.end(), v) == names.end())
+      n.Fail("unknown " + what + " '" + v + "'" + Suggest(v, names));
+  };
+}
+
 }  // namespace uavmpc::scenario::schema
 
 #include "schema_impl.hpp"  // the templates' definitions

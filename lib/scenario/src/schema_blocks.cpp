@@ -157,8 +157,6 @@ Key DisturbancesKey(Scenario& s, std::vector<std::string>* names) {
 }
 
 void Serialize(Archive& a, DisturbanceSpec& d, const Scenario& s, std::vector<std::string>* names) {
-  const std::vector<std::string> outs = detail::Names(s.plant.outputs), ins = detail::Names(s.plant.inputs),
-                                 states = detail::Names(s.plant.states);
   const bool state_space = s.plant.model.kind == ModelSpec::Kind::kStateSpace;
   a.Visit(String("name", &d.name)
               .Required()
@@ -181,31 +179,24 @@ void Serialize(Archive& a, DisturbanceSpec& d, const Scenario& s, std::vector<st
   };
   a.Visit(String("output", &d.output)
               .Before(exactly_one)
-              .Check([outs](const Node& n, const std::string& v) {
-                if (std::find(outs.begin(), outs.end(), v) == outs.end())
-                  n.Fail("unknown output '" + v + "'" + Suggest(v, outs));
-              })
+              .Check(NameIn(detail::Names(s.plant.outputs), "output"))
               .EmitIf(!d.output.empty())
               .Doc("the output it enters: the filter's output adds to y; exactly one of `output`, `input` and "
                    "`state`")
               .DefaultText(""));
   a.Visit(String("input", &d.input)
-              .Check([ins](const Node& n, const std::string& v) {
-                if (std::find(ins.begin(), ins.end(), v) == ins.end())
-                  n.Fail("unknown input '" + v + "'" + Suggest(v, ins));
-              })
+              .Check(NameIn(detail::Names(s.plant.inputs), "input"))
               .EmitIf(!d.input.empty())
               .Doc("or the input it enters: the filter's output f adds to that input as applied to the plant "
                    "(after the actuator model, not limited by it): ẋ += B[:, i] f, y += D[:, i] f; e.g. an aileron "
                    "bias or a surface misrigging")
               .DefaultText(""));
   a.Visit(String("state", &d.state)
-              .Check([states, state_space](const Node& n, const std::string& v) {
+              .Check([state_space](const Node& n, const std::string&) {
                 if (!state_space)
                   n.Fail("needs a state_space plant (named states); for a transfer function use input or output");
-                if (std::find(states.begin(), states.end(), v) == states.end())
-                  n.Fail("unknown state '" + v + "'" + Suggest(v, states));
               })
+              .Check(NameIn(detail::Names(s.plant.states), "state"))
               .EmitIf(!d.state.empty())
               .Doc("or the state whose derivative it enters (`state_space` plants): ẋ_j += f; e.g. a rolling "
                    "moment into ṗ [rad/s²]")

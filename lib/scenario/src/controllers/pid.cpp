@@ -26,22 +26,11 @@ void Serialize(Archive& a, PidLoopSpec& L, LoopKind kind, const PidSpec& p, cons
   using namespace schema;
   const bool full = kind != LoopKind::kYawDamper, has_input = kind != LoopKind::kOuter;
   const Node loop = a.node();
-  const auto outs = c.outs, ins = c.ins;
   a.Visit(String("output", &L.output)
               .Required()
-              .Check([outs](const Node& o, const std::string& v) {
-                if (std::find(outs.begin(), outs.end(), v) == outs.end())
-                  o.Fail("unknown output '" + v + "'" + Suggest(v, outs));
-              })
+              .Check(NameIn(c.outs, "output"))
               .Doc(kind == LoopKind::kOuter ? "the bank output" : "the measured output"));
-  if (has_input)
-    a.Visit(String("input", &L.input)
-                .Required()
-                .Check([ins](const Node& i, const std::string& v) {
-                  if (std::find(ins.begin(), ins.end(), v) == ins.end())
-                    i.Fail("unknown input '" + v + "'" + Suggest(v, ins));
-                })
-                .Doc("the input it drives"));
+  if (has_input) a.Visit(String("input", &L.input).Required().Check(NameIn(c.ins, "input")).Doc("the input it drives"));
   a.Visit(Double("kp", &L.kp)
               .AllowInf()
               .Check([](const double& v) { return std::isfinite(v); }, "must be finite")
