@@ -10,6 +10,7 @@
 #include "control/dmc/dmc_controller.hpp"
 #include "core/types.hpp"
 #include "models/transfer_function.hpp"
+#include "models/transfer_matrix.hpp"
 
 namespace uavmpc::scenario {
 
@@ -20,11 +21,15 @@ struct SignalInfo {
 
 /// A linear model given as a transfer function (SISO, with dead time) or as state space.
 struct ModelSpec {
-  enum class Kind { kTransferFunction, kStateSpace };
+  /// kTransferMatrix: `transfer_function` in the matrix form (models/transfer_matrix.hpp); its minimal
+  /// realisation fills A, B, C, D and input_delays at load time, so it reads as a state space everywhere but in
+  /// emission and state naming (its states are x1 … xn, in the realisation's coordinates).
+  enum class Kind { kTransferFunction, kStateSpace, kTransferMatrix };
   Kind kind = Kind::kTransferFunction;
   models::TransferFunction tf;
+  models::TransferMatrix tf_matrix;  ///< kTransferMatrix: the elements as written
   Matrix A, B, C, D;
-  std::vector<double> input_delays;  ///< state space: per input [s]
+  std::vector<double> input_delays;  ///< state space and transfer matrix: per input [s]
 };
 
 /// Horizon-varying weight or limit for one signal: values[i] applies to prediction step / move i,

@@ -97,6 +97,28 @@ void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
     EmitList(e, m.tf.denominator);
     e << YAML::Key << YamlText{"dead_time"} << YAML::Value << YamlNum(m.tf.dead_time);
     e << YAML::EndMap;
+  } else if (m.kind == ModelSpec::Kind::kTransferMatrix) {
+    const auto& G = m.tf_matrix;
+    auto emit_elements = [&](auto coefficients) {
+      e << YAML::BeginSeq;
+      for (Index i = 0; i < G.rows; ++i) {
+        e << YAML::Flow << YAML::BeginSeq;
+        for (Index j = 0; j < G.cols; ++j) EmitList(e, coefficients(G.at(i, j)));
+        e << YAML::EndSeq;
+      }
+      e << YAML::EndSeq;
+    };
+    e << YAML::Key << YamlText{"transfer_function"} << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << YamlText{"numerator"} << YAML::Value;
+    emit_elements([](const models::TransferFunction& g) -> const std::vector<double>& { return g.numerator; });
+    e << YAML::Key << YamlText{"denominator"} << YAML::Value;
+    emit_elements([](const models::TransferFunction& g) -> const std::vector<double>& { return g.denominator; });
+    Matrix theta(G.rows, G.cols);
+    for (Index i = 0; i < G.rows; ++i)
+      for (Index j = 0; j < G.cols; ++j) theta(i, j) = G.at(i, j).dead_time;
+    e << YAML::Key << YamlText{"dead_time"} << YAML::Value;
+    EmitMatrix(e, theta);
+    e << YAML::EndMap;
   } else {
     e << YAML::Key << YamlText{"state_space"} << YAML::Value << YAML::BeginMap;
     e << YAML::Key << YamlText{"A"} << YAML::Value;

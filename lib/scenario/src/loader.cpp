@@ -77,6 +77,107 @@ std::string detail::SuggestName(const std::string& name, const std::vector<std::
 namespace {
 // ---------------------------------------------------------------------------------------------
 // Models
+/// One SISO element's coefficients (a SISO transfer function, or one element of a matrix).
+models::TransferFunction ParseCoefficients(const Node& num, const Node& den) {
+  models::TransferFunction g;
+  g.numerator = num.AsDoubleList();
+  g.denominator = den.AsDoubleList();
+  for (double v : g.numerator)
+    if (!std::isfinite(v)) num.FailGot("coefficients must be finite");
+  for (double v : g.denominator)
+    if (!std::isfinite(v)) den.FailGot("coefficients must be finite");
+  if (g.numerator.empty()) num.Fail("must have at least one coefficient");
+  if (g.denominator.size() > static_cast<std::size_t>(limits::kMaxStates) + 1)
+    den.Fail(fmt::format("has degree {}; a model has at most {} states (docs/reliability.md, Limits)",
+                         g.denominator.size() - 1, limits::kMaxStates));
+  if (g.denominator.empty()) den.Fail("must have at least one coefficient");
+  if (g.denominator.front() == 0.0) den.FailGot("the leading coefficient must not be 0");
+  std::size_t lead = 0;
+  while (lead + 1 < g.numerator.size() && g.numerator[lead] == 0.0) ++lead;
+  if (g.numerator.size() - lead > g.denominator.size())
+    num.Fail("the transfer function is not proper: numerator degree " + std::to_string(g.numerator.size() - lead - 1) +
+             " exceeds denominator degree " + std::to_string(g.denominator.size() - 1));
+  return g;
+}
+
+void ParseTransferFunction(const Node& tf, const Node& num, const Node& den, ModelSpec& m) {
+  m.kind = ModelSpec::Kind::kTransferFunction;
+  m.tf = ParseCoefficients(num, den);
+  const Node dead = tf["dead_time"];
+  if (dead.defined()) {
+    m.tf.dead_time = dead.AsFinite();
+    if (m.tf.dead_time < 0) dead.FailGot("must be >= 0 s");
+  }
+}
+
+/// The matrix form (docs/scenario-schema.md, "Transfer-function matrices"): numerator p lists of m coefficient
+/// lists; denominator the same shape or one list shared by every element; dead_time one value or p × m.
+void ParseTransferMatrix(const Node& tf, const Node& num, const Node& den, ModelSpec& m) {
+  m.kind = ModelSpec::Kind::kTransferMatrix;
+  auto& G = m.tf_matrix;
+  G.rows = static_cast<Index>(num.size());
+  G.cols = static_cast<Index>(num.at(0).size());
+  if (G.rows > limits::kMaxSignals || G.cols > limits::kMaxSignals)
+    num.Fail(
+        fmt::format("has {} rows (outputs) and {} columns (inputs); a model has at most {} of each "
+                    "(docs/reliability.md, Limits)",
+                    G.rows, G.cols, limits::kMaxSignals));
+  const bool shared_den = !(den.is_sequence() && den.size() > 0 && den.at(0).is_sequence());
+  if (!shared_den && static_cast<Index>(den.size()) != G.rows)
+    den.Fail(
+        fmt::format("must have numerator's {} rows, or be one coefficient list shared by all elements (got {} rows)",
+                    G.rows, den.size()));
+  Matrix theta = Matrix::Zero(G.rows, G.cols);
+  const Node dead = tf["dead_time"];
+  if (dead.defined()) {
+    if (dead.is_scalar()) {
+      theta.setConstant(dead.AsFinite());
+    } else {
+      theta = dead.AsMatrix();
+      if (theta.rows() != G.rows || theta.cols() != G.cols)
+        dead.Fail(fmt::format("must be one value or {}x{}, one per element (got {}x{})", G.rows, G.cols, theta.rows(),
+                              theta.cols()));
+    }
+    if (!theta.allFinite() || (theta.array() < 0).any()) dead.FailGot("must be >= 0 s");
+  }
+  Index appended = 0;
+  for (Index i = 0; i < G.rows; ++i) {
+    const Node num_row = num.at(static_cast<std::size_t>(i));
+    num_row.RequireSequence();
+    if (static_cast<Index>(num_row.size()) != G.cols)
+      num_row.Fail(
+          fmt::format("must have {} elements, one per input, like the first row (got {})", G.cols, num_row.size()));
+    const Node den_row = shared_den ? den : den.at(static_cast<std::size_t>(i));
+    if (!shared_den) {
+      den_row.RequireSequence();
+      if (static_cast<Index>(den_row.size()) != G.cols)
+        den_row.Fail(
+            fmt::format("must have {} elements, one per input, like the numerator (got {})", G.cols, den_row.size()));
+    }
+    for (Index j = 0; j < G.cols; ++j) {
+      G.elements.push_back(ParseCoefficients(num_row.at(static_cast<std::size_t>(j)),
+                                             shared_den ? den : den_row.at(static_cast<std::size_t>(j))));
+      G.elements.back().dead_time = theta(i, j);
+      if (!models::IsZero(G.elements.back())) appended += static_cast<Index>(G.elements.back().denominator.size()) - 1;
+    }
+  }
+  if (appended > limits::kMaxStates)
+    den.Fail(
+        fmt::format("the elements have {} states in all before the minimal realisation; at most {} "
+                    "(docs/reliability.md, Limits)",
+                    appended, limits::kMaxStates));
+  try {
+    auto r = models::MinimalRealization(G);
+    m.A = r.model.A();
+    m.B = r.model.B();
+    m.C = r.model.C();
+    m.D = r.model.D();
+    m.input_delays = std::move(r.input_delays);
+  } catch (const InvalidArgument& e) {
+    (dead.defined() ? dead : tf).Fail(e.what());
+  }
+}
+
 ModelSpec ParseModel(const Node& parent, const char* what) {
   const Node tf = parent["transfer_function"];
   const Node ss = parent["state_space"];
@@ -87,31 +188,11 @@ ModelSpec ParseModel(const Node& parent, const char* what) {
   ModelSpec m;
   if (tf.defined()) {
     tf.CheckKeys({"numerator", "denominator", "dead_time"});
-    m.kind = ModelSpec::Kind::kTransferFunction;
     const Node num = tf.Required("numerator"), den = tf.Required("denominator");
-    m.tf.numerator = num.AsDoubleList();
-    m.tf.denominator = den.AsDoubleList();
-    for (double v : m.tf.numerator)
-      if (!std::isfinite(v)) num.FailGot("coefficients must be finite");
-    for (double v : m.tf.denominator)
-      if (!std::isfinite(v)) den.FailGot("coefficients must be finite");
-    if (m.tf.numerator.empty()) num.Fail("must have at least one coefficient");
-    if (m.tf.denominator.size() > static_cast<std::size_t>(limits::kMaxStates) + 1)
-      den.Fail(fmt::format("has degree {}; a model has at most {} states (docs/reliability.md, Limits)",
-                           m.tf.denominator.size() - 1, limits::kMaxStates));
-    if (m.tf.denominator.empty()) den.Fail("must have at least one coefficient");
-    if (m.tf.denominator.front() == 0.0) den.FailGot("the leading coefficient must not be 0");
-    std::size_t lead = 0;
-    while (lead + 1 < m.tf.numerator.size() && m.tf.numerator[lead] == 0.0) ++lead;
-    if (m.tf.numerator.size() - lead > m.tf.denominator.size())
-      num.Fail("the transfer function is not proper: numerator degree " +
-               std::to_string(m.tf.numerator.size() - lead - 1) + " exceeds denominator degree " +
-               std::to_string(m.tf.denominator.size() - 1));
-    const Node dead = tf["dead_time"];
-    if (dead.defined()) {
-      m.tf.dead_time = dead.AsFinite();
-      if (m.tf.dead_time < 0) dead.FailGot("must be >= 0 s");
-    }
+    if (num.is_sequence() && num.size() > 0 && num.at(0).is_sequence())
+      ParseTransferMatrix(tf, num, den, m);
+    else
+      ParseTransferFunction(tf, num, den, m);
   } else {
     ss.CheckKeys({"A", "B", "C", "D", "input_delays"});
     m.kind = ModelSpec::Kind::kStateSpace;
@@ -403,9 +484,9 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   s.plant.inputs = ParseSignals(plant.Required("inputs"), true);
   s.plant.outputs = ParseSignals(plant.Required("outputs"), true);
   Validate(s, root);
-  const Index nx = s.plant.model.kind == ModelSpec::Kind::kStateSpace
-                       ? s.plant.model.A.rows()
-                       : static_cast<Index>(s.plant.model.tf.denominator.size()) - 1;
+  const Index nx = s.plant.model.kind == ModelSpec::Kind::kTransferFunction
+                       ? static_cast<Index>(s.plant.model.tf.denominator.size()) - 1
+                       : s.plant.model.A.rows();
   const Node states = plant["states"];
   if (states.defined()) {
     if (s.plant.model.kind != ModelSpec::Kind::kStateSpace)
@@ -424,6 +505,10 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
       x0.Fail("must have one entry per state (" + std::to_string(nx) + ", got " + std::to_string(v.size()) + ")");
     s.plant.initial_state = Eigen::Map<const Vector>(v.data(), nx);
     if (!s.plant.initial_state.allFinite()) x0.FailGot("must be finite");
+    if (s.plant.model.kind == ModelSpec::Kind::kTransferMatrix && !s.plant.initial_state.isZero(0.0))
+      x0.Fail(
+          "must be zero for a transfer-function matrix: its states are those of the minimal realisation, in "
+          "no named coordinates (give the plant as a state_space to start it away from rest)");
   } else {
     s.plant.initial_state = Vector::Zero(nx);
   }
@@ -440,10 +525,10 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   }
   // Build the model once here so that any remaining inconsistency is reported at the plant.
   try {
-    if (s.plant.model.kind == ModelSpec::Kind::kStateSpace)
-      models::ContinuousLti(s.plant.model.A, s.plant.model.B, s.plant.model.C, s.plant.model.D);
-    else
+    if (s.plant.model.kind == ModelSpec::Kind::kTransferFunction)
       models::ToStateSpace(s.plant.model.tf);
+    else
+      models::ContinuousLti(s.plant.model.A, s.plant.model.B, s.plant.model.C, s.plant.model.D);
   } catch (const InvalidArgument& e) {
     plant.Fail(e.what());
   }
@@ -646,6 +731,8 @@ void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time) {
   };
   if (m.kind == ModelSpec::Kind::kTransferFunction)
     check(at["transfer_function"]["dead_time"], m.tf.dead_time);
+  else if (m.kind == ModelSpec::Kind::kTransferMatrix)
+    for (double d : m.input_delays) check(at["transfer_function"]["dead_time"], d);
   else
     for (double d : m.input_delays) check(at["state_space"]["input_delays"], d);
 }
