@@ -13,6 +13,7 @@ for config in "${configs[@]}"; do
   [ -f "$config" ] || { echo "no such config: $config" >&2; exit 64; }
   name=$(basename "$config" .yaml)
   "$build/uavmpc" run "$config" -o "$root/tests/golden/$name.csv"
-  rm -f "$root/tests/golden/$name.geometry.json"  # a mission's sidecar: not a golden
+  # The sidecars beside a trace (a mission's geometry, every run's meta) are not goldens.
+  rm -f "$root/tests/golden/$name.geometry.json" "$root/tests/golden/$name.meta.json"
   echo "regenerated tests/golden/$name.csv"
 done
