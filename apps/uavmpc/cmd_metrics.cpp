@@ -114,13 +114,12 @@ int Metrics(const MetricsOptions& o) {
   opt.rise_high = o.rise_limits[1];
   json out = io::StepIndicesJson(t, r, y, y_init, y_final, opt);
   // The output's unit: from the trace's metadata sidecar, if it has one (io/trace_meta.hpp).
-  const nlohmann::json meta = io::ReadTraceMeta(o.path);
+  const io::TraceMeta meta = io::ReadTraceMeta(o.path);
   std::string unit;
-  if (meta.contains("units") && meta["units"].contains(ycol) && meta["units"][ycol].is_string())
-    unit = meta["units"][ycol].get<std::string>();
+  if (const auto u = meta.units.find(ycol); u != meta.units.end()) unit = u->second;
   out["file"] = o.path;
   out["column"] = ycol;
-  out["unit"] = meta.contains("units") ? json(unit) : json(nullptr);
+  out["unit"] = meta.found ? json(unit) : json(nullptr);
   out["rows"] = t.size();
   out["window"] = {{"from", t(0)}, {"to", t(t.size() - 1)}, {"first_row", k0 + 2}, {"last_row", k1 + 2}};
   if (!rcol.empty()) out["maneuvers"] = io::ManeuversJson(t, r, y, opt);

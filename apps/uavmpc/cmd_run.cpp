@@ -85,7 +85,7 @@ int Run(const RunOptions& o, const Context& ctx) {
   const nlohmann::json summary_doc = parts.summary ? nlohmann::json::parse(out.summary_json) : nlohmann::json();
   if (summary_file) summary_file->Write(summary_doc.dump(o.json_lines ? -1 : 2) + "\n");
   if (geometry_file && out.geometry) geometry_file->Write(io::GeometryJson(*out.geometry));
-  if (meta_file) meta_file->Write(io::TraceMetaJson(s, out.result.trace.columns()).dump(2) + "\n");
+  if (meta_file) meta_file->Write(io::TraceMetaText(s, out.result.trace.columns()));
   for (auto* f : {&trace_file, &geometry_file, &meta_file, &summary_file})
     if (f->has_value()) (*f)->Commit();
   if (o.verbose) PrintReport(s, out, summary_doc);

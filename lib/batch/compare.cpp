@@ -210,7 +210,7 @@ CompareResult RunCompare(const CompareOptions& o) {
         io::WriteFileAtomic((dir / "scenario.yaml").string(), out.effective_yaml);
         trace_file->Commit();
         io::WriteFileAtomic(io::TraceMetaPath(e.trace_path),
-                            io::TraceMetaJson(scenarios[i], out.result.trace.columns()).dump(2) + "\n");
+                            io::TraceMetaText(scenarios[i], out.result.trace.columns()));
         io::WriteFileAtomic((dir / "summary.json").string(), out.summary_json + "\n");
       }
     } catch (const IoError&) {

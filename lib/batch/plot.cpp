@@ -117,14 +117,6 @@ std::string WithUnit(const std::string& name, const std::string& unit) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }
 
-/// A string member of a JSON object, or "".
-std::string Text(const nlohmann::json& j, const std::string& group, const std::string& key) {
-  const auto g = j.find(group);
-  if (g == j.end() || !g->is_object()) return "";
-  const auto v = g->find(key);
-  return v != g->end() && v->is_string() ? v->get<std::string>() : "";
-}
-
 /// The axis range of a panel: its data, the values that must be visible (0, limits), 5 % margins.
 std::string YRange(double lo, double hi) {
   if (!(lo <= hi)) return "set autoscale y\n";
@@ -137,7 +129,7 @@ std::string YRange(double lo, double hi) {
 std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::string& output, const PlotOptions& o) {
   if (traces.empty()) throw UsageError("plot: no traces");
   std::vector<sim::Trace> data;
-  std::vector<nlohmann::json> meta;
+  std::vector<io::TraceMeta> meta;
   std::vector<std::string> outputs, inputs;  // signal names, in order of first appearance
   for (const auto& t : traces) {
     data.push_back(io::ReadTraceCsv(t.path));
@@ -163,16 +155,16 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
   // Units, limits and the title from the first trace's sidecar that has them (io/trace_meta.hpp).
   auto unit_of = [&](const std::string& column) {
     for (const auto& m : meta)
-      if (const auto u = m.find("units"); u != m.end() && u->contains(column)) return (*u)[column].get<std::string>();
+      if (const auto u = m.units.find(column); u != m.units.end()) return u->second;
     return std::string();
   };
   auto limits_of = [&](const std::string& name) {
     std::vector<std::pair<const char*, double>> out;
     for (const auto& m : meta) {
-      const auto l = m.find("limits");
-      if (l == m.end() || !l->contains(name)) continue;
-      for (const char* side : {"min", "max"})
-        if ((*l)[name].contains(side)) out.emplace_back(side, (*l)[name][side].get<double>());
+      const auto l = m.limits.find(name);
+      if (l == m.limits.end()) continue;
+      if (std::isfinite(l->second.min)) out.emplace_back("min", l->second.min);
+      if (std::isfinite(l->second.max)) out.emplace_back("max", l->second.max);
       break;
     }
     return out;
@@ -187,7 +179,7 @@ std::string TracePlotScript(const std::vector<TraceInput>& traces, const std::st
        "set rmargin 4\nset autoscale xfix\n";
   std::string title = o.title;
   if (title.empty()) {
-    const std::string name = Text(meta[0], "scenario", "name"), description = Text(meta[0], "scenario", "description");
+    const std::string &name = meta[0].name, &description = meta[0].description;
     title = traces.size() > 1 ? "" : !name.empty() ? name : Label(traces[0]);
     if (traces.size() == 1 && !description.empty()) title += ": " + description;
     if (traces.size() > 1)

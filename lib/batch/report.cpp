@@ -266,6 +266,7 @@ std::string VerdictHtml(bool all_met) {
 
 ReportResult BuildScenarioReport(const ReportOptions& o) {
   ReportResult r;
+  json data;  // the page's data block
   std::vector<Requirement> requirements;
   for (const auto& spec : o.requirements) requirements.push_back(ParseRequirement(spec));
   const scenario::Scenario s = scenario::LoadScenarioFile(o.scenario_path, o.overrides);
@@ -280,7 +281,7 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
   io::WriteTraceCsv(run.result.trace, trace_path);
   {
     std::ofstream meta(io::TraceMetaPath(trace_path));
-    meta << io::TraceMetaJson(s, run.result.trace.columns()).dump(2) << "\n";
+    meta << io::TraceMetaText(s, run.result.trace.columns());
   }
   std::vector<std::string> analysis_warnings;
   const json analysis = io::AnalyzeScenarioJson(s, o.command_line, false, &analysis_warnings);
@@ -416,17 +417,19 @@ ReportResult BuildScenarioReport(const ReportOptions& o) {
   row("command line", "<code>" + HtmlEscape(prov.value("command_line", "")) + "</code>");
   h += "</table></section>\n";
 
-  r.data = {{"format", "uavmpc report"},
-            {"version", 1},
-            {"scenario", s.name},
-            {"scenario_hash", summary["scenario"].value("hash_fnv1a64", "")},
-            {"requirements", req},
-            {"all_met", r.all_met},
-            {"figures", figure_ids},
-            {"sections", json::array({"summary", "requirements", "design", "time-domain", "frequency-domain"})}};
-  if (analysis.contains("flying_qualities")) r.data["sections"].push_back("flying-qualities");
-  r.data["sections"].push_back("provenance");
-  r.html = Page(title, s.description, h, r.data);
+  data = {{"format", "uavmpc report"},
+          {"version", 1},
+          {"scenario", s.name},
+          {"scenario_hash", summary["scenario"].value("hash_fnv1a64", "")},
+          {"requirements", req},
+          {"all_met", r.all_met},
+          {"figures", figure_ids},
+          {"sections", json::array({"summary", "requirements", "design", "time-domain", "frequency-domain"})}};
+  if (analysis.contains("flying_qualities")) data["sections"].push_back("flying-qualities");
+  data["sections"].push_back("provenance");
+  r.html = Page(title, s.description, h, data);
+  r.data_json = data.dump();
+  r.scenario_hash = data.value("scenario_hash", "");
   return r;
 }
 
@@ -436,6 +439,7 @@ namespace {
 ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
                            const std::vector<Requirement>& requirements) {
   ReportResult r;
+  json data;  // the page's data block
   const json cmp = json::parse(io::ReadTextFile((fs::path(dir) / "compare.json").string()));
   const json& controllers = cmp.at("controllers");
   bool needs_margins = false;
@@ -563,26 +567,28 @@ ReportResult CompareReport(const ReportOptions& o, const std::string& dir,
        "directory</th><td>" +
        HtmlEscape(dir) + "</td></tr><tr><th>report command line</th><td><code>" + HtmlEscape(o.command_line) +
        "</code></td></tr></table></section>\n";
-  r.data = {{"format", "uavmpc report"},
-            {"version", 1},
-            {"kind", "compare"},
-            {"requirements", req},
-            {"all_met", r.all_met},
-            {"figures", figures},
-            {"sections", json::array({"summary", "requirements", "time-domain", "frequency-domain", "provenance"})}};
+  data = {{"format", "uavmpc report"},
+          {"version", 1},
+          {"kind", "compare"},
+          {"requirements", req},
+          {"all_met", r.all_met},
+          {"figures", figures},
+          {"sections", json::array({"summary", "requirements", "time-domain", "frequency-domain", "provenance"})}};
   std::string title = o.title;
   if (title.empty()) {
     title = "compare: ";
     for (std::size_t i = 0; i < controllers.size(); ++i)
       title += (i ? " vs " : "") + controllers[i]["label"].get<std::string>();
   }
-  r.html = Page(title, "", h, r.data);
+  r.html = Page(title, "", h, data);
+  r.data_json = data.dump();
   return r;
 }
 
 /// A sweep directory (sweep.json, summary.csv): every point against the requirements.
 ReportResult SweepReport(const ReportOptions& o, const std::string& dir, const std::vector<Requirement>& requirements) {
   ReportResult r;
+  json data;  // the page's data block
   const json sweep = json::parse(io::ReadTextFile((fs::path(dir) / "sweep.json").string()));
   const std::string csv = (fs::path(dir) / "summary.csv").string();
   std::ifstream in(csv);
@@ -669,11 +675,12 @@ ReportResult SweepReport(const ReportOptions& o, const std::string& dir, const s
     h += "<p>Give <code>--require</code> to plot the required KPIs against the first grid key.</p>";
   }
   h += "</section>\n";
-  r.data = {{"format", "uavmpc report"}, {"version", 1},
-            {"kind", "sweep"},           {"points", points},
-            {"all_met", r.all_met},      {"passing", passing},
-            {"figures", figures},        {"sections", json::array({"summary", "requirements", "figures"})}};
-  r.html = Page(o.title.empty() ? "sweep: " + fs::path(dir).filename().string() : o.title, "", h, r.data);
+  data = {{"format", "uavmpc report"}, {"version", 1},
+          {"kind", "sweep"},           {"points", points},
+          {"all_met", r.all_met},      {"passing", passing},
+          {"figures", figures},        {"sections", json::array({"summary", "requirements", "figures"})}};
+  r.html = Page(o.title.empty() ? "sweep: " + fs::path(dir).filename().string() : o.title, "", h, data);
+  r.data_json = data.dump();
   return r;
 }
 
@@ -692,8 +699,8 @@ ReportResult BuildDirectoryReport(const ReportOptions& o, const std::string& dir
     if (fs::exists(d / "summary.json")) {
       const json saved = json::parse(io::ReadTextFile((d / "summary.json").string()));
       const std::string hash = saved["scenario"].value("hash_fnv1a64", "");
-      if (hash != r.data.value("scenario_hash", ""))
-        r.warnings.push_back(dir + ": the rerun's scenario hash " + r.data.value("scenario_hash", "") +
+      if (hash != r.scenario_hash)
+        r.warnings.push_back(dir + ": the rerun's scenario hash " + r.scenario_hash +
                              " differs from the directory's summary.json (" + hash + ")");
     }
     return r;

@@ -24,7 +24,6 @@
 ///
 /// Figures need gnuplot (ToolMissing otherwise). Throws ScenarioError, NumericalError, IoError,
 /// UsageError (a malformed --require).
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -40,8 +39,9 @@ struct ReportOptions {
 
 struct ReportResult {
   std::string html;
-  nlohmann::json data;  ///< the data block's content
-  bool all_met = true;  ///< every requirement met (true without requirements)
+  std::string data_json;      ///< the data block's content (compact JSON)
+  std::string scenario_hash;  ///< a scenario report: the scenario's FNV-1a 64 hash (as in its summary.json)
+  bool all_met = true;        ///< every requirement met (true without requirements)
   std::vector<std::string> warnings;
 };
 

@@ -346,8 +346,7 @@ PointStatus RunPoint(const SweepOptions& o, scenario::ScenarioLoader& loader, co
     io::WriteFileAtomic((dir / "scenario.yaml").string(), effective_yaml);
     if (trace_file) {
       trace_file->Commit();
-      io::WriteFileAtomic((dir / "trace.meta.json").string(),
-                          io::TraceMetaJson(s, out.result.trace.columns()).dump(2) + "\n");
+      io::WriteFileAtomic((dir / "trace.meta.json").string(), io::TraceMetaText(s, out.result.trace.columns()));
     }
     if (!out.warnings.empty()) {
       std::string w;

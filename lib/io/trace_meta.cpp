@@ -5,6 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/staged_file.hpp"
 #include "scenario/controller_spec.hpp"
@@ -93,21 +96,22 @@ std::string ColumnUnit(const scenario::Scenario& s, const std::string& column) {
   throw InvalidArgument("TraceMeta: no unit known for the trace column '" + column + "'");
 }
 
-nlohmann::json TraceMetaJson(const scenario::Scenario& s, const std::vector<std::string>& columns) {
-  using nlohmann::json;
-  json units = json::object(), signals = json::object();
+TraceMeta MakeTraceMeta(const scenario::Scenario& s, const std::vector<std::string>& columns) {
+  TraceMeta m;
+  m.found = true;
+  m.name = s.name;
+  m.description = s.description;
+  m.file = s.source;
+  m.sample_time = s.simulation.sample_time;
   for (const auto& c : columns) {
-    units[c] = ColumnUnit(s, c);
+    m.units[c] = ColumnUnit(s, c);
     std::string name;
     const Family* f = FamilyOf(c, name);
-    signals[c] = f ? name + f->label : c;
+    m.signals[c] = f ? name + f->label : c;
   }
-  json limits = json::object();
   auto add = [&](const std::string& name, double lo, double hi) {
-    json l = json::object();
-    if (std::isfinite(lo)) l["min"] = lo;
-    if (std::isfinite(hi)) l["max"] = hi;
-    if (!l.empty()) limits[name] = l;
+    if (std::isfinite(lo) || std::isfinite(hi))
+      m.limits[name] = TraceLimit{std::isfinite(lo) ? lo : -kInf, std::isfinite(hi) ? hi : kInf};
   };
   for (const auto& i : s.plant.inputs) {
     scenario::InputRange r = scenario::CommandLimits(s.controller, i.name);
@@ -121,25 +125,63 @@ nlohmann::json TraceMetaJson(const scenario::Scenario& s, const std::vector<std:
   for (const auto& o : s.plant.outputs)
     if (const auto it = enforced.find(o.name); it != enforced.end())
       add(o.name, it->second.min.front(), it->second.max.front());
-  return {{"format", "uavmpc trace metadata"},
-          {"version", 1},
-          {"scenario", {{"name", s.name}, {"description", s.description}, {"file", s.source}}},
-          {"sample_time", s.simulation.sample_time},
-          {"units", units},
-          {"signals", signals},
-          {"limits", limits}};
+  return m;
 }
 
-nlohmann::json ReadTraceMeta(const std::string& trace_path) {
+std::string TraceMetaText(const TraceMeta& m) {
+  using nlohmann::json;
+  json limits = json::object();
+  for (const auto& [name, l] : m.limits) {
+    json j = json::object();
+    if (std::isfinite(l.min)) j["min"] = l.min;
+    if (std::isfinite(l.max)) j["max"] = l.max;
+    if (!j.empty()) limits[name] = j;
+  }
+  const json doc = {{"format", "uavmpc trace metadata"},
+                    {"version", 1},
+                    {"scenario", {{"name", m.name}, {"description", m.description}, {"file", m.file}}},
+                    {"sample_time", m.sample_time},
+                    {"units", m.units},
+                    {"signals", m.signals},
+                    {"limits", limits}};
+  return doc.dump(2) + "\n";
+}
+
+TraceMeta ReadTraceMeta(const std::string& trace_path) {
+  using nlohmann::json;
+  TraceMeta m;
   const std::string path = TraceMetaPath(trace_path);
-  if (!std::filesystem::exists(path)) return nlohmann::json::object();
+  if (!std::filesystem::exists(path)) return m;
+  json j;
   try {
-    nlohmann::json j = nlohmann::json::parse(ReadTextFile(path));
-    if (!j.is_object()) throw IoError(path + ": not a trace metadata object");
-    return j;
-  } catch (const nlohmann::json::exception& e) {
+    j = json::parse(ReadTextFile(path));
+  } catch (const json::exception& e) {
     throw IoError(path + ": not valid JSON: " + e.what());
   }
+  if (!j.is_object()) throw IoError(path + ": not a trace metadata object");
+  m.found = true;
+  auto text = [](const json& obj, const char* key, std::string& out) {
+    if (const auto v = obj.find(key); v != obj.end() && v->is_string()) out = v->get<std::string>();
+  };
+  if (const auto sc = j.find("scenario"); sc != j.end() && sc->is_object()) {
+    text(*sc, "name", m.name);
+    text(*sc, "description", m.description);
+    text(*sc, "file", m.file);
+  }
+  if (const auto dt = j.find("sample_time"); dt != j.end() && dt->is_number()) m.sample_time = dt->get<double>();
+  for (const char* group : {"units", "signals"})
+    if (const auto g = j.find(group); g != j.end() && g->is_object())
+      for (auto it = g->begin(); it != g->end(); ++it)
+        if (it->is_string()) (group[0] == 'u' ? m.units : m.signals)[it.key()] = it->get<std::string>();
+  if (const auto g = j.find("limits"); g != j.end() && g->is_object())
+    for (auto it = g->begin(); it != g->end(); ++it) {
+      if (!it->is_object()) continue;
+      TraceLimit l;
+      if (const auto lo = it->find("min"); lo != it->end() && lo->is_number()) l.min = lo->get<double>();
+      if (const auto hi = it->find("max"); hi != it->end() && hi->is_number()) l.max = hi->get<double>();
+      m.limits[it.key()] = l;
+    }
+  return m;
 }
 
 }  // namespace uavmpc::io

@@ -17,13 +17,30 @@
 /// d_ (the disturbance's; gusts m/s or rad/s); x_, xhat_ (the state's); qp_status, qp_iterations,
 /// qp_active, fault_* ("": codes and counts); and the flight-path mission's columns (north, east, along_track,
 /// cross_track, separation_* [m]; heading, course, heading_error [rad]; bank_command in the bank output's unit).
-#include <nlohmann/json.hpp>
+#include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "scenario/scenario.hpp"
 
 namespace uavmpc::io {
+
+/// One signal's limits in the sidecar (±inf: that side is not limited, and not written).
+struct TraceLimit {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+};
+
+/// The sidecar's content.
+struct TraceMeta {
+  bool found = false;                          ///< ReadTraceMeta: a sidecar was there (MakeTraceMeta: true)
+  std::string name, description, file;         ///< the scenario's
+  double sample_time = 0.0;                    ///< Δt [s] (0: not given)
+  std::map<std::string, std::string> units;    ///< column → unit
+  std::map<std::string, std::string> signals;  ///< column → readable label
+  std::map<std::string, TraceLimit> limits;    ///< signal name → limits
+};
 
 /// TRACE.csv → TRACE.meta.json (any other name: NAME.meta.json).
 std::string TraceMetaPath(const std::string& trace_path);
@@ -32,11 +49,18 @@ std::string TraceMetaPath(const std::string& trace_path);
 /// not know (so that a new trace column cannot ship without one).
 std::string ColumnUnit(const scenario::Scenario& s, const std::string& column);
 
-/// The sidecar's document for a trace of s with these columns.
-nlohmann::json TraceMetaJson(const scenario::Scenario& s, const std::vector<std::string>& columns);
+/// The sidecar of a trace of s with these columns.
+TraceMeta MakeTraceMeta(const scenario::Scenario& s, const std::vector<std::string>& columns);
 
-/// What a plot reads back: the sidecar of a trace if it exists, else an empty object (a CSV from
-/// elsewhere, or from before the sidecar). Throws IoError for a sidecar that is not valid JSON.
-nlohmann::json ReadTraceMeta(const std::string& trace_path);
+/// The sidecar file's text: the JSON document above, indented by 2, with a final newline.
+std::string TraceMetaText(const TraceMeta& meta);
+inline std::string TraceMetaText(const scenario::Scenario& s, const std::vector<std::string>& columns) {
+  return TraceMetaText(MakeTraceMeta(s, columns));
+}
+
+/// What a plot reads back: the sidecar of a trace if it exists (found = true), else an empty one (a
+/// CSV from elsewhere, or from before the sidecar). Members of the wrong JSON type are skipped.
+/// Throws IoError for a sidecar that is not valid JSON or not an object.
+TraceMeta ReadTraceMeta(const std::string& trace_path);
 
 }  // namespace uavmpc::io
