@@ -10,7 +10,7 @@ target_compile_definitions(uavmpc_test_support INTERFACE UAVMPC_SOURCE_DIR="${PR
 file(GLOB_RECURSE UAVMPC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 # support/allocation_counter.cpp replaces the global allocation functions of this executable.
 add_executable(uavmpc_unit_tests ${UAVMPC_UNIT_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
-target_link_libraries(uavmpc_unit_tests PRIVATE uavmpc_all uavmpc_test_support Catch2::Catch2)
+target_link_libraries(uavmpc_unit_tests PRIVATE uavmpc_all uavmpc_test_support Catch2::Catch2 nlohmann_json::nlohmann_json)
 if(UAVMPC_SANITIZE)
   # The Catch2 main instantiates std::regex: GCC 12's -Wmaybe-uninitialized false positive inside
   # libstdc++ under the sanitizers (as for lib/scenario/loader.cpp).

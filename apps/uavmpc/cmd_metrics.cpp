@@ -15,7 +15,7 @@
 #include "batch/table.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
-#include "io/index_text.hpp"
+#include "io/src/index_text.hpp"
 #include "io/src/report_json.hpp"
 #include "io/trace_meta.hpp"
 

@@ -1,8 +1,6 @@
 // uavmpc run SCENARIO [-o trace.csv] [--summary summary.json] [--set k=v]... [--print-config] [-v]
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -12,7 +10,6 @@
 #include "core/deadline.hpp"
 #include "exit_codes.hpp"
 #include "io/csv.hpp"
-#include "io/index_text.hpp"
 #include "io/runner.hpp"
 #include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
@@ -27,30 +24,6 @@ struct RunOptions {
   bool print_config = false, verbose = false, json_lines = false;
   double timeout = 0.0, max_memory_mb = 0.0;
 };
-
-void PrintReport(const scenario::Scenario& s, const io::RunOutput& out, const nlohmann::json& json) {
-  const auto& columns = out.result.trace.columns();  // the rows were streamed: out.last_row
-  fmt::print(
-      stderr, "{}: {} samples of {} s, QP solved {} / infeasible {} / fallbacks {}, controller step mean {:.3g} us\n",
-      s.name, out.result.samples, s.simulation.sample_time, out.result.stats.qp_solved, out.result.stats.qp_infeasible,
-      out.result.stats.fallbacks, json["controller_step_time_us"]["mean"].get<double>());
-  for (const auto& o : s.plant.outputs) {
-    const auto& m = json["outputs"][o.name];
-    const double final_y = out.last_row.at(
-        static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "y_" + o.name) - columns.begin()));
-    if (m.contains("rise_time") && m["rise_time"].is_number())
-      fmt::print(stderr, "  {} [{}]: rise {}, settling {}, overshoot {}, final {:.4g}\n", o.name, o.unit,
-                 io::IndexText(m, "rise_time", "s"), io::IndexText(m, "settling_time", "s"),
-                 io::IndexText(m, "overshoot_percent", ""), final_y);
-    else  // the whole run is not one step (a doublet, a regulated output): say why, once
-      fmt::print(stderr, "  {} [{}]: final {:.4g}; whole-run step indices {}\n", o.name, o.unit, final_y,
-                 io::IndexText(m, "rise_time", "s"));
-    // The manoeuvres, when there is more than the whole run's one step.
-    const auto lines = io::ManeuverLines(m, o.unit);
-    if (lines.size() > 1)
-      for (const auto& line : lines) fmt::print(stderr, "    {}\n", line);
-  }
-}
 
 int Run(const RunOptions& o, const Context& ctx) {
   SetDeadline(o.timeout);
@@ -75,6 +48,8 @@ int Run(const RunOptions& o, const Context& ctx) {
 
   io::RunParts parts;
   parts.summary = summary_file.has_value() || o.verbose;  // else only the trace (and geometry) is written
+  parts.summary_indent = o.json_lines ? -1 : 2;
+  parts.run_report = o.verbose;
   parts.max_record_bytes = RecordBudgetBytes(o.max_memory_mb);
   // The trace goes into its staging file row by row as the run makes it, and the summary reads the
   // record back from a spill: memory does not grow with the mission's length (docs/performance.md).
@@ -82,13 +57,12 @@ int Run(const RunOptions& o, const Context& ctx) {
   if (trace_file) parts.trace_file = &*trace_file;
   const io::RunOutput out = io::RunScenario(s, ctx.command_line, parts);
   for (const auto& w : out.warnings) fmt::print(stderr, "warning: {}\n", w);
-  const nlohmann::json summary_doc = parts.summary ? nlohmann::json::parse(out.summary_json) : nlohmann::json();
-  if (summary_file) summary_file->Write(summary_doc.dump(o.json_lines ? -1 : 2) + "\n");
+  if (summary_file) summary_file->Write(out.summary_json + "\n");
   if (geometry_file && out.geometry) geometry_file->Write(io::GeometryJson(*out.geometry));
   if (meta_file) meta_file->Write(io::TraceMetaText(s, out.result.trace.columns()));
   for (auto* f : {&trace_file, &geometry_file, &meta_file, &summary_file})
     if (f->has_value()) (*f)->Commit();
-  if (o.verbose) PrintReport(s, out, summary_doc);
+  if (o.verbose) fmt::print(stderr, "{}", out.run_report);
   if (out.result.health.diverged) {  // the record up to the divergence is written: it shows how
     fmt::print(stderr, "diverged: {}: {}\n", s.source, out.result.health.message);
     return kDiverged;

@@ -16,8 +16,8 @@
 
 #include "core/error.hpp"
 #include "io/csv.hpp"
-#include "io/index_text.hpp"
 #include "io/runner.hpp"
+#include "io/summary.hpp"
 #include "io/trace_meta.hpp"
 #include "scenario/loader.hpp"
 

@@ -1,5 +1,6 @@
 // uavmpc tune: parameter optimisation of a scenario by its run's indices (batch/tune.hpp).
 #include "batch/tune.hpp"
+#include "batch/src/margin_metrics.hpp"
 
 #include <fmt/format.h>
 

@@ -27,7 +27,6 @@
 /// objective is infinite; NLopt then sees a large finite penalty (OptimizeOptions::penalty).
 #include <cmath>
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,9 +63,6 @@ struct Requirement {
 };
 /// Parses METRIC<=V or METRIC>=V. Throws UsageError quoting the spec.
 Requirement ParseRequirement(const std::string& spec);
-
-/// The loop-margin metrics (margins.*, see above) of the `linear` block of an analyze report.
-Kpis MarginMetrics(const nlohmann::json& linear);
 
 struct TuneOptions {
   std::string scenario_path;

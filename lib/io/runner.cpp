@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <optional>
 
 #include "io/csv.hpp"
+#include "io/src/index_text.hpp"
 #include "io/src/record_source.hpp"
 #include "io/src/report_json.hpp"
 #include "io/summary.hpp"
@@ -15,6 +17,34 @@
 #include "uavmpc_version.hpp"
 
 namespace uavmpc::io {
+namespace {
+
+std::string RunReport(const scenario::Scenario& s, const RunOutput& out, const nlohmann::json& json) {
+  const auto& columns = out.result.trace.columns();  // the rows may have been streamed: out.last_row
+  std::string text = fmt::format(
+      "{}: {} samples of {} s, QP solved {} / infeasible {} / fallbacks {}, controller step mean {:.3g} us\n", s.name,
+      out.result.samples, s.simulation.sample_time, out.result.stats.qp_solved, out.result.stats.qp_infeasible,
+      out.result.stats.fallbacks, json["controller_step_time_us"]["mean"].get<double>());
+  for (const auto& o : s.plant.outputs) {
+    const auto& m = json["outputs"][o.name];
+    const double final_y = out.last_row.at(
+        static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "y_" + o.name) - columns.begin()));
+    if (m.contains("rise_time") && m["rise_time"].is_number())
+      text += fmt::format("  {} [{}]: rise {}, settling {}, overshoot {}, final {:.4g}\n", o.name, o.unit,
+                          IndexText(m, "rise_time", "s"), IndexText(m, "settling_time", "s"),
+                          IndexText(m, "overshoot_percent", ""), final_y);
+    else  // the whole run is not one step (a doublet, a regulated output): say why, once
+      text += fmt::format("  {} [{}]: final {:.4g}; whole-run step indices {}\n", o.name, o.unit, final_y,
+                          IndexText(m, "rise_time", "s"));
+    // The manoeuvres, when there is more than the whole run's one step.
+    const auto lines = ManeuverLines(m, o.unit);
+    if (lines.size() > 1)
+      for (const auto& line : lines) text += "    " + line + "\n";
+  }
+  return text;
+}
+
+}  // namespace
 
 MissionGeometry MissionGeometryOf(const scenario::Scenario& s, Index samples) {
   MissionGeometry g;
@@ -73,6 +103,7 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
     const Provenance prov{UAVMPC_VERSION, UAVMPC_GIT_REVISION, command_line, Fnv1a64(out.effective_yaml)};
     const nlohmann::json summary = BuildSummaryJson(s, out.result, record, prov);
     if (parts.summary_kpis) out.summary_kpis = FlattenSummaryDocument(summary);
+    if (parts.run_report) out.run_report = RunReport(s, out, summary);
     out.summary_json = summary.dump(parts.summary_indent);
   }
   if (s.flight_mission.enabled) {

@@ -21,6 +21,10 @@ struct RunOutput {
   /// With RunParts::summary_kpis: the summary flattened to named numbers (io::FlattenSummary of
   /// summary_json, taken from the document before it became text).
   SummaryKpis summary_kpis;
+  /// With RunParts::run_report: the short report `uavmpc run -v` prints on stderr — the run's
+  /// counts, then per output its step indices (rise, settling, overshoot) and final value, and its
+  /// manoeuvres when there is more than one step. Lines ending in '\n'.
+  std::string run_report;
   std::vector<std::string> warnings;  ///< design review warnings (located)
   /// A flight-path mission's geometry (path, obstacles, intruder tracks at the trace's times), for
   /// the sidecar beside the trace (GeometrySidecarPath); empty without `mission:`.
@@ -53,6 +57,8 @@ struct RunParts {
   /// Also fill RunOutput::summary_kpis. A sweep point needs both the text and the numbers:
   /// parsing its own text back was a tenth of the point (docs/performance.md, "Sweeps").
   bool summary_kpis = false;
+  /// Also fill RunOutput::run_report (`uavmpc run -v`); needs `summary`.
+  bool run_report = false;
 };
 /// Throws ScenarioError (design failures), NumericalError (integrator failures).
 RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_line, const RunParts& parts = {});

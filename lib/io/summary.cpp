@@ -572,4 +572,10 @@ std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResul
   return BuildSummaryJson(s, result, provenance).dump();
 }
 
+bool IsPercent(const std::string& key) { return key.size() > 8 && key.compare(key.size() - 8, 8, "_percent") == 0; }
+
+double ShownValue(const std::string& key, double value) {
+  return IsPercent(key) && std::abs(value) < 1e-6 ? 0.0 : value;
+}
+
 }  // namespace uavmpc::io

@@ -29,4 +29,10 @@ SummaryKpis FlattenSummary(const std::string& summary_json);
 std::string BuildSummary(const scenario::Scenario& s, const sim::SimulationResult& result,
                          const Provenance& provenance);
 
+/// Whether an index or KPI name is a percentage (ends in `_percent`).
+bool IsPercent(const std::string& key);
+/// The value as printed: a percentage below 1e-6 % (the round-off of an exactly damped response,
+/// 1e-12 of the step) is 0, anything else unchanged (io/src/index_text.hpp prints it so).
+double ShownValue(const std::string& key, double value);
+
 }  // namespace uavmpc::io

@@ -1,16 +1,10 @@
-#include "io/index_text.hpp"
+#include "io/src/index_text.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
 namespace uavmpc::io {
-
-bool IsPercent(const std::string& key) { return key.size() > 8 && key.compare(key.size() - 8, 8, "_percent") == 0; }
-
-double ShownValue(const std::string& key, double value) {
-  return IsPercent(key) && std::abs(value) < 1e-6 ? 0.0 : value;
-}
 
 std::string IndexText(const nlohmann::json& indices, const std::string& key, const std::string& unit) {
   const auto it = indices.find(key);

@@ -7,12 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace uavmpc::io {
+#include "io/summary.hpp"  // IsPercent, ShownValue
 
-/// Whether an index or KPI name is a percentage (ends in `_percent`).
-bool IsPercent(const std::string& key);
-/// The value as printed: a percentage below 1e-6 % (round-off) is 0, anything else unchanged.
-double ShownValue(const std::string& key, double value);
+namespace uavmpc::io {
 
 /// `indices[key]` as text with its unit ("0.8194 s", "0.44 %", "not defined (no net step …)").
 /// indices: an object with the keys of io::StepIndicesJson and optionally `not_defined`.
