@@ -89,50 +89,8 @@ void EmitMatrix(YAML::Emitter& e, const Matrix& m) {
 }
 
 void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
-  if (m.kind == ModelSpec::Kind::kTransferFunction) {
-    e << YAML::Key << YamlText{"transfer_function"} << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << YamlText{"numerator"} << YAML::Value;
-    EmitList(e, m.tf.numerator);
-    e << YAML::Key << YamlText{"denominator"} << YAML::Value;
-    EmitList(e, m.tf.denominator);
-    e << YAML::Key << YamlText{"dead_time"} << YAML::Value << YamlNum(m.tf.dead_time);
-    e << YAML::EndMap;
-  } else if (m.kind == ModelSpec::Kind::kTransferMatrix) {
-    const auto& G = m.tf_matrix;
-    auto emit_elements = [&](auto coefficients) {
-      e << YAML::BeginSeq;
-      for (Index i = 0; i < G.rows; ++i) {
-        e << YAML::Flow << YAML::BeginSeq;
-        for (Index j = 0; j < G.cols; ++j) EmitList(e, coefficients(G.at(i, j)));
-        e << YAML::EndSeq;
-      }
-      e << YAML::EndSeq;
-    };
-    e << YAML::Key << YamlText{"transfer_function"} << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << YamlText{"numerator"} << YAML::Value;
-    emit_elements([](const models::TransferFunction& g) -> const std::vector<double>& { return g.numerator; });
-    e << YAML::Key << YamlText{"denominator"} << YAML::Value;
-    emit_elements([](const models::TransferFunction& g) -> const std::vector<double>& { return g.denominator; });
-    Matrix theta(G.rows, G.cols);
-    for (Index i = 0; i < G.rows; ++i)
-      for (Index j = 0; j < G.cols; ++j) theta(i, j) = G.at(i, j).dead_time;
-    e << YAML::Key << YamlText{"dead_time"} << YAML::Value;
-    EmitMatrix(e, theta);
-    e << YAML::EndMap;
-  } else {
-    e << YAML::Key << YamlText{"state_space"} << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << YamlText{"A"} << YAML::Value;
-    EmitMatrix(e, m.A);
-    e << YAML::Key << YamlText{"B"} << YAML::Value;
-    EmitMatrix(e, m.B);
-    e << YAML::Key << YamlText{"C"} << YAML::Value;
-    EmitMatrix(e, m.C);
-    e << YAML::Key << YamlText{"D"} << YAML::Value;
-    EmitMatrix(e, m.D);
-    e << YAML::Key << YamlText{"input_delays"} << YAML::Value;
-    EmitList(e, m.input_delays);
-    e << YAML::EndMap;
-  }
+  auto& spec = const_cast<ModelSpec&>(m);  // the emitting archive only reads it
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { schema::Serialize(a, spec, "", false); });
 }
 
 void EmitSquare(YAML::Emitter& e, const Matrix& m) {
@@ -149,16 +107,6 @@ void EmitSquare(YAML::Emitter& e, const Matrix& m) {
 
 namespace {
 using namespace detail;
-
-void EmitSignals(YAML::Emitter& e, const std::vector<SignalInfo>& v) {
-  e << YAML::BeginSeq;
-  for (const auto& s : v) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"name"} << YAML::Value << YamlText{s.name};
-    if (!s.unit.empty()) e << YAML::Key << YamlText{"unit"} << YAML::Value << YamlText{s.unit};
-    e << YAML::EndMap;
-  }
-  e << YAML::EndSeq;
-}
 
 void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
   using K = signals::SignalComponent::Kind;
@@ -240,23 +188,9 @@ std::string ToYaml(const Scenario& s) {
   e << YAML::BeginMap;
   e << YAML::Key << YamlText{"name"} << YAML::Value << YamlText{s.name, true};
   e << YAML::Key << YamlText{"description"} << YAML::Value << YamlText{s.description, true};
-  e << YAML::Key << YamlText{"plant"} << YAML::Value << YAML::BeginMap;
-  EmitModel(e, s.plant.model);
-  e << YAML::Key << YamlText{"inputs"} << YAML::Value;
-  EmitSignals(e, s.plant.inputs);
-  e << YAML::Key << YamlText{"outputs"} << YAML::Value;
-  EmitSignals(e, s.plant.outputs);
-  if (s.plant.model.kind == ModelSpec::Kind::kStateSpace) {
-    e << YAML::Key << YamlText{"states"} << YAML::Value;
-    EmitSignals(e, s.plant.states);
-  }
-  e << YAML::Key << YamlText{"initial_state"} << YAML::Value;
-  EmitList(e, std::vector<double>(s.plant.initial_state.data(),
-                                  s.plant.initial_state.data() + s.plant.initial_state.size()));
-  e << YAML::Key << YamlText{"initial_input"} << YAML::Value;
-  EmitList(e, std::vector<double>(s.plant.initial_input.data(),
-                                  s.plant.initial_input.data() + s.plant.initial_input.size()));
-  e << YAML::EndMap;
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {  // schema_model.cpp
+    a.Visit(schema::Map("plant", [&](schema::Archive& b) { schema::Serialize(b, const_cast<PlantSpec&>(s.plant)); }));
+  });
 
   e << YAML::Key << YamlText{"disturbances"} << YAML::Value;
   // The schema's block (schema_blocks.cpp); emitting leaves the specs as they are.

@@ -77,167 +77,6 @@ std::string detail::SuggestName(const std::string& name, const std::vector<std::
 namespace {
 // ---------------------------------------------------------------------------------------------
 // Models
-/// One SISO element's coefficients (a SISO transfer function, or one element of a matrix).
-models::TransferFunction ParseCoefficients(const Node& num, const Node& den) {
-  models::TransferFunction g;
-  g.numerator = num.AsDoubleList();
-  g.denominator = den.AsDoubleList();
-  for (double v : g.numerator)
-    if (!std::isfinite(v)) num.FailGot("coefficients must be finite");
-  for (double v : g.denominator)
-    if (!std::isfinite(v)) den.FailGot("coefficients must be finite");
-  if (g.numerator.empty()) num.Fail("must have at least one coefficient");
-  if (g.denominator.size() > static_cast<std::size_t>(limits::kMaxStates) + 1)
-    den.Fail(fmt::format("has degree {}; a model has at most {} states (docs/reliability.md, Limits)",
-                         g.denominator.size() - 1, limits::kMaxStates));
-  if (g.denominator.empty()) den.Fail("must have at least one coefficient");
-  if (g.denominator.front() == 0.0) den.FailGot("the leading coefficient must not be 0");
-  std::size_t lead = 0;
-  while (lead + 1 < g.numerator.size() && g.numerator[lead] == 0.0) ++lead;
-  if (g.numerator.size() - lead > g.denominator.size())
-    num.Fail("the transfer function is not proper: numerator degree " + std::to_string(g.numerator.size() - lead - 1) +
-             " exceeds denominator degree " + std::to_string(g.denominator.size() - 1));
-  return g;
-}
-
-void ParseTransferFunction(const Node& tf, const Node& num, const Node& den, ModelSpec& m) {
-  m.kind = ModelSpec::Kind::kTransferFunction;
-  m.tf = ParseCoefficients(num, den);
-  const Node dead = tf["dead_time"];
-  if (dead.defined()) {
-    m.tf.dead_time = dead.AsFinite();
-    if (m.tf.dead_time < 0) dead.FailGot("must be >= 0 s");
-  }
-}
-
-/// The matrix form (docs/scenario-schema.md, "Transfer-function matrices"): numerator p lists of m coefficient
-/// lists; denominator the same shape or one list shared by every element; dead_time one value or p × m.
-void ParseTransferMatrix(const Node& tf, const Node& num, const Node& den, ModelSpec& m) {
-  m.kind = ModelSpec::Kind::kTransferMatrix;
-  auto& G = m.tf_matrix;
-  G.rows = static_cast<Index>(num.size());
-  G.cols = static_cast<Index>(num.at(0).size());
-  if (G.rows > limits::kMaxSignals || G.cols > limits::kMaxSignals)
-    num.Fail(
-        fmt::format("has {} rows (outputs) and {} columns (inputs); a model has at most {} of each "
-                    "(docs/reliability.md, Limits)",
-                    G.rows, G.cols, limits::kMaxSignals));
-  const bool shared_den = !(den.is_sequence() && den.size() > 0 && den.at(0).is_sequence());
-  if (!shared_den && static_cast<Index>(den.size()) != G.rows)
-    den.Fail(
-        fmt::format("must have numerator's {} rows, or be one coefficient list shared by all elements (got {} rows)",
-                    G.rows, den.size()));
-  Matrix theta = Matrix::Zero(G.rows, G.cols);
-  const Node dead = tf["dead_time"];
-  if (dead.defined()) {
-    if (dead.is_scalar()) {
-      theta.setConstant(dead.AsFinite());
-    } else {
-      theta = dead.AsMatrix();
-      if (theta.rows() != G.rows || theta.cols() != G.cols)
-        dead.Fail(fmt::format("must be one value or {}x{}, one per element (got {}x{})", G.rows, G.cols, theta.rows(),
-                              theta.cols()));
-    }
-    if (!theta.allFinite() || (theta.array() < 0).any()) dead.FailGot("must be >= 0 s");
-  }
-  Index appended = 0;
-  for (Index i = 0; i < G.rows; ++i) {
-    const Node num_row = num.at(static_cast<std::size_t>(i));
-    num_row.RequireSequence();
-    if (static_cast<Index>(num_row.size()) != G.cols)
-      num_row.Fail(
-          fmt::format("must have {} elements, one per input, like the first row (got {})", G.cols, num_row.size()));
-    const Node den_row = shared_den ? den : den.at(static_cast<std::size_t>(i));
-    if (!shared_den) {
-      den_row.RequireSequence();
-      if (static_cast<Index>(den_row.size()) != G.cols)
-        den_row.Fail(
-            fmt::format("must have {} elements, one per input, like the numerator (got {})", G.cols, den_row.size()));
-    }
-    for (Index j = 0; j < G.cols; ++j) {
-      G.elements.push_back(ParseCoefficients(num_row.at(static_cast<std::size_t>(j)),
-                                             shared_den ? den : den_row.at(static_cast<std::size_t>(j))));
-      G.elements.back().dead_time = theta(i, j);
-      if (!models::IsZero(G.elements.back())) appended += static_cast<Index>(G.elements.back().denominator.size()) - 1;
-    }
-  }
-  if (appended > limits::kMaxStates)
-    den.Fail(
-        fmt::format("the elements have {} states in all before the minimal realisation; at most {} "
-                    "(docs/reliability.md, Limits)",
-                    appended, limits::kMaxStates));
-  try {
-    auto r = models::MinimalRealization(G);
-    m.A = r.model.A();
-    m.B = r.model.B();
-    m.C = r.model.C();
-    m.D = r.model.D();
-    m.input_delays = std::move(r.input_delays);
-  } catch (const InvalidArgument& e) {
-    (dead.defined() ? dead : tf).Fail(e.what());
-  }
-}
-
-ModelSpec ParseModel(const Node& parent, const char* what) {
-  const Node tf = parent["transfer_function"];
-  const Node ss = parent["state_space"];
-  if (tf.defined() == ss.defined()) {
-    parent.Fail(std::string(what) + " needs exactly one of 'transfer_function' or 'state_space'" +
-                (tf.defined() ? " (got both)" : " (got neither)"));
-  }
-  ModelSpec m;
-  if (tf.defined()) {
-    tf.CheckKeys({"numerator", "denominator", "dead_time"});
-    const Node num = tf.Required("numerator"), den = tf.Required("denominator");
-    if (num.is_sequence() && num.size() > 0 && num.at(0).is_sequence())
-      ParseTransferMatrix(tf, num, den, m);
-    else
-      ParseTransferFunction(tf, num, den, m);
-  } else {
-    ss.CheckKeys({"A", "B", "C", "D", "input_delays"});
-    m.kind = ModelSpec::Kind::kStateSpace;
-    const Node a = ss.Required("A"), b = ss.Required("B"), c = ss.Required("C");
-    m.A = a.AsMatrix();
-    m.B = b.AsMatrix();
-    m.C = c.AsMatrix();
-    const Index n = m.A.rows();
-    if (n > limits::kMaxStates)
-      a.Fail(fmt::format("has {} states; a model has at most {} (docs/reliability.md, Limits)", n, limits::kMaxStates));
-    if (m.B.cols() > limits::kMaxSignals || m.C.rows() > limits::kMaxSignals)
-      (m.B.cols() > limits::kMaxSignals ? b : c)
-          .Fail(
-              fmt::format("has {} inputs and {} outputs; a model has at most {} of each (docs/reliability.md, Limits)",
-                          m.B.cols(), m.C.rows(), limits::kMaxSignals));
-    if (m.A.cols() != n)
-      a.Fail("must be square (got " + std::to_string(m.A.rows()) + "x" + std::to_string(m.A.cols()) + ")");
-    if (m.B.rows() != n)
-      b.Fail("must have " + std::to_string(n) + " rows, one per state (got " + std::to_string(m.B.rows()) + ")");
-    if (m.C.cols() != n)
-      c.Fail("must have " + std::to_string(n) + " columns, one per state (got " + std::to_string(m.C.cols()) + ")");
-    const Node d = ss["D"];
-    if (d.defined()) {
-      m.D = d.AsMatrix();
-      if (m.D.rows() != m.C.rows() || m.D.cols() != m.B.cols())
-        d.Fail("must be " + std::to_string(m.C.rows()) + "x" + std::to_string(m.B.cols()) + " (got " +
-               std::to_string(m.D.rows()) + "x" + std::to_string(m.D.cols()) + ")");
-    } else {
-      m.D = Matrix::Zero(m.C.rows(), m.B.cols());
-    }
-    const Node delays = ss["input_delays"];
-    if (delays.defined()) {
-      m.input_delays = delays.AsDoubleList();
-      if (static_cast<Index>(m.input_delays.size()) != m.B.cols())
-        delays.Fail("must have one entry per input (" + std::to_string(m.B.cols()) + ", got " +
-                    std::to_string(m.input_delays.size()) + ")");
-      for (double v : m.input_delays)
-        if (!(v >= 0) || !std::isfinite(v)) delays.FailGot("must be >= 0 s");
-    } else {
-      m.input_delays.assign(static_cast<std::size_t>(m.B.cols()), 0.0);
-    }
-  }
-  return m;
-}
-
 /// [A-Za-z_][A-Za-z0-9_]*, by a loop (std::regex recurses per character and overflows the stack on
 /// a long name).
 bool IsIdentifier(const std::string& s) {
@@ -248,27 +87,6 @@ bool IsIdentifier(const std::string& s) {
 
 Index ModelInputs(const ModelSpec& m) { return m.kind == ModelSpec::Kind::kTransferFunction ? 1 : m.B.cols(); }
 Index ModelOutputs(const ModelSpec& m) { return m.kind == ModelSpec::Kind::kTransferFunction ? 1 : m.C.rows(); }
-
-std::vector<SignalInfo> ParseSignals(const Node& list, bool require_unit) {
-  list.RequireSequence();
-  std::vector<SignalInfo> out;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const Node s = list.at(i);
-    s.RequireMap();
-    if (!s.is_map()) s.FailGot("must be a map with 'name' and 'unit'");
-    s.CheckKeys({"name", "unit"});
-    SignalInfo info;
-    const Node name = s.Required("name");
-    info.name = name.AsString();
-    if (!IsIdentifier(info.name)) name.FailGot("must be an identifier (letters, digits, _)");
-    const Node unit = s["unit"];
-    if (require_unit && !unit.defined())
-      unit.Fail("is required: state the unit of every signal (e.g. deg, rad, deg/s)");
-    info.unit = unit.defined() ? unit.AsString() : "";
-    out.push_back(info);
-  }
-  return out;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Signals
@@ -396,19 +214,6 @@ std::string ControllerTypeList() {
   }
 }
 
-void Validate(const Scenario& s, const Node& root) {
-  // Dimension checks that need several values, while the locations are known.
-  const Node plant = root["plant"];
-  const auto& m = s.plant.model;
-  const Index nu = ModelInputs(m), ny = ModelOutputs(m);
-  if (static_cast<Index>(s.plant.inputs.size()) != nu)
-    plant["inputs"].Fail("the model has " + std::to_string(nu) + " input(s) but " +
-                         std::to_string(s.plant.inputs.size()) + " are named");
-  if (static_cast<Index>(s.plant.outputs.size()) != ny)
-    plant["outputs"].Fail("the model has " + std::to_string(ny) + " output(s) but " +
-                          std::to_string(s.plant.outputs.size()) + " are named");
-}
-
 /// Dead times and input delays are held as that many samples of history: bounded here, where the
 /// sample time is known (limits::kMaxDelaySamples), before any buffer of that length is made.
 void CheckDelays(const Node& root, const Scenario& s) {
@@ -427,8 +232,7 @@ void ParseDesignModel(const Node& ctrl, const std::string& type, Scenario& s) {
   if (type == PidSpec::kType)
     model.Fail("is not used by pid: its gains are given, it is designed from no model (remove it)");
   if (!model.is_map()) model.FailGot("must be a map with transfer_function or state_space");
-  model.CheckKeys({"transfer_function", "state_space"});
-  ModelSpec m = ParseModel(model, "controller.model");
+  ModelSpec m = detail::ParseModelSpec(model, "controller.model");
   detail::CheckModelDelays(model, m, s.simulation.sample_time);
   const Index nu = static_cast<Index>(s.plant.inputs.size()), ny = static_cast<Index>(s.plant.outputs.size());
   if (ModelInputs(m) != nu || ModelOutputs(m) != ny)
@@ -476,53 +280,9 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   }
   s.description = root.String("description", "");
 
-  // Plant.
-  const Node plant = root.Required("plant");
-  plant.CheckKeys(
-      {"transfer_function", "state_space", "inputs", "outputs", "states", "initial_state", "initial_input"});
-  s.plant.model = ParseModel(plant, "plant");
-  s.plant.inputs = ParseSignals(plant.Required("inputs"), true);
-  s.plant.outputs = ParseSignals(plant.Required("outputs"), true);
-  Validate(s, root);
-  const Index nx = s.plant.model.kind == ModelSpec::Kind::kTransferFunction
-                       ? static_cast<Index>(s.plant.model.tf.denominator.size()) - 1
-                       : s.plant.model.A.rows();
-  const Node states = plant["states"];
-  if (states.defined()) {
-    if (s.plant.model.kind != ModelSpec::Kind::kStateSpace)
-      states.Fail("state names can only be given for a state_space plant");
-    s.plant.states = ParseSignals(states, false);
-    if (static_cast<Index>(s.plant.states.size()) != nx)
-      states.Fail("the model has " + std::to_string(nx) + " states but " + std::to_string(s.plant.states.size()) +
-                  " are named");
-  } else {
-    for (Index i = 0; i < nx; ++i) s.plant.states.push_back({"x" + std::to_string(i + 1), ""});
-  }
-  const Node x0 = plant["initial_state"];
-  if (x0.defined()) {
-    const auto v = x0.AsDoubleList();
-    if (static_cast<Index>(v.size()) != nx)
-      x0.Fail("must have one entry per state (" + std::to_string(nx) + ", got " + std::to_string(v.size()) + ")");
-    s.plant.initial_state = Eigen::Map<const Vector>(v.data(), nx);
-    if (!s.plant.initial_state.allFinite()) x0.FailGot("must be finite");
-    if (s.plant.model.kind == ModelSpec::Kind::kTransferMatrix && !s.plant.initial_state.isZero(0.0))
-      x0.Fail(
-          "must be zero for a transfer-function matrix: its states are those of the minimal realisation, in "
-          "no named coordinates (give the plant as a state_space to start it away from rest)");
-  } else {
-    s.plant.initial_state = Vector::Zero(nx);
-  }
-  const Index nu = static_cast<Index>(s.plant.inputs.size());
-  const Node u0 = plant["initial_input"];
-  if (u0.defined()) {
-    const auto v = u0.AsDoubleList();
-    if (static_cast<Index>(v.size()) != nu)
-      u0.Fail("must have one entry per input (" + std::to_string(nu) + ", got " + std::to_string(v.size()) + ")");
-    s.plant.initial_input = Eigen::Map<const Vector>(v.data(), nu);
-    if (!s.plant.initial_input.allFinite()) u0.FailGot("must be finite");
-  } else {
-    s.plant.initial_input = Vector::Zero(nu);
-  }
+  // Plant (schema_model.cpp).
+  const Node plant = root["plant"];
+  schema::Key(schema::Map("plant", [&](schema::Archive& a) { schema::Serialize(a, s.plant); }).Required()).parse(plant);
   // Build the model once here so that any remaining inconsistency is reported at the plant.
   try {
     if (s.plant.model.kind == ModelSpec::Kind::kTransferFunction)
@@ -742,7 +502,11 @@ std::vector<std::string> Names(const std::vector<SignalInfo>& signals) {
   for (const auto& x : signals) out.push_back(x.name);
   return out;
 }
-ModelSpec ParseModelSpec(const Node& parent, const char* what) { return ParseModel(parent, what); }
+ModelSpec ParseModelSpec(const Node& parent, const char* what) {
+  ModelSpec m;
+  schema::ParseArchive::Parse(parent, [&](schema::Archive& a) { schema::Serialize(a, m, what, false); });
+  return m;
+}
 Index ModelInputs(const ModelSpec& m) { return scenario::ModelInputs(m); }
 Index ModelOutputs(const ModelSpec& m) { return scenario::ModelOutputs(m); }
 

@@ -24,7 +24,8 @@ namespace uavmpc::scenario::detail {
 /// "; did you mean 'x'?" or "; known: a b c" (loader.cpp's Suggest).
 std::string SuggestName(const std::string& name, const std::vector<std::string>& candidates);
 std::vector<std::string> Names(const std::vector<SignalInfo>& signals);
-/// `transfer_function` or `state_space` below parent (exactly one); `what` names it in errors.
+/// `transfer_function` or `state_space` below parent (exactly one; no other key: schema_model.cpp);
+/// `what` names it in errors.
 ModelSpec ParseModelSpec(const Node& parent, const char* what);
 Index ModelInputs(const ModelSpec& m);
 Index ModelOutputs(const ModelSpec& m);

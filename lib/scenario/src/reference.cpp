@@ -39,6 +39,11 @@ std::vector<Block> ControllerBlocks(std::index_sequence<I...>) {
 const std::vector<Block>& Blocks() {
   static const std::vector<Block> blocks = [] {
     std::vector<Block> b = {
+        {"plant",
+         [](Archive& a) {
+           PlantSpec p;
+           schema::Serialize(a, p);
+         }},
         {"disturbances",
          [](Archive& a) {
            static const Scenario none;

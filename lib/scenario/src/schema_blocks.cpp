@@ -205,7 +205,6 @@ void Serialize(Archive& a, DisturbanceSpec& d, const Scenario& s, std::vector<st
               "filter",
               [&d](const Node& filter) {
                 if (!filter.defined()) return;
-                filter.CheckKeys({"transfer_function", "state_space"});
                 d.has_filter = true;
                 d.filter = detail::ParseModelSpec(filter, "a disturbance filter");
                 if (detail::ModelInputs(d.filter) != 1 || detail::ModelOutputs(d.filter) != 1)

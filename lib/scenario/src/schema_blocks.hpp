@@ -16,6 +16,12 @@ void Serialize(Archive& a, SoftLimitsSpec& soft);  ///< its keys sit in the encl
 /// target: of dmc and mpc; outputs: the plant's outputs (the weight per output).
 void Serialize(Archive& a, TargetSpec& target, const std::vector<std::string>& outputs);
 
+// The model blocks and the plant (schema_model.cpp). The model's keys `transfer_function` and
+// `state_space` sit in the enclosing block (plant, a disturbance filter, controller.model); what:
+// its name in the "needs exactly one" error; parse_first: read before the block's other keys.
+void Serialize(Archive& a, ModelSpec& m, const std::string& what, bool parse_first);
+void Serialize(Archive& a, PlantSpec& p);
+
 // Top-level blocks (schema_blocks.cpp).
 void Serialize(Archive& a, SimulationSpec& sim);
 /// outputs: the plant's output names (initial_value, final_value).
