@@ -3,7 +3,7 @@
 # private headers (yaml_node.hpp, loader_detail.hpp, the schema) are in src/, on the target's
 # private include path only.
 add_library(uavmpc_scenario src/loader.cpp src/yaml_node.cpp src/yaml_checks.cpp src/emit.cpp src/build.cpp src/loader_signals.cpp
-            src/schema_mission.cpp src/build_mission.cpp src/build_faults.cpp src/schema_estimator.cpp src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/schema_model.cpp src/reference.cpp src/controllers/common.cpp
+            src/schema_mission.cpp src/build_mission.cpp src/build_faults.cpp src/schema_estimator.cpp src/build_lq.cpp src/schema.cpp src/schema_blocks.cpp src/schema_model.cpp src/schema_signals.cpp src/reference.cpp src/controllers/common.cpp
             src/controllers/dmc.cpp src/controllers/laguerre.cpp src/controllers/mpc.cpp src/controllers/lq.cpp
             src/controllers/pid.cpp src/controllers/path_mpc.cpp src/loader_flight_mission.cpp
             src/build_flight_mission.cpp)

@@ -108,80 +108,9 @@ void EmitSquare(YAML::Emitter& e, const Matrix& m) {
 namespace {
 using namespace detail;
 
-void EmitSignal(YAML::Emitter& e, const signals::Signal& s) {
-  using K = signals::SignalComponent::Kind;
-  auto one = [&](const signals::SignalComponent& c) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"type"} << YAML::Value
-      << YamlText{c.kind == K::kHeld ? std::string("turbulence") : signals::ToString(c.kind)};
-    switch (c.kind) {
-      case K::kConstant:
-        e << YAML::Key << YamlText{"value"} << YAML::Value << YamlNum(c.value);
-        break;
-      case K::kStep:
-        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"value"}
-          << YAML::Value << YamlNum(c.value);
-        break;
-      case K::kSequence:
-        e << YAML::Key << YamlText{"times"} << YAML::Value;
-        EmitList(e, c.times);
-        e << YAML::Key << YamlText{"values"} << YAML::Value;
-        EmitList(e, c.values);
-        break;
-      case K::kRamp:
-        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"slope"}
-          << YAML::Value << YamlNum(c.value);
-        if (std::isfinite(c.duration)) e << YAML::Key << YamlText{"duration"} << YAML::Value << YamlNum(c.duration);
-        break;
-      case K::kExponential:
-        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"value"}
-          << YAML::Value << YamlNum(c.value) << YAML::Key << YamlText{"tau"} << YAML::Value << YamlNum(c.tau);
-        break;
-      case K::kDoublet:
-        e << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(c.time) << YAML::Key << YamlText{"amplitude"}
-          << YAML::Value << YamlNum(c.value) << YAML::Key << YamlText{"width"} << YAML::Value << YamlNum(c.width);
-        break;
-      case K::kSegments:
-        e << YAML::Key << YamlText{"initial"} << YAML::Value << YamlNum(c.value) << YAML::Key << YamlText{"segments"}
-          << YAML::Value << YAML::BeginSeq;
-        for (const auto& sg : c.segments) {
-          e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"time"} << YAML::Value << YamlNum(sg.time)
-            << YAML::Key << YamlText{"type"} << YAML::Value << YamlText{signals::ToString(sg.kind)} << YAML::Key
-            << YamlText{"value"} << YAML::Value << YamlNum(sg.value);
-          if (sg.kind == signals::Segment::Kind::kRamp)
-            e << YAML::Key << YamlText{"duration"} << YAML::Value << YamlNum(sg.duration);
-          if (sg.kind == signals::Segment::Kind::kExponential)
-            e << YAML::Key << YamlText{"tau"} << YAML::Value << YamlNum(sg.tau);
-          e << YAML::EndMap;
-        }
-        e << YAML::EndSeq;
-        break;
-      case K::kHeld:  // only turbulence gusts are held sequences in a scenario
-        e << YAML::Key << YamlText{"gust"} << YAML::Value << YamlText{c.column} << YAML::Key << YamlText{"gain"}
-          << YAML::Value << YamlNum(c.value);
-        break;
-      case K::kTable:
-        e << YAML::Key << YamlText{"file"} << YAML::Value << YamlText{c.source};
-        if (!c.column.empty()) e << YAML::Key << YamlText{"column"} << YAML::Value << YamlText{c.column};
-        break;
-    }
-    e << YAML::EndMap;
-  };
-  const auto& parts = s.components();
-  if (parts.empty()) {  // zero: written as the constant it reads back as (--print-config is idempotent)
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << YamlText{"type"} << YAML::Value << YamlText{"constant"}
-      << YAML::Key << YamlText{"value"} << YAML::Value << 0 << YAML::EndMap;
-  } else if (parts.size() == 1) {
-    one(parts[0]);
-  } else {
-    e << YAML::BeginSeq;
-    for (const auto& c : parts) one(c);
-    e << YAML::EndSeq;
-  }
-}
-
 }  // namespace
 
-void detail::EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s) { EmitSignal(e, s); }
+void detail::EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s) { schema::EmitSignal(e, s); }
 
 std::string ToYaml(const Scenario& s) {
   YAML::Emitter e;
@@ -199,7 +128,7 @@ std::string ToYaml(const Scenario& s) {
   e << YAML::Key << YamlText{"references"} << YAML::Value << YAML::BeginMap;
   for (const auto& o : s.plant.outputs) {
     e << YAML::Key << YamlText{o.name} << YAML::Value;
-    EmitSignal(e, s.references.at(o.name));
+    schema::EmitSignal(e, s.references.at(o.name));
   }
   e << YAML::EndMap;
 

@@ -90,68 +90,6 @@ Index ModelOutputs(const ModelSpec& m) { return m.kind == ModelSpec::Kind::kTran
 
 // ---------------------------------------------------------------------------------------------
 // Signals
-signals::SignalComponent ParseComponent(const Node& n, std::vector<signals::SignalComponent>& extra) {
-  using K = signals::SignalComponent::Kind;
-  signals::SignalComponent c;
-  if (n.is_scalar()) {
-    c.kind = K::kConstant;
-    c.value = n.AsFinite();
-    return c;
-  }
-  if (!n.is_map()) n.FailGot("must be a number or a map with 'type'");
-  const std::string type = n.Required("type").AsString();
-  if (type == "constant") {
-    n.CheckKeys({"type", "value"});
-    c.kind = K::kConstant;
-    c.value = n.Required("value").AsFinite();
-  } else if (type == "step") {
-    n.CheckKeys({"type", "time", "value", "initial"});
-    c.kind = K::kStep;
-    const Node t = n["time"];
-    c.time = t.defined() ? t.AsFinite() : 0.0;
-    if (c.time < 0) t.FailGot("must be >= 0 s");
-    const double initial = n["initial"].defined() ? n["initial"].AsFinite() : 0.0;
-    c.value = n.Required("value").AsFinite() - initial;
-    if (initial != 0.0) {
-      signals::SignalComponent base;
-      base.kind = K::kConstant;
-      base.value = initial;
-      extra.push_back(base);
-    }
-  } else if (type == "sequence") {
-    n.CheckKeys({"type", "times", "values"});
-    c.kind = K::kSequence;
-    const Node times = n.Required("times"), values = n.Required("values");
-    c.times = times.AsDoubleList();
-    c.values = values.AsDoubleList();
-    if (c.times.empty()) times.Fail("must have at least one entry");
-    if (c.times.size() != c.values.size())
-      values.Fail("must have as many entries as 'times' (" + std::to_string(c.times.size()) + ", got " +
-                  std::to_string(c.values.size()) + ")");
-    for (std::size_t i = 0; i < c.times.size(); ++i) {
-      if (!std::isfinite(c.times[i]) || !std::isfinite(c.values[i])) n.Fail("times and values must be finite");
-      if (i > 0 && c.times[i] <= c.times[i - 1]) times.at(i).FailGot("times must be strictly increasing");
-    }
-  } else if (!detail::ParseExtraComponent(n, type, c, extra)) {  // loader_signals.cpp
-    n["type"].FailGot("must be one of constant, step, sequence, ramp, exponential, doublet, segments, table");
-  }
-  return c;
-}
-
-signals::Signal ParseSignal(const Node& n) {
-  std::vector<signals::SignalComponent> parts;
-  if (n.is_sequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      auto c = ParseComponent(n.at(i), parts);
-      parts.push_back(c);
-    }
-  } else {
-    auto c = ParseComponent(n, parts);
-    parts.push_back(c);
-  }
-  return signals::Signal(parts);
-}
-
 // ---------------------------------------------------------------------------------------------
 }  // namespace
 
@@ -315,7 +253,7 @@ Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
     const Node v = refs[key];
     if (std::find(outs.begin(), outs.end(), key) == outs.end())
       v.Fail("unknown output (references are keyed by output name)" + Suggest(key, outs));
-    s.references[key] = ParseSignal(v);
+    s.references[key] = schema::ParseSignal(v);  // schema_signals.cpp
   }
 
   // Simulation.
@@ -480,7 +418,7 @@ std::vector<std::string> OverrideKeys(const std::vector<std::string>& overrides)
 
 namespace detail {  // the shared helpers for the schema files (loader_detail.hpp; SuggestName above)
 bool IsIdentifier(const std::string& s) { return scenario::IsIdentifier(s); }
-signals::Signal ParseSignalSpec(const Node& n) { return ParseSignal(n); }
+signals::Signal ParseSignalSpec(const Node& n) { return schema::ParseSignal(n); }
 void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time) {
   auto check = [sample_time](const Node& key, double delay) {
     if (delay / sample_time > limits::kMaxDelaySamples)

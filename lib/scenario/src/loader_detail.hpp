@@ -68,11 +68,6 @@ void EmitEstimator(YAML::Emitter& e, const Scenario& s);  ///< nothing without a
 
 // ---- realistic-mission blocks (loader_signals.cpp, schema_mission.cpp, build_mission.cpp) ----
 
-/// ramp, exponential, doublet, segments, table. Returns false for an unknown type. Components that
-/// the signal needs besides c (an initial value) are appended to extra.
-bool ParseExtraComponent(const Node& n, const std::string& type, signals::SignalComponent& c,
-                         std::vector<signals::SignalComponent>& extra);
-
 /// Dead times and input delays of the model read at node at: at most limits::kMaxDelaySamples
 /// samples of sample_time (they are held as that many samples of history). Fails at the key.
 void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time);

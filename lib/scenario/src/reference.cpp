@@ -107,6 +107,7 @@ const std::vector<Block>& Blocks() {
     };
     for (auto& c : ControllerBlocks(std::make_index_sequence<std::variant_size_v<ControllerSpec>>()))
       b.push_back(std::move(c));
+    for (auto& [name, keys] : schema::SignalTypeBlocks()) b.emplace_back(name, keys);
     return b;
   }();
   return blocks;

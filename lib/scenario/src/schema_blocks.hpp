@@ -22,6 +22,12 @@ void Serialize(Archive& a, TargetSpec& target, const std::vector<std::string>& o
 void Serialize(Archive& a, ModelSpec& m, const std::string& what, bool parse_first);
 void Serialize(Archive& a, PlantSpec& p);
 
+// The signals (schema_signals.cpp): a number, one component {type: …, …} or a list of them.
+signals::Signal ParseSignal(const Node& n);
+void EmitSignal(YAML::Emitter& e, const signals::Signal& s);  ///< as ParseSignal reads it back
+/// One block per component type ("signal.<type>") for the reference tables.
+std::vector<std::pair<std::string, Keys>> SignalTypeBlocks();
+
 // Top-level blocks (schema_blocks.cpp).
 void Serialize(Archive& a, SimulationSpec& sim);
 /// outputs: the plant's output names (initial_value, final_value).
