@@ -60,36 +60,43 @@ class EmitOrder : public Archive {
 }  // namespace
 
 void EmitArchive::EmitKeys(YAML::Emitter& e, const Keys& keys, bool sorted) {
+  if (!sorted) {  // one pass: EmitAfter keys wait for their anchor (Visit)
+    EmitArchive archive(e);
+    keys(archive);
+    for (const Key& k : archive.pending_) archive.Write(k);  // their anchor was not written
+    return;
+  }
   EmitOrder order;
   keys(order);
   auto& k = order.keys;
-  const bool reorder = sorted || std::any_of(k.begin(), k.end(), [](const auto& x) { return !x.second.empty(); });
-  if (!reorder) {
-    EmitArchive archive(e);
-    keys(archive);
-    return;
-  }
-  if (sorted) std::stable_sort(k.begin(), k.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (std::size_t i = 0; i < k.size(); ++i) {  // EmitAfter: move each such key behind its anchor
-    if (k[i].second.empty()) continue;
-    auto moved = k[i];
-    const std::string anchor = moved.second;
-    moved.second.clear();
-    k.erase(k.begin() + static_cast<std::ptrdiff_t>(i));
-    const auto at = std::find_if(k.begin(), k.end(), [&](const auto& x) { return x.first == anchor; });
-    k.insert(at == k.end() ? k.end() : at + 1, moved);
-    i = static_cast<std::size_t>(-1);  // rescan: the keys moved
-  }
+  std::stable_sort(k.begin(), k.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [name, after] : k) {
     EmitArchive archive(e, &name);
     keys(archive);
   }
 }
 
-void EmitArchive::Visit(const Key& key) {
-  if (!key.emitted || !key.emit || (only_ && key.name != *only_)) return;
+void EmitArchive::Write(const Key& key) {
   e_ << YAML::Key << YamlText{key.name} << YAML::Value;
   key.emit(e_);
+}
+
+void EmitArchive::Visit(const Key& key) {
+  if (!key.emitted || !key.emit || (only_ && key.name != *only_)) return;
+  if (!only_ && !key.emit_after.empty()) return pending_.push_back(key);
+  Write(key);
+  if (only_ || pending_.empty()) return;
+  for (std::size_t i = 0; i < pending_.size();) {  // the keys anchored at this one
+    if (pending_[i].emit_after != key.name) {
+      ++i;
+      continue;
+    }
+    Key anchored = std::move(pending_[i]);
+    pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(i));
+    anchored.emit_after.clear();
+    Visit(anchored);  // and the keys anchored at it
+    i = 0;            // the list changed
+  }
 }
 
 void EmitArchive::EmitMap(YAML::Emitter& e, const Keys& keys, bool flow, bool sorted) {

@@ -101,7 +101,8 @@ class KeyBuilder {
   }
   Self& DocAs(std::string name) { return key_.doc_name = std::move(name), self(); }
   Self& EmitIf(bool yes) { return key_.emitted = yes, self(); }
-  /// --print-config writes it right after `key` (the reference table keeps the declared order).
+  /// --print-config writes it right after `key`, a key declared later in the same block (the reference
+  /// table keeps the declared order).
   Self& EmitAfter(std::string key) { return key_.emit_after = std::move(key), self(); }
   Self& Undocumented() { return key_.documented = false, self(); }
   /// Parsed before the block's other keys (a key whose value their checks need); its place in
@@ -441,8 +442,13 @@ class EmitArchive : public Archive {
 
  private:
   explicit EmitArchive(YAML::Emitter& e, const std::string* only = nullptr) : e_(e), only_(only) {}
+  void Write(const Key& key);
   YAML::Emitter& e_;
   const std::string* only_;  ///< write only this key (nullptr: every key)
+  /// EmitAfter keys waiting for their anchor (a key declared later in the block), written right after
+  /// it; those whose anchor is not written come last. They are written within the block's Serialize
+  /// call, so their closures may still refer to its locals.
+  std::vector<Key> pending_;
 };
 
 /// One row of a reference table.
