@@ -90,7 +90,7 @@ void EmitMatrix(YAML::Emitter& e, const Matrix& m) {
 
 void EmitModel(YAML::Emitter& e, const ModelSpec& m) {
   auto& spec = const_cast<ModelSpec&>(m);  // the emitting archive only reads it
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { schema::Serialize(a, spec, "", false); });
+  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { schema::Serialize(a, spec, ""); });
 }
 
 void EmitSquare(YAML::Emitter& e, const Matrix& m) {
@@ -114,49 +114,9 @@ void detail::EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s) { schema
 
 std::string ToYaml(const Scenario& s) {
   YAML::Emitter e;
-  e << YAML::BeginMap;
-  e << YAML::Key << YamlText{"name"} << YAML::Value << YamlText{s.name, true};
-  e << YAML::Key << YamlText{"description"} << YAML::Value << YamlText{s.description, true};
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {  // schema_model.cpp
-    a.Visit(schema::Map("plant", [&](schema::Archive& b) { schema::Serialize(b, const_cast<PlantSpec&>(s.plant)); }));
-  });
-
-  e << YAML::Key << YamlText{"disturbances"} << YAML::Value;
-  // The schema's block (schema_blocks.cpp); emitting leaves the specs as they are.
-  schema::DisturbancesKey(const_cast<Scenario&>(s), nullptr).emit(e);
-
-  e << YAML::Key << YamlText{"references"} << YAML::Value << YAML::BeginMap;
-  for (const auto& o : s.plant.outputs) {
-    e << YAML::Key << YamlText{o.name} << YAML::Value;
-    schema::EmitSignal(e, s.references.at(o.name));
-  }
-  e << YAML::EndMap;
-
   auto& spec = const_cast<Scenario&>(s);  // the archives visit mutable fields; emitting only reads them
-  const auto output_names = detail::Names(s.plant.outputs);
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
-    a.Visit(schema::Map("simulation", [&](schema::Archive& b) { schema::Serialize(b, spec.simulation); }));
-  });
-  e << YAML::Key << YamlText{"controller"} << YAML::Value << YAML::BeginMap;
-  std::visit(
-      [&](const auto& spec) {
-        e << YAML::Key << YamlText{"type"} << YAML::Value << YamlText{spec.kType};
-        schema::EmitController(e, spec, s);  // its Serialize: controllers/<type>.cpp
-      },
-      s.controller);
-  e << YAML::EndMap;
-  detail::EmitEstimator(e, s);  // schema_estimator.cpp
-
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
-    a.Visit(schema::Map("output", [&](schema::Archive& b) { schema::Serialize(b, spec.output, output_names); }));
-    a.Visit(schema::Map("analysis", [&](schema::Archive& b) {
-              schema::Serialize(b, spec.analysis, spec.plant.states);
-            }).EmitIf(s.analysis.flying_qualities));
-  });
-  detail::EmitMission(e, s);  // seed, actuators, sensors, turbulence: schema_mission.cpp
-  // mission, guidance: loader_flight_mission.cpp
-  detail::EmitFlightMission(e, s);
-  e << YAML::EndMap;
+  schema::EmitArchive::EmitMap(
+      e, [&](schema::Archive& a) { schema::SerializeScenario(a, spec); }, false);  // loader.cpp
   return std::string(e.c_str()) + "\n";
 }
 

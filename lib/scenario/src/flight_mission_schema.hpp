@@ -17,8 +17,7 @@ void Serialize(Archive& a, FlightMissionSpec& m, const std::vector<SignalInfo>& 
 }  // namespace uavmpc::scenario::schema
 
 namespace uavmpc::scenario::detail {
-/// Reads `guidance:` and `mission:` (both optional) and checks them against each other and the plant.
-void ParseFlightMission(const Node& root, Scenario& s);
-/// Writes them back (nothing when absent).
-void EmitFlightMission(YAML::Emitter& e, const Scenario& s);
+/// After `mission:` and `guidance:` (both optional; the root's keys, loader.cpp): checks them against
+/// each other, the controller and the plant.
+void CheckFlightMission(const Node& root, const Scenario& s);
 }  // namespace uavmpc::scenario::detail

@@ -203,85 +203,142 @@ void CheckDesignStates(const Node& root, const Scenario& s) {
                     n_plant, n_plant));
 }
 
+}  // namespace
+
+/// The scenario's top-level keys (docs/scenario-schema.md): each declared once, in the order they are read
+/// (a key's checks may use the keys before it) and written by --print-config.
+void schema::SerializeScenario(Archive& a, Scenario& s) {
+  const Node root = a.node();
+  const bool parsing = a.parsing();
+  a.Visit(Custom(
+              "name",
+              [&s](const Node& n) {
+                s.name = n.defined() ? n.AsString() : "";
+                if (s.name.empty()) {
+                  const std::string stem = s.source.substr(s.source.find_last_of('/') + 1);
+                  s.name = stem.substr(0, stem.find_last_of('.'));
+                }
+              },
+              [&s](YAML::Emitter& e) {
+                e << YamlText{s.name, true};
+              })
+              .Doc("scenario name")
+              .DefaultText("the file name without extension"));
+  a.Visit(Custom(
+              "description", [&s](const Node& n) { s.description = n.defined() ? n.AsString() : ""; },
+              [&s](YAML::Emitter& e) {
+                e << YamlText{s.description, true};
+              })
+              .Doc("free text")
+              .DefaultText("`\"\"`"));
+  // The signal names so far (inputs, outputs, then disturbances): unique. The keys' closures run
+  // within this call (each archive visits a key at once), so they take this function's locals by
+  // reference.
+  std::vector<std::string> names;
+  a.Visit(Map("plant", [&s](Archive& b) { Serialize(b, s.plant); })  // schema_model.cpp
+              .Required()
+              .Then([&s, &names](const Node& plant) {
+                // Build the model once here so that any remaining inconsistency is reported at the plant.
+                try {
+                  if (s.plant.model.kind == ModelSpec::Kind::kTransferFunction)
+                    models::ToStateSpace(s.plant.model.tf);
+                  else
+                    models::ContinuousLti(s.plant.model.A, s.plant.model.B, s.plant.model.C, s.plant.model.D);
+                } catch (const InvalidArgument& e) {
+                  plant.Fail(e.what());
+                }
+                for (const auto& i : s.plant.inputs) names.push_back(i.name);
+                for (const auto& o : s.plant.outputs) names.push_back(o.name);
+                std::set<std::string> seen;
+                for (const auto& n : names)
+                  if (!seen.insert(n).second)
+                    plant.Fail("signal names must be unique across inputs and outputs (got '" + n + "' twice)");
+              })
+              .Doc("the plant (below)"));
+  a.Visit(DisturbancesKey(s, parsing ? &names : nullptr));  // schema_blocks.cpp
+  a.Visit(Custom(
+              "references",
+              [&s](const Node& refs) {
+                const auto outs = detail::Names(s.plant.outputs);
+                for (const auto& o : outs) s.references[o] = signals::Signal();
+                refs.RequireMap();
+                for (const auto& key : refs.keys()) {
+                  const Node v = refs[key];
+                  if (std::find(outs.begin(), outs.end(), key) == outs.end())
+                    v.Fail("unknown output (references are keyed by output name)" + Suggest(key, outs));
+                  s.references[key] = ParseSignal(v);  // schema_signals.cpp
+                }
+              },
+              [&s](YAML::Emitter& e) {
+                e << YAML::BeginMap;
+                for (const auto& o : s.plant.outputs) {
+                  e << YAML::Key << YamlText{o.name} << YAML::Value;
+                  EmitSignal(e, s.references.at(o.name));
+                }
+                e << YAML::EndMap;
+              })
+              .Doc("map output name → signal (below)")
+              .DefaultText("0 for every output"));
+  a.Visit(Map("simulation", [&s](Archive& b) { Serialize(b, s.simulation); })
+              .Required()
+              .Then([&s, &root](const Node&) { CheckDelays(root, s); })
+              .Doc("duration, sample time, integrator (see `simulation`)"));
+  a.Visit(Custom(
+              "controller",
+              [&s, &root](const Node& ctrl) {
+                if (!ctrl.defined()) ctrl.Fail("is required but missing");
+                if (!ctrl.is_map()) ctrl.FailGot("must be a map");
+                const Node type = ctrl.Required("type");
+                ParseDesignModel(ctrl, type.AsString(), s);
+                if (!ParseControllerOfType<0>(type.AsString(), ctrl, s, root))
+                  type.FailGot("unknown controller type; available: " + ControllerTypeList<0>());
+              },
+              [&s](YAML::Emitter& e) {
+                e << YAML::BeginMap;
+                std::visit(
+                    [&](const auto& spec) {
+                      e << YAML::Key << YamlText{"type"} << YAML::Value << YamlText{spec.kType};
+                      EmitController(e, spec, s);  // its Serialize: controllers/<type>.cpp
+                    },
+                    s.controller);
+                e << YAML::EndMap;
+              })
+              .Required()
+              .Doc("the controller, by `type` (below)"));
+  Key estimator = detail::EstimatorKey(s);  // schema_estimator.cpp
+  estimator.meaning_literal = "a Kalman filter of the plant model's states (see `estimator`)";
+  estimator.default_text = [] { return std::string("none"); };
+  a.Visit(estimator);
+  if (parsing) CheckDesignStates(root, s);
+  const auto output_names = detail::Names(s.plant.outputs);
+  a.Visit(Map("output", [&s, &output_names](Archive& b) { Serialize(b, s.output, output_names); })
+              .Doc("options of the summary's indices (see `output`)")
+              .DefaultText(""));
+  a.Visit(Map("analysis", [&s](Archive& b) { Serialize(b, s.analysis, s.plant.states); })
+              .EmitIf(s.analysis.flying_qualities)
+              .Doc("inputs of `uavmpc analyze` (flying qualities)")
+              .DefaultText("none"));
+  Serialize(a, s.mission, s);  // seed, actuators, sensors, turbulence, faults: schema_mission.cpp
+  if (parsing) detail::CheckMissionSignals(root, s);
+  a.Visit(Map("mission", [&s](Archive& b) { Serialize(b, s.flight_mission, s.plant.outputs); })
+              .Optional(&s.flight_mission.enabled)
+              .Doc("a flight-path mission: airspeed, wind, start, bank output, path, obstacles, intruders (see "
+                   "`mission`; [missions.md](missions.md#flight-path-missions-mission-guidance-libmission))")
+              .DefaultText("none"));
+  a.Visit(Map("guidance", [&s](Archive& b) { Serialize(b, s.guidance); })
+              .Optional(&s.guidance.enabled)
+              .Doc("the outer loop of a mission: L1 guidance writing the bank reference (see `guidance`)")
+              .DefaultText("none"));
+  if (parsing) detail::CheckFlightMission(root, s);  // loader_flight_mission.cpp
+}
+
+namespace {
 Scenario Parse(const YAML::Node& yaml, const Context& ctx) {
   const Node root(yaml, "", &ctx, YAML::Mark());
   if (!root.is_map()) root.FailGot("the scenario must be a map of keys");
-  root.CheckKeys({"name", "description", "plant", "disturbances", "references", "simulation", "controller", "output",
-                  "analysis", "seed", "actuators", "sensors", "turbulence", "faults", "estimator", "mission",
-                  "guidance"});
   Scenario s;
   s.source = ctx.file;
-  s.name = root.String("name", "");
-  if (s.name.empty()) {
-    std::string stem = ctx.file.substr(ctx.file.find_last_of('/') + 1);
-    s.name = stem.substr(0, stem.find_last_of('.'));
-  }
-  s.description = root.String("description", "");
-
-  // Plant (schema_model.cpp).
-  const Node plant = root["plant"];
-  schema::Key(schema::Map("plant", [&](schema::Archive& a) { schema::Serialize(a, s.plant); }).Required()).parse(plant);
-  // Build the model once here so that any remaining inconsistency is reported at the plant.
-  try {
-    if (s.plant.model.kind == ModelSpec::Kind::kTransferFunction)
-      models::ToStateSpace(s.plant.model.tf);
-    else
-      models::ContinuousLti(s.plant.model.A, s.plant.model.B, s.plant.model.C, s.plant.model.D);
-  } catch (const InvalidArgument& e) {
-    plant.Fail(e.what());
-  }
-
-  std::vector<std::string> outs, names;
-  for (const auto& o : s.plant.outputs) outs.push_back(o.name);
-  for (const auto& i : s.plant.inputs) names.push_back(i.name);
-  names.insert(names.end(), outs.begin(), outs.end());
-  {
-    std::set<std::string> seen;
-    for (const auto& n : names)
-      if (!seen.insert(n).second)
-        plant.Fail("signal names must be unique across inputs and outputs (got '" + n + "' twice)");
-  }
-
-  // Disturbances: the schema's block (schema_blocks.cpp); names collects them for the uniqueness check.
-  schema::DisturbancesKey(s, &names).parse(root["disturbances"]);
-
-  // References.
-  for (const auto& o : outs) s.references[o] = signals::Signal();
-  const Node refs = root["references"];
-  refs.RequireMap();
-  for (const auto& key : refs.keys()) {
-    const Node v = refs[key];
-    if (std::find(outs.begin(), outs.end(), key) == outs.end())
-      v.Fail("unknown output (references are keyed by output name)" + Suggest(key, outs));
-    s.references[key] = schema::ParseSignal(v);  // schema_signals.cpp
-  }
-
-  // Simulation.
-  schema::Key(schema::Map("simulation", [&](schema::Archive& a) { schema::Serialize(a, s.simulation); }).Required())
-      .parse(root["simulation"]);
-  CheckDelays(root, s);
-
-  // Controller.
-  const Node ctrl = root.Required("controller");
-  if (!ctrl.is_map()) ctrl.FailGot("must be a map");
-  const Node type = ctrl.Required("type");
-  ParseDesignModel(ctrl, type.AsString(), s);
-  if (!ParseControllerOfType<0>(type.AsString(), ctrl, s, root))
-    type.FailGot("unknown controller type; available: " + ControllerTypeList<0>());
-  detail::ParseEstimator(root["estimator"], s, root);  // top-level estimator: schema_estimator.cpp
-  CheckDesignStates(root, s);
-
-  // Output and analysis options.
-  const auto output_names = detail::Names(s.plant.outputs);
-  schema::Key(schema::Map("output", [&](schema::Archive& a) {
-    schema::Serialize(a, s.output, output_names);
-  })).parse(root["output"]);
-  schema::Key(schema::Map("analysis", [&](schema::Archive& a) {
-    schema::Serialize(a, s.analysis, s.plant.states);
-  })).parse(root["analysis"]);
-  detail::ParseMission(root, s);  // seed, actuators, sensors, turbulence: schema_mission.cpp
-  // mission, guidance: loader_flight_mission.cpp
-  detail::ParseFlightMission(root, s);
+  schema::ParseArchive::Parse(root, [&](schema::Archive& a) { schema::SerializeScenario(a, s); });
   s.input_files.push_back(ctx.file);
   s.input_files.insert(s.input_files.end(), ctx.inputs.begin(), ctx.inputs.end());
   return s;
@@ -442,7 +499,7 @@ std::vector<std::string> Names(const std::vector<SignalInfo>& signals) {
 }
 ModelSpec ParseModelSpec(const Node& parent, const char* what) {
   ModelSpec m;
-  schema::ParseArchive::Parse(parent, [&](schema::Archive& a) { schema::Serialize(a, m, what, false); });
+  schema::ParseArchive::Parse(parent, [&](schema::Archive& a) { schema::Serialize(a, m, what); });
   return m;
 }
 Index ModelInputs(const ModelSpec& m) { return scenario::ModelInputs(m); }

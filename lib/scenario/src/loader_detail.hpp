@@ -17,6 +17,10 @@
 #include "yaml_emit.hpp"
 #include "yaml_node.hpp"
 
+namespace uavmpc::scenario::schema {
+struct Key;  // schema.hpp
+}  // namespace uavmpc::scenario::schema
+
 namespace uavmpc::scenario::detail {
 
 // ---- shared parsing helpers (defined in loader.cpp) ----
@@ -62,9 +66,8 @@ void InputLimitVectors(const Scenario& s, const std::map<std::string, double>& l
 
 // ---- the top-level estimator (schema_estimator.cpp) ----
 
-/// root["estimator"] (may be undefined: no estimator).
-void ParseEstimator(const Node& e, Scenario& s, const Node& root);
-void EmitEstimator(YAML::Emitter& e, const Scenario& s);  ///< nothing without an estimator
+/// The top-level `estimator:` block (optional: no estimator).
+schema::Key EstimatorKey(Scenario& s);
 
 // ---- realistic-mission blocks (loader_signals.cpp, schema_mission.cpp, build_mission.cpp) ----
 
@@ -79,8 +82,10 @@ std::string ScenarioRelativePath(const Node& n, const std::string& path);
 void ReadSignalTable(const Node& at, const std::string& path, const std::string& column, std::vector<double>& times,
                      std::vector<double>& values);
 
-/// The top-level `seed`, `actuators:`, `sensors:`, `turbulence:` and `faults:` blocks into s.mission.
-void ParseMission(const Node& root, Scenario& s);
+/// After the top-level `seed`, `actuators:`, `sensors:`, `turbulence:` and `faults:` blocks
+/// (schema::Serialize(Archive&, MissionSpec&, …)): turbulence gusts as disturbance signals need the
+/// `turbulence:` block, and a reference cannot be one.
+void CheckMissionSignals(const Node& root, const Scenario& s);
 
 /// BuildPlant hook: the actuator models and the computation delays (build_mission.cpp).
 void ApplyActuators(const Scenario& s, sim::PlantModel& plant);
@@ -89,8 +94,5 @@ void ApplyMission(const Scenario& s, RunSetup& run);
 /// BuildRun hook, after the controller and the estimator: the `faults:` block (build_faults.cpp).
 /// Throws ScenarioError located at faults.<signal> if a reconfigured design fails.
 void ApplyFaults(const Scenario& s, RunSetup& run);
-
-/// --print-config of the mission blocks (keys of the root map), every default filled in.
-void EmitMission(YAML::Emitter& e, const Scenario& s);
 
 }  // namespace uavmpc::scenario::detail

@@ -308,14 +308,9 @@ void Serialize(Archive& a, FlightMissionSpec& m, const std::vector<SignalInfo>& 
 
 namespace uavmpc::scenario::detail {
 
-void ParseFlightMission(const Node& root, Scenario& s) {
-  auto& g = s.guidance;
-  auto& m = s.flight_mission;
-  schema::Key(schema::Map("guidance", [&](schema::Archive& a) { schema::Serialize(a, g); }).Optional(&g.enabled))
-      .parse(root["guidance"]);
-  schema::Key(schema::Map("mission", [&](schema::Archive& a) { schema::Serialize(a, m, s.plant.outputs); })
-                  .Optional(&m.enabled))
-      .parse(root["mission"]);
+void CheckFlightMission(const Node& root, const Scenario& s) {
+  const auto& g = s.guidance;
+  const auto& m = s.flight_mission;
   if (g.enabled && !m.enabled) root["guidance"].Fail("needs a 'mission:' block (the path to guide along)");
   if (std::holds_alternative<PathMpcSpec>(s.controller)) {  // the path follower is its own outer loop
     if (!m.enabled)
@@ -380,18 +375,6 @@ void ParseFlightMission(const Node& root, Scenario& s) {
       n.Fail(fmt::format("its protected zone contains the start point [{}, {}] at t = 0", schema::Num(start.x()),
                          schema::Num(start.y())));
   }
-}
-
-void EmitFlightMission(YAML::Emitter& e, const Scenario& s) {
-  auto& spec = const_cast<Scenario&>(s);  // the archives visit mutable fields; emitting only reads them
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) {
-    a.Visit(schema::Map("mission", [&](schema::Archive& b) {
-              schema::Serialize(b, spec.flight_mission, spec.plant.outputs);
-            }).Optional(&spec.flight_mission.enabled));
-    a.Visit(schema::Map("guidance", [&](schema::Archive& b) {
-              schema::Serialize(b, spec.guidance);
-            }).Optional(&spec.guidance.enabled));
-  });
 }
 
 }  // namespace uavmpc::scenario::detail

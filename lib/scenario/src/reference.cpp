@@ -39,6 +39,11 @@ std::vector<Block> ControllerBlocks(std::index_sequence<I...>) {
 const std::vector<Block>& Blocks() {
   static const std::vector<Block> blocks = [] {
     std::vector<Block> b = {
+        {"top-level",
+         [](Archive& a) {
+           static Scenario none;
+           schema::SerializeScenario(a, none);
+         }},
         {"plant",
          [](Archive& a) {
            PlantSpec p;

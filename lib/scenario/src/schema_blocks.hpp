@@ -16,10 +16,14 @@ void Serialize(Archive& a, SoftLimitsSpec& soft);  ///< its keys sit in the encl
 /// target: of dmc and mpc; outputs: the plant's outputs (the weight per output).
 void Serialize(Archive& a, TargetSpec& target, const std::vector<std::string>& outputs);
 
+/// The scenario's top-level keys, in the order they are read and written (loader.cpp): the root of
+/// the schema. Parsing it runs the cross-block checks between the keys (loader.cpp, the mission files).
+void SerializeScenario(Archive& a, Scenario& s);
+
 // The model blocks and the plant (schema_model.cpp). The model's keys `transfer_function` and
 // `state_space` sit in the enclosing block (plant, a disturbance filter, controller.model); what:
-// its name in the "needs exactly one" error; parse_first: read before the block's other keys.
-void Serialize(Archive& a, ModelSpec& m, const std::string& what, bool parse_first);
+// its name in the "needs exactly one" error.
+void Serialize(Archive& a, ModelSpec& m, const std::string& what);
 void Serialize(Archive& a, PlantSpec& p);
 
 // The signals (schema_signals.cpp): a number, one component {type: …, …} or a list of them.

@@ -98,18 +98,9 @@ void Serialize(Archive& a, EstimatorSpec& est, const Scenario& s) {
 }  // namespace schema
 
 namespace detail {
-namespace {
-schema::Key EstimatorBlock(Scenario& s) {
+schema::Key EstimatorKey(Scenario& s) {
   return schema::Map("estimator", [&s](schema::Archive& a) { schema::Serialize(a, s.estimator, s); })
       .Optional(&s.estimator.enabled);
-}
-}  // namespace
-
-void ParseEstimator(const Node& e, Scenario& s, const Node&) { EstimatorBlock(s).parse(e); }
-
-void EmitEstimator(YAML::Emitter& e, const Scenario& s) {
-  auto& spec = const_cast<Scenario&>(s);  // the archives visit mutable fields; emitting only reads them
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { a.Visit(EstimatorBlock(spec)); });
 }
 }  // namespace detail
 

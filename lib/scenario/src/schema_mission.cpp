@@ -301,9 +301,8 @@ void Serialize(Archive& a, MissionSpec& m, const Scenario& s) {
 
 namespace detail {
 
-void ParseMission(const Node& root, Scenario& s) {
-  schema::ParseArchive::ParseKeys(root, [&](schema::Archive& a) { schema::Serialize(a, s.mission, s); });
-  auto& m = s.mission;
+void CheckMissionSignals(const Node& root, const Scenario& s) {
+  const auto& m = s.mission;
   // Turbulence gusts as disturbance signals need the block; references cannot be random gusts.
   auto uses_turbulence = [](const signals::Signal& sig) {
     for (const auto& c : sig.components())
@@ -317,11 +316,6 @@ void ParseMission(const Node& root, Scenario& s) {
                                 "'turbulence' block");
   for (const auto& [name, sig] : s.references)
     if (uses_turbulence(sig)) root["references"][name].Fail("a reference cannot be a turbulence gust");
-}
-
-void EmitMission(YAML::Emitter& e, const Scenario& s) {
-  auto& spec = const_cast<Scenario&>(s);  // the archives visit mutable fields; emitting only reads them
-  schema::EmitArchive::EmitKeys(e, [&](schema::Archive& a) { schema::Serialize(a, spec.mission, spec); });
 }
 
 }  // namespace detail

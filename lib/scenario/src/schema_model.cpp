@@ -205,7 +205,6 @@ void Serialize(Archive& a, SignalInfo& info, bool unit_required) {
               })
               .Doc("an identifier, unique across inputs, outputs and disturbances"));
   a.Visit(String("unit", &info.unit)
-              .Check([](const Node&, const std::string&) {})
               .Before([unit_required](const Node& n) {
                 if (unit_required && !n.defined())
                   n.Fail("is required: state the unit of every signal (e.g. deg, rad, deg/s)");
@@ -217,7 +216,7 @@ void Serialize(Archive& a, SignalInfo& info, bool unit_required) {
 
 }  // namespace
 
-void Serialize(Archive& a, ModelSpec& m, const std::string& what, bool parse_first) {
+void Serialize(Archive& a, ModelSpec& m, const std::string& what) {
   const Node parent = a.node();
   bool tf_given = m.kind != ModelSpec::Kind::kStateSpace, ss_given = m.kind == ModelSpec::Kind::kStateSpace;
   const bool matrix = m.kind == ModelSpec::Kind::kTransferMatrix;
@@ -251,7 +250,7 @@ void Serialize(Archive& a, ModelSpec& m, const std::string& what, bool parse_fir
                               .DefaultText("0"));
                 })
                 .Optional(&tf_given)
-                .Before([parent, what](const Node&) {
+                .Before([&parent, &what](const Node&) {  // the keys run within this call: no copies
                   const bool has_tf = parent["transfer_function"].defined(), has_ss = parent["state_space"].defined();
                   if (has_tf == has_ss)
                     parent.Fail(what + " needs exactly one of 'transfer_function' or 'state_space'" +
@@ -277,17 +276,13 @@ void Serialize(Archive& a, ModelSpec& m, const std::string& what, bool parse_fir
           .Then([&m](const Node& n) {
             if (n.defined()) ParseStateSpace(n, m);
           });
-  if (parse_first) {
-    tf.ParseFirst();
-    ss.ParseFirst();
-  }
   a.Visit(tf);
   a.Visit(ss);
 }
 
 void Serialize(Archive& a, PlantSpec& p) {
   const Node plant = a.node();
-  Serialize(a, p.model, "plant", true);  // first: the other keys' sizes come from it
+  Serialize(a, p.model, "plant");  // read first: the sizes of the keys below come from it
   const auto& m = p.model;
   const bool state_space = m.kind == ModelSpec::Kind::kStateSpace;
   const Index nx =
@@ -303,7 +298,7 @@ void Serialize(Archive& a, PlantSpec& p) {
               .Doc("list of `{name, unit}`, one per model input (`unit` required)"));
   a.Visit(signals("outputs", &p.outputs, true)
               .Required()
-              .Then([&p, plant](const Node&) {
+              .Then([&p, &plant](const Node&) {
                 // Dimension checks that need several values, while the locations are known.
                 const Index nu = detail::ModelInputs(p.model), ny = detail::ModelOutputs(p.model);
                 if (static_cast<Index>(p.inputs.size()) != nu)
@@ -318,7 +313,7 @@ void Serialize(Archive& a, PlantSpec& p) {
               .Before([state_space](const Node& n) {
                 if (n.defined() && !state_space) n.Fail("state names can only be given for a state_space plant");
               })
-              .Then([&p, nx](const Node& n) {
+              .Then([&p, &nx](const Node& n) {
                 if (!n.defined()) return void(p.states = DefaultStates(nx));
                 if (static_cast<Index>(p.states.size()) != nx)
                   n.Fail("the model has " + std::to_string(nx) + " states but " + std::to_string(p.states.size()) +
