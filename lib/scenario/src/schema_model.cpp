@@ -190,6 +190,13 @@ void EmitElements(YAML::Emitter& e, const models::TransferMatrix& G,
   e << YAML::EndSeq;
 }
 
+/// A model's numerator or denominator as written: one list, or a matrix's elements.
+void EmitCoefficients(YAML::Emitter& e, const ModelSpec& m,
+                      const std::vector<double> models::TransferFunction::*coefficients) {
+  if (m.kind == ModelSpec::Kind::kTransferMatrix) return EmitElements(e, m.tf_matrix, coefficients);
+  detail::EmitList(e, m.tf.*coefficients);
+}
+
 std::vector<SignalInfo> DefaultStates(Index n) {
   std::vector<SignalInfo> out;
   for (Index i = 0; i < n; ++i) out.push_back({"x" + std::to_string(i + 1), ""});
@@ -220,45 +227,40 @@ void Serialize(Archive& a, ModelSpec& m, const std::string& what) {
   const Node parent = a.node();
   bool tf_given = m.kind != ModelSpec::Kind::kStateSpace, ss_given = m.kind == ModelSpec::Kind::kStateSpace;
   const bool matrix = m.kind == ModelSpec::Kind::kTransferMatrix;
-  auto tf = Map("transfer_function",
-                [&m, matrix](Archive& b) {
-                  b.Visit(Part("numerator", true,
-                               [&m, matrix](YAML::Emitter& e) {
-                                 matrix ? EmitElements(e, m.tf_matrix, &models::TransferFunction::numerator)
-                                        : detail::EmitList(e, m.tf.numerator);
-                               })
-                              .Doc("b_0 … b_m, descending powers of s (MATLAB's `tf`); or p rows of m such lists "
-                                   "(one per output and input: a transfer-function matrix)"));
-                  b.Visit(Part("denominator", true,
-                               [&m, matrix](YAML::Emitter& e) {
-                                 matrix ? EmitElements(e, m.tf_matrix, &models::TransferFunction::denominator)
-                                        : detail::EmitList(e, m.tf.denominator);
-                               })
-                              .Doc("a_0 … a_n (a_0 ≠ 0, n ≥ m: proper); for a matrix the same shape as the "
-                                   "numerator, or one list shared by every element"));
-                  b.Visit(Part("dead_time", false,
-                               [&m, matrix](YAML::Emitter& e) {
-                                 if (!matrix) return void(e << YamlNum(m.tf.dead_time));
-                                 const auto& G = m.tf_matrix;
-                                 Matrix theta(G.rows, G.cols);
-                                 for (Index i = 0; i < G.rows; ++i)
-                                   for (Index j = 0; j < G.cols; ++j) theta(i, j) = G.at(i, j).dead_time;
-                                 detail::EmitMatrix(e, theta);
-                               })
-                              .Doc("θ [s] ≥ 0; for a matrix one value or p rows of m (the non-zero elements of a "
-                                   "column share theirs: that input's delay)")
-                              .DefaultText("0"));
-                })
-                .Optional(&tf_given)
-                .Before([&parent, &what](const Node&) {  // the keys run within this call: no copies
-                  const bool has_tf = parent["transfer_function"].defined(), has_ss = parent["state_space"].defined();
-                  if (has_tf == has_ss)
-                    parent.Fail(what + " needs exactly one of 'transfer_function' or 'state_space'" +
-                                (has_tf ? " (got both)" : " (got neither)"));
-                })
-                .Then([&m](const Node& n) {
-                  if (n.defined()) ParseTransferBlock(n, m);
-                });
+  auto tf =
+      Map("transfer_function",
+          [&m, matrix](Archive& b) {
+            b.Visit(Part("numerator", true,
+                         [&m](YAML::Emitter& e) { EmitCoefficients(e, m, &models::TransferFunction::numerator); })
+                        .Doc("b_0 … b_m, descending powers of s (MATLAB's `tf`); or p rows of m such lists "
+                             "(one per output and input: a transfer-function matrix)"));
+            b.Visit(Part("denominator", true,
+                         [&m](YAML::Emitter& e) { EmitCoefficients(e, m, &models::TransferFunction::denominator); })
+                        .Doc("a_0 … a_n (a_0 ≠ 0, n ≥ m: proper); for a matrix the same shape as the "
+                             "numerator, or one list shared by every element"));
+            b.Visit(Part("dead_time", false,
+                         [&m, matrix](YAML::Emitter& e) {
+                           if (!matrix) return void(e << YamlNum(m.tf.dead_time));
+                           const auto& G = m.tf_matrix;
+                           Matrix theta(G.rows, G.cols);
+                           for (Index i = 0; i < G.rows; ++i)
+                             for (Index j = 0; j < G.cols; ++j) theta(i, j) = G.at(i, j).dead_time;
+                           detail::EmitMatrix(e, theta);
+                         })
+                        .Doc("θ [s] ≥ 0; for a matrix one value or p rows of m (the non-zero elements of a "
+                             "column share theirs: that input's delay)")
+                        .DefaultText("0"));
+          })
+          .Optional(&tf_given)
+          .Before([&parent, &what](const Node&) {  // the keys run within this call: no copies
+            const bool has_tf = parent["transfer_function"].defined(), has_ss = parent["state_space"].defined();
+            if (has_tf == has_ss)
+              parent.Fail(what + " needs exactly one of 'transfer_function' or 'state_space'" +
+                          (has_tf ? " (got both)" : " (got neither)"));
+          })
+          .Then([&m](const Node& n) {
+            if (n.defined()) ParseTransferBlock(n, m);
+          });
   auto ss =
       Map("state_space",
           [&m](Archive& b) {
