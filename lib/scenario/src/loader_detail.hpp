@@ -1,10 +1,12 @@
 #pragma once
 /// Internal to lib/scenario (never installed, never included outside it): what the schema files
-/// share. loader.cpp holds the top level and the plant; each controller type's row lives in
-/// controllers/<type>.cpp; the further parts of the schema in their own files, declared here:
+/// share. loader.cpp holds the root of the schema (SerializeScenario); each controller type's row
+/// lives in controllers/<type>.cpp; the further parts of the schema in their own files (their
+/// Serialize functions are declared in schema_blocks.hpp; the helpers they share here):
+///   schema_model.cpp                       plant, transfer_function, state_space
+///   schema_signals.cpp, loader_signals.cpp the signals, and their table files
 ///   schema_estimator.cpp                   the top-level estimator
-///   loader_signals.cpp                     signal types beyond constant/step/sequence
-///   schema_mission.cpp, build_mission.cpp  seed, actuators, sensors, turbulence (issue 5)
+///   schema_mission.cpp, build_mission.cpp  seed, actuators, sensors, turbulence, faults
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -42,7 +44,7 @@ HorizonValues ParseHorizon(const Node& n, bool allow_inf);
 /// A signal name: letters, digits and _, not starting with a digit (loader.cpp).
 bool IsIdentifier(const std::string& s);
 /// A reference or disturbance signal: a number, a component map or a list of components
-/// (loader.cpp, loader_signals.cpp).
+/// (schema::ParseSignal, schema_signals.cpp).
 signals::Signal ParseSignalSpec(const Node& n);
 
 // ---- shared emission helpers (defined in emit.cpp) ----
