@@ -16,6 +16,9 @@
 namespace uavmpc::scenario::schema {
 namespace {
 
+/// A list whose first item is a list: the matrix form of a numerator or denominator.
+bool IsListOfLists(const Node& n) { return n.is_sequence() && n.size() > 0 && n.at(0).is_sequence(); }
+
 /// One SISO element's coefficients (a SISO transfer function, or one element of a matrix).
 models::TransferFunction ParseCoefficients(const Node& num, const Node& den) {
   models::TransferFunction g;
@@ -61,7 +64,7 @@ void ParseTransferMatrix(const Node& tf, const Node& num, const Node& den, Model
         fmt::format("has {} rows (outputs) and {} columns (inputs); a model has at most {} of each "
                     "(docs/reliability.md, Limits)",
                     G.rows, G.cols, limits::kMaxSignals));
-  const bool shared_den = !(den.is_sequence() && den.size() > 0 && den.at(0).is_sequence());
+  const bool shared_den = !IsListOfLists(den);
   if (!shared_den && static_cast<Index>(den.size()) != G.rows)
     den.Fail(
         fmt::format("must have numerator's {} rows, or be one coefficient list shared by all elements (got {} rows)",
@@ -119,7 +122,7 @@ void ParseTransferMatrix(const Node& tf, const Node& num, const Node& den, Model
 
 void ParseTransferBlock(const Node& tf, ModelSpec& m) {
   const Node num = tf["numerator"], den = tf["denominator"];
-  if (num.is_sequence() && num.size() > 0 && num.at(0).is_sequence())
+  if (IsListOfLists(num))
     ParseTransferMatrix(tf, num, den, m);
   else
     ParseTransferFunction(tf, num, den, m);
