@@ -12,8 +12,9 @@ endif()
 option(UAVMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UAVMPC_BUILD_TESTS "Build the Catch2 tests" ON)
 option(UAVMPC_BUILD_BENCHMARKS "Build the Google Benchmark target (never run as a test)" ON)
-# The fuzzer build (clang, issue 18): every library instrumented for libFuzzer, ASan and UBSan, and
-# the fuzz targets of tests/fuzz; configure it in a build tree of its own (tests/fuzz/run_fuzzer.sh).
+# The fuzzer build (clang, issue 18): every library instrumented for libFuzzer (lib/CMakeLists.txt),
+# ASan and UBSan everywhere, and the fuzz targets of tests/fuzz beside the tests and the tool, so that
+# CI's one sanitizer build serves both (tests/fuzz/run_fuzzer.sh).
 option(UAVMPC_FUZZ "Build the libFuzzer targets (tests/fuzz; needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -22,7 +23,6 @@ if(UAVMPC_FUZZ)
     message(FATAL_ERROR "UAVMPC_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
   set(UAVMPC_SANITIZE ON)
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(UAVMPC_SANITIZE)
   # UBSan without its alignment, null and vptr checks: they double the compile time of the Eigen-heavy

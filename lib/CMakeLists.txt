@@ -19,6 +19,12 @@ foreach(lib slicot lapack blas gfortran quadmath)
   endif()
 endforeach()
 
+# The fuzzer's coverage instrumentation on the libraries only: the tests and the tool that link them
+# under UAVMPC_FUZZ run uninstrumented code of their own (the sanitizer run-time provides the hooks).
+if(UAVMPC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(models)
 add_subdirectory(qp)

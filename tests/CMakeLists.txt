@@ -11,7 +11,7 @@ file(GLOB_RECURSE UAVMPC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOU
 # support/allocation_counter.cpp replaces the global allocation functions of this executable.
 add_executable(uavmpc_unit_tests ${UAVMPC_UNIT_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
 target_link_libraries(uavmpc_unit_tests PRIVATE uavmpc_all uavmpc_test_support Catch2::Catch2 nlohmann_json::nlohmann_json)
-if(UAVMPC_SANITIZE)
+if(UAVMPC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # The Catch2 main instantiates std::regex: GCC 12's -Wmaybe-uninitialized false positive inside
   # libstdc++ under the sanitizers (as for lib/scenario/loader.cpp).
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/unit/main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
