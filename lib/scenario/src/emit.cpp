@@ -4,8 +4,6 @@
 
 #include <cmath>
 
-#include "controllers/context.hpp"
-#include "flight_mission_schema.hpp"
 #include "loader_detail.hpp"
 #include "scenario/loader.hpp"
 #include "schema_blocks.hpp"
@@ -104,13 +102,6 @@ void EmitSquare(YAML::Emitter& e, const Matrix& m) {
 }
 
 }  // namespace detail
-
-namespace {
-using namespace detail;
-
-}  // namespace
-
-void detail::EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s) { schema::EmitSignal(e, s); }
 
 std::string ToYaml(const Scenario& s) {
   YAML::Emitter e;

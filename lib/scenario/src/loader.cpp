@@ -475,7 +475,6 @@ std::vector<std::string> OverrideKeys(const std::vector<std::string>& overrides)
 
 namespace detail {  // the shared helpers for the schema files (loader_detail.hpp; SuggestName above)
 bool IsIdentifier(const std::string& s) { return scenario::IsIdentifier(s); }
-signals::Signal ParseSignalSpec(const Node& n) { return schema::ParseSignal(n); }
 void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time) {
   auto check = [sample_time](const Node& key, double delay) {
     if (delay / sample_time > limits::kMaxDelaySamples)

@@ -43,9 +43,6 @@ HorizonValues ParseHorizon(const Node& n, bool allow_inf);
 
 /// A signal name: letters, digits and _, not starting with a digit (loader.cpp).
 bool IsIdentifier(const std::string& s);
-/// A reference or disturbance signal: a number, a component map or a list of components
-/// (schema::ParseSignal, schema_signals.cpp).
-signals::Signal ParseSignalSpec(const Node& n);
 
 // ---- shared emission helpers (defined in emit.cpp) ----
 
@@ -54,7 +51,6 @@ void EmitHorizon(YAML::Emitter& e, const std::vector<double>& v);  ///< one valu
 void EmitMatrix(YAML::Emitter& e, const Matrix& m);
 void EmitSquare(YAML::Emitter& e, const Matrix& m);  ///< a diagonal matrix as its diagonal
 void EmitModel(YAML::Emitter& e, const ModelSpec& m);
-void EmitSignalSpec(YAML::Emitter& e, const signals::Signal& s);  ///< as ParseSignalSpec reads it
 
 /// Disturbance d's path to the outputs (d → y, ny outputs): its filter placed at the output it
 /// enters, or (input, state) its filter in series with the design model from there (build.cpp).

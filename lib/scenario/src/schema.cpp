@@ -49,13 +49,13 @@ void ParseArchive::ParseKeys(const Node& node, const Keys& keys) {
 }
 
 namespace {
-/// Records the keys' names and emission flags without calling their closures.
+/// Records the names of the keys that are written, without calling their closures.
 class EmitOrder : public Archive {
  public:
   void Visit(const Key& key) override {
-    if (key.emitted && key.emit) keys.push_back({key.name, key.emit_after});
+    if (key.emitted && key.emit) names.push_back(key.name);
   }
-  std::vector<std::pair<std::string, std::string>> keys;  ///< name, emit_after
+  std::vector<std::string> names;
 };
 }  // namespace
 
@@ -68,9 +68,8 @@ void EmitArchive::EmitKeys(YAML::Emitter& e, const Keys& keys, bool sorted) {
   }
   EmitOrder order;
   keys(order);
-  auto& k = order.keys;
-  std::stable_sort(k.begin(), k.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [name, after] : k) {
+  std::sort(order.names.begin(), order.names.end());
+  for (const auto& name : order.names) {
     EmitArchive archive(e, &name);
     keys(archive);
   }

@@ -430,8 +430,9 @@ class ParseArchive : public Archive {
 };
 
 /// Writes a block for --print-config. Each key is written while its Serialize runs (the keys'
-/// closures may refer to that function's locals); a block with EmitAfter or EmitSorted keys is
-/// visited once per key, writing that key only, in the computed order.
+/// closures may refer to that function's locals); an EmitAfter key waits for its anchor. A sorted
+/// block (Map::EmitSorted) is visited once per key, writing that key only, by name (EmitAfter does
+/// not apply there).
 class EmitArchive : public Archive {
  public:
   void Visit(const Key& key) override;

@@ -230,9 +230,9 @@ void Serialize(Archive& a, DisturbanceSpec& d, const Scenario& s, std::vector<st
               "signal",
               [&d](const Node& n) {
                 if (!n.defined()) n.Fail("is required but missing");
-                d.signal = detail::ParseSignalSpec(n);
+                d.signal = ParseSignal(n);  // schema_signals.cpp
               },
-              [&d](YAML::Emitter& e) { detail::EmitSignalSpec(e, d.signal); })
+              [&d](YAML::Emitter& e) { EmitSignal(e, d.signal); })
               .Doc("its time signal (required), see Signals")
               .DefaultText("(required)"));
 }
