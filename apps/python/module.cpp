@@ -205,6 +205,7 @@ PYBIND11_MODULE(_uavmpc, m) {
              d["initial_state"] = Copy(p.initial_state);
              d["initial_input"] = Copy(p.initial_input);
              d["input_delays"] = p.input_delays;
+             d["input_sources"] = p.input_sources;
              return d;
            })
       .def_property_readonly("estimate", [](const uavmpc::Stepper& c) { return Copy(c.estimate()); })

@@ -126,13 +126,15 @@ ControlPath ControlPathOf(const sim::PlantModel& pm) {
   const Index nu = pm.num_control_inputs;
   ControlPath path{models::ContinuousLti(pm.model.A().topLeftCorner(nm, nm), pm.model.B().topLeftCorner(nm, nu),
                                          pm.model.C().leftCols(nm), pm.model.D().leftCols(nu)),
-                   {}};
+                   {},
+                   pm.input_sources};
   const auto n = std::min<std::size_t>(static_cast<std::size_t>(nu), pm.input_delays.size());
   path.input_delays.assign(pm.input_delays.begin(), pm.input_delays.begin() + static_cast<std::ptrdiff_t>(n));
   return path;
 }
 
-SampledPlant SamplePlant(const models::ContinuousLti& plant, const std::vector<double>& input_delays, double dt) {
+SampledPlant SamplePlant(const models::ContinuousLti& plant, const std::vector<double>& input_delays, double dt,
+                         const std::vector<Index>& input_sources) {
   UAVMPC_DEMAND(std::isfinite(dt) && dt > 0.0, "the sample period must be > 0");
   const Index n = plant.num_states(), m = plant.num_inputs(), p = plant.num_outputs();
   UAVMPC_DEMAND(input_delays.empty() || static_cast<Index>(input_delays.size()) == m,
@@ -195,6 +197,13 @@ SampledPlant SamplePlant(const models::ContinuousLti& plant, const std::vector<d
     }
     // Output feed-through acts on u_c(t_k⁻) = u_c(k − d − 1).
     if (!plant.D().col(c).isZero(0.0)) sp.C.col(offset[cc] + d) += plant.D().col(c);
+  }
+  if (!input_sources.empty()) {  // Γ F: the channels' columns summed per command
+    UAVMPC_DEMAND(static_cast<Index>(input_sources.size()) == m, "input_sources must have one entry per input");
+    const Index commands = sim::NumCommands(input_sources, m);
+    Matrix G = Matrix::Zero(ns, commands);
+    for (Index c = 0; c < m; ++c) G.col(input_sources[static_cast<std::size_t>(c)]) += sp.Gamma.col(c);
+    sp.Gamma = std::move(G);
   }
   return sp;
 }

@@ -43,25 +43,29 @@ using ComplexVector = Eigen::VectorXcd;
 /// Exact (no Padé approximation): the sampled response equals the simulator's at every t_k.
 struct SampledPlant {
   Matrix Phi;                  ///< (n+nb) × (n+nb)
-  Matrix Gamma;                ///< (n+nb) × m
+  Matrix Gamma;                ///< (n+nb) × m (per command: the channels' columns summed, see SamplePlant)
   Matrix C;                    ///< p × (n+nb)
   Index num_model_states = 0;  ///< n (the first states of ξ are x)
   double sample_period = 0.0;
-  std::vector<int> whole_sample_delays;   ///< d_c per input
-  std::vector<double> fractional_delays;  ///< τ_c per input [s]
+  std::vector<int> whole_sample_delays;   ///< d_c per input (per channel)
+  std::vector<double> fractional_delays;  ///< τ_c per input (per channel) [s]
 };
 
 /// The path from the control inputs u to the outputs y of the simulator's plant (its model states
 /// and the first nu inputs; the disturbance filters are not driven by u), with u's dead times.
 struct ControlPath {
-  models::ContinuousLti plant;       ///< A n×n, B n×nu, C p×n, D p×nu
+  models::ContinuousLti plant;       ///< A n×n, B n×nu, C p×n, D p×nu (nu control channels)
   std::vector<double> input_delays;  ///< nu entries, or empty
+  std::vector<Index> input_sources;  ///< per channel: its command (sim::PlantModel::input_sources; empty: one each)
 };
 ControlPath ControlPathOf(const sim::PlantModel& plant);
 
-/// A: n×n, B: n×m, C: p×n, D: p×m; input_delays empty or m entries ≥ 0 [s]; Δt > 0.
+/// A: n×n, B: n×m, C: p×n, D: p×m; input_delays empty or m entries ≥ 0 [s]; Δt > 0. With input_sources
+/// (m entries, sim::CommandOf) the m inputs are channels fanning the commands out: each channel is sampled
+/// with its own dead time as above (its own buffer), and Γ's columns are summed per command (Γ F, F the
+/// fan-out), so that u is the commands.
 SampledPlant SamplePlant(const models::ContinuousLti& plant, const std::vector<double>& input_delays,
-                         double sample_period);
+                         double sample_period, const std::vector<Index>& input_sources = {});
 
 /// The nominal closed loop of plant and controller with r = 0: state [ξ_plant; ξ_controller],
 ///   A_cl = [Φ + Γ D_y M, Γ C_c; B_y M, A_c],  M = C (output feedback) or [I_n 0] (state feedback).

@@ -260,8 +260,9 @@ LinearPlant Stepper::Plant() const {
   out.num_control_inputs = static_cast<int>(p.num_control_inputs);
   out.num_model_states = static_cast<int>(p.num_model_states < 0 ? p.model.num_states() : p.num_model_states);
   out.initial_state = p.initial_state.size() ? p.initial_state : Eigen::VectorXd::Zero(p.model.num_states());
-  out.initial_input = p.initial_input.size() ? p.initial_input : Eigen::VectorXd::Zero(p.num_control_inputs);
+  out.initial_input = p.initial_input.size() ? p.initial_input : Eigen::VectorXd::Zero(p.num_commands());
   out.input_delays = p.input_delays;
+  for (Index c : p.input_sources) out.input_sources.push_back(static_cast<int>(c));
   return out;
 }
 

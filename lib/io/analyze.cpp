@@ -92,7 +92,7 @@ json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command
   const auto path = analysis::ControlPathOf(setup.plant);
   const models::ContinuousLti& plant = path.plant;
   const std::vector<double>& delays = path.input_delays;
-  const Index nu = setup.plant.num_control_inputs;
+  const Index nu = setup.plant.num_commands();
   const double dt = s.simulation.sample_time;
 
   json open_loop = json::array();
@@ -113,7 +113,7 @@ json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command
     linear["reason"] = "controller type '" + std::string(scenario::ControllerType(s.controller)) +
                        "' provides no equivalent linear model";
   } else {
-    sampled = analysis::SamplePlant(plant, delays, dt);
+    sampled = analysis::SamplePlant(plant, delays, dt, path.input_sources);
     const Matrix Acl = analysis::ClosedLoopMatrix(*sampled, *lin);
     linear["available"] = true;
     linear["sample_time"] = dt;
@@ -121,10 +121,12 @@ json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command
         "ZOH at the sample time; whole-sample input dead times as z^-d states, fractional parts by the modified ZOH "
         "(Franklin, Powell & Workman, Digital Control of Dynamic Systems, 3rd ed., 4.3.4)";
     json dl = json::array();
-    for (std::size_t c = 0; c < sampled->whole_sample_delays.size(); ++c)
-      dl.push_back({{"input", s.plant.inputs[c].name},
-                    {"whole_samples", sampled->whole_sample_delays[c]},
-                    {"fractional_s", sampled->fractional_delays[c]}});
+    for (std::size_t c = 0; c < sampled->whole_sample_delays.size(); ++c)  // per channel
+      dl.push_back(
+          {{"input",
+            s.plant.inputs[static_cast<std::size_t>(sim::CommandOf(path.input_sources, static_cast<Index>(c)))].name},
+           {"whole_samples", sampled->whole_sample_delays[c]},
+           {"fractional_s", sampled->fractional_delays[c]}});
     linear["input_delays"] = dl;
     linear["states"] = {{"plant", sampled->Phi.rows()}, {"controller", lin->A.rows()}, {"closed_loop", Acl.rows()}};
     linear["note"] = "the loop with every constraint inactive (the controller's unconstrained law), r constant";
@@ -289,7 +291,7 @@ LoopFigures ComputeLoopFigures(const scenario::Scenario& s, int points_per_decad
   }
   f.available = true;
   const auto path = analysis::ControlPathOf(setup.plant);
-  const auto sampled = analysis::SamplePlant(path.plant, path.input_delays, f.sample_time);
+  const auto sampled = analysis::SamplePlant(path.plant, path.input_delays, f.sample_time, path.input_sources);
   const Matrix Acl = analysis::ClosedLoopMatrix(sampled, *lin);
   auto add = [&](const char* at, const std::string& signal, analysis::SisoDiscrete L) {
     LoopFigure x;
@@ -307,10 +309,10 @@ LoopFigures ComputeLoopFigures(const scenario::Scenario& s, int points_per_decad
     x.loop = std::move(L);
     f.loops.push_back(std::move(x));
   };
-  for (Index i = 0; i < setup.plant.num_control_inputs; ++i)
+  for (Index i = 0; i < setup.plant.num_commands(); ++i)
     add("input", s.plant.inputs[static_cast<std::size_t>(i)].name, analysis::BreakLoopAtInput(sampled, *lin, i));
   // For a SISO plant the loop at the output is the loop at the input (L_o = L_i): drawn once.
-  const bool siso = setup.plant.num_control_inputs == 1 && s.plant.outputs.size() == 1;
+  const bool siso = setup.plant.num_commands() == 1 && s.plant.outputs.size() == 1;
   if (!lin->feeds_back_state && !siso)
     for (Index j = 0; j < static_cast<Index>(s.plant.outputs.size()); ++j)
       if (!lin->Dy.col(j).isZero(0.0) || !lin->By.col(j).isZero(0.0))  // an output the controller reads

@@ -77,7 +77,8 @@ RunOutput RunScenario(const scenario::Scenario& s, const std::string& command_li
   {
     const bool flight = setup.flight.plant != nullptr;
     const Index nx = flight ? setup.flight.plant->num_states() : setup.plant.model.num_states();
-    const Index nu = flight ? setup.flight.plant->num_control_inputs() : setup.plant.num_control_inputs;
+    const Index nu = flight ? sim::NumCommands(setup.flight.input_sources, setup.flight.plant->num_control_inputs())
+                            : setup.plant.num_commands();
     const Index ny = flight ? setup.flight.plant->num_outputs() : setup.plant.model.num_outputs();
     const std::size_t recorded = flight ? setup.flight.plant->recorded_names().size() : 0;
     const std::size_t bytes = sim::RecordBytes(nx, nu, ny, recorded, setup.names, setup.settings);

@@ -4,7 +4,6 @@
 #include <cstddef>
 
 #include "core/error.hpp"
-#include "core/text.hpp"
 
 extern "C" {
 // SLICOT TB01PD (Fortran 77): minimal, controllable or observable realisation of (A, B, C) by orthogonal
@@ -20,27 +19,39 @@ bool IsZero(const TransferFunction& g) {
   return std::all_of(g.numerator.begin(), g.numerator.end(), [](double c) { return c == 0.0; });
 }
 
-std::vector<double> ColumnDelays(const TransferMatrix& G) {
-  std::vector<double> delays(static_cast<std::size_t>(G.cols), 0.0);
+InputChannels ColumnChannels(const TransferMatrix& G) {
+  InputChannels c;
+  std::vector<std::vector<double>> per(static_cast<std::size_t>(G.cols));
   for (Index j = 0; j < G.cols; ++j) {
-    Index first = -1;
-    for (Index i = 0; i < G.rows; ++i) {
-      const auto& g = G.at(i, j);
-      if (IsZero(g)) continue;
-      if (first < 0) {
-        first = i;
-        delays[static_cast<std::size_t>(j)] = g.dead_time;
-      } else if (g.dead_time != delays[static_cast<std::size_t>(j)]) {
-        auto el = [j](Index r) { return "(" + std::to_string(r + 1) + "," + std::to_string(j + 1) + ")"; };
-        throw InvalidArgument("elements " + el(first) + " and " + el(i) + " have dead times " +
-                              MessageNumber(delays[static_cast<std::size_t>(j)]) + " s and " +
-                              MessageNumber(g.dead_time) +
-                              " s: the non-zero elements of one input column must share their dead time, which is "
-                              "realised as that input's delay");
-      }
+    auto& d = per[static_cast<std::size_t>(j)];
+    for (Index i = 0; i < G.rows; ++i)
+      if (!IsZero(G.at(i, j))) d.push_back(G.at(i, j).dead_time);
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+    if (d.empty()) d.push_back(0.0);  // an all-zero column still has its input
+    c.sources.push_back(j);
+    c.delays.push_back(d.front());
+  }
+  for (Index j = 0; j < G.cols; ++j) {
+    const auto& d = per[static_cast<std::size_t>(j)];
+    for (std::size_t k = 1; k < d.size(); ++k) {
+      c.sources.push_back(j);
+      c.delays.push_back(d[k]);
     }
   }
-  return delays;
+  return c;
+}
+
+ContinuousLti FoldChannels(const ContinuousLti& channels, const std::vector<Index>& sources, Index inputs) {
+  UAVMPC_DEMAND(static_cast<Index>(sources.size()) == channels.num_inputs(), "one source per channel is needed");
+  Matrix B = Matrix::Zero(channels.num_states(), inputs), D = Matrix::Zero(channels.num_outputs(), inputs);
+  for (Index k = 0; k < channels.num_inputs(); ++k) {
+    const Index j = sources[static_cast<std::size_t>(k)];
+    UAVMPC_DEMAND(j >= 0 && j < inputs, "a channel's source is out of range");
+    B.col(j) += channels.B().col(k);
+    D.col(j) += channels.D().col(k);
+  }
+  return ContinuousLti(channels.A(), B, channels.C(), D);
 }
 
 DelayedRealization MinimalRealization(const TransferMatrix& G, double tolerance) {
@@ -48,35 +59,48 @@ DelayedRealization MinimalRealization(const TransferMatrix& G, double tolerance)
   UAVMPC_DEMAND(p >= 1 && m >= 1, "a transfer-function matrix needs at least one row and one column");
   UAVMPC_DEMAND(static_cast<Index>(G.elements.size()) == p * m,
                 "a transfer-function matrix needs rows x cols elements");
-  std::vector<double> delays = ColumnDelays(G);
+  for (const auto& g : G.elements) Validate(g);
+  InputChannels channels = ColumnChannels(G);
+  const Index mc = static_cast<Index>(channels.sources.size());
+  // The channel of element (i, j): the one of input j with its dead time (none for a zero element).
+  auto channel_of = [&](Index i, Index j) -> Index {
+    if (IsZero(G.at(i, j))) return -1;
+    for (Index k = 0; k < mc; ++k)
+      if (channels.sources[static_cast<std::size_t>(k)] == j &&
+          channels.delays[static_cast<std::size_t>(k)] == G.at(i, j).dead_time)
+        return k;
+    return -1;  // unreachable: ColumnChannels lists every (j, θ_ij)
+  };
 
-  // The elements' controllable canonical forms appended: element (i, j) is driven by u_j and adds to y_i.
+  // The elements' controllable canonical forms appended: element (i, j) is driven by its channel and adds
+  // to y_i.
   Index n = 0;
-  for (const auto& g : G.elements) {
-    Validate(g);
+  for (const auto& g : G.elements)
     if (!IsZero(g)) n += static_cast<Index>(g.denominator.size()) - 1;
-  }
-  const Index ldc = std::max<Index>({Index{1}, m, p}), bcols = std::max(m, p);
+  const Index ldc = std::max<Index>({Index{1}, mc, p}), bcols = std::max(mc, p);
   Matrix A = Matrix::Zero(std::max<Index>(n, 1), std::max<Index>(n, 1));
   Matrix B = Matrix::Zero(std::max<Index>(n, 1), bcols);  // TB01PD's B is N × max(M, P)
   Matrix C = Matrix::Zero(ldc, std::max<Index>(n, 1));    // and its C max(1, M, P) × N
-  Matrix D = Matrix::Zero(p, m);
+  Matrix D = Matrix::Zero(p, mc);
   Index at = 0;
   for (Index i = 0; i < p; ++i)
     for (Index j = 0; j < m; ++j) {
       const auto& g = G.at(i, j);
-      if (IsZero(g)) continue;
+      const Index c = channel_of(i, j);
+      if (c < 0) continue;
       const ContinuousLti e = ToStateSpace(g);
       const Index k = e.num_states();
       A.block(at, at, k, k) = e.A();
-      B.block(at, j, k, 1) = e.B();
+      B.block(at, c, k, 1) = e.B();
       C.block(i, at, 1, k) = e.C();
-      D(i, j) = e.D()(0, 0);
+      D(i, c) = e.D()(0, 0);
       at += k;
     }
-  if (n == 0) return {ContinuousLti(Matrix(0, 0), Matrix(0, m), Matrix(p, 0), D), delays};  // a static gain
+  if (n == 0)  // a static gain
+    return {ContinuousLti(Matrix(0, 0), Matrix(0, mc), Matrix(p, 0), D), std::move(channels.delays),
+            std::move(channels.sources)};
 
-  const int N = static_cast<int>(n), M = static_cast<int>(m), P = static_cast<int>(p);
+  const int N = static_cast<int>(n), M = static_cast<int>(mc), P = static_cast<int>(p);
   const int lda = static_cast<int>(A.rows()), ldb = static_cast<int>(B.rows()), ldc_i = static_cast<int>(C.rows());
   std::vector<int> iwork(static_cast<std::size_t>(n + bcols));
   const int ldwork = std::max(1, N + std::max({N, 3 * M, 3 * P}));
@@ -87,7 +111,8 @@ DelayedRealization MinimalRealization(const TransferMatrix& G, double tolerance)
           dwork.data(), &ldwork, &info, 1, 1);
   if (info != 0) throw NumericalError("TB01PD (minimal realisation) failed: illegal argument " + std::to_string(-info));
   const Index r = nr;
-  return {ContinuousLti(A.topLeftCorner(r, r), B.topLeftCorner(r, m), C.topLeftCorner(p, r), D), delays};
+  return {ContinuousLti(A.topLeftCorner(r, r), B.topLeftCorner(r, mc), C.topLeftCorner(p, r), D),
+          std::move(channels.delays), std::move(channels.sources)};
 }
 
 }  // namespace uavmpc::models

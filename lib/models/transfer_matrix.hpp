@@ -6,8 +6,10 @@
 /// Its realisation is minimal (docs/models.md, "Transfer-function matrices"): the elements' controllable
 /// canonical forms appended (n = Σ deg den_ij states), reduced by SLICOT TB01PD (staircase removal of the
 /// uncontrollable, then the unobservable part, after balancing) to the McMillan degree n_r of G without
-/// its dead times. The dead times become per-input delays: the elements of one input column that are not
-/// zero must share θ (the column's delay); a zero element's θ is ignored.
+/// its dead times. The dead times become input delays on channels: each input u_j fans out into one channel per
+/// distinct θ among the non-zero elements of its column (a zero element's θ is ignored), and element (i, j)
+/// is driven by the channel of (j, θ_ij). A column whose elements share θ is one channel, as a single-delay
+/// input; the Wood–Berry column [[1, 3], [7, 3]] min gives three channels (u_1 at 1 and 7, u_2 at 3).
 #include <string>
 #include <vector>
 
@@ -22,18 +24,30 @@ struct TransferMatrix {
   const TransferFunction& at(Index i, Index j) const { return elements[static_cast<std::size_t>(i * cols + j)]; }
 };
 
-/// ẋ = A x + B u(t − θ), y = C x + D u(t − θ) with θ per input.
+/// The input channels of a transfer matrix: w_k(t) = u_{s_k}(t − θ_k), k = 0 … m_c − 1. Channels 0 … m − 1
+/// carry inputs 0 … m − 1 at each column's smallest dead time; the others (only where a column has several
+/// dead times) follow by input, then by dead time. Without such a column m_c = m and s_k = k.
+struct InputChannels {
+  std::vector<Index> sources;  ///< s_k ∈ [0, m) (m_c entries)
+  std::vector<double> delays;  ///< θ_k ≥ 0 [s] (m_c entries)
+};
+
+/// ẋ = A x + B w(t), y = C x + D w(t), w the input channels above (m_c of them).
 struct DelayedRealization {
-  ContinuousLti model;               ///< A n_r×n_r, B n_r×m, C p×n_r, D p×m
-  std::vector<double> input_delays;  ///< per input θ_j [s] (m entries)
+  ContinuousLti model;               ///< A n_r×n_r, B n_r×m_c, C p×n_r, D p×m_c
+  std::vector<double> input_delays;  ///< θ_k per channel [s] (m_c entries)
+  std::vector<Index> input_sources;  ///< s_k per channel (m_c entries; the identity when m_c = m)
 };
 
 /// True when the element is identically zero (every numerator coefficient 0).
 bool IsZero(const TransferFunction& g);
 
-/// The per-input delays θ_j. Throws InvalidArgument naming the elements (1-based, "(i,j)") when two non-zero
-/// elements of one column have different dead times.
-std::vector<double> ColumnDelays(const TransferMatrix& G);
+/// The channels of G (InputChannels): its distinct dead times per column, compared exactly as written.
+InputChannels ColumnChannels(const TransferMatrix& G);
+
+/// The model from the inputs u (m) instead of the channels, every dead time dropped: B F and D F with
+/// F (m_c × m) the fan-out, F(k, s_k) = 1. channels: A n×n, B n×m_c, C p×n, D p×m_c; sources: m_c entries < m.
+ContinuousLti FoldChannels(const ContinuousLti& channels, const std::vector<Index>& sources, Index inputs);
 
 /// The default rank tolerance of MinimalRealization: √ε ≈ 1.5e−8, MATLAB's minreal default. Coefficients given
 /// to 10 significant digits (a TF matrix computed from a state space and printed) leave the removed modes at
@@ -42,7 +56,7 @@ inline constexpr double kMinimalRealizationTolerance = 1.4901161193847656e-08;
 
 /// The minimal realisation described above. `tolerance`: TB01PD's rank tolerance, a lower bound on the
 /// reciprocal condition number of the staircase blocks taken as full rank (≤ 0: SLICOT's n²·ε). Throws InvalidArgument
-/// for a malformed matrix (shape, an element failing Validate, column delays) and NumericalError if TB01PD fails.
+/// for a malformed matrix (shape, an element failing Validate) and NumericalError if TB01PD fails.
 DelayedRealization MinimalRealization(const TransferMatrix& G, double tolerance = kMinimalRealizationTolerance);
 
 }  // namespace uavmpc::models

@@ -20,9 +20,14 @@ namespace uavmpc::scenario {
 
 struct LtiWithDelays {
   models::ContinuousLti model;
-  std::vector<double> input_delays;
+  std::vector<double> input_delays;  ///< per input of model [s]
+  std::vector<Index> input_sources;  ///< per input of model: the scenario input it carries (empty: input i is i)
 };
+/// The model from the scenario's inputs (m); input_delays per input (a fanned-out input: its smallest).
 LtiWithDelays ToLti(const ModelSpec& spec);
+/// The model with every dead time: over the input channels where a transfer matrix fans out
+/// (ModelSpec::channels: m_c inputs, input_sources set), else ToLti.
+LtiWithDelays ToDelayedLti(const ModelSpec& spec);
 
 /// The model the controller and the top-level estimator are designed on: `controller.model` when
 /// given, else the plant's model (no mismatch).

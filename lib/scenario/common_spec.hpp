@@ -4,6 +4,7 @@
 /// Scenario structs shared by several blocks: signal names, linear models, per-signal limits and the
 /// QP and soft-limit settings of the predictive controllers.
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,13 +24,19 @@ struct SignalInfo {
 struct ModelSpec {
   /// kTransferMatrix: `transfer_function` in the matrix form (models/transfer_matrix.hpp); its minimal
   /// realisation fills A, B, C, D and input_delays at load time, so it reads as a state space everywhere but in
-  /// emission and state naming (its states are x1 … xn, in the realisation's coordinates).
+  /// emission and state naming (its states are x1 … xn, in the realisation's coordinates). When a column has
+  /// several dead times, the realisation over the input channels is `channels`, and A, B, C, D are its fold
+  /// onto the inputs (models::FoldChannels: the model without its dead times).
   enum class Kind { kTransferFunction, kStateSpace, kTransferMatrix };
   Kind kind = Kind::kTransferFunction;
   models::TransferFunction tf;
   models::TransferMatrix tf_matrix;  ///< kTransferMatrix: the elements as written
   Matrix A, B, C, D;
-  std::vector<double> input_delays;  ///< state space and transfer matrix: per input [s]
+  std::vector<double> input_delays;  ///< state space and transfer matrix: per input [s] (fanned out: its smallest)
+  /// A transfer matrix whose inputs fan out (m_c > m channels): B n×m_c, D p×m_c over the channels, their
+  /// delays and sources. Empty otherwise. The plant and `dmc` use it; every other reader of the model sees
+  /// A, B, C, D, which ignore dead times as a state space's input_delays do.
+  std::optional<models::DelayedRealization> channels;
 };
 
 /// Horizon-varying weight or limit for one signal: values[i] applies to prediction step / move i,

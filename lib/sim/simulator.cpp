@@ -77,6 +77,15 @@ void Count(const control::StepInfo& info, SimulationStats& stats) {
   stats.qp_iterations_max = std::max(stats.qp_iterations_max, info.iterations);
 }
 
+/// The actuator of every control channel: its command's (none without actuators).
+std::vector<ActuatorModel> PerChannel(const std::vector<ActuatorModel>& per_command, const std::vector<Index>& sources,
+                                      Index channels) {
+  if (per_command.empty() || sources.empty()) return per_command;
+  std::vector<ActuatorModel> out;
+  for (Index c = 0; c < channels; ++c) out.push_back(per_command[static_cast<std::size_t>(CommandOf(sources, c))]);
+  return out;
+}
+
 std::vector<std::vector<std::string>> HookColumns(const std::vector<std::shared_ptr<SampleHook>>& hooks) {
   std::vector<std::vector<std::string>> columns;
   for (const auto& hook : hooks) columns.push_back(hook->columns());
@@ -98,17 +107,19 @@ class ClosedLoop {
         names_(names),
         measured_(measured),
         nx_(plant_.num_states()),
-        nu_(plant_.num_control_inputs()),
+        nu_(NumCommands(setup.input_sources, plant_.num_control_inputs())),
+        nc_(plant_.num_control_inputs()),
         ny_(plant_.num_outputs()),
         model_states_(setup.num_model_states < 0 ? nx_ : setup.num_model_states),
         dt_(settings.sample_period),
         K_(NumSamples(settings.duration, dt_)),
         preview_(controller.preview_length()),
         R_(references, preview_, dt_),
-        schedule_(nu_, setup.input_delays, dt_, settings.disturbance_substeps, K_,
+        sources_(setup.input_sources),
+        schedule_(nc_, setup.input_sources, setup.input_delays, dt_, settings.disturbance_substeps, K_,
                   setup.initial_input.size() ? setup.initial_input : Vector::Zero(nu_), disturbances),
         layout_(names, settings.estimated_states, plant_.recorded_names(), HookColumns(settings.hooks)),
-        actuators_(setup.actuators, nu_),
+        actuators_(PerChannel(setup.actuators, setup.input_sources, nc_), nc_),
         sensors_(settings.sensors, settings.seed, settings.faults.sensors),
         ode_(plant_, actuators_),
         method_(settings.integrator.method),
@@ -135,9 +146,10 @@ class ClosedLoop {
       hook_out_.push_back(Vector::Zero(static_cast<Index>(hook->columns().size())));
     events_.reserve(schedule_.reserve_events() + settings.faults.actuators.size());
     ode_.input().setZero();
-    ode_.input().head(nu_) = path_.previous_input();  // u(0⁻), for a fault that holds it
+    for (Index c = 0; c < nc_; ++c)  // u(0⁻) on every channel, for a fault that holds it
+      ode_.input()(c) = path_.previous_input()(CommandOf(sources_, c));
     z_.head(nx_) = setup.initial_state.size() ? setup.initial_state : Vector::Zero(nx_);
-    actuators_.Initialize(path_.previous_input(), z_.tail(actuators_.num_states()));
+    actuators_.Initialize(ode_.input(), z_.tail(actuators_.num_states()));
     for (const auto& hook : settings.hooks) hook->Reset();
     if (method_ == ode::Method::kAuto)  // zoh where it is exact, CVODE's BDF otherwise
       method_ =
@@ -198,31 +210,22 @@ class ClosedLoop {
   /// The detections due at t_k (sim/fault.hpp; ControlPath::Reconfigure).
   void Reconfigure() { path_.Reconfigure(tk_); }
 
-  /// The actuator faults that struck at or before t (sim/fault.hpp): each sets its affine map on its
-  /// channel; a hold keeps the input applied just before t (ode_.input() still holds the previous
-  /// piece's input).
+  /// The actuator faults that struck at or before t (sim/fault.hpp): each sets its affine map on every
+  /// channel of its command; a hold keeps the input applied just before t (ode_.input() still holds the
+  /// previous piece's input), each channel its own.
   void ActivateFaults(double t) {
     const auto& faults = settings_.faults.actuators;
     for (std::size_t f = 0; f < faults.size(); ++f) {
       const ActuatorFault& fault = faults[f];
       if (actuator_fault_active_[f] || Before(t, fault.time)) continue;
-      double gain = 0.0, offset = 0.0;
-      switch (fault.kind) {
-        case ActuatorFaultKind::kStuck:
-          offset = fault.value;
-          break;
-        case ActuatorFaultKind::kHold:
-          actuators_.Applied(ode_.input(), a(), held_);
-          offset = held_(fault.channel);
-          break;
-        case ActuatorFaultKind::kFloat:
-          break;
-        case ActuatorFaultKind::kEffectiveness:
-          gain = fault.value;
-          break;
-      }
-      actuators_.SetFault(fault.channel, gain, offset);
-      path_.SetInputMap(fault.channel, gain, offset);
+      const double gain = fault.kind == ActuatorFaultKind::kEffectiveness ? fault.value : 0.0;
+      const double offset = fault.kind == ActuatorFaultKind::kStuck ? fault.value : 0.0;
+      if (fault.kind == ActuatorFaultKind::kHold) actuators_.Applied(ode_.input(), a(), held_);
+      // Channel fault.channel is the command itself (its smallest dead time): the controller's map.
+      for (Index c = 0; c < nc_; ++c)
+        if (CommandOf(sources_, c) == fault.channel)
+          actuators_.SetFault(c, gain, fault.kind == ActuatorFaultKind::kHold ? held_(c) : offset);
+      path_.SetInputMap(fault.channel, gain, fault.kind == ActuatorFaultKind::kHold ? held_(fault.channel) : offset);
       actuator_fault_active_[f] = true;
     }
   }
@@ -431,11 +434,12 @@ class ClosedLoop {
   const SimulationSettings& settings_;
   const SignalNames& names_;
   const std::vector<int>& measured_;
-  const Index nx_, nu_, ny_, model_states_;
+  const Index nx_, nu_, nc_, ny_, model_states_;  ///< nu_: commands, nc_: the plant's control channels
   const double dt_;
   const Index K_;
   const int preview_;
-  ReferenceWindow R_;  ///< r(t_k) … r(t_{k+P}) (hooks may rewrite it)
+  ReferenceWindow R_;                 ///< r(t_k) … r(t_{k+P}) (hooks may rewrite it)
+  const std::vector<Index> sources_;  ///< PlantSetup::input_sources
   detail::InputSchedule schedule_;
   const TraceLayout layout_;
   detail::ActuatorBank actuators_;
@@ -478,6 +482,10 @@ double StepTimes::Quantile(double p) const {
     if (seen >= rank) return std::min(max_, kLow * std::pow(kRatio, b + 1));
   }
   return max_;
+}
+
+Index NumCommands(const std::vector<Index>& sources, Index channels) {
+  return sources.empty() ? channels : *std::max_element(sources.begin(), sources.end()) + 1;
 }
 
 double SampleTime(Index k, double dt) {
@@ -525,6 +533,7 @@ SimulationResult Simulate(const PlantModel& plant, control::Controller& controll
   setup.initial_state = plant.initial_state;
   setup.initial_input = plant.initial_input;
   setup.actuators = plant.actuators;
+  setup.input_sources = plant.input_sources;
   return Simulate(setup, controller, references, disturbances, measured, names, settings);
 }
 
@@ -534,9 +543,17 @@ SimulationResult Simulate(const PlantSetup& setup, control::Controller& controll
                           const SignalNames& names, const SimulationSettings& settings) {
   UAVMPC_DEMAND(setup.plant != nullptr, "a plant is needed");
   const Plant& plant = *setup.plant;
-  const Index nu = plant.num_control_inputs();
+  const Index nc = plant.num_control_inputs();  // channels; nu commands
   const Index nd = plant.num_disturbance_inputs();
-  const Index nw = nu + nd;
+  const Index nw = nc + nd;
+  const auto& sources = setup.input_sources;
+  UAVMPC_DEMAND(sources.empty() || static_cast<Index>(sources.size()) == nc,
+                "input_sources must have one entry per control channel");
+  const Index nu = NumCommands(sources, nc);
+  for (Index c = 0; c < static_cast<Index>(sources.size()); ++c)
+    UAVMPC_DEMAND(c < nu ? sources[static_cast<std::size_t>(c)] == c
+                         : sources[static_cast<std::size_t>(c)] >= 0 && sources[static_cast<std::size_t>(c)] < nu,
+                  "input_sources: channels 0 ... m-1 must carry commands 0 ... m-1, the others one of them");
   const Index ny = plant.num_outputs();
   const Index nx = plant.num_states();
   UAVMPC_DEMAND(nu >= 1 && nd >= 0, "the plant needs at least one control input");

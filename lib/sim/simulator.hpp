@@ -35,27 +35,45 @@
 
 namespace uavmpc::sim {
 
+/// The command that channel c of the plant's control inputs carries: sources[c], or c itself without sources.
+/// With sources the channels fan the commands out (a transfer matrix whose column has several dead times,
+/// models/transfer_matrix.hpp): channels 0 … m−1 carry commands 0 … m−1, each further channel a copy of one of
+/// them with its own dead time.
+inline Index CommandOf(const std::vector<Index>& sources, Index c) {
+  return sources.empty() ? c : sources[static_cast<std::size_t>(c)];
+}
+/// The number of commands m: the largest source + 1, or `channels` without sources.
+Index NumCommands(const std::vector<Index>& sources, Index channels);
+
 struct PlantModel {
-  models::ContinuousLti model;       ///< inputs [u (nu); d (nd)], outputs y (ny)
-  Index num_control_inputs = 0;      ///< nu (the first nu inputs of model)
+  models::ContinuousLti model;       ///< inputs [w (nu); d (nd)], outputs y (ny)
+  Index num_control_inputs = 0;      ///< nu: the first nu inputs of model, the control channels w
   Index num_model_states = -1;       ///< the first states are the plant model's (−1: all)
   std::vector<double> input_delays;  ///< per model input, [s] (empty: none)
   Vector initial_state;              ///< x(0) (empty: zero)
-  Vector initial_input;              ///< u before t = 0 (empty: zero)
-  /// Per control input (empty: ideal actuators, the applied input is the held command). An
-  /// actuator with a state adds one state to the ODE after the model's (sim/mission.hpp).
+  Vector initial_input;              ///< u before t = 0, per command (empty: zero)
+  /// Per command (empty: ideal actuators, the applied input is the held command). An actuator
+  /// with a state adds one state to the ODE after the model's per channel it drives (sim/mission.hpp).
   std::vector<ActuatorModel> actuators;
+  /// Per control channel: the command it carries (CommandOf; empty: channel c is command c, nu commands).
+  std::vector<Index> input_sources;
+  Index num_commands() const { return NumCommands(input_sources, num_control_inputs); }
 };
 
 /// Any plant (sim/plant.hpp) with the simulator's input chain: dead times, actuators, x(0), u(0⁻).
 struct PlantSetup {
-  std::shared_ptr<const Plant> plant;  ///< inputs [u (nu); d (nd)], outputs y (ny)
+  std::shared_ptr<const Plant> plant;  ///< inputs [w (nu channels); d (nd)], outputs y (ny)
   Index num_model_states = -1;         ///< the first states are the plant model's (−1: all)
   std::vector<double> input_delays;    ///< per plant input, [s] (empty: none)
   Vector initial_state;                ///< x(0) (empty: zero)
-  Vector initial_input;                ///< u before t = 0 (empty: zero)
-  /// Per control input (empty: ideal actuators); one ODE state per actuator with a state.
+  Vector initial_input;                ///< u before t = 0, per command (empty: zero)
+  /// Per command (empty: ideal actuators); one ODE state per channel whose actuator has a state.
   std::vector<ActuatorModel> actuators;
+  /// Per control channel: the command it carries (CommandOf; empty: one channel per command). The
+  /// controller, the trace's u, du and the faults are per command; the dead times, the actuators and
+  /// the plant per channel. A fault strikes every channel of its command at t_f; ua_<u> and the dense
+  /// record's u show channel u, the command at its smallest dead time.
+  std::vector<Index> input_sources;
 };
 
 struct SimulationSettings {

@@ -123,6 +123,16 @@ def test_stepper_own_loop_reproduces_the_run():
     np.testing.assert_allclose(us, run["u_delta_a"], rtol=0, atol=1e-12)
 
 
+def test_plant_of_a_fanned_out_transfer_matrix_names_its_channels():
+    """Wood-Berry: reflux fans out into channels at 1 and 7 min beside steam's at 3 min."""
+    p = uavmpc.Stepper(config("wood_berry_dmc")).plant()
+    assert p["num_control_inputs"] == 3 and p["B"].shape[1] == 3
+    assert list(p["input_sources"]) == [0, 1, 0]
+    assert list(p["input_delays"]) == [1.0, 3.0, 7.0]
+    assert len(p["initial_input"]) == 2
+    assert list(uavmpc.Stepper(FIG4).plant()["input_sources"]) == []
+
+
 def test_stepper_replays_a_noisy_kalman_run_bit_for_bit():
     """MPC + Kalman filter + sensor noise: the run's measurements ym_<y> give its inputs exactly."""
     name = config("trainer60_bank_mpc")

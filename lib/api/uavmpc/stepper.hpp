@@ -67,14 +67,18 @@ struct StepReport {
 
 /// The plant of the scenario as one LTI system with inputs w = [u; d] (the disturbance filters, such
 /// as the paper's Y_d, are states of A): ẋ = A x + B w, y = C x + D w. For the caller's own plant
-/// integrator. Sizes: A nx × nx, B nx × (nu + nd), C ny × nx, D ny × (nu + nd).
+/// integrator. Sizes: A nx × nx, B nx × (nu + nd), C ny × nx, D ny × (nu + nd). Where the plant's
+/// transfer matrix has a column with several dead times, the nu control inputs of w are channels that fan
+/// the m commands out: channel c carries command input_sources[c] with dead time input_delays[c]
+/// (channels 0 … m−1 carry commands 0 … m−1); otherwise nu = m and input_sources is empty.
 struct LinearPlant {
   Eigen::MatrixXd A, B, C, D;
-  int num_control_inputs = 0;        ///< nu
+  int num_control_inputs = 0;        ///< nu (control channels)
   int num_model_states = 0;          ///< the first states are the plant model's (then the filters')
   Eigen::VectorXd initial_state;     ///< x(0) (nx)
-  Eigen::VectorXd initial_input;     ///< u(0⁻) (nu)
+  Eigen::VectorXd initial_input;     ///< u(0⁻) (m, one per command)
   std::vector<double> input_delays;  ///< per input of w [s] (empty: none)
+  std::vector<int> input_sources;    ///< per control channel: the command it carries (empty: channel c is command c)
 };
 
 class Stepper {

@@ -95,11 +95,18 @@ void CompleteSettings(DmcSettings& s, int ny, int nu) {
 }
 }  // namespace
 
+Index DmcModel::num_commands() const {
+  return input_sources.empty() ? plant.num_inputs() : *std::max_element(input_sources.begin(), input_sources.end()) + 1;
+}
+
 DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
   DmcSettings s = settings;
   DmcDesign d;
   d.ny = static_cast<int>(model.plant.num_outputs());
-  d.nu = static_cast<int>(model.plant.num_inputs());
+  d.nu = static_cast<int>(model.num_commands());
+  UAVMPC_DEMAND(
+      model.input_sources.empty() || static_cast<Index>(model.input_sources.size()) == model.plant.num_inputs(),
+      "input_sources must have one entry per input of the plant model");
   d.nd = static_cast<int>(model.measured.size());
   d.N = s.model_horizon;
   d.P = s.prediction_horizon;
@@ -116,12 +123,17 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
   d.nb = static_cast<int>(d.move_times.size());
   const int nmove = nu * d.nb;
 
-  // Step-response coefficients S_0 … S_N (S_0 = D), and the measured-disturbance ones.
+  // Step-response coefficients S_0 … S_N (S_0 = D), and the measured-disturbance ones; each channel's
+  // column added into its command's.
   {
     const auto coeffs = models::StepResponseCoefficients(model.plant, s.sample_period, N, model.input_delays);
     d.S = Matrix::Zero((N + 1) * ny, nu);
-    d.S.topRows(ny) = model.plant.D();
-    for (int k = 1; k <= N; ++k) d.S.middleRows(k * ny, ny) = coeffs[static_cast<std::size_t>(k - 1)];
+    for (Index c = 0; c < model.plant.num_inputs(); ++c) {
+      const Index j = model.input_sources.empty() ? c : model.input_sources[static_cast<std::size_t>(c)];
+      UAVMPC_DEMAND(j >= 0 && j < nu, "an input source is out of range");
+      d.S.block(0, j, ny, 1) += model.plant.D().col(c);
+      for (int k = 1; k <= N; ++k) d.S.block(k * ny, j, ny, 1) += coeffs[static_cast<std::size_t>(k - 1)].col(c);
+    }
   }
   d.Sd = Matrix::Zero(N * ny, d.nd);
   for (int m = 0; m < d.nd; ++m) {
@@ -294,7 +306,7 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
 
 DmcController::DmcController(DmcModel model, DmcSettings settings) : settings_(std::move(settings)) {
   auto& s = settings_;
-  CompleteSettings(s, static_cast<int>(model.plant.num_outputs()), static_cast<int>(model.plant.num_inputs()));
+  CompleteSettings(s, static_cast<int>(model.plant.num_outputs()), static_cast<int>(model.num_commands()));
   design_ = DesignDmc(model, s);
   const auto& d = design_;
   const int ny = d.ny, nu = d.nu, N = d.N, P = d.P;

@@ -27,11 +27,16 @@
 namespace uavmpc::control {
 
 /// The controller's internal model: step responses from u (with per-input dead times) and from
-/// the measured disturbances (fed forward).
+/// the measured disturbances (fed forward). With input_sources the plant's inputs are channels that
+/// fan the nu commands out (models/transfer_matrix.hpp, a column with several dead times): command j's
+/// step response is the sum of its channels', S_k[:, j] = Σ_{c: s_c = j} s_c(kΔt − θ_c).
 struct DmcModel {
-  models::ContinuousLti plant;                  ///< ny outputs × nu inputs
-  std::vector<double> input_delays;             ///< per input, [s] (empty: none)
+  models::ContinuousLti plant;                  ///< ny outputs × nc inputs (channels; nc = nu without sources)
+  std::vector<double> input_delays;             ///< per input of plant, [s] (empty: none)
   std::vector<models::ContinuousLti> measured;  ///< one ny-output, 1-input model per measured disturbance
+  std::vector<Index> input_sources;             ///< per input of plant: its command (empty: input c is command c)
+  /// nu: the largest source + 1, or the plant's inputs without sources.
+  Index num_commands() const;
 };
 
 struct DmcSettings {

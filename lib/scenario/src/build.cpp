@@ -109,25 +109,32 @@ void detail::InputLimitVectors(const Scenario& s, const std::map<std::string, do
 }
 
 LtiWithDelays ToLti(const ModelSpec& spec) {
-  if (spec.kind == ModelSpec::Kind::kTransferFunction) return {models::ToStateSpace(spec.tf), {spec.tf.dead_time}};
-  return {models::ContinuousLti(spec.A, spec.B, spec.C, spec.D), spec.input_delays};
+  if (spec.kind == ModelSpec::Kind::kTransferFunction) return {models::ToStateSpace(spec.tf), {spec.tf.dead_time}, {}};
+  return {models::ContinuousLti(spec.A, spec.B, spec.C, spec.D), spec.input_delays, {}};
+}
+
+LtiWithDelays ToDelayedLti(const ModelSpec& spec) {
+  if (!spec.channels) return ToLti(spec);
+  return {spec.channels->model, spec.channels->input_delays, spec.channels->input_sources};
 }
 
 const ModelSpec& DesignModel(const Scenario& s) { return s.controller_model ? *s.controller_model : s.plant.model; }
 
 sim::PlantModel BuildPlant(const Scenario& s) {
-  const auto base = ToLti(s.plant.model);
+  // Over the input channels where the plant's transfer matrix fans out; an input disturbance enters like
+  // its input without the dead times (the folded model, ToLti).
+  const auto base = ToDelayedLti(s.plant.model);
+  const auto folded = ToLti(s.plant.model).model;
   models::ContinuousLti big = base.model;
   std::vector<double> delays = base.input_delays;
   for (const auto& d : s.disturbances) {
-    big = WithDisturbance(s, d, base.model, big);  // its filter as extra states, one extra input
+    big = WithDisturbance(s, d, folded, big);  // its filter as extra states, one extra input
     delays.push_back(d.has_filter && d.filter.kind == ModelSpec::Kind::kTransferFunction ? d.filter.tf.dead_time
                      : d.has_filter                                                      ? d.filter.input_delays.front()
                                                                                          : 0.0);
   }
-  sim::PlantModel p{
-      big, static_cast<Index>(s.plant.inputs.size()), base.model.num_states(), delays, Vector(), s.plant.initial_input,
-      {}};
+  sim::PlantModel p{big, base.model.num_inputs(), base.model.num_states(), delays, Vector(), s.plant.initial_input,
+                    {},  base.input_sources};
   p.initial_state = Vector::Zero(big.num_states());
   p.initial_state.head(s.plant.initial_state.size()) = s.plant.initial_state;
   detail::ApplyActuators(s, p);  // build_mission.cpp

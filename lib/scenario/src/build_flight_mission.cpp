@@ -121,6 +121,7 @@ void ApplyFlightMission(const Scenario& s, RunSetup& run) {
   run.flight.initial_state = f.initial_state;
   run.flight.initial_input = run.plant.initial_input;
   run.flight.actuators = run.plant.actuators;
+  run.flight.input_sources = run.plant.input_sources;
   for (auto& h : f.hooks) run.settings.hooks.push_back(std::move(h));
 }
 

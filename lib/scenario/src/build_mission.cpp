@@ -28,8 +28,11 @@ void ApplyActuators(const Scenario& s, sim::PlantModel& plant) {
       if (it == acts.end()) continue;
       const auto& a = it->second;
       plant.actuators[i] = sim::ActuatorModel{a.min, a.max, a.rate_max, a.time_constant};
-      // The one-sample computation delay: u(t_k) reaches the actuator at t_{k+1}.
-      if (a.computation_delay) plant.input_delays[i] += s.simulation.sample_time;
+      // The one-sample computation delay: u(t_k) reaches the actuator at t_{k+1} (on every channel of u).
+      if (a.computation_delay)
+        for (Index c = 0; c < plant.num_control_inputs; ++c)
+          if (sim::CommandOf(plant.input_sources, c) == static_cast<Index>(i))
+            plant.input_delays[static_cast<std::size_t>(c)] += s.simulation.sample_time;
     }
   }
   // Turbulence coupling into a state-space plant (docs/missions.md, "Gusts on a state-space plant"): the aerodynamic

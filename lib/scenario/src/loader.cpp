@@ -486,7 +486,8 @@ void CheckModelDelays(const Node& at, const ModelSpec& m, double sample_time) {
   if (m.kind == ModelSpec::Kind::kTransferFunction)
     check(at["transfer_function"]["dead_time"], m.tf.dead_time);
   else if (m.kind == ModelSpec::Kind::kTransferMatrix)
-    for (double d : m.input_delays) check(at["transfer_function"]["dead_time"], d);
+    for (double d : m.channels ? m.channels->input_delays : m.input_delays)
+      check(at["transfer_function"]["dead_time"], d);
   else
     for (double d : m.input_delays) check(at["state_space"]["input_delays"], d);
 }

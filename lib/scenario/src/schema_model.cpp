@@ -110,11 +110,14 @@ void ParseTransferMatrix(const Node& tf, const Node& num, const Node& den, Model
                     appended, limits::kMaxStates));
   try {
     auto r = models::MinimalRealization(G);
-    m.A = r.model.A();
-    m.B = r.model.B();
-    m.C = r.model.C();
-    m.D = r.model.D();
-    m.input_delays = std::move(r.input_delays);
+    const bool fans_out = static_cast<Index>(r.input_sources.size()) > G.cols;
+    const models::ContinuousLti folded = fans_out ? models::FoldChannels(r.model, r.input_sources, G.cols) : r.model;
+    m.A = folded.A();
+    m.B = folded.B();
+    m.C = folded.C();
+    m.D = folded.D();
+    m.input_delays.assign(r.input_delays.begin(), r.input_delays.begin() + G.cols);  // channel j: u_j's smallest
+    if (fans_out) m.channels = std::move(r);
   } catch (const InvalidArgument& e) {
     (dead.defined() ? dead : tf).Fail(e.what());
   }
@@ -250,8 +253,8 @@ void Serialize(Archive& a, ModelSpec& m, const std::string& what) {
                              for (Index j = 0; j < G.cols; ++j) theta(i, j) = G.at(i, j).dead_time;
                            detail::EmitMatrix(e, theta);
                          })
-                        .Doc("θ [s] ≥ 0; for a matrix one value or p rows of m (the non-zero elements of a "
-                             "column share theirs: that input's delay)")
+                        .Doc("θ [s] ≥ 0; for a matrix one value or p rows of m, one per element (a column's "
+                             "distinct dead times become delayed channels of its input)")
                         .DefaultText("0"));
           })
           .Optional(&tf_given)

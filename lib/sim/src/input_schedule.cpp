@@ -19,16 +19,18 @@ Index InputSchedule::HistoryLength(const std::vector<double>& delays, Index nu, 
   return need >= static_cast<double>(samples) ? std::max<Index>(samples, 1) : static_cast<Index>(need);
 }
 
-InputSchedule::InputSchedule(Index nu, std::vector<double> delays, double sample_period, int substeps, Index samples,
-                             const Vector& u_before, const std::vector<signals::Signal>& disturbances)
+InputSchedule::InputSchedule(Index nu, std::vector<Index> sources, std::vector<double> delays, double sample_period,
+                             int substeps, Index samples, const Vector& u_before,
+                             const std::vector<signals::Signal>& disturbances)
     : nu_(nu),
+      sources_(std::move(sources)),
       delays_(std::move(delays)),
       any_delay_(std::any_of(delays_.begin(), delays_.end(), [](double d) { return d > 0.0; })),
       dt_(sample_period),
       dt_d_(sample_period / substeps),
       substeps_(substeps),
       dist_(static_cast<Index>(disturbances.size()), samples * substeps),
-      u_history_(nu, HistoryLength(delays_, nu, sample_period, samples)),
+      u_history_(u_before.size(), HistoryLength(delays_, nu, sample_period, samples)),
       u_before_(u_before) {
   const Index nd = dist_.rows();
   for (Index k = 0; k < samples; ++k)
@@ -44,7 +46,8 @@ double InputSchedule::Applied(Index c, double time, Index latest) const {
   if (c < nu_) {  // the latest command j ≤ latest with t_j + θ ≤ time
     Index j = static_cast<Index>(std::floor((time - theta) / dt_ + 1e-9));
     j = std::min(j, latest);
-    return j < 0 ? u_before_(c) : u_history_(c, j % u_history_.cols());
+    const Index u = CommandOf(sources_, c);
+    return j < 0 ? u_before_(u) : u_history_(u, j % u_history_.cols());
   }
   Index j = static_cast<Index>(std::floor((time - theta) / dt_d_ + 1e-9));
   j = std::min(j, (latest + 1) * substeps_ - 1);

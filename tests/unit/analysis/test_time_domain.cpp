@@ -90,7 +90,7 @@ TEST_CASE("Dense output: a first-order lag's rise time 2.197 T and settling time
   // (the response is at 86 % after one sample); the dense record (200 points per sample) can.
   const double T = 0.05, dt = 0.1;
   const auto m = models::ToStateSpace({{1.0}, {T, 1.0}, 0.0});
-  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
   Hold ctrl(dt);
   sim::SimulationSettings set;
   set.duration = 1.0;

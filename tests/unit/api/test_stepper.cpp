@@ -4,9 +4,11 @@
 // calls are errors, never a crash.
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "allocation_counter.hpp"
 #include "models/discretize.hpp"
@@ -128,6 +130,46 @@ TEST_CASE("api: a caller's own exact ZOH loop reproduces uavmpc run on paper_fig
   CHECK(std::abs(y(0) - 5.0) < 0.01);
 }
 
+TEST_CASE("api: a fanned-out plant's channels, delayed by the caller, reproduce uavmpc run on Wood-Berry",
+          "[api][transfer_matrix]") {
+  // LinearPlant over the input channels: channel c carries command input_sources[c] delayed by
+  // input_delays[c], here whole samples (1, 3, 7 min at Δt = 1 min), so the caller's exact ZOH sees
+  // u_{s_c}(k − d_c) over sample k.
+  using Eigen::MatrixXd;
+  using Eigen::VectorXd;
+  auto ctl = uavmpc::Stepper::FromFile(api_test::Config("wood_berry_dmc"));
+  const auto p = ctl.Plant();
+  REQUIRE(p.num_control_inputs == 3);
+  REQUIRE(p.input_sources == std::vector<int>{0, 1, 0});
+  REQUIRE(p.initial_input.size() == 2);
+  const double dt = ctl.sample_period();
+  const Eigen::Index n = p.A.rows(), m = p.B.cols();
+  REQUIRE(m == 3);  // no disturbance inputs
+  MatrixXd M = MatrixXd::Zero(n + m, n + m);
+  M.topLeftCorner(n, n) = p.A * dt;
+  M.topRightCorner(n, m) = p.B * dt;
+  const MatrixXd E = M.exp();
+  const MatrixXd Phi = E.topLeftCorner(n, n), Gamma = E.topRightCorner(n, m);
+  VectorXd x = p.initial_state, w = VectorXd::Zero(m);
+  std::vector<VectorXd> commands;
+  const auto run = api_test::Simulate(uavmpc::scenario::LoadScenarioFile(api_test::Config("wood_berry_dmc")));
+  double worst_u = 0.0, worst_y = 0.0;
+  for (long k = 0; k < ctl.num_samples(); ++k) {
+    const VectorXd y = p.C * x;  // strictly proper
+    commands.push_back(ctl.Step(y, ctl.ReferencePreview(), ctl.MeasuredDisturbances(k * dt)));
+    worst_y = std::max({worst_y, std::abs(y(0) - run.trace.at(k, run.trace.column("y_xd"))),
+                        std::abs(y(1) - run.trace.at(k, run.trace.column("y_xb")))});
+    worst_u = std::max({worst_u, std::abs(commands.back()(0) - run.trace.at(k, run.trace.column("u_reflux"))),
+                        std::abs(commands.back()(1) - run.trace.at(k, run.trace.column("u_steam")))});
+    for (Eigen::Index c = 0; c < m; ++c) {
+      const long lag = k - std::lround(p.input_delays[static_cast<std::size_t>(c)] / dt);
+      w(c) = lag >= 0 ? commands[static_cast<std::size_t>(lag)](p.input_sources[static_cast<std::size_t>(c)]) : 0.0;
+    }
+    x = Phi * x + Gamma * w;
+  }
+  CHECK(worst_y <= 1e-10);
+  CHECK(worst_u <= 1e-10);
+}
 TEST_CASE("api: Stepper names, sizes, design report and reset", "[api]") {
   auto ctl = uavmpc::Stepper::FromFile(api_test::Config("paper_fig4"));
   CHECK(ctl.name() == "paper_fig4");

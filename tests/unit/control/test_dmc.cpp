@@ -1,5 +1,6 @@
 // DMC (legacy cmpc semantics): gains against an independent construction, closed-loop invariants
 // on an exactly discretised plant (no CVODE here), constraints, soft limits, feed-forward.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "core/error.hpp"
 #include "models/discretize.hpp"
 #include "models/transfer_function.hpp"
+#include "models/transfer_matrix.hpp"
 #include "target_enumeration.hpp"
 
 using namespace uavmpc;
@@ -36,7 +38,7 @@ DmcSettings PaperSettings() {
   s.y_max = Matrix::Constant(1, 1, kInf);
   return s;
 }
-DmcModel PaperModel() { return {models::ToStateSpace({{K}, {T, 1.0}, 0.0}), {}, {}}; }
+DmcModel PaperModel() { return {models::ToStateSpace({{K}, {T, 1.0}, 0.0}), {}, {}, {}}; }
 
 /// Settings for nu inputs and ny outputs without limits: horizons N, P, M, unit output weights and
 /// one move weight.
@@ -248,7 +250,7 @@ TEST_CASE("An integrating output (1/s) is tracked with linear extrapolation beyo
   s.prediction_horizon = 30;
   s.move_blocks = BlocksFromControlHorizon(3, 30);
   s.integrating_outputs = {true};
-  DmcModel model{models::ToStateSpace({{1.0}, {1.0, 0.0}, 0.0}), {}, {}};
+  DmcModel model{models::ToStateSpace({{1.0}, {1.0, 0.0}, 0.0}), {}, {}, {}};
   DmcController c(model, s);
   double y = 0;
   Matrix R = Matrix::Constant(1, 31, 2.0);
@@ -496,7 +498,7 @@ TEST_CASE("DMC folds the settled horizon into one or two rows without changing t
     s.move_blocks = BlocksFromControlHorizon(3, 120);
     s.integrating_outputs = {true};
     s.y_max = Matrix::Constant(1, 1, 1.9);
-    const DmcModel model{models::ToStateSpace({{1.0}, {1.0, 0.0}, 0.0}), {}, {}};
+    const DmcModel model{models::ToStateSpace({{1.0}, {1.0, 0.0}, 0.0}), {}, {}, {}};
     cases.push_back({"integrating", model, models::ToStateSpace({{1.2}, {1.0, 0.0}, 0.0}), s, Vector::Constant(1, 2.0),
                      Vector::Constant(1, 0.1), 120, 22 + 1, true});  // J = N + 2
     // With the disturbance lag an integrating output's prediction is neither affine nor monotone.
@@ -510,7 +512,7 @@ TEST_CASE("DMC folds the settled horizon into one or two rows without changing t
     s.y_min = Matrix::Constant(1, 2, -1.0);
     s.y_max = (Matrix(1, 2) << 0.8, 1.5).finished();
     s.soft_output_limits = true;
-    const DmcModel model{TwoByTwo(1.0, 0.3), {}, {}};
+    const DmcModel model{TwoByTwo(1.0, 0.3), {}, {}, {}};
     cases.push_back({"2x2 soft", model, TwoByTwo(1.15, 0.35), s, (Vector(2) << 1.0, -0.5).finished(),
                      (Vector(2) << 0.05, 0.1).finished(), 2 * 2 * 150, 2 * 2 * 43, true});
   }
@@ -607,7 +609,7 @@ TEST_CASE("DMC steady-state target: the closest reachable steady state, as a clo
     s.y_max = (Matrix(1, 3) << 0.7, kInf, 0.6).finished();
     s.target.enabled = true;
     s.target.output_weight = (Vector(3) << 1.0, 2.0, 0.5).finished();
-    DmcController c({lti, {}, {}}, s);
+    DmcController c({lti, {}, {}, {}}, s);
     const auto p = models::DiscretizeZoh(lti, s.sample_period);
     Vector x = Vector::Zero(3), u_prev = Vector::Zero(2);
     const Vector r = (Vector(3) << 1.0, 0.5, -0.3).finished();
@@ -643,4 +645,41 @@ TEST_CASE("DMC steady-state target: the closest reachable steady state, as a clo
     s.target.enabled = true;
     CHECK_THROWS_AS(DmcController(PaperModel(), s), InvalidArgument);
   }
+}
+
+TEST_CASE("DMC on a fanned-out transfer matrix: each command's step response is its elements' own",
+          "[dmc][transfer_matrix]") {
+  // Wood–Berry (minutes): G_ij = K_ij e^{−θ_ij s}/(τ_ij s + 1), reflux's column with dead times 1 and 7.
+  // S_k(i, j) = K_ij (1 − e^{−(kΔt − θ_ij)/τ_ij}) for kΔt > θ_ij, else 0: in closed form, with Δt = 0.4
+  // so that the dead times fall between samples.
+  const double Kw[2][2] = {{12.8, -18.9}, {6.6, -19.4}}, tau[2][2] = {{16.7, 21.0}, {10.9, 14.4}},
+               theta[2][2] = {{1, 3}, {7, 3}};
+  models::TransferMatrix G{2, 2, {}};
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) G.elements.push_back({{Kw[i][j]}, {tau[i][j], 1.0}, theta[i][j]});
+  const auto r = models::MinimalRealization(G);
+  REQUIRE(r.model.num_inputs() == 3);
+  DmcSettings s;
+  s.sample_period = 0.4;
+  s.model_horizon = 200;
+  s.prediction_horizon = 30;
+  s.move_blocks = BlocksFromControlHorizon(3, 30);
+  s.output_weight = Matrix::Ones(1, 2);
+  s.move_weight = Matrix::Ones(1, 2);
+  s.u_min = s.y_min = Matrix::Constant(1, 2, -kInf);
+  s.u_max = s.du_max = s.y_max = Matrix::Constant(1, 2, kInf);
+  const DmcController c(DmcModel{r.model, r.input_delays, {}, r.input_sources}, s);
+  const auto& d = c.design();
+  REQUIRE(d.nu == 2);
+  REQUIRE(d.S.rows() == 201 * 2);
+  double worst = 0;
+  for (int k = 0; k <= 200; ++k)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const double t = k * 0.4 - theta[i][j];
+        const double ref = t > 0 ? Kw[i][j] * (1 - std::exp(-t / tau[i][j])) : 0.0;
+        worst = std::max(worst, std::abs(d.S(k * 2 + i, j) - ref));
+      }
+  CHECK(worst < 1e-11);
+  CHECK(c.num_inputs() == 2);
 }

@@ -170,7 +170,7 @@ TEST_CASE("LQR with integral action holds a bank angle without offset under mode
   s.num_outputs = 2;
   LqController ctrl(s);
   const auto actual = Lateral(0.7, 0.8);
-  sim::PlantModel plant{actual, 2, 4, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{actual, 2, 4, {}, Vector(), Vector(), {}, {}};
   sim::SimulationSettings set;
   set.duration = 40.0;
   set.sample_period = dt;
@@ -206,7 +206,7 @@ TEST_CASE("LQR with integral action rejects a constant aileron bias without offs
   Matrix B(4, 3);
   B << nominal.B(), nominal.B().col(0);
   const models::ContinuousLti withd(nominal.A(), B, nominal.C(), Matrix::Zero(2, 3));
-  sim::PlantModel plant{withd, 2, 4, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{withd, 2, 4, {}, Vector(), Vector(), {}, {}};
   sim::SimulationSettings set;
   set.duration = 40.0;
   set.sample_period = dt;

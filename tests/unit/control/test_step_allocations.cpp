@@ -131,9 +131,12 @@ TEST_CASE("control: no allocation in any Step() or Kalman Update() after the fir
     for (bool strip : {false, true}) {
       if (strip && !had_limits) break;
       // At most 3 s of each run: every configuration's reference steps (and its limits act) by then;
-      // 4.5 s with faults, so that the MPC's reconfigured variant (detected at 3.1 s) runs too.
-      const bool faults = !scenario::LoadScenarioFile(path).mission.faults.empty();
-      std::vector<std::string> overrides = {faults ? "simulation.duration=4.5" : "simulation.duration=3"};
+      // 4.5 s with faults, so that the MPC's reconfigured variant (detected at 3.1 s) runs too; at
+      // least 30 samples (wood_berry_dmc samples once a minute, its unit of time).
+      const auto as_written = scenario::LoadScenarioFile(path);
+      const bool faults = !as_written.mission.faults.empty();
+      const double duration = std::max(faults ? 4.5 : 3.0, 30 * as_written.simulation.sample_time);
+      std::vector<std::string> overrides = {"simulation.duration=" + std::to_string(duration)};
       if (strip) overrides.push_back("controller.constraints={}");
       const auto s = scenario::LoadScenarioFile(path, overrides);
       auto setup = scenario::BuildRun(s);
@@ -156,7 +159,7 @@ TEST_CASE("control: no allocation in any Step() or Kalman Update() after the fir
       const std::string type(scenario::ControllerType(s.controller));
       INFO(path << (strip ? " without its constraints" : "") << ": " << type << ", " << counting.samples()
                 << " samples, " << counting.qp_samples() << " with a QP");
-      CHECK(counting.samples() >= 30);  // 3 s at Δt ≤ 0.1 s
+      CHECK(counting.samples() >= 30);
       CHECK(counting.step_allocations() == 0);
       CHECK(counting.update_allocations() == 0);
       if (limits && (type == "dmc" || type == "mpc" || type == "laguerre")) CHECK(counting.qp_samples() > 0);

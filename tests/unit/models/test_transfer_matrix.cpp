@@ -103,10 +103,52 @@ TEST_CASE("Transfer-matrix dead times become input delays, one per column", "[mo
   REQUIRE(r.input_delays.size() == 2);
   CHECK(r.input_delays[0] == 0.3);
   CHECK(r.input_delays[1] == 0.05);  // the zero element's 9 s is ignored
-  CHECK(ColumnDelays(Make(1, 1, {Tf({0}, {1}, 2.0)})) == std::vector<double>{0.0});
-  CHECK_THROWS_WITH(
-      MinimalRealization(Make(2, 1, {Tf({1}, {1, 1}, 1.0), Tf({1}, {1, 2}, 7.0)})),
-      Catch::Contains("elements (1,1) and (2,1) have dead times 1 s and 7 s") && Catch::Contains("input column"));
+  CHECK(r.input_sources == std::vector<Index>{0, 1});
+  const auto zero = ColumnChannels(Make(1, 1, {Tf({0}, {1}, 2.0)}));
+  CHECK(zero.delays == std::vector<double>{0.0});
+  CHECK(zero.sources == std::vector<Index>{0});
+}
+
+TEST_CASE("Differing dead times within a column fan the input out into channels (Wood-Berry)",
+          "[models][transfer_matrix]") {
+  // Wood & Berry (1973): reflux and steam to top and bottom compositions, dead times [[1, 3], [7, 3]] min.
+  const TransferMatrix G = Make(
+      2, 2, {Tf({12.8}, {16.7, 1}, 1), Tf({-18.9}, {21, 1}, 3), Tf({6.6}, {10.9, 1}, 7), Tf({-19.4}, {14.4, 1}, 3)});
+  const auto r = MinimalRealization(G);
+  // reflux at 1 min and steam at 3 min first, then reflux's second dead time, 7 min.
+  CHECK(r.input_sources == std::vector<Index>{0, 1, 0});
+  CHECK(r.input_delays == std::vector<double>{1, 3, 7});
+  CHECK(r.model.num_inputs() == 3);
+  CHECK(r.model.num_states() == 4);  // four distinct first-order elements, none shared
+  // Σ_k C (jωI − A)^{-1} B_k e^{−jωθ_k} against every element with its own dead time, evaluated directly.
+  double worst = 0;
+  for (double w : {0.0, 0.01, 0.07, 0.3, 1.0, 4.0}) {
+    const Cplx s(0, w);
+    const Index n = r.model.num_states();
+    Eigen::MatrixXcd M = s * Eigen::MatrixXcd::Identity(n, n) - r.model.A().cast<Cplx>();
+    Eigen::MatrixXcd H =
+        r.model.C().cast<Cplx>() * M.partialPivLu().solve(r.model.B().cast<Cplx>()) + r.model.D().cast<Cplx>();
+    Eigen::MatrixXcd Gd = Eigen::MatrixXcd::Zero(2, 2);
+    for (Index k = 0; k < 3; ++k) Gd.col(r.input_sources[k]) += H.col(k) * std::exp(-s * r.input_delays[k]);
+    for (Index i = 0; i < 2; ++i)
+      for (Index j = 0; j < 2; ++j) {
+        const auto& g = G.at(i, j);
+        const Cplx ref = PolyAt(g.numerator, s) / PolyAt(g.denominator, s) * std::exp(-s * g.dead_time);
+        worst = std::max(worst, std::abs(Gd(i, j) - ref) / std::max(1.0, std::abs(ref)));
+      }
+  }
+  CHECK(worst < 1e-12);
+  // Folded back onto the two inputs, the model is G without its dead times.
+  const ContinuousLti folded = FoldChannels(r.model, r.input_sources, 2);
+  CHECK(folded.num_inputs() == 2);
+  CHECK(FrequencyResponseError(G, folded) < 1e-12);
+  // Channels still share states: in [[1/(s+1) e^{-s}, 0], [1/(s+1) e^{-2s}, 1/(s+1) e^{-s}]] the channels of
+  // y2's two elements drive one mode (the residue [[1, 0, 0], [0, 1, 1]] at −1 has rank 2).
+  const auto shared =
+      MinimalRealization(Make(2, 2, {Tf({1}, {1, 1}, 1), Tf({0}, {1}), Tf({1}, {1, 1}, 2), Tf({1}, {1, 1}, 1)}));
+  CHECK(shared.input_sources == std::vector<Index>{0, 1, 0});
+  CHECK(shared.input_delays == std::vector<double>{1, 1, 2});
+  CHECK(shared.model.num_states() == 2);
 }
 
 TEST_CASE("Malformed transfer matrices are rejected", "[models][transfer_matrix]") {

@@ -1,8 +1,12 @@
 // plant.transfer_function in the matrix form (issue 15, item 5): the shipped 2x2 config against the same
 // plant written as the state space it was computed from (paper eq. 48's rate subsystem, the rudder delay as
-// an input delay), the --print-config round trip of the matrix form, and the loader's refusals.
+// an input delay), the --print-config round trip of the matrix form, and the loader's refusals; the
+// Wood-Berry column (dead times differing within a column) against its elements stepped on their own.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "scenario/build.hpp"
 #include "scenario/loader.hpp"
@@ -91,9 +95,7 @@ TEST_CASE("Malformed transfer-function matrices are refused where they are writt
     return WithModel("  transfer_function:\n    numerator: [[[1], [2]], [[3], [4]]]\n    denominator: " + den + "\n" +
                      extra);
   };
-  CHECK_THAT(LoadError(two_rows("[1, 1]", "    dead_time: [[0.1, 0], [0.3, 0]]\n")),
-             Catch::Contains("plant.transfer_function.dead_time") &&
-                 Catch::Contains("elements (1,1) and (2,1) have dead times 0.1 s and 0.3 s"));
+  CHECK(LoadError(two_rows("[1, 1]", "    dead_time: [[0.1, 0], [0.3, 0]]\n")).empty());  // fans u_1 out
   CHECK_THAT(LoadError(two_rows("[[[1, 1], [1, 2]]]")),
              Catch::Contains("plant.transfer_function.denominator") && Catch::Contains("numerator's 2 rows"));
   CHECK_THAT(LoadError(two_rows("[1, 1]", "    dead_time: [[0, 0]]\n")),
@@ -112,4 +114,76 @@ TEST_CASE("Malformed transfer-function matrices are refused where they are writt
   CHECK_THAT(
       LoadError(two_rows("[1, 1]", "  states: [{name: a}, {name: b}]\n")),
       Catch::Contains("plant.states") && Catch::Contains("state names can only be given for a state_space plant"));
+}
+
+TEST_CASE("Wood-Berry under DMC: the fanned-out plant against every element stepped exactly on its own",
+          "[scenario][transfer_matrix]") {
+  // With Δt = 1 min and whole-minute dead times each element is exactly the difference equation
+  //   y_ij(k+1) = a_ij y_ij(k) + K_ij (1 − a_ij) u_j(k − d_ij),  a_ij = e^{−Δt/τ_ij},
+  // no realisation, no channel and no ODE solver. A second design of the same controller is fed those
+  // outputs; the run's trace (CVODE on the three-channel realisation) must give the same loop.
+  const auto s = scenario::LoadScenarioFile(std::string(UAVMPC_SOURCE_DIR) + "/configs/wood_berry_dmc.yaml");
+  const auto result = RunOf(s);
+  const auto& tr = result.trace;
+  auto run = scenario::BuildRun(s);
+  REQUIRE(run.plant.num_control_inputs == 3);
+  CHECK(run.plant.input_sources == std::vector<Index>{0, 1, 0});
+  CHECK(run.plant.input_delays == std::vector<double>{1, 3, 7});
+  auto& ctrl = *run.controller;
+  const double K[2][2] = {{12.8, -18.9}, {6.6, -19.4}}, tau[2][2] = {{16.7, 21.0}, {10.9, 14.4}};
+  const int d[2][2] = {{1, 3}, {7, 3}};
+  double y[2][2] = {{0, 0}, {0, 0}};
+  std::vector<Vector> u_history;
+  Matrix window(2, ctrl.preview_length() + 1);
+  double worst_y = 0, worst_u = 0, largest_u = 0;
+  for (Index k = 0; k < tr.num_rows(); ++k) {
+    Vector yk(2);
+    yk << y[0][0] + y[0][1], y[1][0] + y[1][1];
+    for (Index j = 0; j < window.cols(); ++j)
+      for (Index o = 0; o < 2; ++o)
+        window(o, j) = run.references[static_cast<std::size_t>(o)].Evaluate(sim::SampleTime(k + j, 1.0));
+    const Vector u = ctrl.Step(yk, window, Vector(0));
+    u_history.push_back(u);
+    worst_y = std::max(
+        {worst_y, std::abs(tr.at(k, tr.column("y_xd")) - yk(0)), std::abs(tr.at(k, tr.column("y_xb")) - yk(1))});
+    worst_u = std::max(
+        {worst_u, std::abs(tr.at(k, tr.column("u_reflux")) - u(0)), std::abs(tr.at(k, tr.column("u_steam")) - u(1))});
+    largest_u = std::max(largest_u, u.cwiseAbs().maxCoeff());
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const Index lag = k - d[i][j];
+        const double uj = lag >= 0 ? u_history[static_cast<std::size_t>(lag)](j) : 0.0;
+        const double a = std::exp(-1.0 / tau[i][j]);
+        y[i][j] = a * y[i][j] + K[i][j] * (1 - a) * uj;
+      }
+  }
+  CHECK(worst_y < 1e-8);
+  CHECK(worst_u < 1e-7);
+  CHECK(largest_u == Catch::Detail::Approx(0.6).margin(1e-9));  // the xd step drives reflux or steam onto its limit
+  // The loop settles on both set-points (xd = 1, xb = -0.5 mol %) by the end.
+  const Index last = tr.num_rows() - 1;
+  CHECK(tr.at(last, tr.column("y_xd")) == Catch::Detail::Approx(1.0).margin(2e-3));
+  CHECK(tr.at(last, tr.column("y_xb")) == Catch::Detail::Approx(-0.5).margin(2e-3));
+  // ... on the inputs that hold them, G(0)⁻¹ [1; −0.5] with G(0) = [K_ij] (the dead times do not enter).
+  Matrix G0(2, 2);
+  G0 << K[0][0], K[0][1], K[1][0], K[1][1];
+  const Vector u_ss = G0.partialPivLu().solve((Vector(2) << 1.0, -0.5).finished());
+  CHECK(tr.at(last, tr.column("u_reflux")) == Catch::Detail::Approx(u_ss(0)).margin(2e-3));
+  CHECK(tr.at(last, tr.column("u_steam")) == Catch::Detail::Approx(u_ss(1)).margin(2e-3));
+}
+
+TEST_CASE("A fanned-out plant: only dmc designs on it, and it survives --print-config", "[scenario][transfer_matrix]") {
+  const std::string path = std::string(UAVMPC_SOURCE_DIR) + "/configs/wood_berry_dmc.yaml";
+  const auto s = scenario::LoadScenarioFile(path);
+  const auto again = scenario::LoadScenarioText(scenario::ToYaml(s), "printed.yaml");
+  CHECK(scenario::ToYaml(again) == scenario::ToYaml(s));
+  REQUIRE(again.plant.model.channels);
+  CHECK(again.plant.model.channels->input_delays == std::vector<double>{1, 3, 7});
+  // The model every other reader sees: the inputs' own (2 columns), the dead times dropped.
+  CHECK(s.plant.model.B.cols() == 2);
+  std::string text = scenario::ReadScenarioText(path);
+  const auto at = text.find("controller:");
+  REQUIRE(at != std::string::npos);
+  text = text.substr(0, at) + "controller: {type: mpc, prediction_horizon: 10, control_horizon: 2}\n";
+  CHECK_THAT(LoadError(text), Catch::Contains("does not support") && Catch::Contains("dead time"));
 }

@@ -50,7 +50,7 @@ TEST_CASE("Actuator faults between samples: the exact piecewise solution, with C
   };
   for (const auto& c : cases)
     for (auto method : {ode::Method::kBdf, ode::Method::kZoh}) {
-      sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+      sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
       Playback ctrl(dt, 1, 1, [&u_of](int k, int) { return u_of(k); });
       auto settings = Run(1.0, dt);
       settings.integrator.method = method;
@@ -83,7 +83,7 @@ TEST_CASE("A loss of effectiveness behind a servo lag: CVODE with the Jacobian's
   const double a = 1.5, b = 2.0, tau = 0.05, kf = 0.5, dt = 0.1, tf = 0.35;
   const models::ContinuousLti m(Matrix::Constant(1, 1, -a), Matrix::Constant(1, 1, b), Matrix::Identity(1, 1),
                                 Matrix::Zero(1, 1));
-  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
   sim::ActuatorModel servo;
   servo.time_constant = tau;
   plant.actuators = {servo};
@@ -123,7 +123,7 @@ TEST_CASE("Sensor faults: dropout, freeze and bias on what the controller receiv
   // the sample t = 0.3 on, output 0 reads 0.7, output 1 its reading at t = 0.2, output 2 + 0.05.
   const models::ContinuousLti m(Matrix::Constant(1, 1, -1.0), Matrix::Constant(1, 1, 1.0),
                                 (Matrix(3, 1) << 1, 2, 3).finished(), Matrix::Zero(3, 1));
-  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
   Playback ctrl(0.1, 1, 3, [](int, int) { return 1.0; });
   auto settings = Run(1.0, 0.1);
   settings.faults.sensors = {{0, sim::SensorFaultKind::kDropout, 0.25, 0.7},
@@ -200,7 +200,7 @@ TEST_CASE("A detected sensor fault: the filter on the other sensors, the control
           "[sim][faults][kalman]") {
   const double dt = 0.01, tf = 0.5, delay = 0.05;
   const auto plant_model = Lateral();
-  sim::PlantModel plant{plant_model, 2, -1, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{plant_model, 2, -1, {}, Vector(), Vector(), {}, {}};
   plant.initial_state = (Vector(4) << 0.5, 0.1, 0.05, 0.2).finished();
   Playback ctrl(dt, 2, 3, [](int k, int) { return 0.02 * std::sin(0.05 * k); });
   auto settings = Run(1.0, dt);

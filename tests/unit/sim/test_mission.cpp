@@ -20,7 +20,7 @@ using test_support::Playback;
 sim::PlantModel FirstOrder(sim::ActuatorModel act) {
   const models::ContinuousLti m(-Matrix::Identity(1, 1), Matrix::Identity(1, 1), Matrix::Identity(1, 1),
                                 Matrix::Zero(1, 1));
-  sim::PlantModel p{m, 1, -1, {}, Vector(), Vector(), {act}};
+  sim::PlantModel p{m, 1, -1, {}, Vector(), Vector(), {act}, {}};
   return p;
 }
 

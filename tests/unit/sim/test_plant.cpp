@@ -146,6 +146,7 @@ TEST_CASE("Trace columns: the simulator's, then the plant's recorded names, then
                       {},
                       Vector(),
                       Vector(),
+                      {},
                       {}};
   Playback ctrl(0.1, 1, 1, [](int k, int) { return U(k); });
   sim::SimulationSettings s;
@@ -247,7 +248,8 @@ TEST_CASE("A position-limited actuator without a state clips the input the plant
                         {},
                         Vector(),
                         Vector(),
-                        {limit}};
+                        {limit},
+                        {}};
   Playback ctrl(0.1, 1, 1, [](int, int) { return 5.0; });
   sim::SimulationSettings s;
   s.duration = 2.0;

@@ -1,5 +1,6 @@
 // Closed-loop simulator: CVODE against the exact ZOH solution (matrix exponential), dead time,
 // disturbance inputs, the trace layout.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -8,6 +9,7 @@
 #include "core/error.hpp"
 #include "models/discretize.hpp"
 #include "models/transfer_function.hpp"
+#include "models/transfer_matrix.hpp"
 #include "playback_controller.hpp"
 #include "sim/simulator.hpp"
 
@@ -45,7 +47,7 @@ TEST_CASE("CVODE agrees with the exact ZOH solution at every sample to 1e-9 rela
   const Matrix C = m.C();
   const double dt = 0.05;
   for (auto method : {ode::Method::kBdf, ode::Method::kAdams}) {
-    sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+    sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
     Playback ctrl(dt, 1, 2, [](int k, int) { return std::sin(0.7 * k) + (k % 7 == 0 ? 1.0 : 0.0); });
     auto settings = Settings(3.0, dt);
     settings.integrator.method = method;
@@ -75,7 +77,7 @@ TEST_CASE("Input dead time: the delayed piecewise-constant input is integrated e
   // y = K/(T s + 1) e^{-θ s} u, θ = 0.25 s (2.5 samples): exact solution by sub-interval exponentials.
   const double K = 2.0, T = 0.3, dt = 0.1, theta = 0.25;
   const auto m = models::ToStateSpace({{K}, {T, 1.0}, 0.0});
-  sim::PlantModel plant{m, 1, -1, {theta}, Vector(), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {theta}, Vector(), Vector(), {}, {}};
   auto u_of = [](int k) { return k < 0 ? 0.0 : std::cos(0.5 * k) + 0.5; };
   Playback ctrl(dt, 1, 1, [&](int k, int) { return u_of(k); });
   const auto result = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, Settings(4.0, dt));
@@ -102,7 +104,7 @@ TEST_CASE("Trace layout, sample count and time column", "[sim]") {
 
 TEST_CASE("A static plant (no states) is simulated", "[sim]") {
   const models::ContinuousLti m(Matrix(0, 0), Matrix(0, 1), Matrix(1, 0), Matrix::Constant(1, 1, 3.0));
-  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
   Playback ctrl(0.1, 1, 1, [](int k, int) { return 1.0 + k; });
   const auto result = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, Settings(1.0, 0.1));
   // y(t_k) = 3 u(t_k⁻) = 3 u_{k−1}.
@@ -116,7 +118,7 @@ TEST_CASE("Dense output: the plant recorded between samples, exactly, without ch
   const double K = 2.0, T = 0.05, dt = 0.1;
   for (double theta : {0.0, 0.25}) {
     const auto m = models::ToStateSpace({{K}, {T, 1.0}, 0.0});
-    sim::PlantModel plant{m, 1, -1, {theta}, Vector(), Vector(), {}};
+    sim::PlantModel plant{m, 1, -1, {theta}, Vector(), Vector(), {}, {}};
     Playback ctrl(dt, 1, 1, [](int, int) { return 1.0; });
     auto settings = Settings(1.0, dt);
     settings.dense_subdivisions = 20;
@@ -139,7 +141,7 @@ TEST_CASE("Dense output: the plant recorded between samples, exactly, without ch
 
 TEST_CASE("Dense output: one subdivision is the sample record", "[sim][dense]") {
   const auto m = models::ToStateSpace({{1.0}, {0.2, 1.0}, 0.0});
-  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
   Playback ctrl(0.1, 1, 1, [](int k, int) { return std::sin(0.3 * k); });
   const auto result = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, Settings(2.0, 0.1));
   REQUIRE(result.dense.t.size() == result.trace.num_rows());
@@ -153,7 +155,7 @@ TEST_CASE("Method zoh: the exact propagation agrees with CVODE to 1e-9 with dead
   const models::ContinuousLti m = RollAndDutchRoll();
   const double dt = 0.05;
   auto run = [&](ode::Method method) {
-    sim::PlantModel plant{m, 1, -1, {0.4 * dt, 0.0}, Vector(), Vector(), {}};
+    sim::PlantModel plant{m, 1, -1, {0.4 * dt, 0.0}, Vector(), Vector(), {}, {}};
     Playback ctrl(dt, 1, 2, [](int k, int) { return std::sin(0.7 * k) + (k % 7 == 0 ? 1.0 : 0.0); });
     auto settings = Settings(3.0, dt);
     settings.integrator.method = method;
@@ -191,7 +193,7 @@ TEST_CASE("Method zoh refuses an actuator with a state", "[sim]") {
   const auto m = models::ToStateSpace({{2.0}, {0.3, 1.0}, 0.0});
   sim::ActuatorModel rate_limited;
   rate_limited.rate_max = 1.0;
-  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {rate_limited}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {rate_limited}, {}};
   Playback ctrl(0.1, 1, 1, [](int, int) { return 1.0; });
   auto settings = Settings(1.0, 0.1);
   settings.integrator.method = ode::Method::kZoh;
@@ -202,7 +204,7 @@ TEST_CASE("Method zoh refuses an actuator with a state", "[sim]") {
 TEST_CASE("Method auto: zoh for an LTI plant, bdf once an actuator has a state", "[sim]") {
   const auto m = models::ToStateSpace({{2.0}, {0.3, 1.0}, 0.0});
   auto run = [&](std::vector<sim::ActuatorModel> actuators) {
-    sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), std::move(actuators)};
+    sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), std::move(actuators), {}};
     Playback ctrl(0.1, 1, 1, [](int k, int) { return k < 3 ? 1.0 : -0.5; });
     auto settings = Settings(1.0, 0.1);
     settings.integrator.method = ode::Method::kAuto;
@@ -233,7 +235,7 @@ TEST_CASE("Run health: an unstable plant ends diverged at the first sample beyon
   const double dt = 0.1, bound = 1e3;
   const models::ContinuousLti m(Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1));
   for (auto method : {ode::Method::kZoh, ode::Method::kBdf}) {
-    sim::PlantModel plant{m, 1, -1, {}, Vector::Ones(1), Vector(), {}};
+    sim::PlantModel plant{m, 1, -1, {}, Vector::Ones(1), Vector(), {}, {}};
     Playback ctrl(dt, 1, 1, [](int, int) { return 0.0; });
     auto settings = Settings(20.0, dt);
     settings.integrator.method = method;
@@ -256,7 +258,7 @@ TEST_CASE("Run health: an unstable plant ends diverged at the first sample beyon
     CHECK(r.dense.t(r.dense.t.size() - 1) == Approx((k_star - 1) * dt));
   }
   // A healthy run of the same plant, under the default bound, is not touched.
-  sim::PlantModel plant{m, 1, -1, {}, Vector::Ones(1), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector::Ones(1), Vector(), {}, {}};
   Playback ctrl(dt, 1, 1, [](int, int) { return 0.0; });
   const auto r = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"u"}, {}}, Settings(5.0, dt));
   CHECK_FALSE(r.health.diverged);
@@ -267,7 +269,7 @@ TEST_CASE("Run health: a NaN from the controller ends the run at that step, neve
           "[sim][health]") {
   const double dt = 0.1;
   const auto m = models::ToStateSpace({{1.0}, {1.0, 1.0}, 0.0});
-  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}};
+  sim::PlantModel plant{m, 1, -1, {}, Vector(), Vector(), {}, {}};
   for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
     Playback ctrl(dt, 1, 1, [bad](int k, int) { return k == 6 ? bad : 1.0; });
     const auto r = sim::Simulate(plant, ctrl, {signals::Signal()}, {}, {}, {{"y"}, {"delta_a"}, {}}, Settings(2.0, dt));
@@ -282,4 +284,76 @@ TEST_CASE("Run health: a NaN from the controller ends the run at that step, neve
   Playback first(dt, 1, 1, [](int, int) { return std::nan(""); });
   CHECK_THROWS_AS(sim::Simulate(plant, first, {signals::Signal()}, {}, {}, {{"y"}, {"delta_a"}, {}}, Settings(2.0, dt)),
                   NumericalError);
+}
+
+namespace {
+/// The Wood–Berry column (Wood & Berry 1973, minutes): G_ij = K_ij e^{−θ_ij s}/(τ_ij s + 1).
+struct FirstOrderElement {
+  double K, tau, theta;
+};
+const FirstOrderElement kWoodBerry[2][2] = {{{12.8, 16.7, 1.0}, {-18.9, 21.0, 3.0}},
+                                            {{6.6, 10.9, 7.0}, {-19.4, 14.4, 3.0}}};
+}  // namespace
+
+TEST_CASE("Per-element dead times: the fanned-out plant against each element integrated on its own", "[sim]") {
+  // The realisation over the input channels (reflux at 1 and 7 min, steam at 3 min), simulated with
+  // Δt = 0.4 min so that every dead time has a fractional part (2.5, 7.5, 17.5 samples), a position limit
+  // on reflux and a 50 % loss of reflux effectiveness at t_f = 2.1 min. The reference integrates every
+  // element's first-order ODE by its exact exponential on a 0.05 min grid on which every switch falls,
+  // with the input it sees: g(t)·clip(u_j(t − θ_ij)), g = 1 before t_f, 0.5 after.
+  models::TransferMatrix G{2, 2, {}};
+  for (const auto& row : kWoodBerry)
+    for (const auto& e : row) G.elements.push_back({{e.K}, {e.tau, 1.0}, e.theta});
+  const auto r = models::MinimalRealization(G);
+  REQUIRE(r.input_sources == std::vector<Index>{0, 1, 0});
+  const double dt = 0.4, T = 12.0, tf = 2.1, limit = 0.6;
+  auto u_of = [](int k, int j) {
+    if (k < 0) return 0.0;
+    return j == 0 ? 0.8 * std::cos(0.3 * k) + (k >= 5 ? 0.4 : 0.0) : 0.5 * std::sin(0.2 * k) - (k >= 9 ? 0.3 : 0.0);
+  };
+  for (auto method : {ode::Method::kBdf, ode::Method::kZoh}) {
+    INFO("method " << static_cast<int>(method));
+    sim::PlantModel plant{r.model, 3, -1, r.input_delays, Vector(), Vector(), {}, r.input_sources};
+    plant.actuators.assign(2, sim::ActuatorModel{});
+    plant.actuators[0].min = -limit;
+    plant.actuators[0].max = limit;
+    CHECK(plant.num_commands() == 2);
+    Playback ctrl(dt, 2, 2, u_of);
+    auto settings = Settings(T, dt);
+    settings.integrator.method = method;
+    settings.faults.actuators.push_back({0, sim::ActuatorFaultKind::kEffectiveness, tf, 0.5});
+    sim::SignalNames names{{"xd", "xb"}, {"reflux", "steam"}, {}};
+    names.applied_inputs = true;
+    const auto result = sim::Simulate(plant, ctrl, {signals::Signal(), signals::Signal()}, {}, {}, names, settings);
+    const auto& tr = result.trace;
+    REQUIRE(tr.num_rows() == 31);
+
+    const double h = 0.05;
+    double y[2][2] = {{0, 0}, {0, 0}};
+    auto applied = [&](int j, double t, double theta) {
+      const int k = static_cast<int>(std::floor((t - theta) / dt + 1e-9));
+      const double u = u_of(k, j);
+      const double g = j == 0 && t > tf ? 0.5 : 1.0;
+      return g * (j == 0 ? std::clamp(u, -limit, limit) : u);
+    };
+    double worst = 0, worst_ua = 0;
+    for (Index k = 0; k < tr.num_rows(); ++k) {
+      const double tk = k * dt;
+      for (int i = 0; i < 2; ++i)
+        worst = std::max(worst, std::abs(tr.at(k, tr.column(i == 0 ? "y_xd" : "y_xb")) - (y[i][0] + y[i][1])));
+      // ua_reflux: reflux as it enters its first channel (1 min), just after t_k.
+      worst_ua = std::max(worst_ua, std::abs(tr.at(k, tr.column("ua_reflux")) - applied(0, tk + 1e-9, 1.0)));
+      for (int step = 0; step < 8; ++step) {
+        const double tmid = tk + (step + 0.5) * h;
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j) {
+            const auto& e = kWoodBerry[i][j];
+            const double a = e.K * applied(j, tmid, e.theta);
+            y[i][j] = a + (y[i][j] - a) * std::exp(-h / e.tau);
+          }
+      }
+    }
+    CHECK(worst < 1e-8);
+    CHECK(worst_ua == 0.0);
+  }
 }

@@ -30,9 +30,10 @@ ControllerContext MakeControllerContext(const Scenario& s, const detail::Node& r
 }
 
 bool ControllerContext::model_has_dead_time() const {
+  const auto& delays = model.channels ? model.channels->input_delays : model.input_delays;  // every channel's
   return model.kind == ModelSpec::Kind::kTransferFunction
              ? model.tf.dead_time > 0
-             : std::any_of(model.input_delays.begin(), model.input_delays.end(), [](double d) { return d > 0; });
+             : std::any_of(delays.begin(), delays.end(), [](double d) { return d > 0; });
 }
 
 void RejectDeadTimeAndFeedForward(const ControllerContext& c, const char* who) {

@@ -171,8 +171,8 @@ std::vector<std::string> ReviewStepModel(const DmcSpec& spec, const control::Dmc
 
 control::DmcModel BuildDmcModel(const Scenario& s) {
   (void)Spec(s);
-  const auto lti = ToLti(DesignModel(s));
-  control::DmcModel m{lti.model, lti.input_delays, {}};
+  const auto lti = ToDelayedLti(DesignModel(s));  // over the input channels where a transfer matrix fans out
+  control::DmcModel m{lti.model, lti.input_delays, {}, lti.input_sources};
   for (const auto& dist : s.disturbances)
     if (dist.measured) m.measured.push_back(detail::PlacedDisturbanceFilter(s, dist));
   return m;

@@ -1,5 +1,6 @@
-# expect: plant.transfer_function.dead_time: elements (1,1) and (2,1) have dead times 1 s and 7 s: the non-zero elements of one input column must share their dead time
-# The Wood-Berry column's delays do not factor into input delays (they would need internal delays).
+# expect: plant: the discrete state-space MPC (type: mpc) does not support plant dead time
+# The Wood-Berry column's dead times differ within an input column: the plant fans the inputs out into
+# delayed channels, which only the step-response DMC designs on; a state-space MPC is refused.
 plant:
   transfer_function:
     numerator: [[[12.8], [-18.9]], [[6.6], [-19.4]]]
@@ -11,9 +12,6 @@ references:
   xd: {type: step, time: 0, value: 1}
 simulation: {duration: 10, sample_time: 1}
 controller:
-  type: dmc
-  model_horizon: 60
+  type: mpc
   prediction_horizon: 20
   control_horizon: 3
-  output_weight: 1
-  move_weight: 1
