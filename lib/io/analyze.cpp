@@ -121,10 +121,13 @@ json AnalyzeScenarioJson(const scenario::Scenario& s, const std::string& command
         "ZOH at the sample time; whole-sample input dead times as z^-d states, fractional parts by the modified ZOH "
         "(Franklin, Powell & Workman, Digital Control of Dynamic Systems, 3rd ed., 4.3.4)";
     json dl = json::array();
-    for (std::size_t c = 0; c < sampled->whole_sample_delays.size(); ++c)  // per channel
+    // One entry per control channel: an input that fans out (several dead times in its column of a
+    // transfer matrix) has one per dead time.
+    for (std::size_t c = 0; c < sampled->whole_sample_delays.size(); ++c)
       dl.push_back(
           {{"input",
             s.plant.inputs[static_cast<std::size_t>(sim::CommandOf(path.input_sources, static_cast<Index>(c)))].name},
+           {"dead_time_s", c < path.input_delays.size() ? path.input_delays[c] : 0.0},
            {"whole_samples", sampled->whole_sample_delays[c]},
            {"fractional_s", sampled->fractional_delays[c]}});
     linear["input_delays"] = dl;

@@ -3,7 +3,8 @@
 ///
 ///   ẋ = A x + B w,   y = C x + D w,   w = [u; d]
 ///
-/// A: nx × nx, B: nx × (nu + nd), C: ny × nx, D: ny × (nu + nd). Disturbance filters such as the
+/// A: nx × nx, B: nx × (nu + nd), C: ny × nx, D: ny × (nu + nd), u the nu control channels (the
+/// commands, or their fan-out: sim::PlantSetup::input_sources). Disturbance filters such as the
 /// paper's Y_d(s) are states of A. Analytic Jacobian: ∂f/∂x = A, ∂f/∂w = B.
 #include "models/continuous_lti.hpp"
 #include "sim/plant.hpp"

@@ -4,9 +4,10 @@
 ///   ẋ = f(t, x, w),   y = g(t, x, w),   w = [u; d]
 ///
 /// x: nx states; u: nu control inputs, the input *applied* to the plant (after dead times and the
-/// actuator models of sim/mission.hpp, which the simulator owns); d: nd disturbance inputs (held on
-/// the simulator's disturbance grid: turbulence, the paper's Y_d filter input, steps); y: ny outputs.
-/// The simulator integrates f with CVODE (BDF with the analytic Jacobian when the plant gives one,
+/// actuator models of sim/mission.hpp, which the simulator owns; channels that fan the controller's
+/// commands out where a transfer matrix has several dead times in a column, PlantSetup::input_sources); d: nd
+/// disturbance inputs (held on the simulator's disturbance grid: turbulence, the paper's Y_d filter input, steps); y:
+/// ny outputs. The simulator integrates f with CVODE (BDF with the analytic Jacobian when the plant gives one,
 /// difference quotients otherwise), appending one state per actuator with a state.
 ///
 /// Implementations: sim::LtiPlant (ẋ = A x + B w, y = C x + D w: every scenario of wave 1, its
@@ -48,7 +49,7 @@ class Plant {
   virtual ~Plant() = default;
 
   virtual Index num_states() const = 0;              ///< nx
-  virtual Index num_control_inputs() const = 0;      ///< nu (the first nu entries of w)
+  virtual Index num_control_inputs() const = 0;      ///< nu (the first nu entries of w: the control channels)
   virtual Index num_disturbance_inputs() const = 0;  ///< nd (the last nd entries of w)
   virtual Index num_outputs() const = 0;             ///< ny
   Index num_inputs() const { return num_control_inputs() + num_disturbance_inputs(); }

@@ -77,6 +77,27 @@ void Count(const control::StepInfo& info, SimulationStats& stats) {
   stats.qp_iterations_max = std::max(stats.qp_iterations_max, info.iterations);
 }
 
+/// An actuator fault reaching one control channel. A fault strikes its command's own channel (the
+/// command at its smallest dead time θ_0) at t_f, and every further channel c of that command at
+/// t_f + θ_c − θ_0: the channels stay the one actuator's output delayed per element (a hold then
+/// freezes each on the same value), as a fault at t_f − θ_0 upstream of the dead times would.
+struct Strike {
+  std::size_t fault;  ///< index into FaultPlan::actuators
+  Index channel;
+  double time;
+};
+std::vector<Strike> Strikes(const std::vector<ActuatorFault>& faults, const std::vector<Index>& sources,
+                            const std::vector<double>& delays, Index channels) {
+  std::vector<Strike> out;
+  auto delay = [&](Index c) { return delays.empty() ? 0.0 : delays[static_cast<std::size_t>(c)]; };
+  for (std::size_t f = 0; f < faults.size(); ++f) {
+    const Index u = faults[f].channel;
+    for (Index c = 0; c < channels; ++c)
+      if (CommandOf(sources, c) == u) out.push_back({f, c, faults[f].time + (c == u ? 0.0 : delay(c) - delay(u))});
+  }
+  return out;
+}
+
 /// The actuator of every control channel: its command's (none without actuators).
 std::vector<ActuatorModel> PerChannel(const std::vector<ActuatorModel>& per_command, const std::vector<Index>& sources,
                                       Index channels) {
@@ -140,11 +161,12 @@ class ClosedLoop {
         recorded_(static_cast<Index>(plant_.recorded_names().size())),
         y_dense_(ny_),
         held_(plant_.num_inputs()),
-        actuator_fault_active_(settings.faults.actuators.size(), false) {
+        strikes_(Strikes(settings.faults.actuators, setup.input_sources, setup.input_delays, nc_)),
+        strike_done_(strikes_.size(), false) {
     if (settings.sink) result_.trace = Trace(layout_.columns, 0);
     for (const auto& hook : settings.hooks)
       hook_out_.push_back(Vector::Zero(static_cast<Index>(hook->columns().size())));
-    events_.reserve(schedule_.reserve_events() + settings.faults.actuators.size());
+    events_.reserve(schedule_.reserve_events() + strikes_.size());
     ode_.input().setZero();
     for (Index c = 0; c < nc_; ++c)  // u(0⁻) on every channel, for a fault that holds it
       ode_.input()(c) = path_.previous_input()(CommandOf(sources_, c));
@@ -210,33 +232,33 @@ class ClosedLoop {
   /// The detections due at t_k (sim/fault.hpp; ControlPath::Reconfigure).
   void Reconfigure() { path_.Reconfigure(tk_); }
 
-  /// The actuator faults that struck at or before t (sim/fault.hpp): each sets its affine map on every
-  /// channel of its command; a hold keeps the input applied just before t (ode_.input() still holds the
-  /// previous piece's input), each channel its own.
+  /// The actuator fault strikes due at or before t (sim/fault.hpp; Strikes): each sets its fault's affine
+  /// map on its channel; a hold keeps the input applied just before t (ode_.input() still holds the
+  /// previous piece's input). The strike on the command's own channel sets the controller's map.
   void ActivateFaults(double t) {
-    const auto& faults = settings_.faults.actuators;
-    for (std::size_t f = 0; f < faults.size(); ++f) {
-      const ActuatorFault& fault = faults[f];
-      if (actuator_fault_active_[f] || Before(t, fault.time)) continue;
+    for (std::size_t i = 0; i < strikes_.size(); ++i) {
+      const Strike& s = strikes_[i];
+      if (strike_done_[i] || Before(t, s.time)) continue;
+      const ActuatorFault& fault = settings_.faults.actuators[s.fault];
       const double gain = fault.kind == ActuatorFaultKind::kEffectiveness ? fault.value : 0.0;
-      const double offset = fault.kind == ActuatorFaultKind::kStuck ? fault.value : 0.0;
-      if (fault.kind == ActuatorFaultKind::kHold) actuators_.Applied(ode_.input(), a(), held_);
-      // Channel fault.channel is the command itself (its smallest dead time): the controller's map.
-      for (Index c = 0; c < nc_; ++c)
-        if (CommandOf(sources_, c) == fault.channel)
-          actuators_.SetFault(c, gain, fault.kind == ActuatorFaultKind::kHold ? held_(c) : offset);
-      path_.SetInputMap(fault.channel, gain, fault.kind == ActuatorFaultKind::kHold ? held_(fault.channel) : offset);
-      actuator_fault_active_[f] = true;
+      double offset = fault.kind == ActuatorFaultKind::kStuck ? fault.value : 0.0;
+      if (fault.kind == ActuatorFaultKind::kHold) {
+        actuators_.Applied(ode_.input(), a(), held_);
+        offset = held_(s.channel);
+      }
+      actuators_.SetFault(s.channel, gain, offset);
+      if (s.channel == fault.channel) path_.SetInputMap(fault.channel, gain, offset);
+      strike_done_[i] = true;
     }
   }
 
-  /// The switching instants of [t_k, t_{k+1}] (input_schedule.hpp) and the actuator faults' t_f
-  /// inside it, sorted, t_{k+1} last.
+  /// The switching instants of [t_k, t_{k+1}] (input_schedule.hpp) and the fault strikes inside it,
+  /// sorted, t_{k+1} last.
   void Events(double tnext) {
     schedule_.SwitchingInstants(tk_, tnext, events_);
-    for (const ActuatorFault& fault : settings_.faults.actuators)
-      if (Before(tk_, fault.time) && Before(fault.time, tnext))
-        events_.insert(std::upper_bound(events_.begin(), events_.end() - 1, fault.time), fault.time);
+    for (const Strike& s : strikes_)
+      if (Before(tk_, s.time) && Before(s.time, tnext))
+        events_.insert(std::upper_bound(events_.begin(), events_.end() - 1, s.time), s.time);
   }
 
   /// u(t_k) from y_m(t_k), the reference window r(t_k … t_{k+P}) and the measured disturbances.
@@ -454,9 +476,10 @@ class ClosedLoop {
   Vector z_;                     ///< [x; a]
   ControlPath path_;             ///< the controller's side: detections, estimator, controller (sim/control_path.hpp)
   Vector y_, ym_, w_, weff_, meas_d_, recorded_, y_dense_;
-  Vector held_;  ///< scratch: the applied input when a hold fault strikes
-  std::vector<bool> actuator_fault_active_;
-  const Vector* u_ = nullptr;  ///< u(t_k), owned by the controller
+  Vector held_;                    ///< scratch: the applied input when a hold fault strikes
+  std::vector<Strike> strikes_;    ///< every actuator fault on each channel of its command
+  std::vector<bool> strike_done_;  ///< per strike
+  const Vector* u_ = nullptr;      ///< u(t_k), owned by the controller
   std::vector<Vector> hook_out_;
   std::vector<double> events_;
   double tk_ = 0.0;

@@ -2,6 +2,7 @@
 #include "schema_blocks.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -186,10 +187,25 @@ void Serialize(Archive& a, DisturbanceSpec& d, const Scenario& s, std::vector<st
               .DefaultText(""));
   a.Visit(String("input", &d.input)
               .Check(NameIn(detail::Names(s.plant.inputs), "input"))
+              .Check([&s](const Node& n, const std::string& input) {
+                // A fanned-out input (a transfer matrix whose column has several dead times) reaches its
+                // elements at different times; an entry through B[:, i] would not.
+                const auto& ch = s.plant.model.channels;
+                if (!ch) return;
+                const auto& ins = s.plant.inputs;
+                const auto i =
+                    std::find_if(ins.begin(), ins.end(), [&](const SignalInfo& x) { return x.name == input; }) -
+                    ins.begin();
+                if (std::count(ch->input_sources.begin(), ch->input_sources.end(), i) > 1)
+                  n.Fail("input " + input +
+                         " reaches the outputs through several dead times (its column of the transfer matrix), "
+                         "which a disturbance entering it would not: enter it at an output");
+              })
               .EmitIf(!d.input.empty())
               .Doc("or the input it enters: the filter's output f adds to that input as applied to the plant "
                    "(after the actuator model, not limited by it): ẋ += B[:, i] f, y += D[:, i] f; e.g. an aileron "
-                   "bias or a surface misrigging")
+                   "bias or a surface misrigging. Not an input that fans out into several dead times (a transfer "
+                   "matrix column)")
               .DefaultText(""));
   a.Visit(String("state", &d.state)
               .Check([state_space](const Node& n, const std::string&) {

@@ -157,8 +157,8 @@ TEST_CASE("Wood-Berry under DMC: the fanned-out plant against every element step
         y[i][j] = a * y[i][j] + K[i][j] * (1 - a) * uj;
       }
   }
-  CHECK(worst_y < 1e-8);
-  CHECK(worst_u < 1e-7);
+  CHECK(worst_y < 1e-9);  // measured: below 1e-10
+  CHECK(worst_u < 1e-9);
   CHECK(largest_u == Catch::Detail::Approx(0.6).margin(1e-9));  // the xd step drives reflux or steam onto its limit
   // The loop settles on both set-points (xd = 1, xb = -0.5 mol %) by the end.
   const Index last = tr.num_rows() - 1;

@@ -298,9 +298,11 @@ const FirstOrderElement kWoodBerry[2][2] = {{{12.8, 16.7, 1.0}, {-18.9, 21.0, 3.
 TEST_CASE("Per-element dead times: the fanned-out plant against each element integrated on its own", "[sim]") {
   // The realisation over the input channels (reflux at 1 and 7 min, steam at 3 min), simulated with
   // Δt = 0.4 min so that every dead time has a fractional part (2.5, 7.5, 17.5 samples), a position limit
-  // on reflux and a 50 % loss of reflux effectiveness at t_f = 2.1 min. The reference integrates every
+  // on reflux and a 50 % loss of reflux effectiveness at t_f = 2.1 min, where reflux enters the plant at
+  // its smallest dead time θ_0 = 1 min (on its way to xb, 6 min later). The reference integrates every
   // element's first-order ODE by its exact exponential on a 0.05 min grid on which every switch falls,
-  // with the input it sees: g(t)·clip(u_j(t − θ_ij)), g = 1 before t_f, 0.5 after.
+  // with the input it sees, one valve's output delayed: v_j(t − θ_ij + θ_0j), v_j(t) = g_j(t)·clip(u_j(t −
+  // θ_0j)), g_reflux = 1 before t_f, 0.5 after.
   models::TransferMatrix G{2, 2, {}};
   for (const auto& row : kWoodBerry)
     for (const auto& e : row) G.elements.push_back({{e.K}, {e.tau, 1.0}, e.theta});
@@ -311,49 +313,55 @@ TEST_CASE("Per-element dead times: the fanned-out plant against each element int
     if (k < 0) return 0.0;
     return j == 0 ? 0.8 * std::cos(0.3 * k) + (k >= 5 ? 0.4 : 0.0) : 0.5 * std::sin(0.2 * k) - (k >= 9 ? 0.3 : 0.0);
   };
-  for (auto method : {ode::Method::kBdf, ode::Method::kZoh}) {
-    INFO("method " << static_cast<int>(method));
-    sim::PlantModel plant{r.model, 3, -1, r.input_delays, Vector(), Vector(), {}, r.input_sources};
-    plant.actuators.assign(2, sim::ActuatorModel{});
-    plant.actuators[0].min = -limit;
-    plant.actuators[0].max = limit;
-    CHECK(plant.num_commands() == 2);
-    Playback ctrl(dt, 2, 2, u_of);
-    auto settings = Settings(T, dt);
-    settings.integrator.method = method;
-    settings.faults.actuators.push_back({0, sim::ActuatorFaultKind::kEffectiveness, tf, 0.5});
-    sim::SignalNames names{{"xd", "xb"}, {"reflux", "steam"}, {}};
-    names.applied_inputs = true;
-    const auto result = sim::Simulate(plant, ctrl, {signals::Signal(), signals::Signal()}, {}, {}, names, settings);
-    const auto& tr = result.trace;
-    REQUIRE(tr.num_rows() == 31);
+  for (const bool hold : {false, true})
+    for (auto method : {ode::Method::kBdf, ode::Method::kZoh}) {
+      INFO("method " << static_cast<int>(method) << (hold ? ", reflux held" : ", reflux at 50 %"));
+      sim::PlantModel plant{r.model, 3, -1, r.input_delays, Vector(), Vector(), {}, r.input_sources};
+      plant.actuators.assign(2, sim::ActuatorModel{});
+      plant.actuators[0].min = -limit;
+      plant.actuators[0].max = limit;
+      CHECK(plant.num_commands() == 2);
+      Playback ctrl(dt, 2, 2, u_of);
+      auto settings = Settings(T, dt);
+      settings.integrator.method = method;
+      if (hold)  // frozen where the valve is at t_f: reflux's channel-0 value, clip(u(2)) (t_f − 1 = 2.75 Δt)
+        settings.faults.actuators.push_back({0, sim::ActuatorFaultKind::kHold, tf, 0.0});
+      else
+        settings.faults.actuators.push_back({0, sim::ActuatorFaultKind::kEffectiveness, tf, 0.5});
+      sim::SignalNames names{{"xd", "xb"}, {"reflux", "steam"}, {}};
+      names.applied_inputs = true;
+      const auto result = sim::Simulate(plant, ctrl, {signals::Signal(), signals::Signal()}, {}, {}, names, settings);
+      const auto& tr = result.trace;
+      REQUIRE(tr.num_rows() == 31);
 
-    const double h = 0.05;
-    double y[2][2] = {{0, 0}, {0, 0}};
-    auto applied = [&](int j, double t, double theta) {
-      const int k = static_cast<int>(std::floor((t - theta) / dt + 1e-9));
-      const double u = u_of(k, j);
-      const double g = j == 0 && t > tf ? 0.5 : 1.0;
-      return g * (j == 0 ? std::clamp(u, -limit, limit) : u);
-    };
-    double worst = 0, worst_ua = 0;
-    for (Index k = 0; k < tr.num_rows(); ++k) {
-      const double tk = k * dt;
-      for (int i = 0; i < 2; ++i)
-        worst = std::max(worst, std::abs(tr.at(k, tr.column(i == 0 ? "y_xd" : "y_xb")) - (y[i][0] + y[i][1])));
-      // ua_reflux: reflux as it enters its first channel (1 min), just after t_k.
-      worst_ua = std::max(worst_ua, std::abs(tr.at(k, tr.column("ua_reflux")) - applied(0, tk + 1e-9, 1.0)));
-      for (int step = 0; step < 8; ++step) {
-        const double tmid = tk + (step + 0.5) * h;
+      const double h = 0.05;
+      double y[2][2] = {{0, 0}, {0, 0}};
+      auto applied = [&](int j, double t, double theta) {
+        const int k = static_cast<int>(std::floor((t - theta) / dt + 1e-9));
+        const double u = u_of(k, j);
+        const double theta0 = j == 0 ? 1.0 : 3.0;
+        const bool faulted = j == 0 && t - theta + theta0 > tf;
+        if (faulted && hold) return std::clamp(u_of(2, 0), -limit, limit);
+        return (faulted ? 0.5 : 1.0) * (j == 0 ? std::clamp(u, -limit, limit) : u);
+      };
+      double worst = 0, worst_ua = 0;
+      for (Index k = 0; k < tr.num_rows(); ++k) {
+        const double tk = k * dt;
         for (int i = 0; i < 2; ++i)
-          for (int j = 0; j < 2; ++j) {
-            const auto& e = kWoodBerry[i][j];
-            const double a = e.K * applied(j, tmid, e.theta);
-            y[i][j] = a + (y[i][j] - a) * std::exp(-h / e.tau);
-          }
+          worst = std::max(worst, std::abs(tr.at(k, tr.column(i == 0 ? "y_xd" : "y_xb")) - (y[i][0] + y[i][1])));
+        // ua_reflux: reflux as it enters its first channel (1 min), just after t_k.
+        worst_ua = std::max(worst_ua, std::abs(tr.at(k, tr.column("ua_reflux")) - applied(0, tk + 1e-9, 1.0)));
+        for (int step = 0; step < 8; ++step) {
+          const double tmid = tk + (step + 0.5) * h;
+          for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j) {
+              const auto& e = kWoodBerry[i][j];
+              const double a = e.K * applied(j, tmid, e.theta);
+              y[i][j] = a + (y[i][j] - a) * std::exp(-h / e.tau);
+            }
+        }
       }
+      CHECK(worst < 1e-9);  // measured: 2e-10 (bdf), below 1e-10 (zoh)
+      CHECK(worst_ua == 0.0);
     }
-    CHECK(worst < 1e-8);
-    CHECK(worst_ua == 0.0);
-  }
 }
