@@ -42,6 +42,10 @@ InputChannels ColumnChannels(const TransferMatrix& G) {
   return c;
 }
 
+Index NumCommands(const std::vector<Index>& sources, Index channels) {
+  return sources.empty() ? channels : *std::max_element(sources.begin(), sources.end()) + 1;
+}
+
 ContinuousLti FoldChannels(const ContinuousLti& channels, const std::vector<Index>& sources, Index inputs) {
   UAVMPC_DEMAND(static_cast<Index>(sources.size()) == channels.num_inputs(), "one source per channel is needed");
   Matrix B = Matrix::Zero(channels.num_states(), inputs), D = Matrix::Zero(channels.num_outputs(), inputs);

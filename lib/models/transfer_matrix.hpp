@@ -32,6 +32,13 @@ struct InputChannels {
   std::vector<double> delays;  ///< θ_k ≥ 0 [s] (m_c entries)
 };
 
+/// The input that channel c carries: sources[c], or c itself without sources (one channel per input).
+inline Index CommandOf(const std::vector<Index>& sources, Index c) {
+  return sources.empty() ? c : sources[static_cast<std::size_t>(c)];
+}
+/// The number of inputs m the channels carry: the largest source + 1, or `channels` without sources.
+Index NumCommands(const std::vector<Index>& sources, Index channels);
+
 /// ẋ = A x + B w(t), y = C x + D w(t), w the input channels above (m_c of them).
 struct DelayedRealization {
   ContinuousLti model;               ///< A n_r×n_r, B n_r×m_c, C p×n_r, D p×m_c

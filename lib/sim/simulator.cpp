@@ -507,10 +507,6 @@ double StepTimes::Quantile(double p) const {
   return max_;
 }
 
-Index NumCommands(const std::vector<Index>& sources, Index channels) {
-  return sources.empty() ? channels : *std::max_element(sources.begin(), sources.end()) + 1;
-}
-
 double SampleTime(Index k, double dt) {
   // k·Δt, rounded to 1e-12 s so that the trace reads 0.3 rather than 0.30000000000000004.
   return std::round(static_cast<double>(k) * dt * 1e12) / 1e12;

@@ -24,6 +24,7 @@
 #include "control/controller.hpp"
 #include "estimation/state_estimator.hpp"
 #include "models/continuous_lti.hpp"
+#include "models/transfer_matrix.hpp"
 #include "ode/cvode_integrator.hpp"
 #include "signals/signal.hpp"
 #include "sim/fault.hpp"
@@ -35,15 +36,12 @@
 
 namespace uavmpc::sim {
 
-/// The command that channel c of the plant's control inputs carries: sources[c], or c itself without sources.
-/// With sources the channels fan the commands out (a transfer matrix whose column has several dead times,
+/// The command that channel c of the plant's control inputs carries, and the number of commands: with
+/// sources the channels fan the commands out (a transfer matrix whose column has several dead times,
 /// models/transfer_matrix.hpp): channels 0 … m−1 carry commands 0 … m−1, each further channel a copy of one of
 /// them with its own dead time.
-inline Index CommandOf(const std::vector<Index>& sources, Index c) {
-  return sources.empty() ? c : sources[static_cast<std::size_t>(c)];
-}
-/// The number of commands m: the largest source + 1, or `channels` without sources.
-Index NumCommands(const std::vector<Index>& sources, Index channels);
+using models::CommandOf;
+using models::NumCommands;
 
 struct PlantModel {
   models::ContinuousLti model;       ///< inputs [w (nu); d (nd)], outputs y (ny)
@@ -71,8 +69,9 @@ struct PlantSetup {
   std::vector<ActuatorModel> actuators;
   /// Per control channel: the command it carries (CommandOf; empty: one channel per command). The
   /// controller, the trace's u, du and the faults are per command; the dead times, the actuators and
-  /// the plant per channel. A fault strikes every channel of its command at t_f; ua_<u> and the dense
-  /// record's u show channel u, the command at its smallest dead time.
+  /// the plant per channel. A fault strikes channel u at t_f and each further channel c of u at
+  /// t_f + θ_c − θ_u (simulator.cpp, Strike); ua_<u> and the dense record's u show channel u, the
+  /// command at its smallest dead time.
   std::vector<Index> input_sources;
 };
 

@@ -10,6 +10,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "models/discretize.hpp"
+#include "models/transfer_matrix.hpp"
 
 namespace uavmpc::control {
 namespace {
@@ -95,9 +96,7 @@ void CompleteSettings(DmcSettings& s, int ny, int nu) {
 }
 }  // namespace
 
-Index DmcModel::num_commands() const {
-  return input_sources.empty() ? plant.num_inputs() : *std::max_element(input_sources.begin(), input_sources.end()) + 1;
-}
+Index DmcModel::num_commands() const { return models::NumCommands(input_sources, plant.num_inputs()); }
 
 DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
   DmcSettings s = settings;
@@ -129,7 +128,7 @@ DmcDesign DesignDmc(const DmcModel& model, const DmcSettings& settings) {
     const auto coeffs = models::StepResponseCoefficients(model.plant, s.sample_period, N, model.input_delays);
     d.S = Matrix::Zero((N + 1) * ny, nu);
     for (Index c = 0; c < model.plant.num_inputs(); ++c) {
-      const Index j = model.input_sources.empty() ? c : model.input_sources[static_cast<std::size_t>(c)];
+      const Index j = models::CommandOf(model.input_sources, c);
       UAVMPC_DEMAND(j >= 0 && j < nu, "an input source is out of range");
       d.S.block(0, j, ny, 1) += model.plant.D().col(c);
       for (int k = 1; k <= N; ++k) d.S.block(k * ny, j, ny, 1) += coeffs[static_cast<std::size_t>(k - 1)].col(c);
