@@ -106,10 +106,18 @@ if(UAVMPC_STATIC_DEPS)
   foreach(part ${UAVMPC_SUNDIALS_PARTS})
     target_link_libraries(uavmpc_dep_sundials INTERFACE "$<IF:${UAVMPC_SHARED_HEAD},SUNDIALS::${part},SUNDIALS::${part}_static>")
   endforeach()
+  # Debian's SUNDIALS package makes its static dense linear solver depend on the *shared* dense
+  # matrix; the static-PIE tool (apps/uavmpc) needs the archive, which the dynamic executables
+  # resolved first anyway.
+  set_property(TARGET SUNDIALS::sunlinsoldense_static PROPERTY INTERFACE_LINK_LIBRARIES
+               "$<LINK_ONLY:-lm>;SUNDIALS::sunmatrixdense_static")
   # Applies to every executable (the tool, the tests, the benchmarks). --gc-sections drops the
   # unreferenced sections of the static archives: the tool 8.28 -> 7.46 MB, `uavmpc --version`
   # 139 -> 127 page faults and 1.53 -> 1.43 ms (perf stat -r 100, 2026-12-20).
-  add_link_options("$<$<NOT:${UAVMPC_SHARED_HEAD}>:-static-libstdc++>" "$<$<NOT:${UAVMPC_SHARED_HEAD}>:-static-libgcc>"
+  # Not for a static PIE (UAVMPC_STATIC_PIE_TARGET, apps/uavmpc), where GCC's driver would then put
+  # libm.a out of reach of libc.a's CPU-feature symbols.
+  set(UAVMPC_PARTLY_STATIC "$<NOT:$<OR:${UAVMPC_SHARED_HEAD},$<BOOL:$<TARGET_PROPERTY:UAVMPC_STATIC_PIE_TARGET>>>>")
+  add_link_options("$<${UAVMPC_PARTLY_STATIC}:-static-libstdc++>" "$<${UAVMPC_PARTLY_STATIC}:-static-libgcc>"
                    -Wl,--gc-sections)
 else()
   target_link_libraries(uavmpc_dep_fmt INTERFACE fmt::fmt)
@@ -157,6 +165,9 @@ endif()
 # need the sanitizer run-time in every consumer).
 include(CMakePackageConfigHelpers)
 install(TARGETS uavmpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET uavmpc-tune)  # the static-PIE tool's tune command (apps/uavmpc/tune_helper.cpp), beside it
+  install(TARGETS uavmpc-tune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(FILES docs/man/uavmpc.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES apps/uavmpc/completion.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
         RENAME uavmpc)

@@ -41,7 +41,11 @@ add_subdirectory(io)
 add_subdirectory(batch)
 add_subdirectory(api)
 
-# Everything, for the app, the tests and the benchmarks.
+# Everything but the search of `uavmpc tune` (uavmpc_tune, the one user of NLopt): the static-PIE
+# tool (apps/uavmpc). uavmpc_all: everything, for the tests and the benchmarks.
+add_library(uavmpc_all_but_tune INTERFACE)
+target_link_libraries(uavmpc_all_but_tune INTERFACE uavmpc_core uavmpc_models uavmpc_qp uavmpc_ode uavmpc_signals uavmpc_guidance
+                      uavmpc_estimation uavmpc_control uavmpc_control_path uavmpc_sim uavmpc_mission uavmpc_analysis uavmpc_scenario
+                      uavmpc_io uavmpc_batch uavmpc_api)
 add_library(uavmpc_all INTERFACE)
-target_link_libraries(uavmpc_all INTERFACE uavmpc_core uavmpc_models uavmpc_qp uavmpc_ode uavmpc_signals uavmpc_guidance uavmpc_estimation
-                      uavmpc_control uavmpc_control_path uavmpc_sim uavmpc_mission uavmpc_analysis uavmpc_scenario uavmpc_io uavmpc_batch uavmpc_api)
+target_link_libraries(uavmpc_all INTERFACE uavmpc_all_but_tune uavmpc_tune)

@@ -18,6 +18,7 @@ namespace uavmpc::app {
 
 struct Context {
   std::string command_line;     ///< the whole command line, for provenance
+  char** argv = nullptr;        ///< main's argv (a command run by a helper executable passes it on)
   std::function<int()> action;  ///< set by the chosen subcommand's callback
 };
 
@@ -76,6 +77,10 @@ inline void AddMaxMemoryOption(CLI::App* command, double& megabytes) {
 inline std::size_t RecordBudgetBytes(double megabytes) {
   return megabytes > 0 ? static_cast<std::size_t>(std::min(megabytes, 1e12) * 1e6) : std::size_t{4} << 30;
 }
+
+/// `uavmpc --help`'s line for tune, in both registrations of it (cmd_tune.cpp, tune_helper.cpp).
+inline constexpr const char* kTuneDescription =
+    "Tune numeric scenario parameters: minimise a run metric subject to requirements (NLopt, derivative-free)";
 
 void RegisterRun(CLI::App& app, Context& context);
 void RegisterValidate(CLI::App& app, Context& context);

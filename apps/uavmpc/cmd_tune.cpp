@@ -100,9 +100,7 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
 
 void RegisterTune(CLI::App& app, Context& ctx) {
   auto opt = std::make_shared<TuneCliOptions>();
-  auto* cmd = app.add_subcommand(
-      "tune",
-      "Tune numeric scenario parameters: minimise a run metric subject to requirements (NLopt, derivative-free)");
+  auto* cmd = app.add_subcommand("tune", kTuneDescription);
   cmd->add_option("scenario", opt->scenario, "Scenario YAML file")->required();
   cmd->add_option("--param", opt->params,
                   "KEY=LO:HI or KEY=LO:HI:log (optimise log10), optionally @X0 (start; default: the scenario's value "

@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
       "70 internal error, 124 --timeout reached.");
 
   app::Context ctx;
+  ctx.argv = argv;
   for (int i = 0; i < argc; ++i) ctx.command_line += (i ? " " : "") + std::string(argv[i]);
   // Registering a subcommand's options costs more than the rest of a short run (CLI11 parses every
   // option name; 1.1 M instructions for all ten): register only the one invoked when argv[1] names

@@ -98,5 +98,20 @@ check margins 0 "$uavmpc" tune "$fig4" --param "$mw" --minimize p.iae --require 
   --max-evals 2 --report "$t/rm.json"
 [ "$(json "$t/rm.json" 'j["requirements"][0]["value"] >= 8')" = True ] && ok || bad "margins requirement"
 
+# The static-PIE tool (UAVMPC_STATIC_PIE) runs tune in uavmpc-tune beside it: with the tool alone
+# in a directory, tune says what is missing (exit 69, nothing written), and the other commands run.
+if [ -x "$(dirname "$uavmpc")/uavmpc-tune" ]; then
+  mkdir -p "$tmp/alone" && cp "$uavmpc" "$tmp/alone/uavmpc"
+  check helper-missing 69 "$tmp/alone/uavmpc" tune "$fig4" --param "$mw" --minimize p.iae -o "$tmp/alone/t.yaml"
+  contains helper-missing "$tmp/err" "uavmpc tune runs $tmp/alone/uavmpc-tune"
+  contains helper-missing "$tmp/err" "No such file or directory"
+  [ ! -e "$tmp/alone/t.yaml" ] && ok || bad "helper-missing: wrote t.yaml"
+  check alone-run 0 "$tmp/alone/uavmpc" run "$fig4" -o "$tmp/alone/trace.csv"
+  # Through a symbolic link elsewhere, the helper is still found beside the real executable.
+  ln -s "$uavmpc" "$tmp/alone/link"
+  check helper-via-link 0 "$tmp/alone/link" tune --help
+  contains helper-via-link "$tmp/out" "--param"
+fi
+
 echo "tune tests: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -24,6 +24,14 @@ done
 [[ -z "$(find "$prefix/include" -name '*.hpp' ! -path "*/include/uavmpc/*")" ]] || fail "internal headers installed"
 tool="$prefix/bin/uavmpc"
 "$tool" --version | grep -q '^uavmpc 0\.' || fail "installed tool: --version"
+# A static-PIE tool (UAVMPC_STATIC_PIE) runs tune in the installed uavmpc-tune beside it.
+helper="$prefix/bin/uavmpc-tune"
+if [[ -e "$helper" ]]; then
+  "$tool" tune --help | grep -q -- '--param' || fail "installed tool: tune --help (through uavmpc-tune)"
+else
+  ! readelf -d "$tool" | grep -q 'Shared library' || fail "a dynamic uavmpc with no uavmpc-tune must tune itself"
+  "$tool" tune --help | grep -q -- '--param' || fail "installed tool: tune --help"
+fi
 
 # The man page names every subcommand of `uavmpc --help`, and every exit code of its epilogue.
 subs=$("$tool" --help | awk '/^Subcommands:/{on=1; next} on && /^  [a-z]/{print $1} on && /^$/{on=0}')
@@ -85,6 +93,7 @@ fi
 deb=$(ls "$work"/pkg/uavmpc_*.deb)
 dpkg-deb -c "$deb" > "$work/deb.txt"
 deb_files="./usr/bin/uavmpc ./usr/include/uavmpc/stepper.hpp ./usr/lib/cmake/uavmpc/uavmpcConfig.cmake ./usr/share/man/man1/uavmpc.1"
+[[ ! -e "$helper" ]] || deb_files+=" ./usr/bin/uavmpc-tune"
 [[ -z "${3:-}" ]] || deb_files+=" ./usr/lib/python3/dist-packages/uavmpc/__init__.py"
 for f in $deb_files; do
   grep -q " $f\$" "$work/deb.txt" || fail "the package lacks $f"
@@ -94,6 +103,7 @@ dpkg-deb -f "$deb" Package Version Depends
 # NEEDED entries, resolved by ldd, owned per dpkg -S).
 depends=$(dpkg-deb -f "$deb" Depends)
 elves="$tool"
+[[ ! -e "$helper" ]] || elves+=" $helper"
 [[ -z "${3:-}" ]] || elves+=" $(ls "$prefix"/lib/python3/dist-packages/uavmpc/_uavmpc*.so)"
 for elf in $elves; do
   for needed in $(readelf -d "$elf" | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p'); do
