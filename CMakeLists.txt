@@ -111,6 +111,9 @@ if(UAVMPC_STATIC_DEPS)
   # resolved first anyway.
   set_property(TARGET SUNDIALS::sunlinsoldense_static PROPERTY INTERFACE_LINK_LIBRARIES
                "$<LINK_ONLY:-lm>;SUNDIALS::sunmatrixdense_static")
+  # One section per function, so that --gc-sections drops unused functions rather than whole files
+  # and the tool's link can order the functions a run executes together (apps/uavmpc/CMakeLists.txt).
+  add_compile_options(-ffunction-sections)
   # Applies to every executable (the tool, the tests, the benchmarks). --gc-sections drops the
   # unreferenced sections of the static archives: the tool 8.28 -> 7.46 MB, `uavmpc --version`
   # 139 -> 127 page faults and 1.53 -> 1.43 ms (perf stat -r 100, 2026-12-20).

@@ -43,6 +43,25 @@ if(UAVMPC_STATIC_PIE)
   endforeach()
   target_link_options(uavmpc PRIVATE -static-pie)
   set_target_properties(uavmpc PROPERTIES UAVMPC_STATIC_PIE_TARGET ON)
+  # Function order: the functions a run of the paper's example executes first and together
+  # (link_order.txt, written by link_order.sh from callgrind; each 64 KiB block of code a process
+  # first touches costs a page fault of about 20 µs on the VM). lld reads such a list; GNU ld
+  # 2.40 cannot, and links in archive order instead.
+  option(UAVMPC_LINK_ORDER "Lay out uavmpc's functions by apps/uavmpc/link_order.txt (needs lld)" ON)
+  if(UAVMPC_LINK_ORDER)
+    set(CMAKE_REQUIRED_LINK_OPTIONS -static-pie -fuse-ld=lld)
+    check_cxx_source_compiles("#include <cstdio>\nint main() { return std::puts(\"x\") < 0; }" UAVMPC_HAVE_LLD)
+    unset(CMAKE_REQUIRED_LINK_OPTIONS)
+    if(UAVMPC_HAVE_LLD)
+      set(order ${CMAKE_CURRENT_SOURCE_DIR}/link_order.txt)
+      target_link_options(uavmpc PRIVATE -fuse-ld=lld "LINKER:--symbol-ordering-file=${order}"
+                          LINKER:--no-warn-symbol-ordering)
+      set_property(TARGET uavmpc APPEND PROPERTY LINK_DEPENDS ${order})
+      set_target_properties(uavmpc PROPERTIES UAVMPC_ORDERED 1)  # tests/cli/link_layout_test.sh
+    else()
+      message(WARNING "UAVMPC_LINK_ORDER: lld not found (apt-get install lld); uavmpc's functions are not ordered")
+    endif()
+  endif()
   set(UAVMPC_TUNE_TARGET uavmpc-tune)
   add_executable(uavmpc-tune cmd_tune.cpp)
   # Built with the tool: `uavmpc tune` needs it.

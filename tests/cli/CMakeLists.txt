@@ -31,3 +31,10 @@ add_test(NAME "cli: hostile options (no exit 70, crash or hang)" COMMAND bash ${
 # The HTML sign-off report (uavmpc report, issue 14 item 6), rendered and printed by headless Chromium.
 add_test(NAME "cli: report (HTML in a headless browser)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
 set_tests_properties("cli: report (HTML in a headless browser)" PROPERTIES TIMEOUT 600)
+# The static-PIE tool: no shared library, position-independent, its functions in link_order.txt's
+# order when lld linked it (apps/uavmpc/CMakeLists.txt).
+if(TARGET uavmpc-tune)
+  add_test(NAME "cli: static-PIE layout (no shared library, link order)"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_layout_test.sh $<TARGET_FILE:uavmpc>
+                   ${PROJECT_SOURCE_DIR}/apps/uavmpc/link_order.txt "$<BOOL:$<TARGET_PROPERTY:uavmpc,UAVMPC_ORDERED>>")
+endif()
