@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 2 invalid scenario, 3 numerical failure, 4 I/O error, 5 no feasible point (tune),\n"
       "6 the closed loop diverged (run; trace and summary written), 7 points missing (collect --require-complete),\n"
       "8 a requirement not met (report; the report is written), "
-      "64 usage error, 69 gnuplot missing (plot), "
+      "64 usage error, 69 gnuplot or uavmpc-tune missing (plot, tune), "
       "70 internal error, 124 --timeout reached.");
 
   app::Context ctx;
