@@ -82,6 +82,12 @@ inline std::size_t RecordBudgetBytes(double megabytes) {
 inline constexpr const char* kTuneDescription =
     "Tune numeric scenario parameters: minimise a run metric subject to requirements (NLopt, derivative-free)";
 
+/// How this executable runs `tune`: null if it tunes by itself (cmd_tune.cpp); otherwise the
+/// hand-over of the whole command line (main's argv) to uavmpc-tune, which main calls before
+/// parsing anything (tune_helper.cpp, the static-PIE tool). Returns only on failure (an exit code).
+using TuneForwarder = int (*)(char** argv);
+TuneForwarder TuneRunsElsewhere();
+
 void RegisterRun(CLI::App& app, Context& context);
 void RegisterValidate(CLI::App& app, Context& context);
 void RegisterInfo(CLI::App& app, Context& context);

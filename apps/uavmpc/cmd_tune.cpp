@@ -98,6 +98,8 @@ int Tune(const TuneCliOptions& c, const Context& ctx) {
 
 }  // namespace
 
+TuneForwarder TuneRunsElsewhere() { return nullptr; }  // this executable has the search
+
 void RegisterTune(CLI::App& app, Context& ctx) {
   auto opt = std::make_shared<TuneCliOptions>();
   auto* cmd = app.add_subcommand("tune", kTuneDescription);

@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
     std::fputs((version + "\n").c_str(), stdout);
     return std::fflush(stdout) == 0 ? 0 : 1;
   }
+  // A tool without tune's search (the static PIE) hands `tune` over before CLI11 sees anything, so
+  // that the helper parses exactly what the user typed (apps/uavmpc/tune_helper.cpp).
+  if (argc > 1 && std::string(argv[1]) == "tune")
+    if (const app::TuneForwarder forward = app::TuneRunsElsewhere()) return forward(argv);
   CLI::App app{"uavmpc: model predictive control of small fixed-wing UAVs in flight-path tracking missions"};
   app.set_version_flag("--version", version);
   app.require_subcommand(1);

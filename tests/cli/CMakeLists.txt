@@ -13,7 +13,8 @@ add_test(NAME "cli: analysis (analyze, metrics)" COMMAND bash ${CMAKE_CURRENT_SO
 add_test(NAME "octave: live cross-check of margins and modes" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/octave_live.sh $<TARGET_FILE_DIR:uavmpc> $<TARGET_FILE:uavmpc_unit_tests> ${PROJECT_SOURCE_DIR})
 set_tests_properties("octave: live cross-check of margins and modes" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # Controller tuning (uavmpc tune): usage errors, feasible and infeasible problems, the tuned scenario.
-add_test(NAME "cli: tune" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR})
+add_test(NAME "cli: tune" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_tests.sh $<TARGET_FILE:uavmpc> ${PROJECT_SOURCE_DIR}
+         "$<TARGET_EXISTS:uavmpc-tune>")
 # The top view of a mission (uavmpc plot --top-view, needs gnuplot): a hand-built mission and its
 # geometry sidecar, equal scales, errors, and an L1 demo flight written by the unit test [.topview-demo].
 add_test(NAME "cli: top view (plot --top-view)" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/topview_tests.sh $<TARGET_FILE:uavmpc> $<TARGET_FILE:uavmpc_unit_tests> ${PROJECT_SOURCE_DIR})

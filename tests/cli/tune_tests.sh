@@ -2,11 +2,11 @@
 # uavmpc tune: help, usage errors (exit 64, a message, no output files), a feasible and an infeasible
 # problem on paper_fig4, the tuned scenario reproducing the reported objective through `uavmpc run`,
 # determinism, a frequency-domain requirement. Few evaluations: the suite also runs under ASan.
-#   tune_tests.sh UAVMPC SOURCE_DIR
+#   tune_tests.sh UAVMPC SOURCE_DIR FORWARDS(0|1: uavmpc hands tune to uavmpc-tune, UAVMPC_STATIC_PIE)
 set -u
-uavmpc=$1; src=$2
+uavmpc=$1; src=$2; forwards=${3:-0}
 fig4=$src/configs/paper_fig4.yaml
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+tmp=$(cd "$(mktemp -d)" && pwd -P); trap 'rm -rf "$tmp"' EXIT  # pwd -P: the tool names real paths
 . "$(dirname "$0")/checks.sh"  # pass/fail counters, check, contains, lacks
 json() {  # json FILE PYTHON-EXPR: prints the expression of the parsed JSON j
   python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"
@@ -100,7 +100,7 @@ check margins 0 "$uavmpc" tune "$fig4" --param "$mw" --minimize p.iae --require 
 
 # The static-PIE tool (UAVMPC_STATIC_PIE) runs tune in uavmpc-tune beside it: with the tool alone
 # in a directory, tune says what is missing (exit 69, nothing written), and the other commands run.
-if [ -x "$(dirname "$uavmpc")/uavmpc-tune" ]; then
+if [ "$forwards" = 1 ]; then
   mkdir -p "$tmp/alone" && cp "$uavmpc" "$tmp/alone/uavmpc"
   check helper-missing 69 "$tmp/alone/uavmpc" tune "$fig4" --param "$mw" --minimize p.iae -o "$tmp/alone/t.yaml"
   contains helper-missing "$tmp/err" "uavmpc tune runs $tmp/alone/uavmpc-tune"
@@ -108,9 +108,16 @@ if [ -x "$(dirname "$uavmpc")/uavmpc-tune" ]; then
   [ ! -e "$tmp/alone/t.yaml" ] && ok || bad "helper-missing: wrote t.yaml"
   check alone-run 0 "$tmp/alone/uavmpc" run "$fig4" -o "$tmp/alone/trace.csv"
   # Through a symbolic link elsewhere, the helper is still found beside the real executable.
-  ln -s "$uavmpc" "$tmp/alone/link"
+  ln -s "$(cd "$(dirname "$uavmpc")" && pwd -P)/$(basename "$uavmpc")" "$tmp/alone/link"
   check helper-via-link 0 "$tmp/alone/link" tune --help
   contains helper-via-link "$tmp/out" "--param"
+  # A copy of the static tool installed as uavmpc-tune would hand tune over again: refused.
+  cp "$uavmpc" "$tmp/alone/uavmpc-tune"
+  check helper-is-a-copy 69 "$tmp/alone/uavmpc" tune --help
+  contains helper-is-a-copy "$tmp/err" "hands tune over again"
+  # The helper parses exactly what was typed: `--` before the scenario, options after it.
+  check helper-double-dash 0 "$uavmpc" tune --param "$mw" --minimize p.iae --max-evals 1 -o "$tmp/dd.yaml" -- "$fig4"
+  [ -s "$tmp/dd.yaml" ] && ok || bad "helper-double-dash: no tuned scenario"
 fi
 
 echo "tune tests: $pass passed, $fail failed"
