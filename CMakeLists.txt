@@ -48,7 +48,9 @@ find_package(NLopt REQUIRED)
 # libstdc++, yaml-cpp, SUNDIALS and fmt are most of that. With this option (default on, off under the
 # sanitizers, which need the shared libstdc++) the executables link yaml-cpp and SUNDIALS from the
 # static archives Debian ships, fmt compiled in-tree (Debian ships no libfmt.a) and libstdc++ /
-# libgcc statically; only glibc stays shared. The Fortran stack is always static (lib/estimation).
+# libgcc statically; only glibc (and NLopt) stay shared. The Fortran stack is static whenever its
+# archives are found (lib/CMakeLists.txt). The tool itself goes further: a static PIE with glibc
+# linked in, its tune command in the dynamic uavmpc-tune (apps/uavmpc, UAVMPC_STATIC_PIE).
 #
 # A target with the property UAVMPC_SHARED_DEPS (the Python module, apps/python) links the shared
 # libraries instead, whatever this option: Debian's static archives of yaml-cpp, SLICOT, BLAS and
@@ -96,6 +98,9 @@ if(UAVMPC_STATIC_DEPS)
   if(NOT UAVMPC_YAML_CPP_STATIC)
     message(FATAL_ERROR "UAVMPC_STATIC_DEPS: libyaml-cpp.a not found (libyaml-cpp-dev); configure with -DUAVMPC_STATIC_DEPS=OFF")
   endif()
+  # One section per function, so that --gc-sections drops unused functions rather than whole files
+  # and the tool's link can order the functions a run executes together (apps/uavmpc/CMakeLists.txt).
+  add_compile_options(-ffunction-sections)
   # fmt: its compiled part built once (lib/core/src/fmt_library.cpp) rather than header-only in
   # every file that formats.
   add_library(uavmpc_fmt STATIC lib/core/src/fmt_library.cpp)
@@ -111,9 +116,6 @@ if(UAVMPC_STATIC_DEPS)
   # resolved first anyway.
   set_property(TARGET SUNDIALS::sunlinsoldense_static PROPERTY INTERFACE_LINK_LIBRARIES
                "$<LINK_ONLY:-lm>;SUNDIALS::sunmatrixdense_static")
-  # One section per function, so that --gc-sections drops unused functions rather than whole files
-  # and the tool's link can order the functions a run executes together (apps/uavmpc/CMakeLists.txt).
-  add_compile_options(-ffunction-sections)
   # Applies to every executable (the tool, the tests, the benchmarks). --gc-sections drops the
   # unreferenced sections of the static archives: the tool 8.28 -> 7.46 MB, `uavmpc --version`
   # 139 -> 127 page faults and 1.53 -> 1.43 ms (perf stat -r 100, 2026-12-20).
@@ -203,8 +205,9 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Model predictive control of small fixed-w
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
-# The tool links everything but glibc and NLopt statically (UAVMPC_STATIC_DEPS; tests/install checks
-# that Depends names the package of every shared library it loads); the C++ package's consumers
+# uavmpc is a static PIE (UAVMPC_STATIC_PIE) and uavmpc-tune links everything but glibc and NLopt
+# statically (UAVMPC_STATIC_DEPS); tests/install checks that Depends names the package of every
+# shared library they load. The C++ package's consumers
 # need the headers and archives of the libraries the static libraries were built against.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.36), libnlopt0")
 if(UAVMPC_PYTHON)  # the module links the shared libraries (UAVMPC_SHARED_DEPS) for this Python

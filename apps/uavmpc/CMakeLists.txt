@@ -14,12 +14,25 @@ uavmpc_unity_batches(uavmpc_app 6)  # CLI11 and nlohmann-json in every file
 # real tune command. Off: one dynamic `uavmpc` with every command. Needs UAVMPC_STATIC_DEPS.
 option(UAVMPC_STATIC_PIE "Link uavmpc as a static PIE (tune runs in the dynamic uavmpc-tune)" ON)
 if(UAVMPC_STATIC_PIE AND NOT UAVMPC_STATIC_DEPS)
+  message(STATUS "UAVMPC_STATIC_PIE: off, as UAVMPC_STATIC_DEPS is (the sanitizers turn that off)")
   set(UAVMPC_STATIC_PIE OFF)
 endif()
+# Every library must come as an archive: the Fortran stack's (lib/CMakeLists.txt finds them).
+foreach(lib slicot lapack blas gfortran quadmath)
+  if(UAVMPC_STATIC_PIE AND NOT UAVMPC_STATIC_${lib})
+    message(WARNING "UAVMPC_STATIC_PIE: lib${lib}.a not found; uavmpc is linked dynamically")
+    set(UAVMPC_STATIC_PIE OFF)
+  endif()
+endforeach()
+# The probe program uses libm as the tool does (libm.a's references into libc.a are what fail with
+# the wrong driver flags, CMakeLists.txt). Checked at every configure, not cached: installing the
+# toolchain later must take effect.
+set(UAVMPC_LINK_PROBE "#include <cmath>\n#include <cstdio>\nint main(int c, char**) { return std::printf(\"%g\", std::atan2(std::sin(c), 2.0)) < 0; }")
 if(UAVMPC_STATIC_PIE)
   include(CheckCXXSourceCompiles)
+  unset(UAVMPC_HAVE_STATIC_PIE CACHE)
   set(CMAKE_REQUIRED_LINK_OPTIONS -static-pie)
-  check_cxx_source_compiles("#include <cstdio>\nint main() { return std::puts(\"x\") < 0; }" UAVMPC_HAVE_STATIC_PIE)
+  check_cxx_source_compiles("${UAVMPC_LINK_PROBE}" UAVMPC_HAVE_STATIC_PIE)
   unset(CMAKE_REQUIRED_LINK_OPTIONS)
   if(NOT UAVMPC_HAVE_STATIC_PIE)
     message(WARNING "UAVMPC_STATIC_PIE: the toolchain cannot link a static PIE (libc6-dev's libc.a?); "
@@ -49,8 +62,9 @@ if(UAVMPC_STATIC_PIE)
   # 2.40 cannot, and links in archive order instead.
   option(UAVMPC_LINK_ORDER "Lay out uavmpc's functions by apps/uavmpc/link_order.txt (needs lld)" ON)
   if(UAVMPC_LINK_ORDER)
+    unset(UAVMPC_HAVE_LLD CACHE)
     set(CMAKE_REQUIRED_LINK_OPTIONS -static-pie -fuse-ld=lld)
-    check_cxx_source_compiles("#include <cstdio>\nint main() { return std::puts(\"x\") < 0; }" UAVMPC_HAVE_LLD)
+    check_cxx_source_compiles("${UAVMPC_LINK_PROBE}" UAVMPC_HAVE_LLD)
     unset(CMAKE_REQUIRED_LINK_OPTIONS)
     if(UAVMPC_HAVE_LLD)
       set(order ${CMAKE_CURRENT_SOURCE_DIR}/link_order.txt)

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include "batch/grid.hpp"
@@ -21,7 +20,6 @@
 #include "io/src/report_json.hpp"
 #include "io/summary.hpp"
 #include "scenario/loader.hpp"
-#include "uavmpc_version.hpp"
 
 namespace uavmpc::batch {
 namespace {

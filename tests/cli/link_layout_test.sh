@@ -12,6 +12,10 @@ readelf -d "$uavmpc" | grep -q 'Shared library' && fail "uavmpc needs shared lib
 [[ "$(readelf -h "$uavmpc" | awk '/Type:/ {print $2}')" == DYN ]] || fail "uavmpc is not position-independent"
 readelf -lW "$uavmpc" | grep -q INTERP && fail "uavmpc names a dynamic loader"
 "$uavmpc" --version | grep -q '^uavmpc ' || fail "uavmpc --version"
+# A weak reference to a pthread function that nothing pulled out of libc.a stays null in a static
+# link (libgfortran's calls crashed the tool at exit): apps/uavmpc/CMakeLists.txt lists them for -u.
+weak=$(nm "$uavmpc" | awk '$1 == "w" && $2 ~ /^pthread_/ {print $2}' | tr '\n' ' ')
+[[ -z "$weak" ]] || fail "unresolved weak pthread references (add them to the -u list): $weak"
 
 if [[ "$ordered" == 1 ]]; then
   # The first name of the file that the binary defines within 4 KiB of the start of .text, and the
@@ -19,7 +23,8 @@ if [[ "$ordered" == 1 ]]; then
   # unordered, they spread over all 6.5 MB). Not increasing addresses: a name can share a section
   # (a libc.a object) with one placed before it. Up to 6 of the 300 may lie further: lld does not
   # move glibc's IFUNC-selected string functions (strcmp).
-  text_start=$(readelf -SW "$uavmpc" | awk '$2 == ".text" {print "0x" $4}')
+  text_start=$(readelf -SW "$uavmpc" | sed -n 's/.*\] \.text  *PROGBITS  *\([0-9a-f]*\) .*/0x\1/p')
+  [[ -n "$text_start" ]] || fail "no .text section"
   nm "$uavmpc" | awk '$2 ~ /^[tTwW]$/ { if (!($3 in a)) a[$3] = $1 } END { for (n in a) print n, a[n] }' > "${TMPDIR:-/tmp}/syms.$$"
   result=$(awk -v start="$text_start" '
     function hex(s,   i, c, v) { v = 0; s = tolower(s); sub(/^0x/, "", s)
