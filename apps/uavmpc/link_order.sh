@@ -13,7 +13,8 @@
 #   2. `uavmpc run configs/paper_fig4.yaml -o CSV` (issue 16's process-start case), then with --summary;
 #   3. `validate` and `analyze` of the same scenario;
 #   4. `uavmpc run` of every other shipped scenario (configs/*.yaml).
-# Within a workload the order is callgrind's. A function the file does not name (new code, or a
+# Within a workload the names are sorted (callgrind's own order varies from run to run; sorted, a
+# regenerated file differs only where the code did). A function the file does not name (new code, or a
 # path no workload runs) is placed after all of them, so a stale file costs speed, never
 # correctness; rebuild after regenerating, and commit the file with the reason.
 set -euo pipefail
@@ -29,7 +30,8 @@ profile() {  # profile NAME ARGS...: the functions one process of the tool execu
   (cd "$work" && valgrind --tool=callgrind --demangle=no --compress-strings=no --compress-pos=no --dump-instr=no \
      --callgrind-out-file="$work/$name.cg" "$tool" "$@" > /dev/null 2> "$work/$name.log") ||
     { cat "$work/$name.log" >&2; echo "link_order.sh: uavmpc $* failed" >&2; exit 1; }
-  sed -n 's/^fn=//p' "$work/$name.cg" | awk '!seen[$0]++' > "$work/$name.fns"
+  # callgrind marks recursion depths as NAME'2 and names startup code "(below main)".
+  sed -n "s/^fn=//p" "$work/$name.cg" | sed "s/'[0-9]*\$//" | grep -v '^(' | awk '!seen[$0]++' > "$work/$name.fns"
 }
 
 fig4=$src/configs/paper_fig4.yaml
@@ -43,8 +45,14 @@ for cfg in "$src"/configs/*.yaml; do
   [[ "$name" == paper_fig4 ]] || profile "4-$name" run "$cfg" -o "$work/$name.csv"
 done
 
-# In workload order (the file names sort so), each name once; only names the linker can match
-# (not callgrind's "0x…" addresses of code without a symbol).
+# In workload order (the file names sort so), each name once, sorted within its workload; only
+# names the linker can match (not callgrind's "0x…" addresses of code without a symbol).
 out=$src/apps/uavmpc/link_order.txt
-cat "$work"/*.fns | awk '!seen[$0]++' | grep -v '^0x' > "$out"
+: > "$work/order.txt"
+for f in "$work"/*.fns; do
+  grep -v '^0x' "$f" | LC_ALL=C sort -u > "$work/names.txt"
+  if [[ -s "$work/order.txt" ]]; then grep -vxFf "$work/order.txt" "$work/names.txt" || true; else cat "$work/names.txt"; fi \
+    >> "$work/order.txt"
+done
+mv "$work/order.txt" "$out"
 echo "link_order.sh: $(wc -l < "$out") functions; --version $(wc -l < "$work/1-version.fns"), run of the paper's example $(cat "$work"/1-version.fns "$work"/2a-run.fns | sort -u | wc -l)"
