@@ -60,6 +60,7 @@ void BM_Process_run_paper_fig4(benchmark::State& state) {
   RunProcess(state, {UAVMPC_BINARY, "run", UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml", "-o", csv, "--summary", json});
   std::remove(csv.c_str());
   std::remove(json.c_str());
+  std::remove(Tmp("fig4.meta.json").c_str());
   state.SetLabel("uavmpc run configs/paper_fig4.yaml -o CSV --summary JSON (target <= 10 ms)");
 }
 BENCHMARK(BM_Process_run_paper_fig4)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -68,9 +69,38 @@ void BM_Process_run_paper_fig4_trace_only(benchmark::State& state) {
   const std::string csv = Tmp("fig4_only.csv");
   RunProcess(state, {UAVMPC_BINARY, "run", UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml", "-o", csv});
   std::remove(csv.c_str());
-  state.SetLabel("uavmpc run configs/paper_fig4.yaml -o CSV (no summary: issue 16 asks <= 2 ms above /bin/true)");
+  std::remove(Tmp("fig4_only.meta.json").c_str());
+  state.SetLabel(
+      "uavmpc run configs/paper_fig4.yaml -o CSV, replacing the CSV and its .meta.json (issue 16 asks <= 2 ms above "
+      "/bin/true)");
 }
 BENCHMARK(BM_Process_run_paper_fig4_trace_only)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The same run writing a new CSV each time: the previous trace and sidecar are deleted outside
+/// the timing. Replacing an existing file costs more on ext4, which writes the new data back
+/// before the rename (auto_da_alloc) so that a crash leaves the old or the new file.
+void BM_Process_run_paper_fig4_new_trace(benchmark::State& state) {
+  const std::string csv = Tmp("fig4_new.csv");
+  const std::string meta = Tmp("fig4_new.meta.json");
+  const std::vector<std::string> args = {UAVMPC_BINARY, "run", UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml", "-o", csv};
+  try {
+    SpawnAndWait(args);  // warm the page cache once
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::remove(csv.c_str());
+    std::remove(meta.c_str());
+    state.ResumeTiming();
+    SpawnAndWait(args);
+  }
+  std::remove(csv.c_str());
+  std::remove(meta.c_str());
+  state.SetLabel("uavmpc run configs/paper_fig4.yaml -o CSV, a new CSV and .meta.json each time");
+}
+BENCHMARK(BM_Process_run_paper_fig4_new_trace)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// Issue 16 item 3: a 1000-point sweep of paper_fig4 on two threads, a trace, a summary, the
 /// effective scenario and the trace's sidecar written per point (into a fresh directory each
