@@ -12,6 +12,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,14 +43,26 @@ void SpawnAndWait(const std::vector<std::string>& args) {
   }
 }
 
-void RunProcess(benchmark::State& state, const std::vector<std::string>& args) {
+/// Times the process args once per iteration, after a warm-up run (the page cache). `prepare`, if
+/// given, runs before the warm-up and before each timed run, outside the timing (deleting what the
+/// previous run wrote).
+void RunProcess(benchmark::State& state, const std::vector<std::string>& args,
+                const std::function<void()>& prepare = nullptr) {
   try {
-    SpawnAndWait(args);  // warm the page cache once
+    if (prepare) prepare();
+    SpawnAndWait(args);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;
   }
-  for (auto _ : state) SpawnAndWait(args);
+  for (auto _ : state) {
+    if (prepare) {
+      state.PauseTiming();
+      prepare();
+      state.ResumeTiming();
+    }
+    SpawnAndWait(args);
+  }
 }
 
 std::string Tmp(const char* name) { return "/tmp/uavmpc_bench_" + std::to_string(getpid()) + "_" + name; }
@@ -82,20 +95,11 @@ BENCHMARK(BM_Process_run_paper_fig4_trace_only)->Unit(benchmark::kMillisecond)->
 void BM_Process_run_paper_fig4_new_trace(benchmark::State& state) {
   const std::string csv = Tmp("fig4_new.csv");
   const std::string meta = Tmp("fig4_new.meta.json");
-  const std::vector<std::string> args = {UAVMPC_BINARY, "run", UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml", "-o", csv};
-  try {
-    SpawnAndWait(args);  // warm the page cache once
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  for (auto _ : state) {
-    state.PauseTiming();
+  const auto remove_outputs = [&csv, &meta] {
     std::remove(csv.c_str());
     std::remove(meta.c_str());
-    state.ResumeTiming();
-    SpawnAndWait(args);
-  }
+  };
+  RunProcess(state, {UAVMPC_BINARY, "run", UAVMPC_SOURCE_DIR "/configs/paper_fig4.yaml", "-o", csv}, remove_outputs);
   std::remove(csv.c_str());
   std::remove(meta.c_str());
   state.SetLabel("uavmpc run configs/paper_fig4.yaml -o CSV, a new CSV and .meta.json each time");
@@ -118,19 +122,7 @@ void BM_Process_sweep_paper_fig4_1000(benchmark::State& state) {
                                          "-o",
                                          dir,
                                          "--quiet"};
-  try {
-    std::filesystem::remove_all(dir);
-    SpawnAndWait(args);  // warm the page cache once
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  for (auto _ : state) {
-    state.PauseTiming();
-    std::filesystem::remove_all(dir);
-    state.ResumeTiming();
-    SpawnAndWait(args);
-  }
+  RunProcess(state, args, [&dir] { std::filesystem::remove_all(dir); });
   std::filesystem::remove_all(dir);
   state.counters["runs_per_s"] =
       benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
