@@ -31,7 +31,7 @@ profile() {  # profile NAME ARGS...: the functions one process of the tool execu
      --callgrind-out-file="$work/$name.cg" "$tool" "$@" > /dev/null 2> "$work/$name.log") ||
     { cat "$work/$name.log" >&2; echo "link_order.sh: uavmpc $* failed" >&2; exit 1; }
   # callgrind marks recursion depths as NAME'2 and names startup code "(below main)".
-  sed -n "s/^fn=//p" "$work/$name.cg" | sed "s/'[0-9]*\$//" | grep -v '^(' | awk '!seen[$0]++' > "$work/$name.fns"
+  sed -n "s/^fn=//p" "$work/$name.cg" | sed "s/'[0-9]*\$//" | grep -v '^(' > "$work/$name.fns"
 }
 
 fig4=$src/configs/paper_fig4.yaml
@@ -55,4 +55,4 @@ for f in "$work"/*.fns; do
     >> "$work/order.txt"
 done
 mv "$work/order.txt" "$out"
-echo "link_order.sh: $(wc -l < "$out") functions; --version $(wc -l < "$work/1-version.fns"), run of the paper's example $(cat "$work"/1-version.fns "$work"/2a-run.fns | sort -u | wc -l)"
+echo "link_order.sh: $(wc -l < "$out") functions; --version $(sort -u "$work/1-version.fns" | wc -l), run of the paper's example $(cat "$work"/1-version.fns "$work"/2a-run.fns | sort -u | wc -l)"

@@ -33,8 +33,7 @@ std::filesystem::path OwnDirectory(const char* argv0) {
   if (!ec) return self.parent_path();
   const std::string a = argv0 != nullptr ? argv0 : "";
   if (a.find('/') == std::string::npos) return {};
-  return std::filesystem::path(a).parent_path().empty() ? std::filesystem::path("/")
-                                                        : std::filesystem::path(a).parent_path();
+  return std::filesystem::path(a).parent_path();
 }
 
 int ExecHelper(char** argv) {

@@ -7,18 +7,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <map>
 #include <set>
-#include <sstream>
 
 #include "batch/grid.hpp"
 #include "batch/table.hpp"
 #include "core/error.hpp"
-#include "io/analyze.hpp"
-#include "io/runner.hpp"
 #include "io/src/report_json.hpp"
 #include "io/summary.hpp"
 #include "scenario/loader.hpp"

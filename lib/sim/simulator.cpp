@@ -93,7 +93,7 @@ std::vector<Strike> Strikes(const std::vector<ActuatorFault>& faults, const std:
   for (std::size_t f = 0; f < faults.size(); ++f) {
     const Index u = faults[f].channel;
     for (Index c = 0; c < channels; ++c)
-      if (CommandOf(sources, c) == u) out.push_back({f, c, faults[f].time + (c == u ? 0.0 : delay(c) - delay(u))});
+      if (CommandOf(sources, c) == u) out.push_back({f, c, faults[f].time + delay(c) - delay(u)});
   }
   return out;
 }
